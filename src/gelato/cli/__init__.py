@@ -1,0 +1,1 @@
+"""The ``gelato`` command line: one module per command, registered in :mod:`gelato.cli.main`."""

@@ -1,0 +1,266 @@
+"""Constraint records: the language layer's output and the optimiser's input (``shared/contracts.md``).
+
+Each record has a ``type`` (the discriminator), a ``direction``, an ``intensity`` and, where an object
+is involved, a ``target`` — the exact name of a scene object. Optional metric fields are targets the
+observer checks exactly. Extra keys (``text``, the span the constraint came from) are kept.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, field_validator, model_validator
+from pydantic import ValidationError as PydanticValidationError
+
+from gelato.errors import ConstraintError, UnknownObjectError
+
+__all__ = [
+    "CONSTRAINT_TYPES",
+    "DIRECTIONS",
+    "INTENSITY_WORDS",
+    "AboveBelowConstraint",
+    "CartesianConstraint",
+    "Constraint",
+    "DistanceConstraint",
+    "SpeedConstraint",
+    "constraint_json_schema",
+    "constraints_to_dicts",
+    "parse_constraints",
+]
+
+#: LaTTe's intensity weights: "a bit / a little / slightly" -> 0.7, plain -> 1.0, "much / a lot / very" -> 1.5.
+INTENSITY_WORDS: dict[str, float] = {"slight": 0.7, "normal": 1.0, "strong": 1.5}
+
+#: the valid ``direction`` values of each constraint type (None: may be omitted).
+DIRECTIONS: dict[str, tuple[str | None, ...]] = {
+    "distance": ("closer", "farther"),
+    "cartesian": ("left", "right", "front", "back", "up", "down"),
+    "speed": ("faster", "slower"),
+    "above": ("up", None),
+    "below": ("down", None),
+}
+
+# spellings accepted on input and normalised to the canonical word
+_DIRECTION_ALIASES = {
+    "further": "farther", "away": "farther", "near": "closer", "nearer": "closer",
+    "top": "up", "bottom": "down", "upper": "up", "lower": "down", "above": "up", "below": "down",
+    "forward": "front", "forwards": "front", "backward": "back", "backwards": "back", "behind": "back",
+    "quicker": "faster", "slow": "slower", "fast": "faster",
+}
+
+
+class _Base(BaseModel):
+    model_config = ConfigDict(extra="allow", frozen=True, str_strip_whitespace=True)
+
+    intensity: float = Field(1.0, ge=0.0, le=10.0, description="0.7 slight, 1.0 plain, 1.5 strong")
+    importance: float = Field(1.0, ge=0.0, le=10.0, description="weight for the priority agents")
+    order: int | None = Field(None, ge=0, description="position in the user's sequence (0 first)")
+
+    @field_validator("direction", mode="before", check_fields=False)
+    @classmethod
+    def _normalise_direction(cls, value: Any) -> Any:
+        if isinstance(value, str):
+            word = value.strip().lower()
+            return _DIRECTION_ALIASES.get(word, word)
+        return value
+
+    def describe(self) -> str:
+        """The constraint in plain words, e.g. "go closer to 'red bowl' (intensity 1.0)"."""
+        raise NotImplementedError
+
+    def _suffix(self) -> str:
+        bits = [f"intensity {self.intensity:g}"]
+        if self.importance != 1.0:
+            bits.append(f"importance {self.importance:g}")
+        return " (" + ", ".join(bits) + ")"
+
+
+class DistanceConstraint(_Base):
+    """Go closer to / farther from an object's surface."""
+
+    type: Literal["distance"] = "distance"
+    direction: Literal["closer", "farther"]
+    target: str = Field(min_length=1, description="exact name of a scene object")
+    min_distance: float | None = Field(None, ge=0.0, description="metres from the surface, at least")
+    max_distance: float | None = Field(None, ge=0.0, description="metres from the surface, at most")
+
+    @model_validator(mode="after")
+    def _range(self) -> DistanceConstraint:
+        if self.min_distance is not None and self.max_distance is not None:
+            if self.max_distance < self.min_distance:
+                raise ValueError("max_distance must not be smaller than min_distance")
+        return self
+
+    def describe(self) -> str:
+        s = f"go {self.direction} {'to' if self.direction == 'closer' else 'from'} {self.target!r}"
+        if self.min_distance is not None:
+            s += f", at least {self.min_distance:g} m from its surface"
+        if self.max_distance is not None:
+            s += f", within {self.max_distance:g} m of its surface"
+        return s + self._suffix()
+
+
+class CartesianConstraint(_Base):
+    """Shift the path along a direction word (resolved through the scene's ``axes``)."""
+
+    type: Literal["cartesian"] = "cartesian"
+    direction: Literal["left", "right", "front", "back", "up", "down"]
+    target: str | None = Field(None, description="restricts the change to near this object")
+    amount: float | None = Field(None, gt=0.0, description="metres of displacement")
+
+    def describe(self) -> str:
+        s = f"move {self.direction}"
+        if self.amount is not None:
+            s += f" by {self.amount:g} m"
+        if self.target:
+            s += f" near {self.target!r}"
+        return s + self._suffix()
+
+
+class SpeedConstraint(_Base):
+    """Go faster / slower, near an object or (without a target) along the whole path."""
+
+    type: Literal["speed"] = "speed"
+    direction: Literal["faster", "slower"]
+    target: str | None = Field(None, description="near this object; global without")
+    factor: float | None = Field(None, gt=0.0, description="speed multiplier, e.g. 0.5 = half")
+    within: float | None = Field(None, gt=0.0, description="metres from the target's surface")
+
+    @model_validator(mode="after")
+    def _factor_agrees(self) -> SpeedConstraint:
+        if self.factor is not None and self.factor != 1.0:
+            if (self.factor < 1.0) != (self.direction == "slower"):
+                raise ValueError(
+                    f"factor {self.factor:g} contradicts direction {self.direction!r} "
+                    "(slower needs a factor below 1, faster above 1)"
+                )
+        if self.within is not None and not self.target:
+            raise ValueError("'within' needs a target")
+        return self
+
+    def describe(self) -> str:
+        s = f"go {self.direction}"
+        if self.factor is not None:
+            s += f" (x{self.factor:g} speed)"
+        if self.target:
+            s += f" near {self.target!r}"
+            if self.within is not None:
+                s += f" (within {self.within:g} m)"
+        else:
+            s += " along the whole path"
+        return s + self._suffix()
+
+
+class AboveBelowConstraint(_Base):
+    """Keep the path above (below) an object's surface over its footprint."""
+
+    type: Literal["above", "below"]
+    direction: Literal["up", "down"] | None = None
+    target: str = Field(min_length=1, description="exact name of a scene object")
+    clearance: float | None = Field(None, ge=0.0, description="metres above (below) the surface")
+
+    @model_validator(mode="after")
+    def _direction_agrees(self) -> AboveBelowConstraint:
+        expected = "up" if self.type == "above" else "down"
+        if self.direction is not None and self.direction != expected:
+            raise ValueError(f"an {self.type!r} constraint takes direction {expected!r} or none")
+        return self
+
+    def describe(self) -> str:
+        s = f"stay {self.type} {self.target!r}"
+        if self.clearance is not None:
+            s += f" by at least {self.clearance:g} m"
+        return s + self._suffix()
+
+
+Constraint = Annotated[
+    DistanceConstraint | CartesianConstraint | SpeedConstraint | AboveBelowConstraint,
+    Field(discriminator="type"),
+]
+
+#: constraint ``type`` -> record class: the one table of that dispatch.
+CONSTRAINT_TYPES: dict[str, type[_Base]] = {
+    "distance": DistanceConstraint,
+    "cartesian": CartesianConstraint,
+    "speed": SpeedConstraint,
+    "above": AboveBelowConstraint,
+    "below": AboveBelowConstraint,
+}
+
+_ADAPTER: TypeAdapter[Any] = TypeAdapter(Constraint)
+_LIST_ADAPTER: TypeAdapter[Any] = TypeAdapter(list[Constraint])
+
+
+def _format_error(index: int, exc: PydanticValidationError, raw: Mapping[str, Any]) -> str:
+    parts = []
+    for err in exc.errors():
+        loc = [str(p) for p in err["loc"] if str(p) not in CONSTRAINT_TYPES]
+        field = ".".join(loc)
+        msg = err["msg"]
+        if msg.startswith("Value error, "):
+            msg = msg[len("Value error, "):]
+        if err["type"] == "literal_error" and loc and loc[-1] == "direction":
+            allowed = [d for d in DIRECTIONS.get(str(raw.get("type")), ()) if d]
+            msg = f"got {raw.get('direction')!r}; valid directions: {', '.join(allowed)}"
+        parts.append(f"field '{field}': {msg}" if field else msg)
+    return f"constraint {index}: " + "; ".join(parts)
+
+
+def parse_constraints(
+    raw: Iterable[Mapping[str, Any] | _Base], target_names: Sequence[str] | None = None
+) -> list[_Base]:
+    """Validate constraint dicts into records, and check every target against ``target_names``.
+
+    Raises:
+        ConstraintError: a record is malformed (the message names the constraint and the field).
+        UnknownObjectError: a target is not one of ``target_names`` (all names are listed).
+    """
+    records: list[_Base] = []
+    for i, item in enumerate(raw):
+        if isinstance(item, _Base):
+            records.append(item)
+            continue
+        if not isinstance(item, Mapping):
+            raise ConstraintError(f"constraint {i}: must be a JSON object, got {type(item).__name__}")
+        ctype = item.get("type")
+        if ctype not in CONSTRAINT_TYPES:
+            raise ConstraintError(
+                f"constraint {i}: unknown type {ctype!r}; types: {', '.join(CONSTRAINT_TYPES)}"
+            )
+        try:
+            records.append(_ADAPTER.validate_python(dict(item)))
+        except PydanticValidationError as exc:
+            raise ConstraintError(_format_error(i, exc, item)) from None
+    if target_names is not None:
+        names = list(target_names)
+        for i, rec in enumerate(records):
+            target = getattr(rec, "target", None)
+            if target is not None and target not in names:
+                raise UnknownObjectError(target, names)
+    return records
+
+
+def constraints_to_dicts(records: Iterable[_Base]) -> list[dict[str, Any]]:
+    """JSON-ready dicts of records (unset optional fields left out, extra keys kept)."""
+    return [rec.model_dump(mode="json", exclude_none=True) for rec in records]
+
+
+def constraint_json_schema(*, as_list: bool = True) -> dict[str, Any]:
+    """JSON Schema of one constraint record, or (default) of ``{"constraints": [...]}``.
+
+    This is what the LLM backend sends as its structured-output format.
+    """
+    item = _ADAPTER.json_schema()
+    if not as_list:
+        return item
+    defs = item.pop("$defs", {})
+    schema: dict[str, Any] = {
+        "title": "GelatoConstraints",
+        "type": "object",
+        "properties": {"constraints": {"type": "array", "items": item}},
+        "required": ["constraints"],
+    }
+    if defs:
+        schema["$defs"] = defs
+    return schema
