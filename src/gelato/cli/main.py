@@ -64,7 +64,8 @@ class _LazyGroup(click.Group):
         if cmd_name not in COMMANDS or not _available(cmd_name):
             return None
         module_name, attr = COMMANDS[cmd_name].split(":")
-        return getattr(importlib.import_module(module_name), attr)  # type: ignore[no-any-return]
+        command: click.Command = getattr(importlib.import_module(module_name), attr)
+        return command
 
     def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
         rows = [(name, _HELP.get(name, "")) for name in self.list_commands(ctx)]
@@ -90,7 +91,7 @@ def cli(ctx: click.Context, debug: bool, verbose: bool) -> None:
     logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s", stream=sys.stderr)
 
 
-def _sentence(exc: BaseException) -> str:
+def _sentence(exc: BaseException | str) -> str:
     text = " ".join(str(exc).split()) or type(exc).__name__
     return text if text.endswith((".", "?", "!")) else text + "."
 
@@ -122,8 +123,11 @@ def main(argv: list[str] | None = None) -> Any:
     except Exception as exc:  # a bug of ours: still one sentence, traceback on --debug
         if debug:
             traceback.print_exc()
-        click.echo(f"gelato: internal error ({type(exc).__name__}: {_sentence(exc)}) Rerun with --debug "
-                   "for the traceback.", err=True)
+        click.echo(
+            f"gelato: internal error ({type(exc).__name__}: {_sentence(exc)}) Rerun with --debug "
+            "for the traceback.",
+            err=True,
+        )
         return _exit(EXIT_INTERNAL)
     return _exit(rv if isinstance(rv, int) else EXIT_OK)
 

@@ -29,7 +29,7 @@ __all__ = [
     "parse_constraints",
 ]
 
-#: LaTTe's intensity weights: "a bit / a little / slightly" -> 0.7, plain -> 1.0, "much / a lot / very" -> 1.5.
+#: LaTTe's intensity weights: "a bit / a little / slightly" 0.7, plain 1.0, "much / a lot / very" 1.5.
 INTENSITY_WORDS: dict[str, float] = {"slight": 0.7, "normal": 1.0, "strong": 1.5}
 
 #: the valid ``direction`` values of each constraint type (None: may be omitted).
@@ -43,10 +43,24 @@ DIRECTIONS: dict[str, tuple[str | None, ...]] = {
 
 # spellings accepted on input and normalised to the canonical word
 _DIRECTION_ALIASES = {
-    "further": "farther", "away": "farther", "near": "closer", "nearer": "closer",
-    "top": "up", "bottom": "down", "upper": "up", "lower": "down", "above": "up", "below": "down",
-    "forward": "front", "forwards": "front", "backward": "back", "backwards": "back", "behind": "back",
-    "quicker": "faster", "slow": "slower", "fast": "faster",
+    "further": "farther",
+    "away": "farther",
+    "near": "closer",
+    "nearer": "closer",
+    "top": "up",
+    "bottom": "down",
+    "upper": "up",
+    "lower": "down",
+    "above": "up",
+    "below": "down",
+    "forward": "front",
+    "forwards": "front",
+    "backward": "back",
+    "backwards": "back",
+    "behind": "back",
+    "quicker": "faster",
+    "slow": "slower",
+    "fast": "faster",
 }
 
 
@@ -87,9 +101,9 @@ class DistanceConstraint(_Base):
 
     @model_validator(mode="after")
     def _range(self) -> DistanceConstraint:
-        if self.min_distance is not None and self.max_distance is not None:
-            if self.max_distance < self.min_distance:
-                raise ValueError("max_distance must not be smaller than min_distance")
+        lo, hi = self.min_distance, self.max_distance
+        if lo is not None and hi is not None and hi < lo:
+            raise ValueError("max_distance must not be smaller than min_distance")
         return self
 
     def describe(self) -> str:
@@ -129,12 +143,12 @@ class SpeedConstraint(_Base):
 
     @model_validator(mode="after")
     def _factor_agrees(self) -> SpeedConstraint:
-        if self.factor is not None and self.factor != 1.0:
-            if (self.factor < 1.0) != (self.direction == "slower"):
-                raise ValueError(
-                    f"factor {self.factor:g} contradicts direction {self.direction!r} "
-                    "(slower needs a factor below 1, faster above 1)"
-                )
+        f = self.factor
+        if f is not None and f != 1.0 and (f < 1.0) != (self.direction == "slower"):
+            raise ValueError(
+                f"factor {f:g} contradicts direction {self.direction!r} "
+                "(slower needs a factor below 1, faster above 1)"
+            )
         if self.within is not None and not self.target:
             raise ValueError("'within' needs a target")
         return self
@@ -199,7 +213,7 @@ def _format_error(index: int, exc: PydanticValidationError, raw: Mapping[str, An
         field = ".".join(loc)
         msg = err["msg"]
         if msg.startswith("Value error, "):
-            msg = msg[len("Value error, "):]
+            msg = msg[len("Value error, ") :]
         if err["type"] == "literal_error" and loc and loc[-1] == "direction":
             allowed = [d for d in DIRECTIONS.get(str(raw.get("type")), ()) if d]
             msg = f"got {raw.get('direction')!r}; valid directions: {', '.join(allowed)}"
@@ -234,7 +248,7 @@ def parse_constraints(
             raise ConstraintError(_format_error(i, exc, item)) from None
     if target_names is not None:
         names = list(target_names)
-        for i, rec in enumerate(records):
+        for rec in records:
             target = getattr(rec, "target", None)
             if target is not None and target not in names:
                 raise UnknownObjectError(target, names)

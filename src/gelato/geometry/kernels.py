@@ -81,7 +81,8 @@ def _cuboid(hx, hy, hz, x, y, z):
         qx, qy, qz = _clamp(x, -hx, hx), _clamp(y, -hy, hy), _clamp(z, -hz, hz)
         dx, dy, dz = x - qx, y - qy, z - qz
         d = np.sqrt(dx * dx + dy * dy + dz * dz)
-        return qx, qy, qz, dx / d, dy / d, dz / d, d
+        if d > 0.0:
+            return qx, qy, qz, dx / d, dy / d, dz / d, d
     gx, gy, gz = hx - ax, hy - ay, hz - az
     if gx <= gy and gx <= gz:
         s = 1.0 if x >= 0.0 else -1.0
@@ -110,7 +111,9 @@ def _cylinder(r, hh, x, y, z):
         qx, qy = qr * ux, qr * uy
         dx, dy, dz = x - qx, y - qy, z - qz
         d = np.sqrt(dx * dx + dy * dy + dz * dz)
-        return qx, qy, qz, dx / d, dy / d, dz / d, d
+        if d > 0.0:
+            return qx, qy, qz, dx / d, dy / d, dz / d, d
+        # rounding put a surface point a hair outside: answer it as a surface point below
     gap_side = r - rho
     gap_cap = hh - abs(z)
     if gap_cap <= gap_side:

@@ -55,9 +55,9 @@ def _sphere_local(radius: float, segments: int, z0: float = 0.0, z1: float = 0.0
         theta = np.pi * i / n_lat
         ring = _ring(radius * np.sin(theta), radius * np.cos(theta), segments)
         if 2 * i <= n_lat:
-            rings.append(ring + [0.0, 0.0, z1])
+            rings.append(ring + np.array([0.0, 0.0, z1]))
         if 2 * i >= n_lat and (2 * i > n_lat or z1 > z0):
-            rings.append(ring + [0.0, 0.0, z0])
+            rings.append(ring + np.array([0.0, 0.0, z0]))
     return _stack(rings[::-1], bottom=z0 - radius, top=z1 + radius)
 
 

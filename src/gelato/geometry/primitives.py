@@ -29,8 +29,8 @@ __all__ = [
     "Cylinder",
     "Plane",
     "Primitive",
-    "SurfaceQuery",
     "Sphere",
+    "SurfaceQuery",
     "as_points",
 ]
 
@@ -44,7 +44,7 @@ class SurfaceQuery(NamedTuple):
 
 
 def as_points(points: ArrayLike) -> tuple[NDArray[np.float64], tuple[int, ...]]:
-    """Validate query points ``(..., 3)``; return them as a contiguous ``(N, 3)`` array and the batch shape."""
+    """Validate query points ``(..., 3)``; return a contiguous ``(N, 3)`` array and the batch shape."""
     array = np.asarray(points, dtype=np.float64)
     if array.ndim == 0 or array.shape[-1] != 3:
         raise ValidationError(f"query points must have shape (..., 3), got {array.shape}")
@@ -110,7 +110,11 @@ class Primitive:
         """Exact Euclidean distance to the surface ``(...)``, metres, negative inside."""
         pts, batch = as_points(points)
         _, _, sd = kernels.query_points(
-            self.code, self.kernel_params, self.pose.R_world_local, self.pose.position, pts,
+            self.code,
+            self.kernel_params,
+            self.pose.R_world_local,
+            self.pose.position,
+            pts,
             distance_only=True,
         )
         return sd.reshape(batch)
@@ -187,8 +191,10 @@ class Cuboid(Primitive):
         quaternion_xyzw: ArrayLike = (0.0, 0.0, 0.0, 1.0),
         name: str = "",
     ) -> Cuboid:
-        pose = Pose(position=np.asarray(center, dtype=float), quaternion_xyzw=np.asarray(quaternion_xyzw, float))
-        return cls(size=tuple(np.asarray(size, dtype=float).tolist()), pose=pose, name=name)  # type: ignore[arg-type]
+        pose = Pose(
+            position=np.asarray(center, dtype=float), quaternion_xyzw=np.asarray(quaternion_xyzw, float)
+        )
+        return cls(size=tuple(np.asarray(size, dtype=float).tolist()), pose=pose, name=name)
 
     @property
     def kernel_params(self) -> NDArray[np.float64]:
@@ -208,7 +214,7 @@ def _size(owner: str, value: object, length: int) -> tuple[float, ...]:
         raise ValidationError(f"{owner}: size must be {length} positive numbers, got {value!r}") from None
     if len(items) != length:
         raise ValidationError(f"{owner}: size must be {length} positive numbers, got {len(items)}")
-    for axis, v in zip("xyz", items):
+    for axis, v in zip("xyz", items, strict=False):
         _positive(owner, f"size along {axis}", v)
     return tuple(items)
 

@@ -37,7 +37,9 @@ def _vector(value: ArrayLike, length: int, what: str) -> NDArray[np.float64]:
     return array
 
 
-def matrix_from_quaternion_xyzw(quaternion_xyzw: ArrayLike, what: str = "quaternion_xyzw") -> NDArray[np.float64]:
+def matrix_from_quaternion_xyzw(
+    quaternion_xyzw: ArrayLike, what: str = "quaternion_xyzw"
+) -> NDArray[np.float64]:
     """Rotation matrix ``(3, 3)`` of a unit quaternion ``[x, y, z, w]``.
 
     Raises:

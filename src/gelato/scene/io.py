@@ -14,7 +14,7 @@ import numpy as np
 
 from gelato._jsonio import read_json, write_json
 from gelato.errors import GelatoError, InputError
-from gelato.geometry import SHAPES, Plane, Pose, Primitive
+from gelato.geometry import SHAPES, Cuboid, Plane, Pose, Primitive
 from gelato.scene.model import Axes, Scene, SceneObject
 
 __all__ = [
@@ -49,7 +49,8 @@ def _object_from_dict(raw: Any, index: int) -> SceneObject:
     for key in _AMBIGUOUS_ROTATION_KEYS:
         if key in raw:
             raise InputError(
-                f"{where}: '{key}' does not say its order; write the rotation as 'quaternion_xyzw' [x, y, z, w]"
+                f"{where}: '{key}' does not say its order; "
+                "write the rotation as 'quaternion_xyzw' [x, y, z, w]"
             )
     attributes = raw.get("attributes", {})
     if not isinstance(attributes, Mapping):
@@ -104,10 +105,10 @@ def _point_object(raw: Mapping[str, Any], name: str) -> Primitive:
     elif isinstance(dims, int | float) and not isinstance(dims, bool):
         size = [float(dims)] * 3
     elif isinstance(dims, Mapping):
-        size = [dims.get(k) for k in ("x", "y", "z")]
+        size = [dims.get(k) for k in ("x", "y", "z")]  # type: ignore[misc]
     else:
         size = dims
-    return SHAPES["cuboid"](size=tuple(_numbers(size, "dimensions")), pose=Pose(position=position), name=name)
+    return Cuboid(size=tuple(_numbers(size, "dimensions").tolist()), pose=Pose(position=position), name=name)
 
 
 def _numbers(value: Any, what: str) -> np.ndarray:
@@ -125,13 +126,19 @@ def _axes_from_dict(raw: Any) -> Axes:
     if raw is None:
         return Axes()
     if not isinstance(raw, Mapping):
-        raise InputError("'axes' must be a JSON object such as {\"right\": [1, 0, 0], \"front\": [0, 1, 0]}")
+        raise InputError('\'axes\' must be a JSON object such as {"right": [1, 0, 0], "front": [0, 1, 0]}')
     unknown = set(raw) - {"right", "front", "up", "left", "back", "down"}
     if unknown:
         raise InputError(f"'axes' has unknown words {sorted(unknown)}; use right, front and up")
     vectors: dict[str, np.ndarray] = {}
-    for word, base in (("right", "right"), ("left", "right"), ("front", "front"), ("back", "front"),
-                       ("up", "up"), ("down", "up")):
+    for word, base in (
+        ("right", "right"),
+        ("left", "right"),
+        ("front", "front"),
+        ("back", "front"),
+        ("up", "up"),
+        ("down", "up"),
+    ):
         if word in raw:
             v = _numbers(raw[word], f"axes.{word}")
             vectors.setdefault(base, v if word == base else -v)

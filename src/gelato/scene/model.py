@@ -69,15 +69,14 @@ class Axes:
         """Unit vector ``(3,)`` of a direction word (right, left, front, back, up, down, top, bottom)."""
         key = word.strip().lower()
         if key not in DIRECTION_WORDS:
-            raise ValidationError(
-                f"unknown direction {word!r}; directions: {', '.join(DIRECTION_WORDS)}"
-            )
+            raise ValidationError(f"unknown direction {word!r}; directions: {', '.join(DIRECTION_WORDS)}")
         base, sign = DIRECTION_WORDS[key]
         return sign * getattr(self, base)
 
     def is_default(self) -> bool:
         return bool(
-            np.allclose(self.right, [1, 0, 0]) and np.allclose(self.front, [0, 1, 0])
+            np.allclose(self.right, [1, 0, 0])
+            and np.allclose(self.front, [0, 1, 0])
             and np.allclose(self.up, [0, 0, 1])
         )
 

@@ -72,7 +72,7 @@ class Trajectory:
         return array.copy() if copy else array
 
     def __getitem__(self, index: object) -> NDArray[np.float64]:
-        return self.waypoints[index]  # type: ignore[index]
+        return self.waypoints[index]  # type: ignore[call-overload]
 
     @property
     def shape(self) -> tuple[int, int]:
