@@ -1,0 +1,199 @@
+"""Safety and sanity: clearance from every object, smoothness, and nothing changed that was not asked.
+
+These hold for every command, whatever its constraints:
+
+- **clearance** — every waypoint, and points sampled every ``segment_spacing_m`` between waypoints,
+  at least ``margin_m`` from every object's surface (signed distance, negative inside);
+- **smoothness** — the bending energy ``E = sum_i theta_i^2 / l_i`` (turning angle ``theta_i`` at
+  waypoint i, ``l_i`` the mean length of its two segments; the discrete integral of squared curvature,
+  1/m) at most ``ratio * E_original + allowance``;
+- **fixed start** — the first waypoint stays where the robot is;
+- **unasked changes** — with no geometric constraint the positions stay put; with no speed constraint
+  the speeds do.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from gelato.agents.verdict import Check, ObserverConfig, Safety
+from gelato.scene import Scene
+from gelato.trajectory import validate_waypoints
+
+__all__ = ["bending_energy", "safety_report", "sample_segments", "sanity_checks"]
+
+Array = NDArray[np.float64]
+
+
+def sample_segments(positions: Array, spacing_m: float) -> tuple[Array, NDArray[np.int64]]:
+    """Points strictly between consecutive waypoints, at most ``spacing_m`` apart.
+
+    Args:
+        positions: ``(N, 3)`` waypoints, metres.
+        spacing_m: largest gap between samples along a segment.
+
+    Returns:
+        ``(S, 3)`` sampled points and ``(S,)`` the index of the segment (its first waypoint) of each.
+    """
+    seg = np.diff(positions, axis=0)
+    counts = np.ceil(np.linalg.norm(seg, axis=1) / spacing_m).astype(np.int64) - 1  # interior samples
+    counts = np.maximum(counts, 0)
+    segment = np.repeat(np.arange(len(seg), dtype=np.int64), counts)
+    if segment.size == 0:
+        return np.zeros((0, 3)), segment
+    # k-th interior sample of a segment with c interior samples sits at fraction (k + 1) / (c + 1)
+    first = np.cumsum(counts) - counts
+    k = np.arange(segment.size) - np.repeat(first, counts)
+    frac = (k + 1) / (counts[segment] + 1)
+    return positions[segment] + frac[:, None] * seg[segment], segment
+
+
+def _clearances(positions: Array, scene: Scene, spacing_m: float) -> tuple[Array, Array, NDArray[np.int64]]:
+    """Signed distances ``(N, M)`` of the waypoints, ``(S, M)`` of the segment samples, and their segments."""
+    samples, segment = sample_segments(positions, spacing_m)
+    return scene.signed_distances(positions), scene.signed_distances(samples), segment
+
+
+def safety_report(
+    trajectory: ArrayLike,
+    scene: Scene,
+    margin: float = 0.01,
+    *,
+    original: ArrayLike | None = None,
+    config: ObserverConfig | None = None,
+) -> Safety:
+    """Clearance of ``trajectory`` from every object of ``scene``.
+
+    Args:
+        trajectory: ``(N, 4)`` waypoints (or a :class:`~gelato.trajectory.Trajectory`), metres.
+        scene: the objects.
+        margin: required clearance, metres.
+        original: when given (and ``config.inherit_original_violations``), an object the original
+            already comes closer to than ``margin`` only needs to be kept at the original's clearance.
+        config: the segment spacing and the inherit rule (defaults of :class:`ObserverConfig`).
+
+    Returns:
+        The :class:`Safety` record; ``passed`` is False when the margin is not kept.
+    """
+    cfg = config or ObserverConfig()
+    positions = validate_waypoints(trajectory)[:, :3]
+    names = scene.names
+    if not names:
+        return Safety(float("inf"), 0, 0, "", 0, float(margin), True)
+    sd_wp, sd_seg, segment = _clearances(positions, scene, cfg.segment_spacing_m)
+    per_object = np.minimum(sd_wp.min(axis=0), sd_seg.min(axis=0) if len(sd_seg) else np.inf)  # (M,)
+    required = np.full(len(names), float(margin))
+    original_min = float("nan")
+    if original is not None:
+        p0 = validate_waypoints(original, "original trajectory")[:, :3]
+        o_wp, o_seg, _ = _clearances(p0, scene, cfg.segment_spacing_m)
+        per_object0 = np.minimum(o_wp.min(axis=0), o_seg.min(axis=0) if len(o_seg) else np.inf)
+        original_min = float(per_object0.min())
+        if cfg.inherit_original_violations:
+            required = np.minimum(required, per_object0 - 1e-9)
+    j = int(np.argmin(per_object))
+    wp_j = sd_wp[:, j].min()
+    seg_j = sd_seg[:, j].min() if len(sd_seg) else np.inf
+    nearest_wp = int(np.argmin(sd_wp[:, j])) if wp_j <= seg_j else int(segment[np.argmin(sd_seg[:, j])])
+    inside_wp, inside_seg = sd_wp < 0.0, sd_seg < 0.0
+    failing = np.flatnonzero(per_object < required)
+    detail = ", ".join(f"{names[i]!r} at {per_object[i]:.4g} m (needs {required[i]:.4g})" for i in failing)
+    return Safety(
+        min_clearance=float(per_object[j]),
+        penetrating_waypoints=int(inside_wp.any(axis=1).sum()),
+        penetrating_segments=len(np.unique(segment[inside_seg.any(axis=1)])),
+        nearest_object=names[j],
+        nearest_waypoint=nearest_wp,
+        margin=float(margin),
+        passed=bool(len(failing) == 0),
+        original_min_clearance=original_min,
+        detail=detail,
+    )
+
+
+def bending_energy(positions: Array) -> float:
+    """``sum_i theta_i^2 / l_i`` over interior waypoints (1/m); zero-length segments are skipped.
+
+    For a smooth curve sampled finely this tends to the integral of squared curvature along it, so it
+    hardly depends on the number of waypoints, while a kink of angle theta at spacing h costs theta^2/h.
+    """
+    seg = np.diff(positions, axis=0)
+    length = np.linalg.norm(seg, axis=1)
+    keep = length > 1e-12
+    seg, length = seg[keep], length[keep]
+    if len(seg) < 2:
+        return 0.0
+    cos = np.sum(seg[:-1] * seg[1:], axis=1) / (length[:-1] * length[1:])
+    theta = np.arccos(np.clip(cos, -1.0, 1.0))
+    return float(np.sum(theta**2 / (0.5 * (length[:-1] + length[1:]))))
+
+
+def sanity_checks(
+    original: Array, modified: Array, changes: set[str], config: ObserverConfig
+) -> tuple[Check, ...]:
+    """Smoothness, the fixed start and the unasked changes (``changes``: "positions" and/or "speeds")."""
+    cfg = config
+    e0, e1 = bending_energy(original[:, :3]), bending_energy(modified[:, :3])
+    bound = cfg.smoothness_ratio * e0 + cfg.smoothness_allowance_per_m
+    checks = [
+        Check(
+            None,
+            "smoothness",
+            e1 <= bound,
+            "bending energy, the sum of squared turning angles per length (1/m)",
+            e0,
+            e1,
+            bound,
+            f"after <= {cfg.smoothness_ratio:g} * before + {cfg.smoothness_allowance_per_m:g}",
+        )
+    ]
+    if cfg.fixed_start:
+        moved = float(np.linalg.norm(modified[0, :3] - original[0, :3]))
+        checks.append(
+            Check(
+                None,
+                "fixed_start",
+                moved <= cfg.position_tolerance_m,
+                "displacement of the first waypoint (m)",
+                0.0,
+                moved,
+                cfg.position_tolerance_m,
+                "after <= threshold",
+            )
+        )
+    if "positions" not in changes:
+        shift = np.linalg.norm(modified[:, :3] - original[:, :3], axis=1)
+        i = int(np.argmax(shift))
+        checks.append(
+            Check(
+                None,
+                "positions_unchanged",
+                bool(shift[i] <= cfg.position_tolerance_m),
+                "largest waypoint displacement, no geometric constraint asked for one (m)",
+                0.0,
+                float(shift[i]),
+                cfg.position_tolerance_m,
+                "after <= threshold",
+                f"waypoint {i}",
+            )
+        )
+    if "speeds" not in changes:
+        v0, v1 = original[:, 3], modified[:, 3]
+        allowed = np.maximum(cfg.speed_tolerance_mps, cfg.speed_tolerance_fraction * v0)
+        excess = np.abs(v1 - v0) - allowed
+        i = int(np.argmax(excess))
+        checks.append(
+            Check(
+                None,
+                "speeds_unchanged",
+                bool(excess[i] <= 0.0),
+                "largest speed change, no speed constraint asked for one (m/s)",
+                0.0,
+                float(abs(v1[i] - v0[i])),
+                float(allowed[i]),
+                "after <= threshold",
+                f"waypoint {i}",
+            )
+        )
+    return tuple(checks)

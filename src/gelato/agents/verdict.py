@@ -1,0 +1,262 @@
+"""What the observer reports: its options, one :class:`Check` per measured condition, and the verdict.
+
+Every number here is in metres, metres per second or a plain ratio; ``docs/observer.md`` gives the
+reasoning behind each default of :class:`ObserverConfig`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+from typing import Any
+
+from gelato.errors import ValidationError
+
+__all__ = ["Check", "ObserverConfig", "Safety", "Verdict"]
+
+
+@dataclass(frozen=True)
+class ObserverConfig:
+    """Thresholds and tolerances of the observer. Thresholds of the direction checks scale with intensity.
+
+    Attributes:
+        nearest_waypoints: how many waypoints nearest a target's surface the distance and speed checks
+            average over (the paper's five).
+        distance_change_m: how much "closer"/"farther" must change that mean distance at intensity 1.
+        distance_headroom_fraction: "closer" never asks for more than this fraction of the room left
+            between the path and the safety margin (a path already 2 cm away cannot get 2 cm closer).
+        cartesian_change_m: mean displacement along the direction word needed at intensity 1.
+        cartesian_influence_m: a targeted Cartesian change is measured over the waypoints of the
+            original path within this distance of the target's surface (at least the nearest ones).
+        amount_tolerance_m: ``amount`` is met when the largest displacement is within
+            ``max(amount_tolerance_m, amount_tolerance_fraction * amount)`` of it.
+        amount_tolerance_fraction: see ``amount_tolerance_m``.
+        speed_change_fraction: relative speed change needed at intensity 1 (0.15 = 15 % slower/faster).
+        factor_tolerance_fraction: every affected waypoint's speed ratio must lie within this fraction
+            of ``factor``.
+        speed_floor_mps: waypoints of the original slower than this are left out of speed ratios.
+        speed_influence_m: how far from its target a speed change without ``within`` may reach (used to
+            tell which waypoints belong to which speed constraint).
+        within_transition_m: beyond ``within + within_transition_m`` of the target the speeds must be
+            back to the original (room for a smooth transition).
+        metric_tolerance_m: slack on ``min_distance``, ``max_distance`` and ``clearance``.
+        above_clearance_m: default height above (below) the surface for above/below at intensity 1.
+        margin_m: every waypoint and every point between waypoints at least this far from every object.
+        segment_spacing_m: spacing of the points sampled between waypoints for the safety check.
+        inherit_original_violations: where the original path is itself closer than ``margin_m`` to an
+            object (it starts on the table, say), the result passes if it is no closer than the original.
+        smoothness_ratio: the bending energy of the result may be at most this many times the original's
+            plus ``smoothness_allowance_per_m``.
+        smoothness_allowance_per_m: bending energy (1/m, the integral of squared curvature along the
+            path) any reshaping may add: a 10 cm bump 20 cm wide adds about 11.
+        position_tolerance_m: a speed-only command may move no waypoint farther than this.
+        speed_tolerance_mps: a command without speed constraints may change no waypoint's speed by more
+            than ``max(speed_tolerance_mps, speed_tolerance_fraction * v)``.
+        speed_tolerance_fraction: see ``speed_tolerance_mps``.
+        fixed_start: the first waypoint must not move (the robot is there).
+    """
+
+    nearest_waypoints: int = 5
+    distance_change_m: float = 0.02
+    distance_headroom_fraction: float = 0.25
+    cartesian_change_m: float = 0.02
+    cartesian_influence_m: float = 0.15
+    amount_tolerance_m: float = 0.01
+    amount_tolerance_fraction: float = 0.1
+    speed_change_fraction: float = 0.15
+    factor_tolerance_fraction: float = 0.1
+    speed_floor_mps: float = 1e-3
+    speed_influence_m: float = 0.15
+    within_transition_m: float = 0.05
+    metric_tolerance_m: float = 0.005
+    above_clearance_m: float = 0.02
+    margin_m: float = 0.01
+    segment_spacing_m: float = 0.005
+    inherit_original_violations: bool = True
+    smoothness_ratio: float = 3.0
+    smoothness_allowance_per_m: float = 100.0
+    position_tolerance_m: float = 0.005
+    speed_tolerance_mps: float = 0.005
+    speed_tolerance_fraction: float = 0.05
+    fixed_start: bool = True
+
+    def __post_init__(self) -> None:
+        if isinstance(self.nearest_waypoints, bool) or int(self.nearest_waypoints) < 1:
+            raise ValidationError(
+                f"nearest_waypoints must be a whole number >= 1, got {self.nearest_waypoints!r}"
+            )
+        for f in fields(self):
+            value = getattr(self, f.name)
+            is_float = f.type in ("float", float)
+            if is_float and (not isinstance(value, int | float) or not math.isfinite(value) or value < 0.0):
+                raise ValidationError(f"ObserverConfig.{f.name} must be a finite number >= 0, got {value!r}")
+        if self.segment_spacing_m <= 0.0:
+            raise ValidationError("ObserverConfig.segment_spacing_m must be positive")
+
+
+def _number(x: float) -> float | None:
+    """JSON-safe float: infinities and NaN (no object in the scene, say) become null."""
+    return float(x) if math.isfinite(x) else None
+
+
+@dataclass(frozen=True)
+class Check:
+    """One measured condition and the numbers that decided it.
+
+    Attributes:
+        constraint: index of the constraint in the list given to the observer; None for the checks of
+            safety and sanity that belong to no constraint.
+        kind: what was checked, e.g. ``"distance"``, ``"min_distance"``, ``"factor"``, ``"smoothness"``.
+        passed: the verdict.
+        measure: the quantity in plain words.
+        before: its value on the original trajectory.
+        after: its value on the modified trajectory.
+        threshold: the number ``after`` (or the change) is compared with.
+        rule: how before, after and threshold decide, e.g. ``"before - after >= threshold"``.
+        detail: anything else that explains the verdict (which waypoints, which object).
+    """
+
+    constraint: int | None
+    kind: str
+    passed: bool
+    measure: str
+    before: float
+    after: float
+    threshold: float
+    rule: str
+    detail: str = ""
+
+    def to_dict(self) -> dict[str, Any]:
+        """The contract's check record (``shared/contracts.md``) plus ``kind``, ``rule`` and ``detail``."""
+        out: dict[str, Any] = {} if self.constraint is None else {"constraint": self.constraint}
+        out.update(
+            passed=bool(self.passed),
+            measure=self.measure,
+            before=_number(self.before),
+            after=_number(self.after),
+            threshold=_number(self.threshold),
+            kind=self.kind,
+            rule=self.rule,
+        )
+        if self.detail:
+            out["detail"] = self.detail
+        return out
+
+
+@dataclass(frozen=True)
+class Safety:
+    """Clearance of a trajectory from every object, waypoints and the segments between them.
+
+    Attributes:
+        min_clearance: smallest signed distance (m) of any waypoint or sampled segment point to any
+            object; negative means inside; +inf without objects.
+        penetrating_waypoints: waypoints inside some object.
+        penetrating_segments: segments with a sampled point inside some object.
+        nearest_object: name of the object of ``min_clearance`` ("" without objects).
+        nearest_waypoint: index of the waypoint at (or starting the segment of) ``min_clearance``.
+        margin: the required clearance (m).
+        passed: the trajectory keeps the margin and penetrates nothing (or, with
+            ``inherit_original_violations``, is no worse than the original where the original was not).
+        original_min_clearance: the same measure on the original trajectory (NaN when not compared).
+        detail: which object fails, in words.
+    """
+
+    min_clearance: float
+    penetrating_waypoints: int
+    penetrating_segments: int
+    nearest_object: str
+    nearest_waypoint: int
+    margin: float
+    passed: bool
+    original_min_clearance: float = math.nan
+    detail: str = ""
+
+    def to_dict(self) -> dict[str, Any]:
+        out: dict[str, Any] = {
+            "min_clearance": _number(self.min_clearance),
+            "penetrating_waypoints": int(self.penetrating_waypoints),
+            "penetrating_segments": int(self.penetrating_segments),
+            "nearest_object": self.nearest_object,
+            "nearest_waypoint": int(self.nearest_waypoint),
+            "margin": float(self.margin),
+            "passed": bool(self.passed),
+        }
+        if not math.isnan(self.original_min_clearance):
+            out["original_min_clearance"] = _number(self.original_min_clearance)
+        if self.detail:
+            out["detail"] = self.detail
+        return out
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The observer's answer for one modified trajectory.
+
+    Attributes:
+        checks: the constraint checks, in constraint order (a constraint may have several: its
+            direction and each of its metric fields).
+        safety: clearance of the modified trajectory.
+        sanity: smoothness, the fixed start, and "nothing changed that was not asked".
+        success: every constraint check, the safety check and every sanity check passed (paper:
+            for all c_k, S(xi_mod, c_k) = True).
+    """
+
+    checks: tuple[Check, ...]
+    safety: Safety
+    sanity: tuple[Check, ...]
+    success: bool
+
+    @classmethod
+    def from_checks(cls, checks: tuple[Check, ...], safety: Safety, sanity: tuple[Check, ...]) -> Verdict:
+        success = all(c.passed for c in checks) and safety.passed and all(c.passed for c in sanity)
+        return cls(tuple(checks), safety, tuple(sanity), bool(success))
+
+    @property
+    def failed_constraints(self) -> tuple[int, ...]:
+        """Indices of the constraints with at least one failing check, ascending."""
+        return tuple(sorted({c.constraint for c in self.checks if not c.passed and c.constraint is not None}))
+
+    @property
+    def failed_sanity(self) -> tuple[str, ...]:
+        """Kinds of the failing sanity checks, plus ``"safety"`` when the clearance check failed."""
+        kinds = tuple(c.kind for c in self.sanity if not c.passed)
+        return kinds if self.safety.passed else ("safety", *kinds)
+
+    def constraint_passed(self, index: int) -> bool:
+        """Whether every check of constraint ``index`` passed (True for a constraint with no checks)."""
+        return all(c.passed for c in self.checks if c.constraint == index)
+
+    def checks_for(self, index: int) -> tuple[Check, ...]:
+        return tuple(c for c in self.checks if c.constraint == index)
+
+    def failures(self) -> list[str]:
+        """One sentence per failing check, for logs and the command line."""
+        out = [
+            f"constraint {c.constraint} ({c.kind}): {c.measure} {c.before:.4g} -> {c.after:.4g}, "
+            f"needs {c.rule} with threshold {c.threshold:.4g}" + (f"; {c.detail}" if c.detail else "")
+            for c in self.checks
+            if not c.passed
+        ]
+        s = self.safety
+        if not s.passed:
+            out.append(
+                f"safety: minimum clearance {s.min_clearance:.4g} m to {s.nearest_object!r} "
+                f"(margin {s.margin:g} m), {s.penetrating_waypoints} waypoints inside"
+                + (f"; {s.detail}" if s.detail else "")
+            )
+        out.extend(
+            f"{c.kind}: {c.measure} {c.before:.4g} -> {c.after:.4g}, needs {c.rule} with threshold "
+            f"{c.threshold:.4g}" + (f"; {c.detail}" if c.detail else "")
+            for c in self.sanity
+            if not c.passed
+        )
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        """``checks``, ``safety``, ``sanity`` and ``success`` as in the contract's ``OUT.json``."""
+        return {
+            "checks": [c.to_dict() for c in self.checks],
+            "safety": self.safety.to_dict(),
+            "sanity": [c.to_dict() for c in self.sanity],
+            "success": bool(self.success),
+        }
