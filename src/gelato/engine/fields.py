@@ -1,0 +1,304 @@
+"""Constraints -> fields: the inspectable first step of a reshape (the solve is the second).
+
+Every field is computed from the **closest points on the primitives** (in point-based mode, from each
+object collapsed to its centre point), with a region of influence measured from the surface. A field is
+one row of numbers (:class:`Field`); a :class:`FieldSet` holds the rows and the geometry they act on,
+packed for the compiled loop of :mod:`gelato.engine.kernels`.
+
+Weights: ``k_cos = base_gain(type) * intensity * importance * gain_scale`` (importance only with
+``EngineConfig.weigh_by_importance``), times ``metric_gain`` where a metric target is given, capped at
+``max_gain``. A constraint whose ``k_cos`` is 0 (zero intensity) makes no field at all.
+
+Per type (``d`` the signed distance of a waypoint to the target's surface, ``n`` the outward normal at
+its closest point, ``R`` the range, ``b`` the fall-off width, ``phi`` the fall-off weight):
+
+=============  ===================================================================================
+closer         ``k_cos phi(d) (d_goal - d) n``; ``d_goal`` = the standoff (>= margin), or
+               ``min_distance``, or the middle of ``[lower, max_distance]``
+farther        ``k_cos (d_goal - d) n`` for ``d < d_goal``; ``d_goal`` = ``R``, or ``min_distance``
+cartesian      shift by ``A s_i`` along the direction word, ``s_i = phi(d_i)`` near a target (1 without);
+               ``A = amount`` or ``default_amount_m * weight``
+speed          speed target ``v_i^0 f^(a phi(d_i))`` over the whole region ``d <= R`` (``R = within``
+               when given), global without a target; ``f = factor`` (``a = 1``) or the default
+               factor with ``a`` = the weight
+above / below  ``k_cos (c - h) u`` for waypoints over the footprint whose height ``h`` over (under) the
+               surface along ``up`` is below the clearance ``c``
+=============  ===================================================================================
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from gelato.constraints import ConstraintRecord, parse_constraints
+from gelato.engine import kernels
+from gelato.engine.config import EngineConfig
+from gelato.errors import ValidationError
+from gelato.geometry import kernels as geometry_kernels
+from gelato.scene import Scene
+
+__all__ = ["FIELD_BUILDERS", "Field", "FieldSet", "build_fields", "constraint_weight"]
+
+_KIND_NAMES = {
+    kernels.KIND_CLOSER: "closer",
+    kernels.KIND_FARTHER: "farther",
+    kernels.KIND_CARTESIAN: "cartesian",
+    kernels.KIND_SPEED: "speed",
+    kernels.KIND_ABOVE: "above",
+    kernels.KIND_BELOW: "below",
+}
+
+
+@dataclass(frozen=True)
+class Field:
+    """One constraint as a field: the numbers the compiled loop reads, by name.
+
+    Attributes:
+        index: position of the constraint in the list given to :func:`build_fields`.
+        constraint: the record it came from.
+        kind: ``closer``, ``farther``, ``cartesian``, ``speed``, ``above`` or ``below``.
+        target_index: index of the target in the scene (-1: none).
+        gain: ``k_cos`` (dimensionless).
+        range_m: region of influence from the target's surface, metres.
+        blend_m: width of the smooth fall-off beyond ``range_m``, metres.
+        goal_m: distance goal (closer/farther) or clearance (above/below), metres.
+        direction: ``(3,)`` unit vector: the Cartesian direction or the ``up`` of above/below.
+        amount_m: Cartesian displacement, metres.
+        speed_factor: speed multiplier of a speed field (1 otherwise).
+        speed_exponent: weight ``a`` of the speed factor.
+    """
+
+    index: int
+    constraint: Any
+    kind: str
+    target_index: int
+    gain: float
+    range_m: float = 0.0
+    blend_m: float = 0.0
+    goal_m: float = 0.0
+    direction: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    amount_m: float = 0.0
+    speed_factor: float = 1.0
+    speed_exponent: float = 0.0
+
+    @property
+    def kind_code(self) -> int:
+        return {name: code for code, name in _KIND_NAMES.items()}[self.kind]
+
+    def row(self) -> NDArray[np.float64]:
+        """The field as one row ``(N_COLUMNS,)`` of the kernel's table."""
+        r = np.zeros(kernels.N_COLUMNS)
+        r[kernels.COL_GAIN] = self.gain
+        r[kernels.COL_RANGE] = self.range_m
+        r[kernels.COL_BLEND] = self.blend_m
+        r[kernels.COL_GOAL] = self.goal_m
+        r[kernels.COL_UX : kernels.COL_UX + 3] = self.direction
+        r[kernels.COL_AMOUNT] = self.amount_m
+        r[kernels.COL_LOG_FACTOR] = np.log(self.speed_factor)
+        r[kernels.COL_EXPONENT] = self.speed_exponent
+        return r
+
+
+@dataclass(frozen=True)
+class FieldSet:
+    """The fields of a constraint list and the geometry they act on, packed for the compiled loop.
+
+    Attributes:
+        fields: one :class:`Field` per constraint with a non-zero weight, in input order.
+        scene: the scene the fields were built in.
+        point_based: whether every object was collapsed to its centre point.
+        geometry: ``(codes (M,), params (M, 3), poses (M, 12), radii (M,))`` the optimiser sees
+            (point objects in point-based mode); a pose row is ``R_world_local`` row-major, then the
+            position; ``radii`` are bounding radii about the position (inf for an infinite plane).
+        safety_geometry: the same for the real primitives (what the safety check measures).
+        repulsion_range_m: ``(M,)`` range of the obstacle repulsion per object, metres.
+    """
+
+    fields: tuple[Field, ...]
+    scene: Scene
+    point_based: bool
+    geometry: tuple[NDArray[Any], ...] = field(repr=False)
+    safety_geometry: tuple[NDArray[Any], ...] = field(repr=False)
+    repulsion_range_m: NDArray[np.float64] = field(repr=False)
+
+    def __len__(self) -> int:
+        return len(self.fields)
+
+    def table(self) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]:
+        """``(kinds (F,), targets (F,), rows (F, N_COLUMNS))`` for :func:`kernels.solve_loop`."""
+        kinds = np.array([f.kind_code for f in self.fields], dtype=np.int64)
+        targets = np.array([f.target_index for f in self.fields], dtype=np.int64)
+        rows = np.array([f.row() for f in self.fields], dtype=np.float64).reshape(-1, kernels.N_COLUMNS)
+        return kinds, targets, rows
+
+    def describe(self) -> list[dict[str, Any]]:
+        """One JSON-ready dict per field (kind, target, gain, range, goal ...)."""
+        out = []
+        for f in self.fields:
+            target = self.scene.objects[f.target_index].name if f.target_index >= 0 else None
+            out.append(
+                {
+                    "constraint": f.index, "kind": f.kind, "target": target, "gain": f.gain,
+                    "range_m": f.range_m, "blend_m": f.blend_m, "goal_m": f.goal_m,
+                    "direction": list(f.direction), "amount_m": f.amount_m,
+                    "speed_factor": f.speed_factor, "speed_exponent": f.speed_exponent,
+                }
+            )  # fmt: skip
+        return out
+
+
+def constraint_weight(record: Any, config: EngineConfig, gain_scale: float = 1.0) -> float:
+    """``k_cos`` before the metric factor: ``base_gain * intensity * importance * gain_scale``."""
+    importance = float(record.importance) if config.weigh_by_importance else 1.0
+    return config.base_gain(record.type) * float(record.intensity) * importance * float(gain_scale)
+
+
+def _capped(value: float, config: EngineConfig) -> float:
+    return min(value, config.max_gain)
+
+
+# -- builders: (record, index, scene, config, weight, range_scale) -> Field --------------------------
+def _build_distance(rec: Any, index: int, scene: Scene, cfg: EngineConfig, w: float, rs: float) -> Field:
+    target = scene.index(rec.target)
+    rng = cfg.distance_range_m * rs
+    metric = rec.min_distance is not None or rec.max_distance is not None
+    gain = _capped(w * (cfg.metric_gain if metric else 1.0), cfg)
+    lower = max(cfg.margin_m, rec.min_distance or 0.0)
+    if rec.direction == "closer":
+        goal = max(lower, cfg.closer_standoff_m) if rec.min_distance is None else lower
+        if rec.max_distance is not None:
+            goal = max(lower, 0.5 * (lower + rec.max_distance))
+        kind = "closer"
+    else:
+        goal = rec.min_distance if rec.min_distance is not None else rng
+        if rec.max_distance is not None:
+            goal = min(goal, rec.max_distance)
+        kind = "farther"
+    return Field(index, rec, kind, target, gain, rng, cfg.blend_fraction * rng, goal)
+
+
+def _build_cartesian(rec: Any, index: int, scene: Scene, cfg: EngineConfig, w: float, rs: float) -> Field:
+    target = scene.index(rec.target) if rec.target else -1
+    rng = cfg.cartesian_range_m * rs
+    u = scene.axes.direction(rec.direction)
+    amount = rec.amount if rec.amount is not None else cfg.default_amount_m * w / cfg.cartesian_gain
+    gain = _capped(w * (cfg.metric_gain if rec.amount is not None else 1.0), cfg)
+    return Field(
+        index, rec, "cartesian", target, gain, rng, cfg.blend_fraction * rng,
+        direction=tuple(float(c) for c in u), amount_m=float(amount),  # type: ignore[arg-type]
+    )  # fmt: skip
+
+
+def _build_speed(rec: Any, index: int, scene: Scene, cfg: EngineConfig, w: float, rs: float) -> Field:
+    target = scene.index(rec.target) if rec.target else -1
+    base = rec.within if rec.within is not None else cfg.speed_range_m
+    rng = base * rs
+    if rec.factor is not None:
+        factor, exponent = float(rec.factor), 1.0
+    else:
+        factor = cfg.default_slower_factor if rec.direction == "slower" else cfg.default_faster_factor
+        exponent = w
+    return Field(
+        index, rec, "speed", target, w, rng, cfg.blend_fraction * rng,
+        speed_factor=factor, speed_exponent=exponent,
+    )  # fmt: skip
+
+
+def _build_above_below(rec: Any, index: int, scene: Scene, cfg: EngineConfig, w: float, rs: float) -> Field:
+    target = scene.index(rec.target)
+    up = scene.axes.direction("up") * (1.0 if rec.type == "above" else -1.0)
+    clearance = rec.clearance if rec.clearance is not None else cfg.default_clearance_m
+    gain = _capped(w * (cfg.metric_gain if rec.clearance is not None else 1.0), cfg)
+    rng = cfg.above_range_m * rs
+    return Field(
+        index, rec, rec.type, target, gain, rng, 0.0, max(float(clearance), cfg.margin_m),
+        direction=tuple(float(c) for c in up),  # type: ignore[arg-type]
+    )  # fmt: skip
+
+
+#: constraint ``type`` -> field builder: the one table of that dispatch.
+FIELD_BUILDERS: dict[str, Callable[[Any, int, Scene, EngineConfig, float, float], Field]] = {
+    "distance": _build_distance,
+    "cartesian": _build_cartesian,
+    "speed": _build_speed,
+    "above": _build_above_below,
+    "below": _build_above_below,
+}
+
+
+def _poses(Rs: NDArray[np.float64], ts: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``(M, 12)``: ``R_world_local`` row-major, then the position (the kernels' pose layout)."""
+    return np.ascontiguousarray(np.concatenate([Rs.reshape(-1, 9), ts.reshape(-1, 3)], axis=1))
+
+
+def _geometry(scene: Scene) -> tuple[NDArray[Any], ...]:
+    codes, params, Rs, ts = scene.kernel_arrays()
+    radii = np.array([o.primitive.bounding_radius() for o in scene.objects], dtype=np.float64)
+    return codes, np.ascontiguousarray(params), _poses(Rs, ts), radii
+
+
+def _point_geometry(scene: Scene) -> tuple[NDArray[Any], ...]:
+    """Every object as a sphere of radius 0 at its centre: the closest point is the centre itself."""
+    m = len(scene)
+    _, _, _, ts = scene.kernel_arrays()
+    codes = np.full(m, geometry_kernels.CODE_SPHERE, dtype=np.int64)
+    Rs = np.broadcast_to(np.eye(3), (m, 3, 3))
+    return codes, np.zeros((m, 3)), _poses(Rs, ts), np.zeros(m)
+
+
+def _per_constraint(values: Sequence[float] | None, n: int, what: str) -> list[float]:
+    if values is None:
+        return [1.0] * n
+    out = [float(v) for v in values]
+    if len(out) != n:
+        raise ValidationError(f"{what} needs one value per constraint ({n}), got {len(out)}")
+    if not all(np.isfinite(v) and v > 0.0 for v in out):
+        raise ValidationError(f"{what} values must be positive numbers, got {out}")
+    return out
+
+
+def build_fields(
+    scene: Scene,
+    constraints: Iterable[Mapping[str, Any] | ConstraintRecord],
+    config: EngineConfig | None = None,
+    *,
+    range_scale: Sequence[float] | None = None,
+    gain_scale: Sequence[float] | None = None,
+) -> FieldSet:
+    """Turn constraint records (or dicts) into the fields of one solve.
+
+    Args:
+        scene: the objects the constraints name and the path must avoid.
+        constraints: records or dicts as in ``shared/contracts.md``; dicts are validated.
+        config: engine options; the defaults when None.
+        range_scale: one multiplier per constraint on its region of influence (refinement planner).
+        gain_scale: one multiplier per constraint on its weight ``k_cos``.
+
+    Raises:
+        ConstraintError: a malformed record; UnknownObjectError: a target that is not in the scene.
+        ValidationError: a scale list of the wrong length or with a non-positive value.
+    """
+    cfg = config or EngineConfig()
+    records = parse_constraints(list(constraints), scene.names)
+    ranges = _per_constraint(range_scale, len(records), "range_scale")
+    gains = _per_constraint(gain_scale, len(records), "gain_scale")
+    built = []
+    for i, (rec, rs, gs) in enumerate(zip(records, ranges, gains)):
+        weight = constraint_weight(rec, cfg, gs)
+        if weight <= 0.0:
+            continue
+        built.append(FIELD_BUILDERS[str(rec.type)](rec, i, scene, cfg, weight, rs))
+    geometry = _point_geometry(scene) if cfg.point_based else _geometry(scene)
+    repulsion = np.full(len(scene), cfg.repulsion_range_m)
+    for f in built:  # a closer goal inside the repulsion range must not be fought by it
+        if f.kind == "closer":
+            repulsion[f.target_index] = min(repulsion[f.target_index], max(f.goal_m, cfg.margin_m))
+    return FieldSet(
+        fields=tuple(built), scene=scene, point_based=cfg.point_based, geometry=geometry,
+        safety_geometry=_geometry(scene), repulsion_range_m=repulsion,
+    )  # fmt: skip
