@@ -54,6 +54,10 @@ CODE_CAPSULE = 4
 CODE_PLANE = 5
 CODE_INFINITE_PLANE = 6
 
+MODE_ALL = 0  #: closest points, normals and signed distances
+MODE_CLOSEST = 1  #: closest points only
+MODE_DISTANCE = 2  #: signed distances only
+
 #: Batches at least this large use both cores (numba ``prange``); smaller ones stay on one thread,
 #: where starting the thread pool would cost more than it saves.
 PARALLEL_MIN_POINTS = 20_000
@@ -61,20 +65,22 @@ PARALLEL_MIN_POINTS = 20_000
 
 @njit(cache=True, inline="always")
 def _clamp(v: float, lo: float, hi: float) -> float:
-    return lo if v < lo else (hi if v > hi else v)
+    # min/max compile to branch-free selects; a branchy clamp is several times slower on random points
+    return min(max(v, lo), hi)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _sphere(r, x, y, z):
     d = np.sqrt(x * x + y * y + z * z)
     if d > 0.0:
-        ux, uy, uz = x / d, y / d, z / d
+        inv = 1.0 / d
+        ux, uy, uz = x * inv, y * inv, z * inv
     else:
         ux, uy, uz = 1.0, 0.0, 0.0
     return r * ux, r * uy, r * uz, ux, uy, uz, d - r
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _cuboid(hx, hy, hz, x, y, z):
     ax, ay, az = abs(x), abs(y), abs(z)
     if ax > hx or ay > hy or az > hz:
@@ -82,7 +88,8 @@ def _cuboid(hx, hy, hz, x, y, z):
         dx, dy, dz = x - qx, y - qy, z - qz
         d = np.sqrt(dx * dx + dy * dy + dz * dz)
         if d > 0.0:
-            return qx, qy, qz, dx / d, dy / d, dz / d, d
+            inv = 1.0 / d
+            return qx, qy, qz, dx * inv, dy * inv, dz * inv, d
     gx, gy, gz = hx - ax, hy - ay, hz - az
     if gx <= gy and gx <= gz:
         s = 1.0 if x >= 0.0 else -1.0
@@ -98,21 +105,23 @@ def _cuboid(hx, hy, hz, x, y, z):
 def _radial(x, y):
     rho = np.sqrt(x * x + y * y)
     if rho > 0.0:
-        return rho, x / rho, y / rho
+        inv = 1.0 / rho
+        return rho, x * inv, y * inv
     return 0.0, 1.0, 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _cylinder(r, hh, x, y, z):
     rho, ux, uy = _radial(x, y)
     if rho > r or abs(z) > hh:
-        qr = rho if rho < r else r
+        qr = min(rho, r)
         qz = _clamp(z, -hh, hh)
         qx, qy = qr * ux, qr * uy
         dx, dy, dz = x - qx, y - qy, z - qz
         d = np.sqrt(dx * dx + dy * dy + dz * dz)
         if d > 0.0:
-            return qx, qy, qz, dx / d, dy / d, dz / d, d
+            inv = 1.0 / d
+            return qx, qy, qz, dx * inv, dy * inv, dz * inv, d
         # rounding put a surface point a hair outside: answer it as a surface point below
     gap_side = r - rho
     gap_cap = hh - abs(z)
@@ -122,58 +131,61 @@ def _cylinder(r, hh, x, y, z):
     return r * ux, r * uy, z, ux, uy, 0.0, -gap_side
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _capsule(r, hh, x, y, z):
     zc = _clamp(z, -hh, hh)
     dz = z - zc
     d = np.sqrt(x * x + y * y + dz * dz)
     if d > 0.0:
-        ux, uy, uz = x / d, y / d, dz / d
+        inv = 1.0 / d
+        ux, uy, uz = x * inv, y * inv, dz * inv
     else:
         ux, uy, uz = 1.0, 0.0, 0.0
     return r * ux, r * uy, zc + r * uz, ux, uy, uz, d - r
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _cone(R, hh, x, y, z):
     # Work in the (rho, z) half-plane: the surface is the revolution of the base segment
-    # (0, -hh)-(R, -hh) and the slant segment (R, -hh)-(0, hh).
+    # (0, -hh)-(R, -hh) and the slant segment (R, -hh)-(0, hh). Squared distances are compared
+    # so that only the winner pays for a square root.
     rho, ux, uy = _radial(x, y)
-    # base segment
     bq = _clamp(rho, 0.0, R)
-    d_base = np.sqrt((rho - bq) ** 2 + (z + hh) ** 2)
+    d2_base = (rho - bq) ** 2 + (z + hh) ** 2
     # slant segment A + t*D, A = (R, -hh), D = (-R, 2hh)
     Dr, Dz = -R, 2.0 * hh
     L2 = Dr * Dr + Dz * Dz
     t = _clamp(((rho - R) * Dr + (z + hh) * Dz) / L2, 0.0, 1.0)
     sr, sz = R + t * Dr, -hh + t * Dz
-    d_slant = np.sqrt((rho - sr) ** 2 + (z - sz) ** 2)
+    d2_slant = (rho - sr) ** 2 + (z - sz) ** 2
     # inside the solid: between base and apex and within the radius at that height
     inside = z >= -hh and z <= hh and rho <= R * (hh - z) / (2.0 * hh)
-    L = np.sqrt(L2)
-    if d_base <= d_slant:
-        qr, qz, d = bq, -hh, d_base
+    if d2_base <= d2_slant:
+        qr, qz, d = bq, -hh, np.sqrt(d2_base)
         fr, fz = 0.0, -1.0
     else:
-        qr, qz, d = sr, sz, d_slant
-        fr, fz = Dz / L, R / L  # outward normal of the slant line in (rho, z)
+        qr, qz, d = sr, sz, np.sqrt(d2_slant)
+        inv_L = 1.0 / np.sqrt(L2)
+        fr, fz = Dz * inv_L, R * inv_L  # outward normal of the slant line in (rho, z)
     qx, qy = qr * ux, qr * uy
     if inside or d == 0.0:
         return qx, qy, qz, fr * ux, fr * uy, fz, -d
-    return qx, qy, qz, (x - qx) / d, (y - qy) / d, (z - qz) / d, d
+    inv = 1.0 / d
+    return qx, qy, qz, (x - qx) * inv, (y - qy) * inv, (z - qz) * inv, d
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _plane(hx, hy, x, y, z):
     qx, qy = _clamp(x, -hx, hx), _clamp(y, -hy, hy)
     dx, dy = x - qx, y - qy
     d = np.sqrt(dx * dx + dy * dy + z * z)
     if d > 0.0:
-        return qx, qy, 0.0, dx / d, dy / d, z / d, d
+        inv = 1.0 / d
+        return qx, qy, 0.0, dx * inv, dy * inv, z * inv, d
     return qx, qy, 0.0, 0.0, 0.0, 1.0, 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def local_query(code, a, b, c, x, y, z):
     """Closest surface point, outward normal and signed distance of one local point.
 
@@ -195,7 +207,7 @@ def local_query(code, a, b, c, x, y, z):
     return x, y, 0.0, 0.0, 0.0, 1.0, z
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _query_one(code, prm, R, t, px, py, pz):
     # local = R^T (p - t)
     wx, wy, wz = px - t[0], py - t[1], pz - t[2]
@@ -215,37 +227,65 @@ def _query_one(code, prm, R, t, px, py, pz):
     )
 
 
-@njit(cache=True)
-def _query_points_serial(code, prm, R, t, points, q_out, n_out, sd_out):
-    for i in range(points.shape[0]):
-        r = _query_one(code, prm, R, t, points[i, 0], points[i, 1], points[i, 2])
-        q_out[i, 0], q_out[i, 1], q_out[i, 2] = r[0], r[1], r[2]
-        n_out[i, 0], n_out[i, 1], n_out[i, 2] = r[3], r[4], r[5]
-        sd_out[i] = r[6]
-
-
-@njit(cache=True, parallel=True)
-def _query_points_parallel(code, prm, R, t, points, q_out, n_out, sd_out):
+@njit(cache=True, error_model="numpy", inline="always")
+def _points_body(code, mode, prm, R, t, points, q_out, n_out, sd_out):  # pragma: no cover - compiled
+    # Inlined into each dispatcher below with ``code`` and ``mode`` as constants, so the shape's branch
+    # and the unused outputs fold away and the pose is hoisted out of the loop. Measured: 2-3x faster
+    # than one loop that dispatches on a run-time code per point.
+    a, b, c = prm[0], prm[1], prm[2]
+    r00, r01, r02 = R[0, 0], R[0, 1], R[0, 2]
+    r10, r11, r12 = R[1, 0], R[1, 1], R[1, 2]
+    r20, r21, r22 = R[2, 0], R[2, 1], R[2, 2]
+    tx, ty, tz = t[0], t[1], t[2]
     for i in prange(points.shape[0]):
-        r = _query_one(code, prm, R, t, points[i, 0], points[i, 1], points[i, 2])
-        q_out[i, 0], q_out[i, 1], q_out[i, 2] = r[0], r[1], r[2]
-        n_out[i, 0], n_out[i, 1], n_out[i, 2] = r[3], r[4], r[5]
-        sd_out[i] = r[6]
+        wx, wy, wz = points[i, 0] - tx, points[i, 1] - ty, points[i, 2] - tz
+        lx = r00 * wx + r10 * wy + r20 * wz  # local = R^T (p - t)
+        ly = r01 * wx + r11 * wy + r21 * wz
+        lz = r02 * wx + r12 * wy + r22 * wz
+        qx, qy, qz, nx, ny, nz, sd = local_query(code, a, b, c, lx, ly, lz)
+        if mode != MODE_DISTANCE:  # world = R q + t
+            q_out[i, 0] = r00 * qx + r01 * qy + r02 * qz + tx
+            q_out[i, 1] = r10 * qx + r11 * qy + r12 * qz + ty
+            q_out[i, 2] = r20 * qx + r21 * qy + r22 * qz + tz
+        if mode == MODE_ALL:  # normals rotate only
+            n_out[i, 0] = r00 * nx + r01 * ny + r02 * nz
+            n_out[i, 1] = r10 * nx + r11 * ny + r12 * nz
+            n_out[i, 2] = r20 * nx + r21 * ny + r22 * nz
+        if mode != MODE_CLOSEST:
+            sd_out[i] = sd
 
 
-@njit(cache=True)
-def _signed_distance_serial(code, prm, R, t, points, sd_out):
-    for i in range(points.shape[0]):
-        sd_out[i] = _query_one(code, prm, R, t, points[i, 0], points[i, 1], points[i, 2])[6]
+def _make_points_loop(mode: int, parallel: bool):  # type: ignore[no-untyped-def]
+    """Compile (lazily, on first call) the batched loop of one output ``mode``, on one or all cores."""
+
+    def loop(code, prm, R, t, points, q_out, n_out, sd_out):  # pragma: no cover - compiled
+        if code == CODE_SPHERE:
+            _points_body(CODE_SPHERE, mode, prm, R, t, points, q_out, n_out, sd_out)
+        elif code == CODE_CUBOID:
+            _points_body(CODE_CUBOID, mode, prm, R, t, points, q_out, n_out, sd_out)
+        elif code == CODE_CYLINDER:
+            _points_body(CODE_CYLINDER, mode, prm, R, t, points, q_out, n_out, sd_out)
+        elif code == CODE_CONE:
+            _points_body(CODE_CONE, mode, prm, R, t, points, q_out, n_out, sd_out)
+        elif code == CODE_CAPSULE:
+            _points_body(CODE_CAPSULE, mode, prm, R, t, points, q_out, n_out, sd_out)
+        elif code == CODE_PLANE:
+            _points_body(CODE_PLANE, mode, prm, R, t, points, q_out, n_out, sd_out)
+        else:
+            _points_body(CODE_INFINITE_PLANE, mode, prm, R, t, points, q_out, n_out, sd_out)
+
+    return njit(cache=True, error_model="numpy", parallel=parallel)(loop)
 
 
-@njit(cache=True, parallel=True)
-def _signed_distance_parallel(code, prm, R, t, points, sd_out):
-    for i in prange(points.shape[0]):
-        sd_out[i] = _query_one(code, prm, R, t, points[i, 0], points[i, 1], points[i, 2])[6]
+#: (mode, parallel) -> compiled batched loop
+_POINTS_LOOPS = {
+    (mode, parallel): _make_points_loop(mode, parallel)
+    for mode in (MODE_ALL, MODE_CLOSEST, MODE_DISTANCE)
+    for parallel in (False, True)
+}
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _query_scene_serial(codes, prms, Rs, ts, points, q_out, n_out, sd_out):
     for i in range(points.shape[0]):
         for m in range(codes.shape[0]):
@@ -255,7 +295,7 @@ def _query_scene_serial(codes, prms, Rs, ts, points, q_out, n_out, sd_out):
             sd_out[i, m] = r[6]
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, error_model="numpy", parallel=True)
 def _query_scene_parallel(codes, prms, Rs, ts, points, q_out, n_out, sd_out):
     for i in prange(points.shape[0]):
         for m in range(codes.shape[0]):
@@ -272,26 +312,23 @@ def query_points(
     position: NDArray[np.float64],
     points: NDArray[np.float64],
     *,
-    distance_only: bool = False,
+    mode: int = MODE_ALL,
+    out: tuple[NDArray[np.float64] | None, NDArray[np.float64] | None, NDArray[np.float64] | None]
+    | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Closest points ``(N, 3)``, normals ``(N, 3)`` and signed distances ``(N,)`` for one primitive.
 
-    ``points`` must be a C-contiguous float64 ``(N, 3)`` array in the world frame. With
-    ``distance_only`` the first two results are empty ``(0, 3)`` arrays.
+    ``points`` must be a C-contiguous float64 ``(N, 3)`` array in the world frame. ``mode`` selects
+    what is computed (:data:`MODE_ALL`, :data:`MODE_CLOSEST`, :data:`MODE_DISTANCE`); the results not
+    asked for are empty arrays. ``out`` may give preallocated arrays to write into.
     """
     n = points.shape[0]
-    sd = np.empty(n)
-    parallel = n >= PARALLEL_MIN_POINTS
-    if distance_only:
-        (_signed_distance_parallel if parallel else _signed_distance_serial)(
-            code, params, R_world_local, position, points, sd
-        )
-        return np.empty((0, 3)), np.empty((0, 3)), sd
-    q = np.empty((n, 3))
-    nrm = np.empty((n, 3))
-    (_query_points_parallel if parallel else _query_points_serial)(
-        code, params, R_world_local, position, points, q, nrm, sd
-    )
+    given = out if out is not None else (None, None, None)
+    empty3 = np.empty((0, 3))
+    q = given[0] if given[0] is not None else (np.empty((n, 3)) if mode != MODE_DISTANCE else empty3)
+    nrm = given[1] if given[1] is not None else (np.empty((n, 3)) if mode == MODE_ALL else empty3)
+    sd = given[2] if given[2] is not None else (np.empty(n) if mode != MODE_CLOSEST else np.empty(0))
+    _POINTS_LOOPS[mode, n >= PARALLEL_MIN_POINTS](code, params, R_world_local, position, points, q, nrm, sd)
     return q, nrm, sd
 
 

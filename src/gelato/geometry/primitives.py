@@ -104,7 +104,16 @@ class Primitive:
 
     def closest_point(self, points: ArrayLike) -> NDArray[np.float64]:
         """Nearest point on the surface ``(..., 3)`` for points ``(..., 3)`` inside or outside."""
-        return self.query(points).closest_point
+        pts, batch = as_points(points)
+        q, _, _ = kernels.query_points(
+            self.code,
+            self.kernel_params,
+            self.pose.R_world_local,
+            self.pose.position,
+            pts,
+            mode=kernels.MODE_CLOSEST,
+        )
+        return q.reshape(*batch, 3)
 
     def signed_distance(self, points: ArrayLike) -> NDArray[np.float64]:
         """Exact Euclidean distance to the surface ``(...)``, metres, negative inside."""
@@ -115,7 +124,7 @@ class Primitive:
             self.pose.R_world_local,
             self.pose.position,
             pts,
-            distance_only=True,
+            mode=kernels.MODE_DISTANCE,
         )
         return sd.reshape(batch)
 
