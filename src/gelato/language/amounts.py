@@ -1,0 +1,134 @@
+"""Metric amounts in instructions: lengths with units, percentages and speed factors.
+
+"by 10 cm" -> 0.10 m, "5 centimetres" -> 0.05 m, "half a meter" -> 0.5 m, "2 inches" -> 0.0508 m,
+"30%" -> 0.30, "twice" / "3 times" -> factor 2 / 3, "by half" -> a relative 0.5. A bare number ("within
+0.3 of the bowl") is kept as such; the clause grammar reads it in metres where a length is meant.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+__all__ = ["LENGTH_UNITS_M", "NUMBER_WORDS", "Amount", "find_amounts"]
+
+#: unit word -> metres per unit.
+LENGTH_UNITS_M: dict[str, float] = {
+    **dict.fromkeys(["m", "meter", "meters", "metre", "metres", "mtr", "mtrs"], 1.0),
+    **dict.fromkeys(["cm", "centimeter", "centimeters", "centimetre", "centimetres", "cms"], 0.01),
+    **dict.fromkeys(["mm", "millimeter", "millimeters", "millimetre", "millimetres"], 0.001),
+    **dict.fromkeys(["dm", "decimeter", "decimeters", "decimetre", "decimetres"], 0.1),
+    **dict.fromkeys(["inch", "inches"], 0.0254),
+    **dict.fromkeys(["ft", "foot", "feet"], 0.3048),
+}
+_PERCENT = {("%",), ("percent",), ("per", "cent"), ("pct",)}
+_TIMES = {"times", "x", "fold"}
+_ANGLE = {"degrees", "degree", "deg", "rad", "radians"}
+_FACTOR_WORDS = {"twice": 2.0, "double": 2.0, "triple": 3.0, "thrice": 3.0, "quadruple": 4.0}
+
+#: number words -> value (tens combine with units: "twenty five" -> 25).
+NUMBER_WORDS: dict[str, float] = {
+    "zero": 0, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8,
+    "nine": 9, "ten": 10, "eleven": 11, "twelve": 12, "thirteen": 13, "fourteen": 14, "fifteen": 15,
+    "sixteen": 16, "seventeen": 17, "eighteen": 18, "nineteen": 19, "twenty": 20, "thirty": 30,
+    "forty": 40, "fifty": 50, "sixty": 60, "seventy": 70, "eighty": 80, "ninety": 90, "hundred": 100,
+}
+_TENS = {"twenty", "thirty", "forty", "fifty", "sixty", "seventy", "eighty", "ninety"}
+
+
+@dataclass(frozen=True)
+class Amount:
+    """A quantity found in words ``[start, end)``.
+
+    Attributes:
+        kind: ``length`` (value in metres), ``percent`` (value as a fraction, 30 % -> 0.3),
+            ``factor`` (a multiplier), ``half`` ("by half": 0.5 of the change), ``angle``, or ``bare``
+            (a number without unit).
+        value: the quantity in the unit the kind says.
+    """
+
+    start: int
+    end: int
+    kind: str
+    value: float
+
+
+def _number(words: Sequence[str], i: int) -> tuple[float, int] | None:
+    """A number at ``words[i]`` -> (value, words used), or None."""
+    w = words[i]
+    try:
+        return float(w), 1
+    except ValueError:
+        pass
+    if w in NUMBER_WORDS:
+        value = float(NUMBER_WORDS[w])
+        if w in _TENS and i + 1 < len(words) and words[i + 1] in NUMBER_WORDS:
+            unit = NUMBER_WORDS[words[i + 1]]
+            if 0 < unit < 10:
+                return value + unit, 2
+        if w == "hundred":
+            return None
+        return value, 1
+    return None
+
+
+def _unit_at(words: Sequence[str], j: int) -> tuple[str, float, int] | None:
+    """(kind, scale, words used) of a unit at ``words[j]``."""
+    if j >= len(words):
+        return None
+    w = words[j]
+    if w in LENGTH_UNITS_M:
+        return "length", LENGTH_UNITS_M[w], 1
+    for pattern in _PERCENT:
+        if tuple(words[j : j + len(pattern)]) == pattern:
+            return "percent", 0.01, len(pattern)
+    if w in _TIMES:
+        return "factor", 1.0, 1
+    if w in _ANGLE:
+        return "angle", 1.0, 1
+    return None
+
+
+def _amount_at(words: Sequence[str], i: int) -> Amount | None:
+    w = words[i]
+    # "half a meter", "a meter", "a quarter of a meter"
+    if w in ("half", "a", "an") or (w == "quarter" and i > 0 and words[i - 1] == "a"):
+        value = {"half": 0.5, "quarter": 0.25}.get(w, 1.0)
+        j = i + 1
+        if w in ("half", "quarter") and j < len(words) and words[j] in ("a", "an"):
+            j += 1
+        elif w in ("half", "quarter") and tuple(words[j : j + 2]) in (("of", "a"), ("of", "an")):
+            j += 2
+        unit = _unit_at(words, j)
+        if unit and unit[0] == "length":
+            return Amount(i, j + unit[2], "length", value * unit[1])
+        if w == "half" and i > 0 and words[i - 1] == "by":
+            return Amount(i, i + 1, "half", 0.5)
+        return None
+    if w in _FACTOR_WORDS:
+        return Amount(i, i + 1, "factor", _FACTOR_WORDS[w])
+    number = _number(words, i)
+    if number is None:
+        return None
+    value, used = number
+    unit = _unit_at(words, i + used)
+    if unit is None:
+        if words[i] in NUMBER_WORDS and used == 1:
+            return None  # "one", "two" alone are not amounts ("the two bowls", "the red one")
+        return Amount(i, i + used, "bare", value)
+    kind, scale, unit_words = unit
+    return Amount(i, i + used + unit_words, kind, value * scale)
+
+
+def find_amounts(words: Sequence[str]) -> list[Amount]:
+    """Every non-overlapping amount in ``words``, left to right."""
+    found = []
+    i = 0
+    while i < len(words):
+        amount = _amount_at(words, i)
+        if amount is None:
+            i += 1
+            continue
+        found.append(amount)
+        i = amount.end
+    return found

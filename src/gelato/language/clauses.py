@@ -1,0 +1,312 @@
+"""One clause's grammar: tag its words, then read its actions, objects, amounts and modifiers.
+
+Tagging goes left to right: a full object name first (so "black and gold garden spider" stays one
+object), then an amount ("10 cm"), then the longest phrase of the lexicon ("slow down" before
+"down"); any other word stays a plain word. Reading the tags:
+
+- **actions** follow the lexicon's kinds: strong and transitive verbs act; a locative ("near")
+  acts only when nothing stronger does and never inside a "when/while" clause; a manner adverb adds a
+  speed change; "avoid" next to another action negates it ("avoid coming close").
+- **objects** are noun phrases after a preposition or a transitive verb ("from *the vase*"), a
+  pronoun there ("from *it*"), or, at the very start of a verbless clause, a bare noun phrase
+  ("..., and *the glass*") that takes the previous clause's verb.
+- **modifiers**: intensity, negation and "too" (both invert the change), emphasis and hedges
+  (importance), and each amount with the bound word before it ("at least 0.2 m").
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+from gelato.language.amounts import Amount, find_amounts
+from gelato.language.grounding import Grounder
+from gelato.language.lexicon import SUBORDINATORS, Action, Entry, phrase_table
+from gelato.language.tokens import Segment, Token
+from gelato.language.vocabulary import singular
+
+__all__ = ["Clause", "Item", "Mention", "analyse_segment", "find_names", "tag"]
+
+_MAX_PHRASE = 6
+#: an action phrase ending in one of these opens a noun phrase ("away from the vase")
+_PREPOSITIONS = frozenset(["from", "of", "to", "into", "with", "toward", "towards"])
+#: what may precede a bare noun phrase that opens a clause ("especially the vase")
+_PREFIX = frozenset(["filler", "emphasis", "hedge", "intensity"])
+_DEICTIC_DETERMINERS = frozenset(["this", "that", "these", "those"])
+#: comparatives: an amount without a bound next to them is a change ("10 cm closer"), not a limit
+_COMPARATIVES = frozenset(["closer", "nearer", "further", "farther", "further away", "farther away",
+                           "more closely"])
+
+
+@lru_cache(maxsize=1)
+def _table() -> dict[tuple[str, ...], Entry]:
+    return phrase_table()
+
+
+@dataclass(frozen=True)
+class Item:
+    """A tagged run of words ``[start, end)`` of a clause."""
+
+    category: str  #: a lexicon category, or ``object``, ``amount``, ``word``
+    start: int
+    end: int
+    text: str
+    value: object = None
+
+
+@dataclass
+class Mention:
+    """An object reference: exact ``names``, a noun ``phrase`` still to ground, or an ``anaphor``."""
+
+    phrase: tuple[str, ...] = ()
+    names: list[str] | None = None
+    anaphor: str | None = None  #: "one" (it, there) or "all" (them)
+    word: str = ""  #: the pronoun as written
+    plural: bool = False
+    anchored: bool = True  #: after a preposition or verb (False: a bare phrase opening the clause)
+    definite: bool = True  #: an exact name, or introduced by a determiner ("the ...")
+    start: int = 0
+    end: int = 0
+
+    def text(self) -> str:
+        return " ".join(self.phrase) if self.phrase else (self.anaphor or "")
+
+
+@dataclass
+class Clause:
+    """What one clause says, before the discourse (previous clauses) is taken into account."""
+
+    segment: Segment
+    connective: str
+    actions: list[Action] = field(default_factory=list)
+    action_phrases: list[str] = field(default_factory=list)
+    mentions: list[Mention] = field(default_factory=list)
+    amounts: list[tuple[Amount, str | None, str, str]] = field(default_factory=list)
+    intensity: float | None = None
+    negations: int = 0
+    too: bool = False
+    emphasis: bool = False
+    hedge: bool = False
+    unsupported: str | None = None
+    unsupported_phrase: str = ""
+    content: list[str] = field(default_factory=list)
+
+    @property
+    def inverted(self) -> bool:
+        """Negated an odd number of times, or the change is called excessive ("too close")."""
+        return self.negations % 2 == 1 or self.too
+
+    @property
+    def subordinate(self) -> bool:
+        return self.connective in SUBORDINATORS
+
+    @property
+    def modifiers_only(self) -> bool:
+        return not (self.actions or self.mentions or self.amounts or self.content or self.unsupported)
+
+
+def find_names(words: Sequence[str], grounder: Grounder) -> list[tuple[int, int, str]]:
+    """Full object names in ``words`` (singular or plural), longest first: ``(start, end, name)``."""
+    singular_words = [singular(w) for w in words]
+    lengths = sorted({len(seq) for seq in grounder.name_sequences}, reverse=True)
+    found = []
+    i = 0
+    while i < len(words):
+        for length in lengths:
+            seq = tuple(singular_words[i : i + length])
+            if len(seq) == length and seq in grounder.name_sequences:
+                found.append((i, i + length, grounder.name_sequences[seq]))
+                i += length
+                break
+        else:
+            i += 1
+    return found
+
+
+def tag(words: Sequence[str], grounder: Grounder) -> list[Item]:
+    """Tag a clause's words (see the module docstring for the order)."""
+    names = {start: (end, name) for start, end, name in find_names(words, grounder)}
+    amounts = {a.start: a for a in find_amounts(words)}
+    table = _table()
+    items: list[Item] = []
+    i = 0
+    n = len(words)
+    while i < n:
+        if i in names:
+            end, name = names[i]
+            items.append(Item("object", i, end, " ".join(words[i:end]), name))
+            i = end
+            continue
+        if i in amounts:
+            a = amounts[i]
+            items.append(Item("amount", i, a.end, " ".join(words[i : a.end]), a))
+            i = a.end
+            continue
+        limit = min(n, i + _MAX_PHRASE)
+        for j in range(i + 1, limit + 1):  # a phrase never runs into a name or an amount
+            if j - 1 > i and (j - 1 in names or j - 1 in amounts):
+                limit = j - 1
+                break
+        for j in range(limit, i, -1):
+            entry = table.get(tuple(words[i:j]))
+            if entry is not None:
+                items.append(Item(entry.category, i, j, " ".join(words[i:j]), entry.value))
+                i = j
+                break
+        else:
+            items.append(Item("word", i, i + 1, words[i]))
+            i += 1
+    return items
+
+
+def _noun_phrase(items: Sequence[Item], k: int, anchored: bool) -> tuple[Mention | None, int]:
+    """The noun phrase starting at ``items[k]`` -> (mention or None, index after it)."""
+    plural = False
+    deictic = ""
+    start = items[k].start if k < len(items) else 0
+    while k < len(items) and items[k].category == "determiner":
+        plural = plural or bool(items[k].value)
+        deictic = items[k].text if items[k].text in _DEICTIC_DETERMINERS else deictic
+        k += 1
+    if k < len(items) and items[k].category == "anaphor":
+        kind = str(items[k].value)
+        return Mention(anaphor=kind, word=items[k].text, start=start, end=items[k].end), k + 1
+    words: list[str] = []
+    names: list[str] = []
+    if anchored and k < len(items) and items[k].category == "filler" and items[k].text.startswith("the "):
+        words.extend(items[k].text.split()[1:])  # "near the robot": a noun phrase in an object slot
+        k += 1
+    while k < len(items) and items[k].category in ("word", "object"):
+        if items[k].category == "object":
+            names.append(str(items[k].value))
+        else:
+            words.append(items[k].text)
+        k += 1
+    end = items[k - 1].end if k > 0 else start
+    if names:
+        return Mention(phrase=tuple(words) or (names[0],), names=names[:1], plural=plural,
+                       anchored=anchored, start=start, end=end), k
+    if words:
+        return Mention(phrase=tuple(words), plural=plural, anchored=anchored, start=start, end=end), k
+    if deictic:
+        kind = "all" if deictic in ("these", "those") else "one"
+        return Mention(anaphor=kind, word=deictic, start=start, end=end), k
+    return None, k
+
+
+def _resolve_actions(clause: Clause, found: list[tuple[Action, str]]) -> None:
+    negators = [a for a, _ in found if a.negator]
+    others = [(a, p) for a, p in found if not a.negator]
+    if negators and others:  # "avoid coming close to", "avoid going near"
+        clause.negations += 1
+        found = others
+    strong = [(a, p) for a, p in found if a.kind in ("strong", "direct")]
+    weak = [(a, p) for a, p in found if a.kind == "weak"]
+    adverbs = [(a, p) for a, p in found if a.kind == "adverb"]
+    if clause.subordinate:
+        weak = []  # "when passing near the X": a place, not a change
+    primary = strong or adverbs[:1] or weak[:1]  # "slowly near the vase": a manner, then a place
+    chosen = primary + [x for x in adverbs if x not in primary]
+    seen = set()
+    for action, phrase in chosen:
+        key = (action.type, action.direction)
+        if key not in seen:
+            seen.add(key)
+            clause.actions.append(action)
+            clause.action_phrases.append(phrase)
+
+
+def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
+    """Read one clause (grounding of noun phrases is left to the discourse step)."""
+    tokens: Sequence[Token] = [t for t in segment.tokens if t.kind != "punct" or t.text == "%"]
+    words = [t.text for t in tokens]
+    items = tag(words, grounder)
+    clause = Clause(segment=segment, connective=segment.connective)
+    found: list[tuple[Action, str]] = []
+    k = 0
+    while k < len(items):
+        item = items[k]
+        cat = item.category
+        if cat == "action":
+            assert isinstance(item.value, Action)
+            found.append((item.value, item.text))
+            if item.value.kind in ("direct", "weak") or item.text.split()[-1] in _PREPOSITIONS:
+                mention, k = _noun_phrase(items, k + 1, anchored=True)
+                if mention:
+                    clause.mentions.append(mention)
+                continue
+        elif cat in ("cue", "object"):
+            mention, nxt = _noun_phrase(items, k + 1 if cat == "cue" else k, anchored=True)
+            if mention:
+                clause.mentions.append(mention)
+                k = max(nxt, k + 1)
+                continue
+        elif cat in ("determiner", "word") and all(it.category in _PREFIX for it in items[:k]):
+            # a bare noun phrase opening the clause: "(and) the glass", "(avoid the vase and) glass"
+            mention, nxt = _noun_phrase(items, k, anchored=False)
+            if mention:
+                mention.definite = cat == "determiner"
+                clause.mentions.append(mention)
+                k = max(nxt, k + 1)
+                continue
+            if cat == "word":
+                clause.content.append(item.text)
+        elif cat == "anaphor":
+            if item.text == "there":  # "slow down there": a place, wherever it stands
+                clause.mentions.append(Mention(anaphor=str(item.value), word=item.text, start=item.start,
+                                               end=item.end))
+        elif cat == "amount":
+            assert isinstance(item.value, Amount)
+            before = items[k - 1] if k > 0 else None
+            after = items[k + 1] if k + 1 < len(items) else None
+            bound = str(before.value) if before is not None and before.category == "bound" else None
+            clause.amounts.append((item.value, bound, before.text if before else "",
+                                   after.text if after else ""))
+        elif cat == "bound":
+            if k + 1 >= len(items) or items[k + 1].category != "amount":
+                # "closer than the vase": a comparison without a number is a plain direction
+                if item.text in ("closer than", "nearer than"):
+                    found.append((Action("distance", "closer", "strong"), item.text))
+        elif cat == "intensity":
+            if clause.intensity is None:
+                clause.intensity = float(item.value)  # type: ignore[arg-type]
+        elif cat == "negation":
+            clause.negations += 1
+        elif cat == "too":
+            clause.too = True
+        elif cat == "emphasis":
+            clause.emphasis = True
+        elif cat == "hedge":
+            clause.hedge = True
+        elif cat == "unsupported":
+            if clause.unsupported is None:
+                clause.unsupported = str(item.value)
+                clause.unsupported_phrase = item.text
+        elif cat == "word":
+            clause.content.append(item.text)
+        k += 1
+    _resolve_actions(clause, found)
+    _drop_repeated_anaphors(clause)
+    lengths = [(a, bound) for a, bound, _, _ in clause.amounts if a.kind in ("length", "bare")]
+    if not clause.actions and clause.mentions and lengths:
+        # "keep 20 cm from the drill", "stay within 0.3 of the mug": a distance with a limit
+        direction = "closer" if lengths[0][1] == "max" else "farther"
+        clause.actions.append(Action("distance", direction, "strong"))
+        clause.action_phrases.append("")
+    return clause
+
+
+def _drop_repeated_anaphors(clause: Clause) -> None:
+    """ "pass the vase without touching it": a pronoun after an object of its own clause is that object."""
+    kept: list[Mention] = []
+    for m in clause.mentions:
+        if m.anaphor and any(not k.anaphor for k in kept):
+            continue
+        kept.append(m)
+    clause.mentions = kept
+
+
+def is_comparative(phrase: str) -> bool:
+    """True for comparative action phrases ("closer", "further away")."""
+    return phrase in _COMPARATIVES

@@ -1,0 +1,393 @@
+"""The embedded parser: clauses in their discourse -> constraint dicts (no network, no model).
+
+An instruction is split into clauses (:func:`~gelato.language.tokens.split_clauses`), each read by
+:mod:`gelato.language.clauses`; this module links them the way a listener does:
+
+- a clause with a change and an object gives one constraint per action and object;
+- a verbless clause with an object reuses the previous clause's change (a verb shared by two
+  objects: "stay away from the vase and the glass"), or, introduced by "when/while", says where the
+  previous change applies ("go faster when passing near the pot"); opening the instruction ("Near the
+  vase, slow down") it waits for the next clause;
+- pronouns ("it", "them", "there") refer to the latest object(s);
+- negation and "too" invert the change; metric amounts fill the metric fields;
+- anything no constraint type expresses goes to ``unsupported`` with a reason, and the rest is kept.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+from gelato.errors import GelatoError, InputError
+from gelato.language.clauses import Clause, Mention, analyse_segment, find_names, is_comparative
+from gelato.language.grounding import Grounder
+from gelato.language.lexicon import phrase_table
+from gelato.language.priority import PriorityConfig, compute_importance, is_fragile
+from gelato.language.tokens import MAX_INSTRUCTION_CHARS, Segment, split_clauses, tokenize
+
+__all__ = ["OPPOSITE", "Draft", "parse_embedded"]
+
+log = logging.getLogger(__name__)
+
+#: (type, direction) -> its opposite, for negation and "too".
+OPPOSITE: dict[tuple[str, str | None], tuple[str, str | None]] = {
+    ("distance", "closer"): ("distance", "farther"), ("distance", "farther"): ("distance", "closer"),
+    ("speed", "faster"): ("speed", "slower"), ("speed", "slower"): ("speed", "faster"),
+    ("cartesian", "left"): ("cartesian", "right"), ("cartesian", "right"): ("cartesian", "left"),
+    ("cartesian", "front"): ("cartesian", "back"), ("cartesian", "back"): ("cartesian", "front"),
+    ("cartesian", "up"): ("cartesian", "down"), ("cartesian", "down"): ("cartesian", "up"),
+    ("above", None): ("below", None), ("below", None): ("above", None),
+}
+_NEEDS_TARGET = frozenset(["distance", "above", "below"])
+_ATTACHING = frozenset(["when", "while", "whenever", "where"])
+_EXCEPTING = frozenset(["except", "except for", "apart from", "other than"])
+_FLIP_BOUND = {"min": "max", "max": "min"}
+_CONNECTIVE_PHRASES = [p for p in phrase_table() if len(p) > 1 and set(p) & {"and", "then", "when", "where", "first"}]
+
+
+@dataclass
+class Draft:
+    """A constraint being built, with the character span it came from."""
+
+    type: str
+    direction: str | None
+    target: str | None
+    start: int
+    end: int
+    intensity: float = 1.0
+    fields: dict[str, float] = field(default_factory=dict)
+    emphasis: bool = False
+    hedge: bool = False
+    text: str = ""  #: the instruction's words this constraint came from
+
+
+@dataclass
+class _Pending:
+    """A modifier clause waiting for the next change: a place, or emphasis."""
+
+    start: int
+    targets: list[str] | None = None
+    emphasis: bool = False
+    hedge: bool = False
+    excepting: bool = False
+
+
+class _Skip(Exception):
+    """The clause cannot become a constraint; ``reason`` goes to ``unsupported``."""
+
+    def __init__(self, reason: str) -> None:
+        super().__init__(reason)
+        self.reason = reason
+
+
+class _Discourse:
+    """State carried from clause to clause (and from instruction to instruction in a list)."""
+
+    def __init__(self, grounder: Grounder) -> None:
+        self.grounder = grounder
+        self.drafts: list[Draft] = []
+        self.unsupported: list[tuple[int, int, str, str]] = []  # (start, end, text, reason)
+        self.text = ""
+        self.frames: list[Draft] = []
+        self.last_targets: list[str] = []
+        self.pending: list[_Pending] = []
+        self.last_unsupported = False
+
+    # -- entry point per instruction ---------------------------------------------------------------
+    def read(self, text: str) -> None:
+        self.text = text
+        self.frames, self.pending, self.last_unsupported = [], [], False
+        first_new = len(self.drafts)
+        tokens = tokenize(text)
+        words = [t.text for t in tokens]
+        protected = [(s, e - 1) for s, e, _ in find_names(words, self.grounder)]
+        protected += _lexicon_spans(words)
+        for segment in split_clauses(tokens, protected):
+            self._take(analyse_segment(segment, self.grounder))
+        self._flush_pending()
+        for d in self.drafts[first_new:]:
+            d.text = self._span_text(d.start, d.end)
+
+    # -- helpers -----------------------------------------------------------------------------------
+    def _span_text(self, start: int, end: int) -> str:
+        return self.text[start:end].strip()
+
+    def _skip(self, seg: Segment, reason: str, start: int | None = None) -> None:
+        s = seg.start if start is None else start
+        self.unsupported.append((s, seg.end, self._span_text(s, seg.end), reason))
+
+    def _resolve(self, mention: Mention) -> list[str] | None:
+        """Names a mention refers to; None for a bare indefinite phrase that names nothing."""
+        if mention.names:
+            return mention.names
+        if mention.anaphor:
+            if not self.last_targets:
+                raise _Skip(f"'{mention.word}' refers to no object named before")
+            return self.last_targets if mention.anaphor == "all" else self.last_targets[-1:]
+        try:
+            return self.grounder.resolve(mention.phrase, plural=mention.plural)
+        except GelatoError:
+            if mention.definite or mention.anchored:
+                raise
+            return None
+
+    def _targets(self, clause: Clause) -> list[str] | None:
+        targets: list[str] | None = None
+        for mention in clause.mentions:
+            names = self._resolve(mention)
+            if names is None:
+                continue
+            if targets is None:
+                targets = names
+            elif set(names) != set(targets):
+                self._skip(clause.segment, f"a second object ({', '.join(names)}) in one clause has no role")
+        return targets
+
+    # -- one clause --------------------------------------------------------------------------------
+    def _take(self, clause: Clause) -> None:
+        seg = clause.segment
+        if clause.unsupported:  # the whole clause: "pick it up" is no "up"
+            if self.last_unsupported and clause.connective and not clause.content and not clause.mentions:
+                return
+            self._skip(seg, clause.unsupported)
+            self.frames, self.last_unsupported = [], True
+            return
+        try:
+            if clause.modifiers_only:
+                self._modifiers(clause)
+            elif not clause.actions:
+                self._verbless(clause)
+            else:
+                self._changes(clause)
+        except _Skip as skip:
+            self._skip(seg, skip.reason)
+            self.frames, self.last_unsupported = [], True
+
+    def _modifiers(self, clause: Clause) -> None:
+        """ "Above all, ...", "..., a lot": emphasis waits for the next change, intensity amends the last."""
+        if clause.emphasis or clause.hedge:
+            self.pending.append(_Pending(clause.segment.start, emphasis=clause.emphasis, hedge=clause.hedge))
+        elif clause.intensity is not None and self.frames:
+            for d in self.frames:
+                d.intensity = clause.intensity
+                d.end = max(d.end, clause.segment.end)
+
+    def _verbless(self, clause: Clause) -> None:
+        seg = clause.segment
+        if clause.content or not clause.mentions:
+            names = self._targets(clause) if clause.mentions and not clause.content else None
+            if names is None:
+                raise _Skip("no constraint type expresses this (supported: distance, cartesian, speed, "
+                            "above/below)")
+        targets = self._targets(clause)
+        if targets is None:
+            raise _Skip("no constraint type expresses this (supported: distance, cartesian, speed, "
+                        "above/below)")
+        if clause.connective in _EXCEPTING:
+            self.pending.append(_Pending(seg.start, targets, clause.emphasis, clause.hedge, excepting=True))
+            return
+        if clause.connective in _ATTACHING:
+            open_frames = [d for d in self.frames if d.target is None]
+            if open_frames:
+                for d in open_frames:
+                    d.target = targets[0]
+                    d.end = seg.end
+                    d.emphasis |= clause.emphasis
+                self._copy_for_more_targets(open_frames, targets[1:])
+                self.last_targets = targets
+                return
+            if self.frames:
+                raise _Skip("this place adds a second object to a change that already has one")
+        if self.last_unsupported and clause.connective:
+            start, _, _, reason = self.unsupported.pop()
+            self.unsupported.append((start, seg.end, self._span_text(start, seg.end), reason))
+            return
+        if self.frames and clause.connective not in _ATTACHING:
+            copies = []
+            for name in targets:
+                for frame in self.frames:
+                    copy = replace(frame, target=name, start=seg.start, end=seg.end,
+                                   fields=dict(frame.fields))
+                    if clause.intensity is not None:
+                        copy.intensity = clause.intensity
+                    copy.emphasis = frame.emphasis or clause.emphasis
+                    copies.append(copy)
+            self.drafts.extend(copies)
+            self.frames = copies
+            self.last_targets = targets
+            return
+        self.pending.append(_Pending(seg.start, targets, clause.emphasis, clause.hedge))
+
+    def _copy_for_more_targets(self, frames: list[Draft], more: Sequence[str]) -> None:
+        for name in more:
+            for frame in frames:
+                self.drafts.append(replace(frame, target=name, fields=dict(frame.fields)))
+
+    def _changes(self, clause: Clause) -> None:
+        seg = clause.segment
+        targets = self._targets(clause)
+        start = seg.start
+        emphasis, hedge = clause.emphasis, clause.hedge
+        for p in self.pending:
+            emphasis |= p.emphasis
+            hedge |= p.hedge
+            if targets is None and p.targets:
+                targets = p.targets
+                start = min(start, p.start)
+        self.pending = []
+        if targets is None and clause.connective == "where" and self.last_targets:
+            targets = self.last_targets[-1:]
+        drafts: list[Draft] = []
+        for action, phrase in zip(clause.actions, clause.action_phrases, strict=True):
+            ctype, direction = action.type, action.direction
+            if clause.inverted:
+                ctype, direction = OPPOSITE[(ctype, direction)]
+            names: list[str | None] = list(targets) if targets else [None]
+            if targets is None and ctype in ("above", "below"):
+                ctype, direction = "cartesian", "up" if ctype == "above" else "down"
+            elif targets is None and ctype == "distance":
+                if not self.last_targets:
+                    raise _Skip(f"'{phrase or ctype}' needs an object to go {direction} to; none is named")
+                names = list(self.last_targets[-1:])
+            for name in names:
+                d = Draft(ctype, direction, name, start, seg.end,
+                          intensity=clause.intensity if clause.intensity is not None else 1.0,
+                          emphasis=emphasis, hedge=hedge)
+                self._metrics(d, clause, phrase, action.factor)
+                drafts.append(d)
+        self.drafts.extend(drafts)
+        self.frames = drafts
+        self.last_unsupported = False
+        named = [d.target for d in drafts if d.target]
+        if named:
+            self.last_targets = list(dict.fromkeys(named))
+
+    def _metrics(self, d: Draft, clause: Clause, phrase: str, phrase_factor: float | None) -> None:
+        """Fill the metric fields of ``d`` from the clause's amounts (see the module docstring)."""
+        factor = None if clause.inverted else phrase_factor
+        for amount, bound, before, after in clause.amounts:
+            if clause.inverted and bound:
+                bound = _FLIP_BOUND[bound]
+            kind, value = amount.kind, amount.value
+            if kind == "angle":
+                self._skip(clause.segment, "no constraint type rotates the path (an angle was given)")
+            elif kind in ("length", "bare"):
+                self._length(d, clause, phrase, bound, value)
+            elif d.type == "speed" and not clause.inverted:
+                if kind == "percent":
+                    absolute = before in ("to", "at") or after in ("speed", "pace", "of")
+                    factor = value if absolute else (1 - value if d.direction == "slower" else 1 + value)
+                elif kind == "factor":
+                    factor = 1.0 / value if d.direction == "slower" and value > 1 else value
+                elif kind == "half":
+                    factor = 0.5 if d.direction == "slower" else 1.5
+            elif kind in ("percent", "factor", "half") and d.type != "speed":
+                self._skip(clause.segment, f"a {kind} ({amount.value:g}) only applies to speed")
+        if factor is not None and d.type == "speed":
+            if factor <= 0:
+                self._skip(clause.segment, "a speed factor must be above zero (cannot stop the motion)")
+            elif factor != 1.0:
+                d.fields["factor"] = round(factor, 6)
+                d.direction = "faster" if factor > 1 else "slower"
+
+    def _length(self, d: Draft, clause: Clause, phrase: str, bound: str | None, value: float) -> None:
+        if value <= 0:
+            return
+        if d.type == "distance":
+            if bound is None and is_comparative(phrase):
+                self._skip(clause.segment, f"a change of distance by {value:g} m has no metric field; "
+                           f"kept as plain '{d.direction}'")
+                return
+            key = {"min": "min_distance", "max": "max_distance"}.get(bound or "")
+            if key is None:
+                key = "min_distance" if d.direction == "farther" else "max_distance"
+            d.fields[key] = value
+        elif d.type == "cartesian":
+            d.fields["amount"] = value
+        elif d.type in ("above", "below"):
+            d.fields["clearance"] = value
+        elif d.type == "speed":
+            if d.target is None:
+                self._skip(clause.segment, f"a speed change within {value:g} m needs an object")
+            else:
+                d.fields["within"] = value
+
+    def _flush_pending(self) -> None:
+        """Modifiers left at the end of an instruction."""
+        for p in self.pending:
+            if p.excepting and p.targets and self.frames:
+                # "go fast, except near the person": the opposite change there
+                for name in p.targets:
+                    for frame in self.frames:
+                        ctype, direction = OPPOSITE[(frame.type, frame.direction)]
+                        self.drafts.append(Draft(ctype, direction, name, p.start,
+                                                 len(self.text.rstrip()),
+                                                 intensity=frame.intensity, emphasis=p.emphasis))
+            elif p.targets:
+                end = len(self.text.rstrip())
+                self.unsupported.append((p.start, end,
+                                         self._span_text(p.start, end),
+                                         "says where, but not what to change there"))
+            elif (p.emphasis or p.hedge) and self.frames:
+                for d in self.frames:
+                    d.emphasis |= p.emphasis
+                    d.hedge |= p.hedge
+        self.pending = []
+
+
+def _lexicon_spans(words: Sequence[str]) -> list[tuple[int, int]]:
+    """Token ranges of lexicon phrases that contain a connective ("back and forth", "when possible")."""
+    spans = []
+    for i in range(len(words)):
+        for phrase in _CONNECTIVE_PHRASES:
+            if tuple(words[i : i + len(phrase)]) == phrase:
+                spans.append((i, i + len(phrase) - 1))
+    return spans
+
+
+def parse_embedded(
+    texts: Sequence[str], scene: Any, *, priority: PriorityConfig = PriorityConfig()
+) -> tuple[list[dict[str, Any]], list[dict[str, str]]]:
+    """Instructions (read in order, as one discourse) -> (constraint dicts, unsupported dicts).
+
+    The constraint dicts carry ``type``, ``direction`` (not for above/below), ``target`` where there
+    is one, ``intensity``, ``importance``, ``order``, ``text`` and any metric fields; they are not yet
+    validated (see :func:`gelato.language.parse_instruction`).
+
+    Raises:
+        InputError: an instruction is empty or longer than ``MAX_INSTRUCTION_CHARS``.
+        UnknownObjectError, AmbiguousObjectError: an object cannot be matched to exactly one name.
+    """
+    grounder = Grounder.from_scene(scene)
+    attributes = {o.name: getattr(o, "attributes", None) for o in getattr(scene, "objects", ())}
+    discourse = _Discourse(grounder)
+    for text in texts:
+        if not isinstance(text, str):
+            raise InputError(f"an instruction must be text, got {type(text).__name__}")
+        if len(text) > MAX_INSTRUCTION_CHARS:
+            raise InputError(
+                f"the instruction is {len(text)} characters long; at most {MAX_INSTRUCTION_CHARS} are read"
+            )
+        if not any(t.kind != "punct" for t in tokenize(text)):
+            raise InputError("the instruction is empty; say what to change, e.g. 'slow down near the vase'")
+        discourse.read(text)
+    constraints = []
+    for order, d in enumerate(discourse.drafts):
+        out: dict[str, Any] = {"type": d.type}
+        if d.direction is not None and d.type not in ("above", "below"):
+            out["direction"] = d.direction
+        if d.target is not None:
+            out["target"] = d.target
+        out["intensity"] = d.intensity
+        fragile = d.target is not None and is_fragile(d.target, attributes.get(d.target))
+        out["importance"] = compute_importance(fragile=fragile, emphasis=d.emphasis, hedge=d.hedge,
+                                               config=priority)
+        out["order"] = order
+        out.update(d.fields)
+        out["text"] = d.text
+        constraints.append(out)
+    unsupported = [{"text": text, "reason": reason} for _, _, text, reason in discourse.unsupported]
+    return constraints, unsupported
+

@@ -1,0 +1,157 @@
+"""Words of an instruction with their place in the original text, and the split into clauses.
+
+Tokens keep character offsets into the text the user wrote, so every constraint can carry the exact
+span it came from. Words are lower-cased and NFKC-normalised ("Ｖase" -> "vase", curly apostrophes
+-> "'"); hyphens and quotes separate words ("cutting-board" -> "cutting", "board").
+"""
+
+from __future__ import annotations
+
+import re
+import unicodedata
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+from gelato.language.lexicon import CONNECTIVES
+
+__all__ = [
+    "MAX_INSTRUCTION_CHARS",
+    "SPLIT_PUNCTUATION",
+    "Segment",
+    "Token",
+    "normalise_word",
+    "split_clauses",
+    "tokenize",
+    "words_of",
+]
+
+#: Longest instruction accepted (characters); longer input is refused with an InputError.
+MAX_INSTRUCTION_CHARS = 20_000
+
+#: punctuation at which clauses end.
+SPLIT_PUNCTUATION = frozenset(".,;:!?")
+
+# a number ("0.3", "10"), a word (letters with inner apostrophes: "don't"), or one punctuation mark
+_TOKEN = re.compile(r"(?P<num>\d+(?:\.\d+)?)|(?P<word>[^\W\d_]+(?:'[^\W\d_]+)*)|(?P<punct>[.,;:!?%])")
+_APOSTROPHES = str.maketrans({"\u2019": "'", "\u2018": "'", "\u02bc": "'", "`": "'", "\u00b4": "'"})
+
+
+@dataclass(frozen=True)
+class Token:
+    """One word, number or punctuation mark.
+
+    Attributes:
+        text: the normalised form (lower case) used for matching.
+        start, end: character offsets of the token in the original instruction.
+        kind: ``word``, ``num`` or ``punct``.
+    """
+
+    text: str
+    start: int
+    end: int
+    kind: str = "word"
+
+
+def normalise_word(word: str) -> str:
+    """Lower-case NFKC form of one word with plain apostrophes."""
+    return unicodedata.normalize("NFKC", word).translate(_APOSTROPHES).lower()
+
+
+def tokenize(text: str) -> list[Token]:
+    """Split ``text`` into :class:`Token` s (quotes, brackets and symbols other than ``%`` dropped)."""
+    # NFKC can change lengths, so match on a per-character normalisation that keeps offsets: each
+    # character is replaced by its normal form only when that form is one character long.
+    chars = []
+    for ch in text:
+        norm = unicodedata.normalize("NFKC", ch).translate(_APOSTROPHES)
+        chars.append(norm if len(norm) == 1 else ch)
+    flat = "".join(chars)
+    tokens = []
+    for m in _TOKEN.finditer(flat):
+        kind = m.lastgroup or "word"
+        word = normalise_word(m.group())
+        if kind == "word" and word.endswith("'"):
+            word = word.rstrip("'")
+        tokens.append(Token(word, m.start(), m.end(), kind))
+    return tokens
+
+
+def words_of(text: str) -> tuple[str, ...]:
+    """The normalised words of a name or phrase (punctuation dropped)."""
+    return tuple(t.text for t in tokenize(text) if t.kind != "punct")
+
+
+@dataclass(frozen=True)
+class Segment:
+    """One clause: its tokens and the connective that introduced it ("" at the start or after "." )."""
+
+    tokens: tuple[Token, ...]
+    connective: str = ""
+
+    @property
+    def start(self) -> int:
+        return self.tokens[0].start
+
+    @property
+    def end(self) -> int:
+        return self.tokens[-1].end
+
+
+_MAX_CONNECTIVE = max(len(c.split()) for c in CONNECTIVES)
+_CONNECTIVE_WORDS = {tuple(c.split()) for c in CONNECTIVES}
+
+
+def split_clauses(tokens: Sequence[Token], protected: Iterable[tuple[int, int]] = ()) -> list[Segment]:
+    """Split at punctuation and connectives ("and", "but", "then", "while", ...).
+
+    Args:
+        tokens: the instruction's tokens.
+        protected: ``(first, last)`` token index ranges never split (object names such as "black and
+            gold garden spider").
+
+    Returns:
+        Non-empty segments in order. Consecutive connectives merge (", and then" is one boundary,
+        remembered by its last word group, e.g. "then").
+    """
+    blocked = set()
+    for first, last in protected:
+        blocked.update(range(first, last + 1))
+    segments: list[Segment] = []
+    current: list[Token] = []
+    connective = ""
+    pending = ""
+    i = 0
+    n = len(tokens)
+    while i < n:
+        tok = tokens[i]
+        if i not in blocked and tok.kind == "punct" and tok.text in SPLIT_PUNCTUATION:
+            if current:
+                segments.append(Segment(tuple(current), connective))
+                current = []
+                connective = ""
+            pending = "" if tok.text in ".!?" else pending
+            i += 1
+            continue
+        matched = 0
+        if i not in blocked and tok.kind == "word":
+            for length in range(min(_MAX_CONNECTIVE, n - i), 0, -1):
+                words = tuple(t.text for t in tokens[i : i + length])
+                if words in _CONNECTIVE_WORDS and not blocked.intersection(range(i, i + length)):
+                    matched = length
+                    break
+        if matched:
+            if current:
+                segments.append(Segment(tuple(current), connective))
+                current = []
+                connective = ""
+            pending = " ".join(t.text for t in tokens[i : i + matched])
+            i += matched
+            continue
+        if not current:
+            connective = pending
+            pending = ""
+        current.append(tok)
+        i += 1
+    if current:
+        segments.append(Segment(tuple(current), connective))
+    return segments

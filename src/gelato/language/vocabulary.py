@@ -1,0 +1,102 @@
+"""Words about objects: synonyms, colours, fragile things, and simple English plurals.
+
+Grounding uses these to match what people say ("the cup", "the red one", "the glasses") to the exact
+names of the scene's objects; the priority rules use the fragility lexicon when an object has no
+``fragile`` attribute.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "COLORS",
+    "FRAGILE_WORDS",
+    "GENERIC_HEADS",
+    "SYNONYM_GROUPS",
+    "singular",
+    "synonyms",
+]
+
+#: groups of interchangeable nouns; a word may sit in several groups.
+SYNONYM_GROUPS: tuple[frozenset[str], ...] = tuple(
+    frozenset(group.split(","))
+    for group in (
+        "cup,mug,teacup,coffee cup,beaker",
+        "glass,tumbler,wineglass,goblet,beer glass,wine glass",
+        "plane,aeroplane,airplane,aircraft,airliner,jet,jetliner",
+        "person,human,man,woman,people,operator,worker,someone,guy,individual,user,child,kid",
+        "monitor,screen,display,tv,television,tv monitor",
+        "laptop,notebook computer,computer",
+        "phone,cellphone,smartphone,mobile,cell phone,mobile phone,telephone",
+        "sofa,couch,settee",
+        "bin,trash can,garbage can,wastebasket,dustbin,rubbish bin,trash",
+        "bottle,flask",
+        "bowl,dish",
+        "plate,dish",
+        "table,desk",
+        "box,crate,carton,case",
+        "lamp,light",
+        "plant,potted plant,houseplant,flowerpot,pot plant",
+        "bike,bicycle,cycle",
+        "car,automobile,vehicle",
+        "dog,puppy,hound,doggy",
+        "cat,kitten,kitty",
+        "orang,orangutan,orangutang,orang utan",
+        "ball,sphere",
+        "cube,block",
+        "can,tin",
+        "jug,pitcher",
+        "pan,skillet",
+        "rubbish,trash",
+        "shelf,rack",
+        "cabinet,cupboard",
+        "chair,seat",
+    )
+)
+
+#: colour words: a colour in the phrase must agree with an object's ``color`` attribute or its name.
+COLORS = frozenset(
+    "red green blue yellow orange purple violet pink white black grey gray brown silver gold golden "
+    "beige cyan magenta turquoise transparent clear dark light".split()
+)
+
+#: nouns that stand for "the object" itself: "the red one", "the blue thing".
+GENERIC_HEADS = frozenset(["one", "ones", "object", "objects", "thing", "things", "item", "items"])
+
+#: words in a name or category that mark an object as fragile (when it has no ``fragile`` attribute).
+FRAGILE_WORDS = frozenset(
+    "glass glasses wineglass goblet tumbler vase china porcelain ceramic crystal egg eggs bulb lightbulb "
+    "mirror screen monitor display laptop phone cellphone smartphone tablet tv television camera lens "
+    "person human man woman child baby kid people hand face head operator worker cup mug teacup plate "
+    "bowl bottle jar window lamp figurine ornament sculpture glassware fragile delicate breakable "
+    "champagne flute candle".split()
+)
+
+_INDEX: dict[str, frozenset[str]] = {}
+for _group in SYNONYM_GROUPS:
+    for _word in _group:
+        _INDEX[_word] = _INDEX.get(_word, frozenset()) | _group
+
+
+def synonyms(word: str) -> frozenset[str]:
+    """Every word sharing a synonym group with ``word`` (including itself)."""
+    return _INDEX.get(word, frozenset()) | {word}
+
+
+_IRREGULAR = {"people": "person", "men": "man", "women": "woman", "children": "child", "feet": "foot",
+              "teeth": "tooth", "mice": "mouse", "knives": "knife", "leaves": "leaf", "shelves": "shelf",
+              "geese": "goose", "dice": "die", "boxes": "box", "glasses": "glass", "dishes": "dish",
+              "benches": "bench", "brushes": "brush", "buses": "bus", "wolves": "wolf", "halves": "half"}
+_NOT_PLURAL_ENDINGS = ("ss", "us", "is", "ous", "ics")
+
+
+def singular(word: str) -> str:
+    """A plain English singular of ``word`` ("vases" -> "vase", "boxes" -> "box", "glass" stays)."""
+    if word in _IRREGULAR:
+        return _IRREGULAR[word]
+    if len(word) <= 3 or word.endswith(_NOT_PLURAL_ENDINGS) or not word.endswith("s"):
+        return word
+    if word.endswith("ies") and len(word) > 4:
+        return word[:-3] + "y"
+    if word.endswith(("ches", "shes", "xes", "zes", "sses")):
+        return word[:-2]
+    return word[:-1]
