@@ -8,7 +8,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from gelato.agents import CHECKS, Check, ObserverConfig, Verdict, observe
+from gelato.agents import CHECKS, Check, Observer, ObserverConfig, Verdict, observe
 from gelato.constraints import parse_constraints
 from gelato.errors import ConstraintError, UnknownObjectError, ValidationError
 from gelato.geometry import Pose
@@ -420,3 +420,16 @@ def test_config_is_frozen_and_replaceable() -> None:
     with pytest.raises(AttributeError):
         cfg.margin_m = 0.5  # type: ignore[misc]
     assert replace(cfg, margin_m=0.02).margin_m == 0.02
+
+
+def test_observer_object_gives_the_same_verdicts_as_observe() -> None:
+    constraints = [
+        CLOSER,
+        ABOVE_TABLE,
+        {"type": "speed", "direction": "slower", "target": "vase", "within": 0.1},
+    ]
+    observer = Observer(PATH, SCENE, constraints)
+    for modified in (PATH, closer_to_bowl(), rescaled_speed(closer_to_bowl(), 0.5, bump(PATH, -0.25, 0.1))):
+        assert observer(modified).to_dict() == observe(PATH, modified, SCENE, constraints).to_dict()
+    with pytest.raises(ValidationError, match="waypoints"):
+        observer.observe(PATH[:10])

@@ -2,7 +2,7 @@
 
 from gelato.agents.checks import CHECKS, CheckKind, Observation
 from gelato.agents.footprint import LineInterval, line_interval
-from gelato.agents.observer import observe
+from gelato.agents.observer import Observer, observe
 from gelato.agents.safety import bending_energy, safety_report
 from gelato.agents.verdict import Check, ObserverConfig, Safety, Verdict
 
@@ -12,6 +12,7 @@ __all__ = [
     "CheckKind",
     "LineInterval",
     "Observation",
+    "Observer",
     "ObserverConfig",
     "Safety",
     "Verdict",

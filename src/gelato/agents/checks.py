@@ -331,8 +331,10 @@ def check_above_below(c: AboveBelowConstraint, index: int, obs: Observation) -> 
     """
     cfg = obs.config
     required = c.clearance if c.clearance is not None else c.intensity * cfg.above_clearance_m
-    idx0, gap0 = _height_over_footprint(obs.original[:, :3], c, obs)
-    idx1, gap1 = _height_over_footprint(obs.modified[:, :3], c, obs)
+    n = len(obs.original)
+    idx, gap = _height_over_footprint(np.vstack([obs.original[:, :3], obs.modified[:, :3]]), c, obs)
+    idx0, gap0 = idx[idx < n], gap[idx < n]
+    idx1, gap1 = idx[idx >= n] - n, gap[idx >= n]
     before = float(gap0.min()) if len(idx0) else float("nan")
     after = float(gap1.min()) if len(idx1) else float("nan")
     side = "top" if c.type == "above" else "bottom"

@@ -23,14 +23,14 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from gelato.agents.checks import CHECKS, Observation
-from gelato.agents.safety import safety_report, sanity_checks
+from gelato.agents.safety import bending_energy, compute_safety, object_clearances, sanity_checks
 from gelato.agents.verdict import Check, ObserverConfig, Verdict
 from gelato.constraints import ConstraintRecord, parse_constraints
 from gelato.errors import ConstraintError, ValidationError
 from gelato.scene import Scene
 from gelato.trajectory import validate_waypoints
 
-__all__ = ["observe"]
+__all__ = ["Observer", "observe"]
 
 logger = logging.getLogger(__name__)
 
@@ -43,6 +43,70 @@ def _records(constraints: Iterable[Mapping[str, Any] | ConstraintRecord], scene:
                 f"constraint {i}: the observer has no check for type {rec.type!r}; types: {', '.join(CHECKS)}"
             )
     return records
+
+
+class Observer:
+    """Checks any number of modified trajectories against one original, scene and constraint list.
+
+    Everything that depends only on the original (its distances to every object, its clearance, its
+    bending energy, the parsed constraints) is computed once here, so the agents and refinement rounds
+    can call :meth:`observe` on each candidate cheaply. :func:`observe` is the one-shot form.
+
+    Args:
+        original: ``(N, 4)`` waypoints ``[x, y, z, v]`` before reshaping (a
+            :class:`~gelato.trajectory.Trajectory` or an array), scene frame, metres and m/s.
+        scene: the objects and the meaning of the direction words.
+        constraints: records of :func:`gelato.constraints.parse_constraints` or their dicts; check i
+            refers to ``constraints[i]``.
+        config: thresholds and tolerances (defaults of :class:`ObserverConfig`).
+
+    Raises:
+        ValidationError: the original trajectory is malformed.
+        ConstraintError: a constraint is malformed or names an object the scene does not have.
+    """
+
+    def __init__(
+        self,
+        original: ArrayLike,
+        scene: Scene,
+        constraints: Iterable[Mapping[str, Any] | ConstraintRecord],
+        config: ObserverConfig | None = None,
+    ) -> None:
+        self.config = config or ObserverConfig()
+        self.original = validate_waypoints(original, "original trajectory")
+        self.scene = scene
+        self.constraints = _records(constraints, scene)
+        self.changes = {CHECKS[rec.type].changes for rec in self.constraints}
+        positions = self.original[:, :3]
+        self._sd_original = scene.signed_distances(positions) if len(scene) else np.zeros((len(positions), 0))
+        self._clearance = (
+            object_clearances(positions, scene, self.config.segment_spacing_m) if len(scene) else None
+        )
+        self._energy = bending_energy(positions)
+
+    def observe(self, modified: ArrayLike) -> Verdict:
+        """The :class:`Verdict` of one modified trajectory (``(N, 4)``, the same N as the original)."""
+        cfg, w0 = self.config, self.original
+        w1 = validate_waypoints(modified, "modified trajectory")
+        if w0.shape != w1.shape:
+            raise ValidationError(
+                f"the modified trajectory has {len(w1)} waypoints but the original has {len(w0)}; "
+                "the observer compares them waypoint by waypoint, so they must match"
+            )
+        scene = self.scene
+        sd1 = scene.signed_distances(w1[:, :3]) if len(scene) else np.zeros((len(w1), 0))
+        obs = Observation(w0, w1, scene, cfg, self.constraints, self._sd_original, sd1)
+        checks: list[Check] = []
+        for i, rec in enumerate(self.constraints):
+            checks.extend(CHECKS[rec.type].check(rec, i, obs))
+        safety = compute_safety(w1[:, :3], scene, cfg.margin_m, cfg, self._clearance)
+        sanity = sanity_checks(w0, w1, self.changes, cfg, self._energy)
+        verdict = Verdict.from_checks(tuple(checks), safety, sanity)
+        if not verdict.success:
+            logger.debug("observer rejects the trajectory: %s", "; ".join(verdict.failures()))
+        return verdict
+
+    __call__ = observe
 
 
 def observe(
@@ -71,27 +135,4 @@ def observe(
         ValidationError: a trajectory is malformed, or the two differ in length.
         ConstraintError: a constraint is malformed or names an object the scene does not have.
     """
-    cfg = config or ObserverConfig()
-    w0 = validate_waypoints(original, "original trajectory")
-    w1 = validate_waypoints(modified, "modified trajectory")
-    if w0.shape != w1.shape:
-        raise ValidationError(
-            f"the modified trajectory has {len(w1)} waypoints but the original has {len(w0)}; "
-            "the observer compares them waypoint by waypoint, so they must match"
-        )
-    records = _records(constraints, scene)
-    m = len(scene)
-    sd0 = scene.signed_distances(w0[:, :3]) if m else np.zeros((len(w0), 0))
-    sd1 = scene.signed_distances(w1[:, :3]) if m else np.zeros((len(w1), 0))
-    obs = Observation(w0, w1, scene, cfg, records, sd0, sd1)
-
-    checks: list[Check] = []
-    for i, rec in enumerate(records):
-        checks.extend(CHECKS[rec.type].check(rec, i, obs))
-    changes = {CHECKS[rec.type].changes for rec in records}
-    safety = safety_report(w1, scene, cfg.margin_m, original=w0, config=cfg)
-    sanity = sanity_checks(w0, w1, changes, cfg)
-    verdict = Verdict.from_checks(tuple(checks), safety, sanity)
-    if not verdict.success:
-        logger.debug("observer rejects the trajectory: %s", "; ".join(verdict.failures()))
-    return verdict
+    return Observer(original, scene, constraints, config).observe(modified)

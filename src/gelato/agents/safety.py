@@ -21,7 +21,14 @@ from gelato.agents.verdict import Check, ObserverConfig, Safety
 from gelato.scene import Scene
 from gelato.trajectory import validate_waypoints
 
-__all__ = ["bending_energy", "safety_report", "sample_segments", "sanity_checks"]
+__all__ = [
+    "bending_energy",
+    "compute_safety",
+    "object_clearances",
+    "safety_report",
+    "sample_segments",
+    "sanity_checks",
+]
 
 Array = NDArray[np.float64]
 
@@ -52,7 +59,14 @@ def sample_segments(positions: Array, spacing_m: float) -> tuple[Array, NDArray[
 def _clearances(positions: Array, scene: Scene, spacing_m: float) -> tuple[Array, Array, NDArray[np.int64]]:
     """Signed distances ``(N, M)`` of the waypoints, ``(S, M)`` of the segment samples, and their segments."""
     samples, segment = sample_segments(positions, spacing_m)
-    return scene.signed_distances(positions), scene.signed_distances(samples), segment
+    sd = scene.signed_distances(np.vstack([positions, samples]))  # one query for both
+    return sd[: len(positions)], sd[len(positions) :], segment
+
+
+def object_clearances(positions: Array, scene: Scene, spacing_m: float) -> Array:
+    """``(M,)`` smallest signed distance (m) of the waypoints ``(N, 3)`` and their segments to each object."""
+    sd_wp, sd_seg, _ = _clearances(positions, scene, spacing_m)
+    return np.minimum(sd_wp.min(axis=0), sd_seg.min(axis=0) if len(sd_seg) else np.inf)
 
 
 def safety_report(
@@ -78,6 +92,17 @@ def safety_report(
     """
     cfg = config or ObserverConfig()
     positions = validate_waypoints(trajectory)[:, :3]
+    original_clearance = None
+    if original is not None and len(scene):
+        p0 = validate_waypoints(original, "original trajectory")[:, :3]
+        original_clearance = object_clearances(p0, scene, cfg.segment_spacing_m)
+    return compute_safety(positions, scene, margin, cfg, original_clearance)
+
+
+def compute_safety(
+    positions: Array, scene: Scene, margin: float, cfg: ObserverConfig, original_clearance: Array | None
+) -> Safety:
+    """:func:`safety_report` from positions ``(N, 3)`` and the original's :func:`object_clearances`."""
     names = scene.names
     if not names:
         return Safety(float("inf"), 0, 0, "", 0, float(margin), True)
@@ -85,13 +110,10 @@ def safety_report(
     per_object = np.minimum(sd_wp.min(axis=0), sd_seg.min(axis=0) if len(sd_seg) else np.inf)  # (M,)
     required = np.full(len(names), float(margin))
     original_min = float("nan")
-    if original is not None:
-        p0 = validate_waypoints(original, "original trajectory")[:, :3]
-        o_wp, o_seg, _ = _clearances(p0, scene, cfg.segment_spacing_m)
-        per_object0 = np.minimum(o_wp.min(axis=0), o_seg.min(axis=0) if len(o_seg) else np.inf)
-        original_min = float(per_object0.min())
+    if original_clearance is not None:
+        original_min = float(original_clearance.min())
         if cfg.inherit_original_violations:
-            required = np.minimum(required, per_object0 - 1e-9)
+            required = np.minimum(required, original_clearance - 1e-9)
     j = int(np.argmin(per_object))
     wp_j = sd_wp[:, j].min()
     seg_j = sd_seg[:, j].min() if len(sd_seg) else np.inf
@@ -130,11 +152,16 @@ def bending_energy(positions: Array) -> float:
 
 
 def sanity_checks(
-    original: Array, modified: Array, changes: set[str], config: ObserverConfig
+    original: Array,
+    modified: Array,
+    changes: set[str],
+    config: ObserverConfig,
+    original_energy: float | None = None,
 ) -> tuple[Check, ...]:
     """Smoothness, the fixed start and the unasked changes (``changes``: "positions" and/or "speeds")."""
     cfg = config
-    e0, e1 = bending_energy(original[:, :3]), bending_energy(modified[:, :3])
+    e0 = bending_energy(original[:, :3]) if original_energy is None else original_energy
+    e1 = bending_energy(modified[:, :3])
     bound = cfg.smoothness_ratio * e0 + cfg.smoothness_allowance_per_m
     checks = [
         Check(
