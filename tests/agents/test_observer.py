@@ -433,3 +433,11 @@ def test_observer_object_gives_the_same_verdicts_as_observe() -> None:
         assert observer(modified).to_dict() == observe(PATH, modified, SCENE, constraints).to_dict()
     with pytest.raises(ValidationError, match="waypoints"):
         observer.observe(PATH[:10])
+
+
+def test_a_single_kinked_waypoint_fails_smoothness_but_a_sharp_smooth_detour_passes() -> None:
+    kinked = closer_to_bowl()
+    kinked[70, :3] += [0.0, 0.02, 0.0]
+    assert not sanity(observe1(kinked, CLOSER), "smoothness").passed
+    detour = displaced(PATH, [0.0, 0.2, 0.0], bump(PATH, BOWL_X, 0.05 * np.sqrt(2.0)))  # sigma 5 cm
+    assert sanity(observe1(detour, CLOSER), "smoothness").passed

@@ -48,7 +48,9 @@ class ObserverConfig:
         smoothness_ratio: the bending energy of the result may be at most this many times the original's
             plus ``smoothness_allowance_per_m``.
         smoothness_allowance_per_m: bending energy (1/m, the integral of squared curvature along the
-            path) any reshaping may add: a 10 cm bump 20 cm wide adds about 11.
+            path) any reshaping may add: a Gaussian bump 10 cm high with a 10 cm standard deviation
+            adds about 11, one 20 cm high with 5 cm about 115; a 2 cm one-waypoint spike at 1 cm
+            spacing about 370.
         position_tolerance_m: a speed-only command may move no waypoint farther than this.
         speed_tolerance_mps: a command without speed constraints may change no waypoint's speed by more
             than ``max(speed_tolerance_mps, speed_tolerance_fraction * v)``.
@@ -74,7 +76,7 @@ class ObserverConfig:
     segment_spacing_m: float = 0.005
     inherit_original_violations: bool = True
     smoothness_ratio: float = 3.0
-    smoothness_allowance_per_m: float = 100.0
+    smoothness_allowance_per_m: float = 200.0
     position_tolerance_m: float = 0.005
     speed_tolerance_mps: float = 0.005
     speed_tolerance_fraction: float = 0.05
