@@ -1,17 +1,117 @@
-"""The top-level pipeline functions re-exported as ``gelato.reshape`` and ``gelato.parse_instruction``."""
+"""The top-level pipeline: ``gelato.reshape`` and ``gelato.parse_instruction``.
+
+``reshape`` = language (unless constraints are given) -> agents x observer x refinement -> result.
+"""
 
 from __future__ import annotations
 
+import os
+import time
+from collections.abc import Mapping, Sequence
 from typing import Any
 
+import numpy as np
+from numpy.typing import ArrayLike
 
-def parse_instruction(text: str, scene: Any, **options: Any) -> dict[str, Any]:
-    """Instruction text -> ``{"constraints": [...], "unsupported": [...]}`` (the ``gelato parse`` output)."""
+from gelato.errors import ValidationError
+from gelato.scene import Scene, load_scene
+from gelato.trajectory import Trajectory
+
+__all__ = ["parse_instruction", "reshape"]
+
+
+def parse_instruction(text: str, scene: Scene, **options: Any) -> dict[str, Any]:
+    """Instruction text -> ``{"constraints": [...], "unsupported": [...]}`` (the ``gelato parse`` output).
+
+    Options are those of :func:`gelato.language.parse_instruction` (``backend``, ``llm_config``,
+    ``fallback``).
+    """
     from gelato.language import parse_instruction as _parse
 
     return _parse(text, scene, **options)
 
 
-def reshape(trajectory: Any, scene: Any, instruction: Any, **options: Any) -> Any:
-    """Reshape ``trajectory`` in ``scene`` from text, a list of texts, or a list of constraint dicts."""
-    raise NotImplementedError("the reshaping pipeline is being built (issues 3 and 5)")
+def _parse_any(instruction: Any, scene: Scene, options: Mapping[str, Any]) -> dict[str, Any]:
+    from gelato.language import parse_instruction as parse_one
+    from gelato.language import parse_instructions as parse_many
+
+    if isinstance(instruction, str):
+        return parse_one(instruction, scene, **options)
+    if not isinstance(instruction, Sequence):
+        raise ValidationError(
+            "the instruction must be a string, a list of strings, or a list of constraint dicts; "
+            f"got {type(instruction).__name__}"
+        )
+    items = list(instruction)
+    if all(isinstance(i, str) for i in items) and items:
+        return parse_many(items, scene, **options)
+    if any(isinstance(i, str) for i in items):
+        raise ValidationError("give either instruction strings or constraint dicts, not a mix of both")
+    return {"constraints": items, "unsupported": []}
+
+
+def reshape(
+    trajectory: Trajectory | ArrayLike,
+    scene: Scene | str | os.PathLike[str],
+    instruction: str | Sequence[str] | Sequence[Mapping[str, Any]],
+    *,
+    agents: Sequence[str] | None = None,
+    rounds: int = 3,
+    engine: Any = None,
+    observer: Any = None,
+    concurrent: bool = True,
+    **language_options: Any,
+) -> Any:
+    """Reshape ``trajectory`` in ``scene`` from text, a list of texts, or a list of constraint dicts.
+
+    Args:
+        trajectory: ``(N, 4)`` waypoints ``[x, y, z, v]`` in the scene frame (metres, m/s).
+        scene: a :class:`~gelato.scene.Scene` or the path of a scene/sample file.
+        instruction: one instruction (may hold several clauses), a list of separate instructions, or
+            constraint dicts (no parsing).
+        agents: agent names (default: all of :data:`gelato.agents.AGENTS`).
+        rounds: rounds of agents + refinement at most (the paper's 3).
+        engine: :class:`gelato.engine.EngineConfig` (defaults when None).
+        observer: :class:`gelato.agents.ObserverConfig` (defaults when None).
+        concurrent: run the agents of a round in threads.
+        **language_options: passed to the parser (``backend="llm"``, ``llm_config=...``, ``fallback``).
+
+    Returns:
+        A :class:`gelato.agents.ReshapeResult`: ``.trajectory``, ``.success``, ``.to_dict()``.
+    """
+    from gelato.agents import (
+        AgentContext,
+        ObserverConfig,
+        RefinementConfig,
+        ReshapeResult,
+        observe,
+        orchestrate,
+    )
+    from gelato.constraints import constraints_to_dicts, parse_constraints
+    from gelato.engine import EngineConfig
+
+    t0 = time.perf_counter()
+    if not isinstance(scene, Scene):
+        scene = load_scene(scene)
+    original = (
+        trajectory if isinstance(trajectory, Trajectory) else Trajectory(np.asarray(trajectory, dtype=float))
+    )
+    parsed = _parse_any(instruction, scene, language_options)
+    records = tuple(parse_constraints(parsed["constraints"], scene.names))
+    unsupported = tuple(dict(u) for u in parsed.get("unsupported", []))
+    ctx = AgentContext(original, scene, records, engine or EngineConfig(), observer or ObserverConfig())
+    if records:
+        outcome = orchestrate(ctx, agents, RefinementConfig(max_rounds=rounds), concurrent=concurrent)
+        chosen, verdict = outcome.chosen.trajectory, outcome.chosen.verdict
+    else:
+        outcome, chosen = None, original
+        verdict = observe(original, original, scene, (), ctx.observer)
+    return ReshapeResult(
+        trajectory=chosen.waypoints,
+        original=original.waypoints,
+        constraints=tuple(constraints_to_dicts(records)),
+        unsupported=unsupported,
+        verdict=verdict,
+        outcome=outcome,
+        elapsed_s=time.perf_counter() - t0,
+    )

@@ -21,3 +21,38 @@ __all__ = [
     "observe",
     "safety_report",
 ]
+
+# Orchestration (strategies, refinement, the multi-agent loop) and the pipeline's result.
+from gelato.agents.orchestrator import Outcome, orchestrate, resolve_agents
+from gelato.agents.refinement import RefinementConfig, RefinementStep, plan_refinement
+from gelato.agents.result import ReshapeResult
+from gelato.agents.strategies import (
+    AGENTS,
+    Adjustments,
+    AgentContext,
+    Attempt,
+    Strategy,
+    deviation_score,
+    priority_order,
+    run_agent,
+    user_order,
+)
+
+__all__ += [
+    "AGENTS",
+    "Adjustments",
+    "AgentContext",
+    "Attempt",
+    "Outcome",
+    "RefinementConfig",
+    "RefinementStep",
+    "ReshapeResult",
+    "Strategy",
+    "deviation_score",
+    "orchestrate",
+    "plan_refinement",
+    "priority_order",
+    "resolve_agents",
+    "run_agent",
+    "user_order",
+]

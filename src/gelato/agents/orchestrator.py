@@ -1,0 +1,133 @@
+"""Orchestration: the agents run concurrently, the observer judges, the planner refines, <= 3 rounds.
+
+``orchestrate`` returns as soon as a round has a successful agent, choosing among the successful ones
+the path that deviates least (:func:`~gelato.agents.strategies.deviation_score`). When no round
+succeeds it returns the best attempt (most checks passed, then least deviation) with ``success`` false.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+
+from gelato.agents.refinement import RefinementConfig, RefinementStep, plan_refinement
+from gelato.agents.strategies import (
+    AGENTS,
+    Adjustments,
+    AgentContext,
+    Attempt,
+    Strategy,
+    deviation_score,
+    run_agent,
+)
+from gelato.errors import ValidationError
+
+__all__ = ["Outcome", "orchestrate", "resolve_agents"]
+
+logger = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """Everything the multi-agent system did.
+
+    Attributes:
+        chosen: the attempt returned to the user.
+        attempts: every attempt of every round, in round order.
+        rounds: rounds run.
+        refinements: the planner's decisions between rounds.
+        success: the chosen attempt passed every check.
+    """
+
+    chosen: Attempt
+    attempts: tuple[Attempt, ...]
+    rounds: int
+    refinements: tuple[RefinementStep, ...]
+
+    @property
+    def success(self) -> bool:
+        return self.chosen.success
+
+    def agent_summary(self) -> list[dict[str, object]]:
+        """Per agent: whether it succeeded and in how many rounds it ran (``agents`` of ``OUT.json``)."""
+        names = list(dict.fromkeys(a.agent for a in self.attempts))
+        out: list[dict[str, object]] = []
+        for name in names:
+            mine = [a for a in self.attempts if a.agent == name]
+            first = next((a.round for a in mine if a.success), None)
+            out.append(
+                {
+                    "name": name,
+                    "success": first is not None,
+                    "rounds": first if first is not None else max(a.round for a in mine),
+                    "passed_checks": max(a.passed_checks for a in mine),
+                }
+            )
+        return out
+
+
+def resolve_agents(names: Sequence[str] | None) -> dict[str, Strategy]:
+    """The strategies for ``names`` (all of :data:`AGENTS` when None); unknown names list the valid ones."""
+    if names is None:
+        return dict(AGENTS)
+    chosen: dict[str, Strategy] = {}
+    for name in names:
+        key = name.strip().lower().replace("_", "-")
+        if key not in AGENTS:
+            raise ValidationError(f"unknown agent {name!r}; agents: {', '.join(AGENTS)}")
+        chosen[key] = AGENTS[key]
+    if not chosen:
+        raise ValidationError(f"no agent selected; agents: {', '.join(AGENTS)}")
+    return chosen
+
+
+def _choose(ctx: AgentContext, attempts: Sequence[Attempt]) -> Attempt:
+    winners = [a for a in attempts if a.success]
+    pool = winners or list(attempts)
+    if winners:
+        return min(pool, key=lambda a: deviation_score(ctx.trajectory, a.trajectory))
+    top = max(a.passed_checks for a in pool)
+    return min(
+        (a for a in pool if a.passed_checks == top),
+        key=lambda a: deviation_score(ctx.trajectory, a.trajectory),
+    )
+
+
+def orchestrate(
+    ctx: AgentContext,
+    agents: Sequence[str] | None = None,
+    refinement: RefinementConfig | None = None,
+    *,
+    concurrent: bool = True,
+) -> Outcome:
+    """Run the agents, refine up to ``refinement.max_rounds`` rounds, and choose the result."""
+    strategies = resolve_agents(agents)
+    cfg = refinement or RefinementConfig()
+    adj = Adjustments.neutral(len(ctx.constraints))
+    attempts: list[Attempt] = []
+    steps: list[RefinementStep] = []
+    pool = ThreadPoolExecutor(max_workers=len(strategies)) if concurrent and len(strategies) > 1 else None
+    try:
+        for round_no in range(1, cfg.max_rounds + 1):
+            if pool is not None:
+                futures = [pool.submit(run_agent, n, s, ctx, adj, round_no) for n, s in strategies.items()]
+                this_round = [f.result() for f in futures]
+            else:
+                this_round = [run_agent(n, s, ctx, adj, round_no) for n, s in strategies.items()]
+            attempts.extend(this_round)
+            if any(a.success for a in this_round) or not ctx.constraints or round_no == cfg.max_rounds:
+                break
+            adj, new_steps = plan_refinement(ctx, this_round, adj, round_no, cfg)
+            steps.extend(new_steps)
+            for s in new_steps:
+                logger.info("round %d: %s", round_no, s.reason)
+    finally:
+        if pool is not None:
+            pool.shutdown(wait=True)
+    last_round = attempts[-1].round
+    chosen = _choose(
+        ctx, [a for a in attempts if a.round == last_round] if any(a.success for a in attempts) else attempts
+    )
+    return Outcome(chosen, tuple(attempts), last_round, tuple(steps))

@@ -1,0 +1,182 @@
+"""``gelato reshape``: the whole pipeline on a sample file; writes OUT.json and optionally a figure."""
+
+from __future__ import annotations
+
+import json
+import logging
+from pathlib import Path
+from typing import Any
+
+import click
+
+from gelato._jsonio import read_json, write_json
+from gelato.cli._common import console, guard_outputs, print_result
+from gelato.errors import InputError
+
+__all__ = ["llm_options", "reshape", "run_and_report"]
+
+logger = logging.getLogger(__name__)
+
+
+def llm_options(func: Any) -> Any:
+    """The options that select and configure the LLM backend (shared by commands that parse text)."""
+    options = [
+        click.option(
+            "--llm",
+            "use_llm",
+            is_flag=True,
+            help="Parse with an OpenAI-compatible LLM instead of the embedded parser.",
+        ),
+        click.option("--llm-base-url", default=None, help="Endpoint (else GELATO_LLM_BASE_URL)."),
+        click.option("--llm-model", default=None, help="Model name (else GELATO_LLM_MODEL)."),
+        click.option("--llm-api-key", default=None, help="API key (else GELATO_LLM_API_KEY)."),
+        click.option(
+            "--llm-fallback",
+            is_flag=True,
+            help="Fall back to the embedded parser, with a warning, when the LLM fails.",
+        ),
+    ]
+    for option in reversed(options):
+        func = option(func)
+    return func
+
+
+def language_options(
+    use_llm: bool, base_url: str | None, model: str | None, api_key: str | None, fallback: bool
+) -> dict[str, Any]:
+    if not use_llm:
+        return {}
+    config = {k: v for k, v in (("base_url", base_url), ("model", model), ("api_key", api_key)) if v}
+    return {"backend": "llm", "llm_config": config or None, "fallback": fallback}
+
+
+def run_and_report(
+    sample: Any,
+    instruction: Any,
+    out: Path | None,
+    plot: Path | None,
+    *,
+    agents: list[str] | None,
+    rounds: int,
+    options: dict[str, Any],
+    quiet: bool = False,
+    agents_plot: Path | None = None,
+) -> tuple[int, Any]:
+    """Reshape a sample, print the table, write the JSON and figures; return the exit status."""
+    import gelato
+    from gelato.constraints import parse_constraints
+
+    result = gelato.reshape(
+        sample.trajectory, sample.scene, instruction, agents=agents, rounds=rounds, **options
+    )
+    if out is not None:
+        write_json(out, result.to_dict())
+    if plot is not None or agents_plot is not None:
+        from gelato.viz import plot_agents, plot_reshape
+
+        if plot is not None:
+            plot_reshape(
+                result.original,
+                result.trajectory,
+                sample.scene,
+                list(result.constraints),
+                plot,
+                title=instruction if isinstance(instruction, str) else None,
+                verdict=result.verdict,
+            )
+        if agents_plot is not None and result.outcome is not None:
+            last = result.rounds
+            per_agent = {a.agent: a.trajectory for a in result.attempts if a.round == last}
+            plot_agents(result.original, per_agent, sample.scene, agents_plot, chosen=result.agent)
+    if not quiet:
+        describe = [r.describe() for r in parse_constraints(list(result.constraints), sample.scene.names)]
+        print_result(result, describe)
+        if out is not None:
+            console.print(f"wrote {out}" + (f" and {plot}" if plot else ""))
+    ok = result.success and not result.unsupported
+    return (0 if ok else 3), result
+
+
+@click.command()
+@click.argument("sample", type=click.Path(dir_okay=False, path_type=Path))
+@click.option(
+    "-i",
+    "--instruction",
+    "instructions",
+    multiple=True,
+    help="The instruction (instead of the file's); repeat for separate instructions.",
+)
+@click.option(
+    "--constraints",
+    "constraints_file",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="A JSON list of constraints to solve instead of parsing any instruction.",
+)
+@click.option(
+    "-o",
+    "--out",
+    type=click.Path(dir_okay=False, path_type=Path),
+    required=True,
+    help="Where to write the result JSON.",
+)
+@click.option("--plot", type=click.Path(dir_okay=False, path_type=Path), help="Also draw the result (PNG).")
+@click.option(
+    "--agents",
+    default=None,
+    help="Comma-separated agents to run (default all: parallel, sequential, sequential-priority, "
+    "parallel-importance).",
+)
+@click.option(
+    "--rounds",
+    type=click.IntRange(1, 20),
+    default=3,
+    show_default=True,
+    help="Rounds of agents and refinement at most.",
+)
+@click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors.")
+@llm_options
+def reshape(
+    sample: Path,
+    instructions: tuple[str, ...],
+    constraints_file: Path | None,
+    out: Path,
+    plot: Path | None,
+    agents: str | None,
+    rounds: int,
+    quiet: bool,
+    use_llm: bool,
+    llm_base_url: str | None,
+    llm_model: str | None,
+    llm_api_key: str | None,
+    llm_fallback: bool,
+) -> int:
+    """Reshape the trajectory of SAMPLE from its instruction and write the result to OUT.
+
+    Exit status 0 when every constraint is satisfied, 3 when some is not or part of the instruction is
+    unsupported, 2 for bad input.
+    """
+    from gelato.sample import load_sample
+
+    guard_outputs([sample, *([constraints_file] if constraints_file else [])], [out, plot])
+    loaded = load_sample(sample)
+    instruction: Any
+    if constraints_file is not None:
+        raw = read_json(constraints_file)
+        instruction = raw.get("constraints") if isinstance(raw, dict) else raw
+        if not isinstance(instruction, list):
+            raise InputError(
+                f'{constraints_file}: expected a list of constraints or {{"constraints": [...]}}'
+            )
+    elif instructions:
+        instruction = instructions[0] if len(instructions) == 1 else list(instructions)
+    else:
+        instruction = loaded.instruction
+    if instruction is None or (isinstance(instruction, str) and not instruction.strip()):
+        raise InputError(f"{sample}: no instruction in the file; give one with --instruction")
+    agent_names = [a for a in agents.split(",") if a.strip()] if agents else None
+    options = language_options(use_llm, llm_base_url, llm_model, llm_api_key, llm_fallback)
+    status, _ = run_and_report(
+        loaded, instruction, out, plot, agents=agent_names, rounds=rounds, options=options, quiet=quiet
+    )
+    logger.debug("result written: %s", json.dumps({"out": str(out), "status": status}))
+    return status
