@@ -128,8 +128,8 @@ def plan_refinement(
                 round_no,
                 None,
                 "sanity",
-                f"every constraint passed but {', '.join(best.verdict.failed_sanity)} failed: softened every weight "
-                f"x{cfg.soften_factor:g}",
+                f"every constraint passed but {', '.join(best.verdict.failed_sanity)} failed: "
+                f"softened every weight x{cfg.soften_factor:g}",
                 1.0,
                 cfg.soften_factor,
             )
@@ -156,7 +156,8 @@ def plan_refinement(
                     round_no,
                     i,
                     "field",
-                    f"not met even alone: influence range x{cfg.range_factor:g}, weight x{cfg.field_gain_factor:g}",
+                    f"not met even alone: influence range x{cfg.range_factor:g}, "
+                    f"weight x{cfg.field_gain_factor:g}",
                     rs[i],
                     gs[i],
                 )
