@@ -216,6 +216,15 @@ def test_within_leaves_the_speed_alone_farther_away() -> None:
     assert not check(verdict, "within").passed and check(verdict, "factor").passed
 
 
+def test_within_beyond_the_path_is_judged_at_the_nearest_waypoints() -> None:
+    constraint = {**SLOWER_VASE, "factor": 0.5, "within": 0.1}  # the path passes 0.11 m from the vase
+    slowed = rescaled_speed(PATH, 0.55, bump(PATH, -0.25, 0.05))
+    verdict = observe1(slowed, constraint)
+    assert verdict.success, verdict.failures()
+    assert "none within 0.1 m" in check(verdict, "speed").measure
+    assert not observe1(PATH, constraint).success  # it must still slow down where it comes closest
+
+
 def test_within_ignores_the_zone_of_another_speed_constraint() -> None:
     constraints = [
         {**SLOWER_VASE, "within": 0.15},

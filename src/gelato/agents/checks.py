@@ -216,29 +216,36 @@ def check_cartesian(c: CartesianConstraint, index: int, obs: Observation) -> lis
 
 
 # -- speed ------------------------------------------------------------------------------------------
+def _speed_waypoints(c: SpeedConstraint, obs: Observation) -> tuple[NDArray[np.int64], str, bool]:
+    """Indices of the waypoints a speed constraint is judged on, their description, and whether the
+    nearest waypoints stand in because none lies within ``within``."""
+    if not c.target:
+        return np.arange(len(obs.modified), dtype=np.int64), "the whole path", False
+    d = obs.distance_to(c.target, "modified")
+    if c.within is not None:
+        idx = np.flatnonzero(d <= c.within).astype(np.int64)
+        if len(idx):
+            return idx, f"the {len(idx)} waypoints within {c.within:g} m of {c.target!r}", False
+    near = obs.nearest(d)
+    which = f"the {len(near)} waypoints nearest {c.target!r}"
+    if c.within is not None:
+        which += f" (none within {c.within:g} m; the nearest is {float(d.min()):.3g} m away)"
+    return near, which, c.within is not None
+
+
 def check_speed(c: SpeedConstraint, index: int, obs: Observation) -> list[Check]:
     """Speed change near the target (or along the whole path), plus ``factor`` and ``within``.
 
     The waypoints are those within ``within`` of the target's surface when given, else the nearest
     ones, else (no target) all; zones use the modified positions, where the robot really is.
     direction: ``mean(v_mod) / mean(v_orig)`` at most ``1 - I * f`` (slower) or at least ``1 + I * f``;
-    factor:    every waypoint's ``v_mod / v_orig`` within ``tol * factor`` of ``factor``;
+    factor:    every waypoint's ``v_mod / v_orig`` within ``tol * factor`` of ``factor`` (vacuous when
+               no waypoint lies within ``within``: the direction is then checked at the nearest ones);
     within:    beyond ``within + transition`` (and outside every other speed zone) speeds unchanged.
     """
     cfg = obs.config
     v0, v1 = obs.original[:, 3], obs.modified[:, 3]
-    if not c.target:
-        idx, which = np.arange(len(v0), dtype=np.int64), "the whole path"
-    else:
-        d = obs.distance_to(c.target, "modified")
-        idx = (
-            np.flatnonzero(d <= c.within).astype(np.int64) if c.within is not None else np.zeros(0, np.int64)
-        )
-        which = f"{len(idx)} waypoints within {c.within:g} m of {c.target!r}" if c.within is not None else ""
-        if len(idx) == 0:
-            idx = obs.nearest(d)
-            which = (which + ", none: " if which else "") + f"the {len(idx)} waypoints nearest {c.target!r}"
-    moving = idx[v0[idx] >= cfg.speed_floor_mps]
+    idx, which, stand_in = _speed_waypoints(c, obs)
     before, after = _mean(v0[idx]), _mean(v1[idx])
     ratio = after / max(before, cfg.speed_floor_mps)
     threshold = c.intensity * cfg.speed_change_fraction
@@ -248,47 +255,44 @@ def check_speed(c: SpeedConstraint, index: int, obs: Observation) -> list[Check]
         passed, rule = ratio <= 1.0 - threshold + 1e-12, "after / before <= 1 - threshold"
     else:
         passed, rule = ratio >= 1.0 + threshold - 1e-12, "after / before >= 1 + threshold"
+    measure = f"mean speed over {which} (m/s)"
     checks = [
-        Check(
-            index,
-            "speed",
-            bool(passed),
-            f"mean speed over {which} (m/s)",
-            before,
-            after,
-            threshold,
-            rule,
-            f"ratio {ratio:.3f}",
-        )
+        Check(index, "speed", bool(passed), measure, before, after, threshold, rule, f"ratio {ratio:.3f}")
     ]
     if c.factor is not None:
-        tol = cfg.factor_tolerance_fraction * c.factor
-        ratios = v1[moving] / v0[moving]
-        worst = int(np.argmax(np.abs(ratios - c.factor))) if len(moving) else -1
-        value = float(ratios[worst]) if len(moving) else float("nan")
-        checks.append(
-            Check(
-                index,
-                "factor",
-                bool(len(moving) and abs(value - c.factor) <= tol),
-                f"speed ratio farthest from the factor over {which}",
-                1.0,
-                value,
-                c.factor,
-                f"|after - threshold| <= {tol:.3g}",
-                f"waypoint {int(moving[worst])}" if len(moving) else "no moving waypoint to compare",
-            )
-        )
+        checks.append(_factor(c, index, obs, np.zeros(0, np.int64) if stand_in else idx, which))
     if c.target and c.within is not None:
-        checks.append(_outside_unchanged(c, index, obs))
+        checks.append(_outside_unchanged(c, index, obs, idx))
     return checks
 
 
-def _outside_unchanged(c: SpeedConstraint, index: int, obs: Observation) -> Check:
+def _factor(c: SpeedConstraint, index: int, obs: Observation, idx: NDArray[np.int64], which: str) -> Check:
+    assert c.factor is not None
+    v0, v1 = obs.original[:, 3], obs.modified[:, 3]
+    tol = obs.config.factor_tolerance_fraction * c.factor
+    moving = idx[v0[idx] >= obs.config.speed_floor_mps]
+    measure = f"speed ratio farthest from the factor over {which}"
+    rule = f"|after - threshold| <= {tol:.3g}"
+    if len(moving) == 0:
+        why = "no waypoint within the range" if len(idx) == 0 else "no moving waypoint to compare"
+        return Check(
+            index, "factor", True, measure, 1.0, float("nan"), c.factor, rule, f"{why}: nothing to scale"
+        )
+    ratios = v1[moving] / v0[moving]
+    worst = int(np.argmax(np.abs(ratios - c.factor)))
+    value = float(ratios[worst])
+    return Check(
+        index, "factor", abs(value - c.factor) <= tol, measure, 1.0, value, c.factor, rule,
+        f"waypoint {int(moving[worst])}",
+    )  # fmt: skip
+
+
+def _outside_unchanged(c: SpeedConstraint, index: int, obs: Observation, judged: NDArray[np.int64]) -> Check:
     cfg = obs.config
     v0, v1 = obs.original[:, 3], obs.modified[:, 3]
     assert c.target is not None and c.within is not None
     outside = obs.distance_to(c.target, "modified") > c.within + cfg.within_transition_m
+    outside[judged] = False  # the waypoints the change is judged on (the nearest, when none is within)
     for other in obs.constraints:
         if isinstance(other, SpeedConstraint) and other is not c:
             outside &= ~obs.speed_zone(other)
