@@ -29,14 +29,16 @@ from gelato.language.vocabulary import singular
 __all__ = ["Clause", "Item", "Mention", "analyse_segment", "find_names", "tag"]
 
 _MAX_PHRASE = 6
+_DETS = frozenset(["the", "a", "an", "this", "that", "these", "those", "both", "each", "every", "its"])
 #: an action phrase ending in one of these opens a noun phrase ("away from the vase")
 _PREPOSITIONS = frozenset(["from", "of", "to", "into", "with", "toward", "towards"])
 #: what may precede a bare noun phrase that opens a clause ("especially the vase")
 _PREFIX = frozenset(["filler", "emphasis", "hedge", "intensity"])
 _DEICTIC_DETERMINERS = frozenset(["this", "that", "these", "those"])
 #: comparatives: an amount without a bound next to them is a change ("10 cm closer"), not a limit
-_COMPARATIVES = frozenset(["closer", "nearer", "further", "farther", "further away", "farther away",
-                           "more closely"])
+_COMPARATIVES = frozenset(
+    ["closer", "nearer", "further", "farther", "further away", "farther away", "more closely"]
+)
 
 
 @lru_cache(maxsize=1)
@@ -81,6 +83,7 @@ class Clause:
     connective: str
     actions: list[Action] = field(default_factory=list)
     action_phrases: list[str] = field(default_factory=list)
+    action_intensity: list[float | None] = field(default_factory=list)  #: bound intensity per action
     mentions: list[Mention] = field(default_factory=list)
     amounts: list[tuple[Amount, str | None, str, str]] = field(default_factory=list)
     intensity: float | None = None
@@ -109,14 +112,21 @@ class Clause:
 def find_names(words: Sequence[str], grounder: Grounder) -> list[tuple[int, int, str]]:
     """Full object names in ``words`` (singular or plural), longest first: ``(start, end, name)``."""
     singular_words = [singular(w) for w in words]
-    lengths = sorted({len(seq) for seq in grounder.name_sequences}, reverse=True)
+    lengths = sorted({len(seq) for seq in grounder.name_sequences} | {1, 2, 3}, reverse=True)
+    joined = {"".join(seq): name for seq, name in grounder.name_sequences.items()}
+    table = _table()
     found = []
     i = 0
     while i < len(words):
         for length in lengths:
             seq = tuple(singular_words[i : i + length])
-            if len(seq) == length and seq in grounder.name_sequences:
-                found.append((i, i + length, grounder.name_sequences[seq]))
+            if len(seq) != length:
+                continue
+            name = grounder.name_sequences.get(seq) or (joined.get("".join(seq)) if length <= 3 else None)
+            if name is not None and length == 1 and seq in table and (i == 0 or words[i - 1] not in _DETS):
+                name = None  # a name that is also a grammar word ("fly", "top") needs "the" before it
+            if name is not None:  # the name as written, or written together / apart ("stop watch")
+                found.append((i, i + length, name))
                 i += length
                 break
         else:
@@ -185,8 +195,14 @@ def _noun_phrase(items: Sequence[Item], k: int, anchored: bool) -> tuple[Mention
         k += 1
     end = items[k - 1].end if k > 0 else start
     if names:
-        return Mention(phrase=tuple(words) or (names[0],), names=names[:1], plural=plural,
-                       anchored=anchored, start=start, end=end), k
+        return Mention(
+            phrase=tuple(words) or (names[0],),
+            names=names[:1],
+            plural=plural,
+            anchored=anchored,
+            start=start,
+            end=end,
+        ), k
     if words:
         return Mention(phrase=tuple(words), plural=plural, anchored=anchored, start=start, end=end), k
     if deictic:
@@ -195,26 +211,61 @@ def _noun_phrase(items: Sequence[Item], k: int, anchored: bool) -> tuple[Mention
     return None, k
 
 
-def _resolve_actions(clause: Clause, found: list[tuple[Action, str]]) -> None:
-    negators = [a for a, _ in found if a.negator]
-    others = [(a, p) for a, p in found if not a.negator]
+def _resolve_actions(
+    clause: Clause, found: list[tuple[Action, str, int, bool]], intensities: list[tuple[int, float]]
+) -> None:
+    """Choose the clause's actions (see the module docstring) and bind each intensity word to the
+    action it stands next to: the next one, else the one before ("approach it very slowly")."""
+    negators = [f for f in found if f[0].negator]
+    others = [f for f in found if not f[0].negator]
     if negators and others:  # "avoid coming close to", "avoid going near"
         clause.negations += 1
         found = others
-    strong = [(a, p) for a, p in found if a.kind in ("strong", "direct")]
-    weak = [(a, p) for a, p in found if a.kind == "weak"]
-    adverbs = [(a, p) for a, p in found if a.kind == "adverb"]
+    strong = [f for f in found if f[0].kind in ("strong", "direct")]
+    # a locative acts only with its own object: "it might fall over" is no "above"
+    weak = [f for f in found if f[0].kind == "weak" and (f[3] or f[0].type == "distance")]
+    adverbs = [f for f in found if f[0].kind == "adverb"]
     if clause.subordinate:
         weak = []  # "when passing near the X": a place, not a change
     primary = strong or adverbs[:1] or weak[:1]  # "slowly near the vase": a manner, then a place
-    chosen = primary + [x for x in adverbs if x not in primary]
+    chosen = primary + [f for f in adverbs if f not in primary]
+    if len(chosen) > 1 and not clause.mentions:
+        # "much further to the left": a distance word with no object only grades the other change
+        chosen = [f for f in chosen if f[0].type != "distance"] or chosen
+    bound: dict[int, float] = {}
+    for k, value in intensities:
+        after = [f[2] for f in chosen if f[2] > k]
+        before = [f[2] for f in chosen if f[2] < k]
+        target = min(after) if after else (max(before) if before else None)
+        if target is not None:
+            bound.setdefault(target, value)
     seen = set()
-    for action, phrase in chosen:
+    for action, phrase, k, _ in sorted(chosen, key=lambda f: chosen.index(f)):
         key = (action.type, action.direction)
         if key not in seen:
             seen.add(key)
             clause.actions.append(action)
             clause.action_phrases.append(phrase)
+            clause.action_intensity.append(bound.get(k))
+
+
+_SPEED_WORDS = frozenset(["speed", "pace", "velocity", "the speed", "the pace", "your speed"])
+
+
+def _speed_from_amounts(items: Sequence[Item], found: list[tuple[Action, str, int, bool]]) -> None:
+    """ "at 80 % of the speed", "triple the speed": a percentage or factor of the speed is a change."""
+    if any(f[0].type == "speed" for f in found):
+        return
+    for k, item in enumerate(items):
+        if item.category != "amount" or not isinstance(item.value, Amount):
+            continue
+        if item.value.kind not in ("percent", "factor") or item.value.value <= 0:
+            continue
+        following = {it.text for it in items[k + 1 : k + 4]}
+        if following & _SPEED_WORDS:
+            direction = "faster" if item.value.value > 1 else "slower"
+            found.append((Action("speed", direction, "strong"), "", k, False))
+            return
 
 
 def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
@@ -223,19 +274,22 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
     words = [t.text for t in tokens]
     items = tag(words, grounder)
     clause = Clause(segment=segment, connective=segment.connective)
-    found: list[tuple[Action, str]] = []
+    found: list[tuple[Action, str, int, bool]] = []  # action, phrase, item index, object follows
+    intensities: list[tuple[int, float]] = []
     k = 0
     while k < len(items):
         item = items[k]
         cat = item.category
         if cat == "action":
             assert isinstance(item.value, Action)
-            found.append((item.value, item.text))
             if item.value.kind in ("direct", "weak") or item.text.split()[-1] in _PREPOSITIONS:
-                mention, k = _noun_phrase(items, k + 1, anchored=True)
+                mention, nxt = _noun_phrase(items, k + 1, anchored=True)
+                found.append((item.value, item.text, k, mention is not None))
                 if mention:
                     clause.mentions.append(mention)
+                k = nxt
                 continue
+            found.append((item.value, item.text, k, False))
         elif cat in ("cue", "object"):
             mention, nxt = _noun_phrase(items, k + 1 if cat == "cue" else k, anchored=True)
             if mention:
@@ -254,21 +308,24 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
                 clause.content.append(item.text)
         elif cat == "anaphor":
             if item.text == "there":  # "slow down there": a place, wherever it stands
-                clause.mentions.append(Mention(anaphor=str(item.value), word=item.text, start=item.start,
-                                               end=item.end))
+                clause.mentions.append(
+                    Mention(anaphor=str(item.value), word=item.text, start=item.start, end=item.end)
+                )
         elif cat == "amount":
             assert isinstance(item.value, Amount)
             before = items[k - 1] if k > 0 else None
             after = items[k + 1] if k + 1 < len(items) else None
             bound = str(before.value) if before is not None and before.category == "bound" else None
-            clause.amounts.append((item.value, bound, before.text if before else "",
-                                   after.text if after else ""))
+            clause.amounts.append(
+                (item.value, bound, before.text if before else "", after.text if after else "")
+            )
         elif cat == "bound":
-            if k + 1 >= len(items) or items[k + 1].category != "amount":
+            no_number = k + 1 >= len(items) or items[k + 1].category != "amount"
+            if no_number and item.text in ("closer than", "nearer than"):
                 # "closer than the vase": a comparison without a number is a plain direction
-                if item.text in ("closer than", "nearer than"):
-                    found.append((Action("distance", "closer", "strong"), item.text))
+                found.append((Action("distance", "closer", "strong"), item.text, k, False))
         elif cat == "intensity":
+            intensities.append((k, float(item.value)))  # type: ignore[arg-type]
             if clause.intensity is None:
                 clause.intensity = float(item.value)  # type: ignore[arg-type]
         elif cat == "negation":
@@ -286,7 +343,8 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
         elif cat == "word":
             clause.content.append(item.text)
         k += 1
-    _resolve_actions(clause, found)
+    _speed_from_amounts(items, found)
+    _resolve_actions(clause, found, intensities)
     _drop_repeated_anaphors(clause)
     lengths = [(a, bound) for a, bound, _, _ in clause.amounts if a.kind in ("length", "bare")]
     if not clause.actions and clause.mentions and lengths:
@@ -294,6 +352,7 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
         direction = "closer" if lengths[0][1] == "max" else "farther"
         clause.actions.append(Action("distance", direction, "strong"))
         clause.action_phrases.append("")
+        clause.action_intensity.append(clause.intensity)
     return clause
 
 

@@ -26,18 +26,21 @@ class LLMFallbackWarning(UserWarning):
     """The LLM backend failed and the embedded parser answered instead (``fallback=True``)."""
 
 
-def _embedded(texts: Sequence[str], scene: Any, llm_config: Any) -> tuple[list[dict[str, Any]], list[dict[str, str]]]:
+Parsed = tuple[list[dict[str, Any]], list[dict[str, str]]]  #: (constraint dicts, unsupported dicts)
+
+
+def _embedded(texts: Sequence[str], scene: Any, llm_config: Any) -> Parsed:
     return parse_embedded(texts, scene)
 
 
-def _llm(texts: Sequence[str], scene: Any, llm_config: Any) -> tuple[list[dict[str, Any]], list[dict[str, str]]]:
+def _llm(texts: Sequence[str], scene: Any, llm_config: Any) -> Parsed:
     from gelato.language.llm import parse_with_llm
 
     return parse_with_llm(texts, scene, llm_config)
 
 
 #: backend name -> parser: the one table of that dispatch.
-BACKENDS: dict[str, Callable[[Sequence[str], Any, Any], tuple[list[dict[str, Any]], list[dict[str, str]]]]] = {
+BACKENDS: dict[str, Callable[[Sequence[str], Any, Any], Parsed]] = {
     "embedded": _embedded,
     "llm": _llm,
 }

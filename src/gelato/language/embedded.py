@@ -33,18 +33,25 @@ log = logging.getLogger(__name__)
 
 #: (type, direction) -> its opposite, for negation and "too".
 OPPOSITE: dict[tuple[str, str | None], tuple[str, str | None]] = {
-    ("distance", "closer"): ("distance", "farther"), ("distance", "farther"): ("distance", "closer"),
-    ("speed", "faster"): ("speed", "slower"), ("speed", "slower"): ("speed", "faster"),
-    ("cartesian", "left"): ("cartesian", "right"), ("cartesian", "right"): ("cartesian", "left"),
-    ("cartesian", "front"): ("cartesian", "back"), ("cartesian", "back"): ("cartesian", "front"),
-    ("cartesian", "up"): ("cartesian", "down"), ("cartesian", "down"): ("cartesian", "up"),
-    ("above", None): ("below", None), ("below", None): ("above", None),
+    ("distance", "closer"): ("distance", "farther"),
+    ("distance", "farther"): ("distance", "closer"),
+    ("speed", "faster"): ("speed", "slower"),
+    ("speed", "slower"): ("speed", "faster"),
+    ("cartesian", "left"): ("cartesian", "right"),
+    ("cartesian", "right"): ("cartesian", "left"),
+    ("cartesian", "front"): ("cartesian", "back"),
+    ("cartesian", "back"): ("cartesian", "front"),
+    ("cartesian", "up"): ("cartesian", "down"),
+    ("cartesian", "down"): ("cartesian", "up"),
+    ("above", None): ("below", None),
+    ("below", None): ("above", None),
 }
 _NEEDS_TARGET = frozenset(["distance", "above", "below"])
 _ATTACHING = frozenset(["when", "while", "whenever", "where"])
 _EXCEPTING = frozenset(["except", "except for", "apart from", "other than"])
 _FLIP_BOUND = {"min": "max", "max": "min"}
-_CONNECTIVE_PHRASES = [p for p in phrase_table() if len(p) > 1 and set(p) & {"and", "then", "when", "where", "first"}]
+_SPLITTING_WORDS = frozenset(["and", "then", "when", "where", "first", "or", "but", "while"])
+_CONNECTIVE_PHRASES = [p for p in phrase_table() if len(p) > 1 and set(p) & _SPLITTING_WORDS]
 
 
 @dataclass
@@ -179,12 +186,14 @@ class _Discourse:
         if clause.content or not clause.mentions:
             names = self._targets(clause) if clause.mentions and not clause.content else None
             if names is None:
-                raise _Skip("no constraint type expresses this (supported: distance, cartesian, speed, "
-                            "above/below)")
+                raise _Skip(
+                    "no constraint type expresses this (supported: distance, cartesian, speed, above/below)"
+                )
         targets = self._targets(clause)
         if targets is None:
-            raise _Skip("no constraint type expresses this (supported: distance, cartesian, speed, "
-                        "above/below)")
+            raise _Skip(
+                "no constraint type expresses this (supported: distance, cartesian, speed, above/below)"
+            )
         if clause.connective in _EXCEPTING:
             self.pending.append(_Pending(seg.start, targets, clause.emphasis, clause.hedge, excepting=True))
             return
@@ -208,8 +217,9 @@ class _Discourse:
             copies = []
             for name in targets:
                 for frame in self.frames:
-                    copy = replace(frame, target=name, start=seg.start, end=seg.end,
-                                   fields=dict(frame.fields))
+                    copy = replace(
+                        frame, target=name, start=seg.start, end=seg.end, fields=dict(frame.fields)
+                    )
                     if clause.intensity is not None:
                         copy.intensity = clause.intensity
                     copy.emphasis = frame.emphasis or clause.emphasis
@@ -240,7 +250,9 @@ class _Discourse:
         if targets is None and clause.connective == "where" and self.last_targets:
             targets = self.last_targets[-1:]
         drafts: list[Draft] = []
-        for action, phrase in zip(clause.actions, clause.action_phrases, strict=True):
+        for action, phrase, bound in zip(
+            clause.actions, clause.action_phrases, clause.action_intensity, strict=True
+        ):
             ctype, direction = action.type, action.direction
             if clause.inverted:
                 ctype, direction = OPPOSITE[(ctype, direction)]
@@ -252,9 +264,16 @@ class _Discourse:
                     raise _Skip(f"'{phrase or ctype}' needs an object to go {direction} to; none is named")
                 names = list(self.last_targets[-1:])
             for name in names:
-                d = Draft(ctype, direction, name, start, seg.end,
-                          intensity=clause.intensity if clause.intensity is not None else 1.0,
-                          emphasis=emphasis, hedge=hedge)
+                d = Draft(
+                    ctype,
+                    direction,
+                    name,
+                    start,
+                    seg.end,
+                    intensity=bound if bound is not None else 1.0,
+                    emphasis=emphasis,
+                    hedge=hedge,
+                )
                 self._metrics(d, clause, phrase, action.factor)
                 drafts.append(d)
         self.drafts.extend(drafts)
@@ -297,8 +316,10 @@ class _Discourse:
             return
         if d.type == "distance":
             if bound is None and is_comparative(phrase):
-                self._skip(clause.segment, f"a change of distance by {value:g} m has no metric field; "
-                           f"kept as plain '{d.direction}'")
+                self._skip(
+                    clause.segment,
+                    f"a change of distance by {value:g} m has no metric field; kept as plain '{d.direction}'",
+                )
                 return
             key = {"min": "min_distance", "max": "max_distance"}.get(bound or "")
             if key is None:
@@ -322,14 +343,22 @@ class _Discourse:
                 for name in p.targets:
                     for frame in self.frames:
                         ctype, direction = OPPOSITE[(frame.type, frame.direction)]
-                        self.drafts.append(Draft(ctype, direction, name, p.start,
-                                                 len(self.text.rstrip()),
-                                                 intensity=frame.intensity, emphasis=p.emphasis))
+                        self.drafts.append(
+                            Draft(
+                                ctype,
+                                direction,
+                                name,
+                                p.start,
+                                len(self.text.rstrip()),
+                                intensity=frame.intensity,
+                                emphasis=p.emphasis,
+                            )
+                        )
             elif p.targets:
                 end = len(self.text.rstrip())
-                self.unsupported.append((p.start, end,
-                                         self._span_text(p.start, end),
-                                         "says where, but not what to change there"))
+                self.unsupported.append(
+                    (p.start, end, self._span_text(p.start, end), "says where, but not what to change there")
+                )
             elif (p.emphasis or p.hedge) and self.frames:
                 for d in self.frames:
                     d.emphasis |= p.emphasis
@@ -347,8 +376,11 @@ def _lexicon_spans(words: Sequence[str]) -> list[tuple[int, int]]:
     return spans
 
 
+_DEFAULT_PRIORITY = PriorityConfig()
+
+
 def parse_embedded(
-    texts: Sequence[str], scene: Any, *, priority: PriorityConfig = PriorityConfig()
+    texts: Sequence[str], scene: Any, *, priority: PriorityConfig = _DEFAULT_PRIORITY
 ) -> tuple[list[dict[str, Any]], list[dict[str, str]]]:
     """Instructions (read in order, as one discourse) -> (constraint dicts, unsupported dicts).
 
@@ -382,12 +414,12 @@ def parse_embedded(
             out["target"] = d.target
         out["intensity"] = d.intensity
         fragile = d.target is not None and is_fragile(d.target, attributes.get(d.target))
-        out["importance"] = compute_importance(fragile=fragile, emphasis=d.emphasis, hedge=d.hedge,
-                                               config=priority)
+        out["importance"] = compute_importance(
+            fragile=fragile, emphasis=d.emphasis, hedge=d.hedge, config=priority
+        )
         out["order"] = order
         out.update(d.fields)
         out["text"] = d.text
         constraints.append(out)
     unsupported = [{"text": text, "reason": reason} for _, _, text, reason in discourse.unsupported]
     return constraints, unsupported
-

@@ -153,8 +153,11 @@ class Grounder:
         matches = self._covering(content)
         if not matches:
             # drop modifiers nobody has ("the big vase"); never a colour, never the head noun
-            kept = [w for i, w in enumerate(content)
-                    if w in self.vocabulary or w in COLORS or i == len(content) - 1]
+            kept = [
+                w
+                for i, w in enumerate(content)
+                if w in self.vocabulary or w in COLORS or i == len(content) - 1
+            ]
             if kept != content:
                 matches = self._covering(kept)
         if not matches:

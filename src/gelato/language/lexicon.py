@@ -19,6 +19,7 @@ Kinds of action (the grammar's verbs and direction words):
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -55,10 +56,11 @@ class Action:
     negator: bool = False  #: "avoid": negates another action of its clause instead of adding one
 
 
-def _actions(ctype: str, table: dict[str, tuple[str | None, str]]) -> dict[str, Action]:
+def _actions(ctype: str, table: Mapping[str, tuple[str | None, str]]) -> dict[str, Action]:
     return {phrase: Action(ctype, direction, kind) for phrase, (direction, kind) in table.items()}
 
 
+# fmt: off
 # -- distance ------------------------------------------------------------------------------------
 _DISTANCE = {
     # closer
@@ -90,6 +92,12 @@ _DISTANCE = {
     "a safe distance": ("farther", "strong"), "safe distance": ("farther", "strong"),
     "clear of": ("farther", "strong"), "well clear of": ("farther", "strong"),
     "a wide berth": ("farther", "strong"), "wide berth": ("farther", "strong"),
+    "more distance": ("farther", "strong"), "distance": ("farther", "strong"),
+    "increase the distance": ("farther", "strong"),
+    "increase your distance": ("farther", "strong"), "increase distance": ("farther", "strong"),
+    "less distance": ("closer", "strong"), "reduce the distance": ("closer", "strong"),
+    "reduce your distance": ("closer", "strong"), "decrease the distance": ("closer", "strong"),
+    "shorten the distance": ("closer", "strong"), "close the distance": ("closer", "strong"),
     "back off": ("farther", "strong"), "back away": ("farther", "strong"),
     "distance yourself": ("farther", "strong"), "out of the way of": ("farther", "strong"),
     "avoid": ("farther", "direct"), "avoiding": ("farther", "direct"), "dodge": ("farther", "direct"),
@@ -116,10 +124,15 @@ _SPEED = {
     "decrease the speed": ("slower", "strong"), "decrease speed": ("slower", "strong"),
     "decrease your speed": ("slower", "strong"), "lower the speed": ("slower", "strong"),
     "lower your speed": ("slower", "strong"), "reduce the velocity": ("slower", "strong"),
-    "decelerate": ("slower", "strong"), "take it easy": ("slower", "strong"), "ease off": ("slower", "strong"),
+    "decelerate": ("slower", "strong"), "take it easy": ("slower", "strong"),
+    "ease off": ("slower", "strong"),
     "ease up": ("slower", "strong"), "brake": ("slower", "strong"), "be gentle": ("slower", "strong"),
     "be careful": ("slower", "strong"), "careful": ("slower", "strong"), "crawl": ("slower", "strong"),
     "creep": ("slower", "strong"), "not so fast": ("slower", "strong"),
+    "speed low": ("slower", "strong"), "low speed": ("slower", "strong"), "slow speed": ("slower", "strong"),
+    "reduced speed": ("slower", "strong"), "speed high": ("faster", "strong"),
+    "high speed": ("faster", "strong"), "higher speed": ("faster", "strong"),
+    "lower speed": ("slower", "strong"),
     "quickly": ("faster", "adverb"), "rapidly": ("faster", "adverb"), "swiftly": ("faster", "adverb"),
     "speedily": ("faster", "adverb"), "hastily": ("faster", "adverb"),
     "slowly": ("slower", "adverb"), "carefully": ("slower", "adverb"), "gently": ("slower", "adverb"),
@@ -144,7 +157,7 @@ _CARTESIAN = {
     "front": ("front", "strong"), "in front": ("front", "strong"), "forward": ("front", "strong"),
     "forwards": ("front", "strong"), "ahead": ("front", "strong"), "front side": ("front", "strong"),
     "back": ("back", "strong"), "backward": ("back", "strong"), "backwards": ("back", "strong"),
-    "back side": ("back", "strong"), "rear": ("back", "strong"),
+    "back side": ("back", "strong"), "rear": ("back", "strong"), "behind": ("back", "strong"),
     "up": ("up", "strong"), "upward": ("up", "strong"), "upwards": ("up", "strong"),
     "higher": ("up", "strong"), "high": ("up", "strong"), "top": ("up", "strong"),
     "upper part": ("up", "strong"), "top part": ("up", "strong"), "upper side": ("up", "strong"),
@@ -171,7 +184,7 @@ _ABOVE_BELOW = {
 ACTIONS: dict[str, Action] = {
     **_actions("distance", _DISTANCE),
     **_actions("speed", _SPEED),
-    **{p: Action("speed", "slower" if f < 1 else "faster", "strong", factor=f) for p, f in _SPEED_FACTORS.items()},
+    **{p: Action("speed", "slower" if f < 1 else "faster", factor=f) for p, f in _SPEED_FACTORS.items()},
     **_actions("cartesian", _CARTESIAN),
     **{p: Action(t, None, kind) for p, (t, kind) in _ABOVE_BELOW.items()},
 }
@@ -191,7 +204,7 @@ INTENSITY: dict[str, float] = {
         ["much", "a lot", "very", "way", "far more", "much more", "a lot more", "way more", "considerably",
          "significantly", "substantially", "really", "extremely", "lots", "a great deal", "a whole lot",
          "greatly", "drastically", "dramatically", "hugely", "super", "as possible", "as much as possible",
-         "by a lot", "a good deal", "noticeably", "very much", "much much"],
+         "by a lot", "a good deal", "noticeably", "very much", "much much", "extra", "extremely"],
         1.5,
     ),
 }
@@ -237,7 +250,8 @@ CUES = frozenset(
      "in the proximity of", "in the surrounding of", "in the surroundings of", "in the vicinity of",
      "in the area of", "in the neighbourhood of", "in the neighborhood of", "with", "into", "onto", "on",
      "than", "about", "along", "across", "through", "for", "give", "giving", "round", "go past",
-     "going past", "go by", "going by", "pass by", "passing by", "get past"]
+     "going past", "go by", "going by", "pass by", "passing by", "get past", "between you and",
+     "between yourself and", "between the path and", "between the robot and", "between the arm and"]
 )
 DETERMINERS = frozenset(
     ["the", "a", "an", "this", "that", "these", "those", "my", "your", "our", "its", "their", "any",
@@ -269,7 +283,9 @@ FILLERS = frozenset(
      "route", "motion", "speed", "pace", "velocity", "mode", "time", "sure", "want you to",
      "i want you to", "i'd like you to", "would you", "can you", "could you", "let's", "lets",
      "right now", "right away", "somewhat more", "instead", "wherever", "mostly", "generally", "ensure",
-     "remember to", "do", "does", "doing", "in", "there is", "here"]
+     "remember to", "do", "does", "doing", "in", "there is", "here", "whoa", "woah", "hey", "oh", "oops",
+     "wow", "hmm", "uh", "um", "ah", "alright", "all right", "yes", "yeah", "sorry", "actually", "hi",
+     "hello", "sir"]
 )
 
 #: clause connectives at which an instruction splits into clauses (punctuation splits too).
@@ -278,7 +294,7 @@ CONNECTIVES = frozenset(
      "plus", "afterwards", "after that", "and after that", "finally", "and finally", "lastly",
      "first", "firstly", "first of all", "secondly", "thirdly", "though", "although", "however",
      "meanwhile", "in addition", "additionally", "as well as", "whereas", "except", "except for",
-     "apart from", "other than", "where", "subsequently", "thereafter"]
+     "apart from", "other than", "where", "subsequently", "thereafter", "or", "nor", "as well"]
 )
 #: connectives whose clause only says where the previous (or next) change applies.
 SUBORDINATORS = frozenset(["while", "when", "whenever", "where", "except", "except for", "apart from",
@@ -298,7 +314,8 @@ UNSUPPORTED: dict[str, str] = {
     **dict.fromkeys(["circle", "circles", "loop", "loops", "figure eight", "figure of eight", "orbit",
                      "circling", "looping"], "no constraint type for a loop or circle"),
     **dict.fromkeys(["rotate", "rotation", "rotating", "turn around", "spin", "spinning", "tilt",
-                     "mirror", "flip", "degrees", "degree"], "no constraint type rotates or mirrors the path"),
+                     "mirror", "flip", "degrees", "degree"],
+                    "no constraint type rotates or mirrors the path"),
     **dict.fromkeys(["waypoints", "waypoint", "more points", "fewer points", "resample", "points"],
                     _WAYPOINTS),
     **dict.fromkeys(["smoother", "smooth", "sharper", "sharp", "straighter", "straight",
@@ -311,12 +328,16 @@ UNSUPPORTED: dict[str, str] = {
     **dict.fromkeys(["reverse", "in reverse", "return to the start", "go back to the start", "repeat",
                      "retrace"], "no constraint type reverses or repeats the path"),
     **dict.fromkeys(["between", "in between"], "no constraint type for passing between two objects"),
+    **dict.fromkeys(["the middle", "the center", "the centre", "in the middle", "the edge", "the edges"],
+                    "no constraint type for a region of the workspace ('the middle', 'the edge')"),
     **dict.fromkeys(["jump", "dance", "shake", "bounce", "hop", "vibrate"],
                     "no constraint type for that motion"),
     **dict.fromkeys(["diagonal", "diagonally"], "a diagonal is not one direction; say e.g. 'left and up'"),
     **dict.fromkeys(["shorter", "longer", "shorten", "lengthen"],
                     "no constraint type changes the path's length"),
 }
+
+# fmt: on
 
 
 @dataclass(frozen=True)

@@ -54,8 +54,11 @@ def is_fragile(name: str, attributes: Mapping[str, Any] | None) -> bool:
     return bool(words & FRAGILE_WORDS)
 
 
+_DEFAULT = PriorityConfig()
+
+
 def compute_importance(
-    *, fragile: bool, emphasis: bool, hedge: bool, config: PriorityConfig = PriorityConfig()
+    *, fragile: bool, emphasis: bool, hedge: bool, config: PriorityConfig = _DEFAULT
 ) -> float:
     """The importance rule of the module docstring."""
     value = 1.0

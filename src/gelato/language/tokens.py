@@ -113,7 +113,7 @@ def split_clauses(tokens: Sequence[Token], protected: Iterable[tuple[int, int]] 
         Non-empty segments in order. Consecutive connectives merge (", and then" is one boundary,
         remembered by its last word group, e.g. "then").
     """
-    blocked = set()
+    blocked: set[int] = set()
     for first, last in protected:
         blocked.update(range(first, last + 1))
     segments: list[Segment] = []

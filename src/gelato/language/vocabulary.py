@@ -54,22 +54,27 @@ SYNONYM_GROUPS: tuple[frozenset[str], ...] = tuple(
 )
 
 #: colour words: a colour in the phrase must agree with an object's ``color`` attribute or its name.
-COLORS = frozenset(
-    "red green blue yellow orange purple violet pink white black grey gray brown silver gold golden "
-    "beige cyan magenta turquoise transparent clear dark light".split()
-)
+COLORS = frozenset([
+    "red", "green", "blue", "yellow", "orange", "purple", "violet", "pink", "white", "black", "grey", "gray",
+    "brown", "silver", "gold", "golden", "beige", "cyan", "magenta", "turquoise", "transparent", "clear",
+    "dark", "light",
+])  # fmt: skip
 
 #: nouns that stand for "the object" itself: "the red one", "the blue thing".
-GENERIC_HEADS = frozenset(["one", "ones", "object", "objects", "thing", "things", "item", "items"])
+GENERIC_HEADS = frozenset([
+    "one", "ones", "object", "objects", "thing", "things", "item", "items", "machine", "machines", "device",
+    "devices", "appliance", "unit", "gadget",
+])  # fmt: skip
 
 #: words in a name or category that mark an object as fragile (when it has no ``fragile`` attribute).
-FRAGILE_WORDS = frozenset(
-    "glass glasses wineglass goblet tumbler vase china porcelain ceramic crystal egg eggs bulb lightbulb "
-    "mirror screen monitor display laptop phone cellphone smartphone tablet tv television camera lens "
-    "person human man woman child baby kid people hand face head operator worker cup mug teacup plate "
-    "bowl bottle jar window lamp figurine ornament sculpture glassware fragile delicate breakable "
-    "champagne flute candle".split()
-)
+FRAGILE_WORDS = frozenset([
+    "glass", "glasses", "wineglass", "goblet", "tumbler", "vase", "china", "porcelain", "ceramic", "crystal",
+    "egg", "bulb", "lightbulb", "mirror", "screen", "monitor", "display", "laptop", "phone", "cellphone",
+    "smartphone", "tablet", "tv", "television", "camera", "lens", "person", "human", "man", "woman",
+    "child", "baby", "kid", "people", "hand", "face", "head", "operator", "worker", "cup", "mug", "teacup",
+    "plate", "bowl", "bottle", "jar", "window", "lamp", "figurine", "ornament", "sculpture", "glassware",
+    "fragile", "delicate", "breakable", "champagne", "flute", "candle", "beaker", "flask", "teapot",
+])  # fmt: skip
 
 _INDEX: dict[str, frozenset[str]] = {}
 for _group in SYNONYM_GROUPS:
@@ -82,10 +87,28 @@ def synonyms(word: str) -> frozenset[str]:
     return _INDEX.get(word, frozenset()) | {word}
 
 
-_IRREGULAR = {"people": "person", "men": "man", "women": "woman", "children": "child", "feet": "foot",
-              "teeth": "tooth", "mice": "mouse", "knives": "knife", "leaves": "leaf", "shelves": "shelf",
-              "geese": "goose", "dice": "die", "boxes": "box", "glasses": "glass", "dishes": "dish",
-              "benches": "bench", "brushes": "brush", "buses": "bus", "wolves": "wolf", "halves": "half"}
+_IRREGULAR = {
+    "people": "person",
+    "men": "man",
+    "women": "woman",
+    "children": "child",
+    "feet": "foot",
+    "teeth": "tooth",
+    "mice": "mouse",
+    "knives": "knife",
+    "leaves": "leaf",
+    "shelves": "shelf",
+    "geese": "goose",
+    "dice": "die",
+    "boxes": "box",
+    "glasses": "glass",
+    "dishes": "dish",
+    "benches": "bench",
+    "brushes": "brush",
+    "buses": "bus",
+    "wolves": "wolf",
+    "halves": "half",
+}
 _NOT_PLURAL_ENDINGS = ("ss", "us", "is", "ous", "ics")
 
 
