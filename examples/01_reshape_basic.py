@@ -14,4 +14,5 @@ for check in result.to_dict()["checks"]:
         f"  constraint {check['constraint']}: {check['measure']}: "
         f"{check['before']:.3f} -> {check['after']:.3f} ({'pass' if check['passed'] else 'FAIL'})"
     )
-print("min clearance to any object: %.3f m" % result.to_dict()["safety"]["min_clearance"])
+clearance = result.to_dict()["safety"]["min_clearance"]
+print(f"min clearance to any object: {clearance:.3f} m")

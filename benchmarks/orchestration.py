@@ -1,0 +1,101 @@
+"""The whole pipeline without an LLM: embedded parser, 4 agents, up to 3 rounds (goal <= 50 ms).
+
+Scene: a table and 9 objects on it (M = 10); a path of N = 100 waypoints above it; one instruction of
+three clauses. Prints the median wall time of ``gelato.reshape`` (parse + agents + observer +
+refinement), with the agents run concurrently and one after another, against the baseline of a single
+optimiser pass of the same three constraints (``gelato.engine.reshape_once``) measured in the same run.
+
+Run: python benchmarks/orchestration.py [--repeats 30]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+import gelato
+from gelato.engine import reshape_once
+from gelato.scene import scene_from_dict
+from gelato.trajectory import Trajectory
+
+INSTRUCTION = "move closer to the red bowl, stay away from the vase and slow down near the mug"
+
+
+def build_case(n_waypoints: int = 100) -> tuple[Trajectory, object]:
+    rng = np.random.default_rng(3)
+    objects: list[dict[str, object]] = [
+        {"name": "table", "shape": "cuboid", "position": [0.0, 0.3, 0.73], "size": [1.2, 0.8, 0.04]},
+        {
+            "name": "red bowl",
+            "shape": "cylinder",
+            "position": [0.1, 0.2, 0.78],
+            "radius": 0.08,
+            "height": 0.06,
+        },
+        {
+            "name": "vase",
+            "shape": "cylinder",
+            "position": [-0.25, 0.45, 0.87],
+            "radius": 0.05,
+            "height": 0.24,
+        },
+        {"name": "mug", "shape": "cylinder", "position": [0.35, 0.45, 0.8], "radius": 0.04, "height": 0.1},
+    ]
+    shapes = ["sphere", "cuboid", "cone", "capsule", "cylinder", "sphere"]
+    for i, shape in enumerate(shapes):
+        pos = [float(rng.uniform(-0.55, 0.55)), float(rng.uniform(-0.05, 0.65)), 0.8]
+        extra: dict[str, object] = (
+            {"radius": 0.03, "height": 0.08} if shape != "cuboid" else {"size": [0.08] * 3}
+        )
+        if shape == "sphere":
+            extra = {"radius": 0.04}
+        objects.append({"name": f"item {i}", "shape": shape, "position": pos, **extra})
+    scene = scene_from_dict({"objects": objects})
+    s = np.linspace(0, 1, n_waypoints)
+    positions = np.column_stack([-0.6 + 1.2 * s, 0.05 + 0.5 * s, 0.98 + 0.03 * np.sin(np.pi * s)])
+    return Trajectory(np.column_stack([positions, np.full(n_waypoints, 0.2)])), scene
+
+
+def median_time(fn: Callable[[], object], repeats: int) -> float:
+    fn()  # compile and warm caches
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=30)
+    args = parser.parse_args()
+    traj, scene = build_case()
+    parsed = gelato.parse_instruction(INSTRUCTION, scene)
+    constraints = parsed["constraints"]
+    result = gelato.reshape(traj, scene, INSTRUCTION)
+    t_parse = median_time(lambda: gelato.parse_instruction(INSTRUCTION, scene), args.repeats)
+    t_single = median_time(lambda: reshape_once(traj, scene, constraints), args.repeats)
+    t_conc = median_time(lambda: gelato.reshape(traj, scene, INSTRUCTION), args.repeats)
+    t_serial = median_time(lambda: gelato.reshape(traj, scene, INSTRUCTION, concurrent=False), args.repeats)
+    print(
+        f"N = {len(traj)}, M = {len(scene)}, {len(constraints)} constraints; "
+        f"result: success={result.success}, agent={result.agent}, rounds={result.rounds}"
+    )
+    print("| step | median ms | ratio to one optimiser pass |")
+    print("|---|---:|---:|")
+    for name, t in (
+        ("one optimiser pass (baseline)", t_single),
+        ("parse (embedded)", t_parse),
+        ("whole pipeline, agents concurrent", t_conc),
+        ("whole pipeline, agents in turn", t_serial),
+    ):
+        print(f"| {name} | {t * 1e3:.1f} | {t / t_single:.1f}x |")
+    print(f"goal: whole pipeline <= 50 ms -> {'met' if min(t_conc, t_serial) <= 0.05 else 'MISSED'}")
+
+
+if __name__ == "__main__":
+    main()
