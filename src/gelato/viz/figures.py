@@ -101,9 +101,12 @@ def _finish_3d(ax: Any, bounds: Array, style: PlotStyle) -> None:
 def _finish_top(ax: Any, scene: Scene) -> None:
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_title("seen from above", fontsize=9)
-    names = {"right": "x", "front": "y"} if scene.axes.is_default() else {"right": "right", "front": "front"}
-    ax.set_xlabel(f"{names['right']} (m), right \u2192", fontsize=8)
-    ax.set_ylabel(f"{names['front']} (m), front \u2192", fontsize=8)
+    if scene.axes.is_default():
+        ax.set_xlabel("x (m), right \u2192", fontsize=8)
+        ax.set_ylabel("y (m), front \u2192", fontsize=8)
+    else:  # the scene's own direction words span the view
+        ax.set_xlabel("along 'right' (m) \u2192", fontsize=8)
+        ax.set_ylabel("along 'front' (m) \u2192", fontsize=8)
     ax.tick_params(labelsize=7)
     ax.grid(True, lw=0.3, alpha=0.5)
 
