@@ -101,6 +101,8 @@ class Field:
         r[kernels.COL_AMOUNT] = self.amount_m
         r[kernels.COL_LOG_FACTOR] = np.log(self.speed_factor)
         r[kernels.COL_EXPONENT] = self.speed_exponent
+        r[kernels.COL_KIND] = self.kind_code
+        r[kernels.COL_TARGET] = self.target_index
         return r
 
 
@@ -112,29 +114,29 @@ class FieldSet:
         fields: one :class:`Field` per constraint with a non-zero weight, in input order.
         scene: the scene the fields were built in.
         point_based: whether every object was collapsed to its centre point.
-        geometry: ``(codes (M,), params (M, 3), poses (M, 12), radii (M,))`` the optimiser sees
-            (point objects in point-based mode); a pose row is ``R_world_local`` row-major, then the
-            position; ``radii`` are bounding radii about the position (inf for an infinite plane).
+        geometry: the object table ``(M, GEO_COLUMNS)`` the optimiser sees (point objects in
+            point-based mode), with each object's repulsion range (see :mod:`gelato.engine.kernels`).
         safety_geometry: the same for the real primitives (what the safety check measures).
-        repulsion_range_m: ``(M,)`` range of the obstacle repulsion per object, metres.
     """
 
     fields: tuple[Field, ...]
     scene: Scene
     point_based: bool
-    geometry: tuple[NDArray[Any], ...] = field(repr=False)
-    safety_geometry: tuple[NDArray[Any], ...] = field(repr=False)
-    repulsion_range_m: NDArray[np.float64] = field(repr=False)
+    geometry: NDArray[np.float64] = field(repr=False)
+    safety_geometry: NDArray[np.float64] = field(repr=False)
 
     def __len__(self) -> int:
         return len(self.fields)
 
-    def table(self) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]:
-        """``(kinds (F,), targets (F,), rows (F, N_COLUMNS))`` for :func:`kernels.solve_loop`."""
-        kinds = np.array([f.kind_code for f in self.fields], dtype=np.int64)
-        targets = np.array([f.target_index for f in self.fields], dtype=np.int64)
-        rows = np.array([f.row() for f in self.fields], dtype=np.float64).reshape(-1, kernels.N_COLUMNS)
-        return kinds, targets, rows
+    @property
+    def repulsion_range_m(self) -> NDArray[np.float64]:
+        """``(M,)`` range of the obstacle repulsion per object, metres."""
+        return self.geometry[:, kernels.G_REPULSION]
+
+    def table(self) -> NDArray[np.float64]:
+        """The field table ``(F, N_COLUMNS)`` for :func:`kernels.solve_loop`."""
+        rows = [f.row() for f in self.fields]
+        return np.array(rows, dtype=np.float64).reshape(-1, kernels.N_COLUMNS)
 
     def describe(self) -> list[dict[str, Any]]:
         """One JSON-ready dict per field (kind, target, gain, range, goal ...)."""
@@ -231,24 +233,25 @@ FIELD_BUILDERS: dict[str, Callable[[Any, int, Scene, EngineConfig, float, float]
 }
 
 
-def _poses(Rs: NDArray[np.float64], ts: NDArray[np.float64]) -> NDArray[np.float64]:
-    """``(M, 12)``: ``R_world_local`` row-major, then the position (the kernels' pose layout)."""
-    return np.ascontiguousarray(np.concatenate([Rs.reshape(-1, 9), ts.reshape(-1, 3)], axis=1))
+def _geometry(scene: Scene, repulsion_m: float, *, points: bool = False) -> NDArray[np.float64]:
+    """The object table ``(M, GEO_COLUMNS)`` of :mod:`gelato.engine.kernels`.
 
-
-def _geometry(scene: Scene) -> tuple[NDArray[Any], ...]:
+    With ``points`` every object is a sphere of radius 0 at its centre: its closest point is the centre.
+    """
     codes, params, Rs, ts = scene.kernel_arrays()
-    radii = np.array([o.primitive.bounding_radius() for o in scene.objects], dtype=np.float64)
-    return codes, np.ascontiguousarray(params), _poses(Rs, ts), radii
-
-
-def _point_geometry(scene: Scene) -> tuple[NDArray[Any], ...]:
-    """Every object as a sphere of radius 0 at its centre: the closest point is the centre itself."""
     m = len(scene)
-    _, _, _, ts = scene.kernel_arrays()
-    codes = np.full(m, geometry_kernels.CODE_SPHERE, dtype=np.int64)
-    Rs = np.broadcast_to(np.eye(3), (m, 3, 3))
-    return codes, np.zeros((m, 3)), _poses(Rs, ts), np.zeros(m)
+    geo = np.zeros((m, kernels.GEO_COLUMNS))
+    geo[:, kernels.G_POS : kernels.G_POS + 3] = ts.reshape(-1, 3)
+    geo[:, kernels.G_REPULSION] = repulsion_m
+    if points:
+        geo[:, kernels.G_CODE] = geometry_kernels.CODE_SPHERE
+        geo[:, kernels.G_ROT : kernels.G_ROT + 9] = np.eye(3).reshape(9)
+        return geo
+    geo[:, kernels.G_CODE] = codes
+    geo[:, kernels.G_PARAMS : kernels.G_PARAMS + 3] = params.reshape(-1, 3)
+    geo[:, kernels.G_ROT : kernels.G_ROT + 9] = Rs.reshape(-1, 9)
+    geo[:, kernels.G_RADIUS] = [o.primitive.bounding_radius() for o in scene.objects]
+    return geo
 
 
 def _per_constraint(values: Sequence[float] | None, n: int, what: str) -> list[float]:
@@ -293,12 +296,12 @@ def build_fields(
         if weight <= 0.0:
             continue
         built.append(FIELD_BUILDERS[str(rec.type)](rec, i, scene, cfg, weight, rs))
-    geometry = _point_geometry(scene) if cfg.point_based else _geometry(scene)
-    repulsion = np.full(len(scene), cfg.repulsion_range_m)
+    geometry = _geometry(scene, cfg.repulsion_range_m, points=cfg.point_based)
     for f in built:  # a closer goal inside the repulsion range must not be fought by it
         if f.kind == "closer":
-            repulsion[f.target_index] = min(repulsion[f.target_index], max(f.goal_m, cfg.margin_m))
-    return FieldSet(
-        fields=tuple(built), scene=scene, point_based=cfg.point_based, geometry=geometry,
-        safety_geometry=_geometry(scene), repulsion_range_m=repulsion,
-    )  # fmt: skip
+            row = geometry[f.target_index]
+            row[kernels.G_REPULSION] = min(row[kernels.G_REPULSION], max(f.goal_m, cfg.margin_m))
+    geometry.setflags(write=False)
+    safety_geometry = _geometry(scene, cfg.repulsion_range_m)
+    safety_geometry.setflags(write=False)
+    return FieldSet(tuple(built), scene, cfg.point_based, geometry, safety_geometry)

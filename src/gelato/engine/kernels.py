@@ -2,7 +2,8 @@
 
 Everything that runs ``N waypoints x M objects x J iterations`` lives here, in numba, and calls the
 geometry stage's closest-point kernel (:func:`gelato.geometry.kernels.local_query`) directly. The Python
-modules around it (:mod:`~gelato.engine.fields`, :mod:`~gelato.engine.solve`) only pack arrays.
+modules around it (:mod:`~gelato.engine.fields`, :mod:`~gelato.engine.solver`) only pack arrays;
+the final safety check and repair (once per solve) are in :mod:`gelato.engine.safety`.
 
 Force terms (paper, "Constraint Generation and Satisfaction"; ``w_i`` a waypoint position, ``(0)`` the
 path given to the solve). Forces are in metres; ``eta * F`` is a displacement:
@@ -21,6 +22,12 @@ path given to the solve). Forces are in metres; ``eta * F`` is a displacement:
 
 The update is Jacobi: every force of iteration ``j`` is computed from ``xi^(j)`` before any waypoint
 moves. Waypoint 0 never moves; the last one only when the goal is free.
+
+Layouts (few arrays, because every array argument of a numba call costs reference counting):
+
+* object table ``geo (M, GEO_COLUMNS)``: ``[code, a, b, c, R_world_local row-major (9), position (3),
+  bounding radius, repulsion range]`` — a point object (point-based mode) is a sphere of radius 0;
+* field table ``fields (F, N_COLUMNS)``: one row per field, columns ``COL_*`` below.
 """
 
 from __future__ import annotations
@@ -36,9 +43,12 @@ __all__ = [
     "COL_EXPONENT",
     "COL_GAIN",
     "COL_GOAL",
+    "COL_KIND",
     "COL_LOG_FACTOR",
     "COL_RANGE",
+    "COL_TARGET",
     "COL_UX",
+    "GEO_COLUMNS",
     "KIND_ABOVE",
     "KIND_BELOW",
     "KIND_CARTESIAN",
@@ -46,13 +56,17 @@ __all__ = [
     "KIND_FARTHER",
     "KIND_SPEED",
     "N_COLUMNS",
-    "clearance_scan",
-    "curvature_forces",
+    "cartesian_locality",
+    "curvature_terms",
     "external_forces",
+    "external_pass",
     "falloff",
-    "repair",
+    "internal_forces",
+    "object_reach",
+    "query",
+    "rest_shape",
+    "segment_forces",
     "solve_loop",
-    "spring_forces",
     "vertical_gap",
 ]
 
@@ -73,7 +87,13 @@ COL_UX = 4  # columns 4..6: unit direction (Cartesian) or the "up" of above/belo
 COL_AMOUNT = 7  # Cartesian displacement, m
 COL_LOG_FACTOR = 8  # ln of the speed factor
 COL_EXPONENT = 9  # weight a_c of the speed factor
-N_COLUMNS = 10
+COL_KIND = 10  # KIND_* code
+COL_TARGET = 11  # object index, -1 for none
+N_COLUMNS = 12
+
+# columns of an object row (float64)
+G_CODE, G_PARAMS, G_ROT, G_POS, G_RADIUS, G_REPULSION = 0, 1, 4, 13, 16, 17
+GEO_COLUMNS = 18
 
 _TRACE_STEPS = 64
 _TRACE_HIT_M = 1e-5
@@ -90,77 +110,117 @@ def falloff(d: float, r: float, b: float) -> float:
     return 1.0 - x * x * (3.0 - 2.0 * x)
 
 
-@njit(cache=True)
-def spring_forces(P, L0, k, out):
-    """Add ``F_wp`` (restoring sign) for positions ``P (N, >=3)`` and rest lengths ``L0 (N-1,)`` to ``out``."""
+@njit(cache=True, error_model="numpy")
+def segment_forces(P, L0, k, out):
+    """``f_i = k (|d_i| - |d_i^0|) d_i / |d_i|`` of each segment into ``out (N-1, 3)``.
+
+    ``F_wp,i = f_i - f_{i-1}`` (restoring sign; ``f_{-1} = f_{N-1} = 0``).
+    """
     for i in range(P.shape[0] - 1):
         dx, dy, dz = P[i + 1, 0] - P[i, 0], P[i + 1, 1] - P[i, 1], P[i + 1, 2] - P[i, 2]
         length = np.sqrt(dx * dx + dy * dy + dz * dz)
-        if length <= 0.0:
-            continue
-        s = k * (length - L0[i]) / length
-        out[i, 0] += s * dx
-        out[i, 1] += s * dy
-        out[i, 2] += s * dz
-        out[i + 1, 0] -= s * dx
-        out[i + 1, 1] -= s * dy
-        out[i + 1, 2] -= s * dz
+        s = k * (length - L0[i]) / length if length > 0.0 else 0.0
+        out[i, 0], out[i, 1], out[i, 2] = s * dx, s * dy, s * dz
 
 
-@njit(cache=True)
-def curvature_forces(P, c0, k_ang, out):
-    """Add ``F_ang`` for positions ``P (N, >=3)`` and initial ``|c_i^0| (N-2,)`` to ``out``."""
+@njit(cache=True, error_model="numpy")
+def curvature_terms(P, c0, k_ang, out):
+    """``F_ang,i+1 = k_ang (|c_i| - |c_i^0|) c_i / |c_i|`` into ``out[i + 1]`` (``out (N, 3)``, ends 0)."""
     for i in range(P.shape[0] - 2):
         cx = 0.5 * (P[i + 2, 0] - 2.0 * P[i + 1, 0] + P[i, 0])
         cy = 0.5 * (P[i + 2, 1] - 2.0 * P[i + 1, 1] + P[i, 1])
         cz = 0.5 * (P[i + 2, 2] - 2.0 * P[i + 1, 2] + P[i, 2])
         nc = np.sqrt(cx * cx + cy * cy + cz * cz)
-        if nc <= 0.0:
-            continue
-        s = k_ang * (nc - c0[i]) / nc
-        out[i + 1, 0] += s * cx
-        out[i + 1, 1] += s * cy
-        out[i + 1, 2] += s * cz
-
-
-@njit(cache=True, inline="always")
-def _query(codes, prms, poses, m, x, y, z):
-    """Outward normal and signed distance of world point ``(x, y, z)`` to object ``m``.
-
-    ``poses (M, 12)`` holds ``R_world_local`` row-major then the position. Reading the pose as twelve
-    scalars (rather than ``_query_one``'s ``R[m]`` views) keeps it in registers: measured 3x faster.
-    """
-    wx, wy, wz = x - poses[m, 9], y - poses[m, 10], z - poses[m, 11]
-    r00, r01, r02 = poses[m, 0], poses[m, 1], poses[m, 2]
-    r10, r11, r12 = poses[m, 3], poses[m, 4], poses[m, 5]
-    r20, r21, r22 = poses[m, 6], poses[m, 7], poses[m, 8]
-    lx = r00 * wx + r10 * wy + r20 * wz
-    ly = r01 * wx + r11 * wy + r21 * wz
-    lz = r02 * wx + r12 * wy + r22 * wz
-    _, _, _, ax, ay, az, sd = local_query(codes[m], prms[m, 0], prms[m, 1], prms[m, 2], lx, ly, lz)
-    return r00 * ax + r01 * ay + r02 * az, r10 * ax + r11 * ay + r12 * az, r20 * ax + r21 * ay + r22 * az, sd
+        s = k_ang * (nc - c0[i]) / nc if nc > 0.0 else 0.0
+        out[i + 1, 0], out[i + 1, 1], out[i + 1, 2] = s * cx, s * cy, s * cz
 
 
 @njit(cache=True)
-def vertical_gap(codes, prms, poses, radii, m, point_range, x, y, z, ux, uy, uz):
+def rest_shape(P0):
+    """Rest lengths ``|d_i^0| (N-1,)`` and curvature norms ``|c_i^0| (N-2,)`` of the initial path."""
+    n = P0.shape[0]
+    L0 = np.zeros(max(n - 1, 0))
+    c0 = np.zeros(max(n - 2, 0))
+    for i in range(n - 1):
+        dx, dy, dz = P0[i + 1, 0] - P0[i, 0], P0[i + 1, 1] - P0[i, 1], P0[i + 1, 2] - P0[i, 2]
+        L0[i] = np.sqrt(dx * dx + dy * dy + dz * dz)
+    for i in range(n - 2):
+        cx = 0.5 * (P0[i + 2, 0] - 2.0 * P0[i + 1, 0] + P0[i, 0])
+        cy = 0.5 * (P0[i + 2, 1] - 2.0 * P0[i + 1, 1] + P0[i, 1])
+        cz = 0.5 * (P0[i + 2, 2] - 2.0 * P0[i + 1, 2] + P0[i, 2])
+        c0[i] = np.sqrt(cx * cx + cy * cy + cz * cz)
+    return L0, c0
+
+
+@njit(cache=True)
+def internal_forces(P, P0, k, k_ang):
+    """``(F_wp, F_ang)``, each ``(N, 3)``, of positions ``P`` against the initial path ``P0``."""
+    n = P.shape[0]
+    L0, c0 = rest_shape(P0)
+    sf = np.zeros((max(n - 1, 0), 3))
+    f_ang = np.zeros((n, 3))
+    segment_forces(P, L0, k, sf)
+    curvature_terms(P, c0, k_ang, f_ang)
+    f_wp = np.zeros((n, 3))
+    for i in range(n - 1):
+        f_wp[i] += sf[i]
+        f_wp[i + 1] -= sf[i]
+    return f_wp, f_ang
+
+
+@njit(cache=True, inline="always")
+def query(geo, m, x, y, z):
+    """Outward unit normal and signed distance ``(nx, ny, nz, sd)`` of world point ``(x, y, z)`` to object ``m``.
+
+    Calls the geometry stage's :func:`~gelato.geometry.kernels.local_query` in the object's frame. The
+    pose is read as twelve scalars (``_query_one`` takes ``R[m]`` views, which cost reference counting
+    on every call: measured 3x slower here).
+    """
+    wx, wy, wz = x - geo[m, G_POS], y - geo[m, G_POS + 1], z - geo[m, G_POS + 2]
+    r00, r01, r02 = geo[m, G_ROT], geo[m, G_ROT + 1], geo[m, G_ROT + 2]
+    r10, r11, r12 = geo[m, G_ROT + 3], geo[m, G_ROT + 4], geo[m, G_ROT + 5]
+    r20, r21, r22 = geo[m, G_ROT + 6], geo[m, G_ROT + 7], geo[m, G_ROT + 8]
+    lx = r00 * wx + r10 * wy + r20 * wz
+    ly = r01 * wx + r11 * wy + r21 * wz
+    lz = r02 * wx + r12 * wy + r22 * wz
+    code = int(geo[m, G_CODE])
+    _, _, _, ax, ay, az, sd = local_query(code, geo[m, 1], geo[m, 2], geo[m, 3], lx, ly, lz)
+    return r00 * ax + r01 * ay + r02 * az, r10 * ax + r11 * ay + r12 * az, r20 * ax + r21 * ay + r22 * az, sd
+
+
+@njit(cache=True, inline="always")
+def _is_point(geo, m):
+    return geo[m, G_CODE] == 0.0 and geo[m, G_PARAMS] == 0.0
+
+
+@njit(cache=True, inline="always")
+def _lower_bound(geo, m, x, y, z):
+    """``|p - centre| - bounding radius``: no primitive's signed distance is smaller."""
+    dx, dy, dz = x - geo[m, G_POS], y - geo[m, G_POS + 1], z - geo[m, G_POS + 2]
+    return np.sqrt(dx * dx + dy * dy + dz * dz) - geo[m, G_RADIUS]
+
+
+@njit(cache=True)
+def vertical_gap(geo, m, point_range, x, y, z, ux, uy, uz):
     """Height of ``(x, y, z)`` along ``u`` above object ``m``'s surface, if the point is over its footprint.
 
     The surface is the first one met when coming down along ``-u`` from above the object (sphere
-    tracing on the exact distance, from the top of the bounding ball). A point object (a sphere of
-    radius 0, point-based mode) has a disc of ``point_range`` metres as its footprint.
+    tracing on the exact distance, from the top of the bounding ball). A point object (point-based
+    mode) has a disc of ``point_range`` metres as its footprint.
 
     Returns:
         ``(over_footprint, gap_m)``; the gap is negative below the top surface.
     """
-    wx, wy, wz = x - poses[m, 9], y - poses[m, 10], z - poses[m, 11]
+    px, py, pz = geo[m, G_POS], geo[m, G_POS + 1], geo[m, G_POS + 2]
+    wx, wy, wz = x - px, y - py, z - pz
     h0 = wx * ux + wy * uy + wz * uz
     lx, ly, lz = wx - h0 * ux, wy - h0 * uy, wz - h0 * uz
     lateral = np.sqrt(lx * lx + ly * ly + lz * lz)
-    if codes[m] == 0 and prms[m, 0] == 0.0:
+    if _is_point(geo, m):
         return lateral <= point_range, h0
-    radius = radii[m]
+    radius = geo[m, G_RADIUS]
     if not np.isfinite(radius):  # infinite plane: exact gap along u when u is not parallel to it
-        nx, ny, nz, sd = _query(codes, prms, poses, m, x, y, z)
+        nx, ny, nz, sd = query(geo, m, x, y, z)
         facing = nx * ux + ny * uy + nz * uz
         if facing < 1e-6:
             return False, 0.0
@@ -168,10 +228,10 @@ def vertical_gap(codes, prms, poses, radii, m, point_range, x, y, z, ux, uy, uz)
     if lateral > radius:
         return False, 0.0
     top = radius + 1e-3
-    sx, sy, sz = poses[m, 9] + lx + top * ux, poses[m, 10] + ly + top * uy, poses[m, 11] + lz + top * uz
+    sx, sy, sz = px + lx + top * ux, py + ly + top * uy, pz + lz + top * uz
     tau = 0.0
     for _ in range(_TRACE_STEPS):
-        sd = _query(codes, prms, poses, m, sx - tau * ux, sy - tau * uy, sz - tau * uz)[3]
+        sd = query(geo, m, sx - tau * ux, sy - tau * uy, sz - tau * uz)[3]
         if sd < _TRACE_HIT_M:
             return True, h0 - (top - tau)
         tau += sd
@@ -181,97 +241,138 @@ def vertical_gap(codes, prms, poses, radii, m, point_range, x, y, z, ux, uy, uz)
 
 
 @njit(cache=True)
-def object_reach(kinds, targets, fparams, rep_range, codes, prms):
-    """``(M,)`` distance from each object's surface beyond which nothing acts on a waypoint, metres."""
-    reach = rep_range.copy()
-    for f in range(kinds.shape[0]):
-        m = targets[f]
-        if m < 0 or kinds[f] == KIND_CARTESIAN:  # Cartesian locality is fixed on the initial path
+def object_reach(fields, geo):
+    """Per object, how far from its surface anything acts, and where only constant terms act.
+
+    Returns:
+        ``(M, 2)``: column 0 ``reach`` — beyond it nothing acts on a waypoint; column 1 ``flat_hi`` —
+        for ``repulsion range <= d <= flat_hi`` only speed fields at full weight act (``-inf`` where
+        some field depends on the distance to the object).
+    """
+    n_obj = geo.shape[0]
+    out = np.empty((n_obj, 2))
+    has_speed = np.zeros(n_obj, dtype=np.bool_)
+    for m in range(n_obj):
+        out[m, 0], out[m, 1] = geo[m, G_REPULSION], np.inf
+    for f in range(fields.shape[0]):
+        m, kind = int(fields[f, COL_TARGET]), int(fields[f, COL_KIND])
+        if m < 0 or kind == KIND_CARTESIAN:  # Cartesian locality is fixed on the initial path
             continue
-        kind = kinds[f]
         if kind == KIND_FARTHER:
-            r = fparams[f, COL_GOAL]
+            r = fields[f, COL_GOAL]
+            out[m, 1] = -np.inf
         elif kind == KIND_ABOVE or kind == KIND_BELOW:
             # acts within the clearance of the surface; a point object's footprint is the range wide
-            is_point = codes[m] == 0 and prms[m, 0] == 0.0
-            r = fparams[f, COL_GOAL] + (fparams[f, COL_RANGE] if is_point else 0.0)
+            r = fields[f, COL_GOAL] + (fields[f, COL_RANGE] if _is_point(geo, m) else 0.0)
+            out[m, 1] = -np.inf
         else:
-            r = fparams[f, COL_RANGE] + fparams[f, COL_BLEND]
-        reach[m] = max(reach[m], r)
-    return reach
+            r = fields[f, COL_RANGE] + fields[f, COL_BLEND]
+            if kind == KIND_SPEED:
+                has_speed[m] = True
+                out[m, 1] = min(out[m, 1], fields[f, COL_RANGE])
+            else:
+                out[m, 1] = -np.inf
+        out[m, 0] = max(out[m, 0], r)
+    for m in range(n_obj):
+        if not has_speed[m]:
+            out[m, 1] = -np.inf
+    return out
 
 
 @njit(cache=True)
-def external_forces(
-    P, P0, kinds, targets, fparams, locality, codes, prms, poses, radii, rep_range, reach,
-    k_self, k_obs, max_step, iteration, skip_until, out, out_logv,
-):  # fmt: skip
-    """``F_ext`` ``(N, 3)`` into ``out`` and the speed channel's log-factor ``(N,)`` into ``out_logv``.
+def cartesian_locality(P0, fields, geo):
+    """``(F, N)`` weight of each Cartesian field at each waypoint of the initial path (0 elsewhere)."""
+    n, n_f = P0.shape[0], fields.shape[0]
+    loc = np.zeros((n_f, n))
+    for f in range(n_f):
+        if int(fields[f, COL_KIND]) != KIND_CARTESIAN:
+            continue
+        m = int(fields[f, COL_TARGET])
+        rng, blend = fields[f, COL_RANGE], fields[f, COL_BLEND]
+        for i in range(n):
+            if m < 0:
+                loc[f, i] = 1.0
+            elif _lower_bound(geo, m, P0[i, 0], P0[i, 1], P0[i, 2]) <= rng + blend:
+                loc[f, i] = falloff(query(geo, m, P0[i, 0], P0[i, 1], P0[i, 2])[3], rng, blend)
+    return loc
 
-    ``locality (F, N)`` holds each Cartesian field's weight per waypoint (1 without a target). Each
-    object is queried once per waypoint and the answer shared by the repulsion and every field on it.
-    A waypoint whose distance to an object exceeds ``reach[m]`` by ``D`` cannot come within reach for
-    ``D / max_step`` iterations (no waypoint moves farther per iteration), so ``skip_until (N, M)``
-    skips those queries: exact, not an approximation.
+
+@njit(cache=True, error_model="numpy")
+def external_pass(
+    P, P0, fields, locality, geo, reach, skip, cache, k_self, k_obs, max_step, it, out, out_logv
+):
+    """``F_ext (N, 3)`` into ``out`` and the speed log-factor ``(N,)`` into ``out_logv`` at positions ``P``.
+
+    Each object is queried once per waypoint and its answer shared by the repulsion and every field on
+    it. A waypoint ``D`` metres beyond ``reach[m, 0]`` cannot come within reach for ``D / max_step``
+    iterations (no waypoint moves farther per iteration), and one inside the flat band of ``m`` (only
+    full-weight speed fields act) stays in it as long: ``skip (N, M)`` holds the iteration until which
+    the pair needs no query, and ``cache (N, M)`` the distance of a flat pair (``-inf`` otherwise).
+    Both shortcuts are exact, not approximations.
     """
-    n_obj = codes.shape[0]
-    near = np.zeros(n_obj, dtype=np.bool_)
-    sdm = np.zeros(n_obj)
-    nrm = np.zeros((n_obj, 3))
+    n_obj = geo.shape[0]
+    near, sdm, nrm = np.zeros(n_obj, dtype=np.bool_), np.zeros(n_obj), np.zeros((n_obj, 3))
     for i in range(P.shape[0]):
         x, y, z = P[i, 0], P[i, 1], P[i, 2]
         fx = fy = fz = 0.0
         logv = 0.0
         for m in range(n_obj):
             near[m] = False
-            if skip_until[i, m] > iteration:
+            if skip[i, m] > it:
+                if cache[i, m] > -np.inf:
+                    near[m] = True
+                    sdm[m] = cache[i, m]
                 continue
-            dx, dy, dz = x - poses[m, 9], y - poses[m, 10], z - poses[m, 11]
-            lower = np.sqrt(dx * dx + dy * dy + dz * dz) - radii[m]  # sd >= lower for every primitive
-            if lower > reach[m]:
-                skip_until[i, m] = iteration + int((lower - reach[m]) / max_step)
+            cache[i, m] = -np.inf
+            lower = _lower_bound(geo, m, x, y, z)
+            if lower > reach[m, 0]:
+                skip[i, m] = it + int((lower - reach[m, 0]) / max_step)
                 continue
-            nx, ny, nz, sd = _query(codes, prms, poses, m, x, y, z)
-            if sd > reach[m]:
-                skip_until[i, m] = iteration + int((sd - reach[m]) / max_step)
+            nx, ny, nz, sd = query(geo, m, x, y, z)
+            if sd > reach[m, 0]:
+                skip[i, m] = it + int((sd - reach[m, 0]) / max_step)
                 continue
             near[m] = True
             sdm[m] = sd
             nrm[m, 0], nrm[m, 1], nrm[m, 2] = nx, ny, nz
-            # always-on obstacle repulsion: k_obs (r - d) n for d < r
-            r = rep_range[m]
-            if sd < r:
+            r = geo[m, G_REPULSION]
+            if sd < r:  # always-on obstacle repulsion: k_obs (r - d) n for d < r
                 s = k_obs * (r - sd)
                 fx += s * nx
                 fy += s * ny
                 fz += s * nz
-        for f in range(kinds.shape[0]):
-            kind = kinds[f]
-            g = fparams[f, COL_GAIN]
-            ux, uy, uz = fparams[f, COL_UX], fparams[f, COL_UX + 1], fparams[f, COL_UX + 2]
+            elif sd <= reach[m, 1]:
+                skip[i, m] = it + int(min(sd - r, reach[m, 1] - sd) / max_step)
+                cache[i, m] = sd
+        for f in range(fields.shape[0]):
+            kind = int(fields[f, COL_KIND])
+            g = fields[f, COL_GAIN]
+            ux, uy, uz = fields[f, COL_UX], fields[f, COL_UX + 1], fields[f, COL_UX + 2]
             if kind == KIND_CARTESIAN:
                 # k_self A s u cancels F_self at the shifted path; k_c (A s - delta.u) u holds it there
                 s_i = locality[f, i]
                 if s_i == 0.0:
                     continue
-                a = fparams[f, COL_AMOUNT] * s_i
+                a = fields[f, COL_AMOUNT] * s_i
                 moved = (x - P0[i, 0]) * ux + (y - P0[i, 1]) * uy + (z - P0[i, 2]) * uz
                 mag = k_self * a + g * (a - moved)
                 fx += mag * ux
                 fy += mag * uy
                 fz += mag * uz
                 continue
-            m = targets[f]
+            m = int(fields[f, COL_TARGET])
             if m < 0:  # a global speed change
                 if kind == KIND_SPEED:
-                    logv += fparams[f, COL_EXPONENT] * fparams[f, COL_LOG_FACTOR]
+                    logv += fields[f, COL_EXPONENT] * fields[f, COL_LOG_FACTOR]
                 continue
             if not near[m]:
                 continue
-            goal = fparams[f, COL_GOAL]
+            goal = fields[f, COL_GOAL]
             if kind == KIND_ABOVE or kind == KIND_BELOW:
-                footprint = fparams[f, COL_RANGE]  # used by point objects only
-                hit, gap = vertical_gap(codes, prms, poses, radii, m, footprint, x, y, z, ux, uy, uz)
+                footprint = fields[f, COL_RANGE]  # used by point objects only
+                if sdm[m] > goal + (footprint if _is_point(geo, m) else 0.0):
+                    continue
+                hit, gap = vertical_gap(geo, m, footprint, x, y, z, ux, uy, uz)
                 if hit and gap < goal:
                     mag = g * (goal - gap)
                     fx += mag * ux
@@ -279,15 +380,14 @@ def external_forces(
                     fz += mag * uz
                 continue
             sd = sdm[m]
-            rng, blend = fparams[f, COL_RANGE], fparams[f, COL_BLEND]
-            if kind == KIND_CLOSER:
-                # pull along -n towards the goal distance, full weight within the range
-                mag = -g * falloff(sd, rng, blend) * (sd - goal)
-            elif kind == KIND_FARTHER:
-                mag = g * (goal - sd) if sd < goal else 0.0
-            else:  # KIND_SPEED
-                logv += fparams[f, COL_EXPONENT] * falloff(sd, rng, blend) * fparams[f, COL_LOG_FACTOR]
+            rng, blend = fields[f, COL_RANGE], fields[f, COL_BLEND]
+            if kind == KIND_SPEED:
+                logv += fields[f, COL_EXPONENT] * falloff(sd, rng, blend) * fields[f, COL_LOG_FACTOR]
                 continue
+            if kind == KIND_CLOSER:  # pull along -n towards the goal distance, full weight within range
+                mag = -g * falloff(sd, rng, blend) * (sd - goal)
+            else:  # KIND_FARTHER: push along n out to the goal distance
+                mag = g * (goal - sd) if sd < goal else 0.0
             fx += mag * nrm[m, 0]
             fy += mag * nrm[m, 1]
             fz += mag * nrm[m, 2]
@@ -296,105 +396,89 @@ def external_forces(
 
 
 @njit(cache=True)
-def cartesian_locality(P0, kinds, targets, fparams, codes, prms, poses, radii):
-    """``(F, N)`` weight of each Cartesian field at each waypoint of the initial path (0 elsewhere)."""
-    n, n_f = P0.shape[0], kinds.shape[0]
-    loc = np.zeros((n_f, n))
-    for f in range(n_f):
-        if kinds[f] != KIND_CARTESIAN:
-            continue
-        m = targets[f]
-        rng, blend = fparams[f, COL_RANGE], fparams[f, COL_BLEND]
-        for i in range(n):
-            if m < 0:
-                loc[f, i] = 1.0
-                continue
-            dx, dy, dz = P0[i, 0] - poses[m, 9], P0[i, 1] - poses[m, 10], P0[i, 2] - poses[m, 11]
-            reach = radii[m] + rng + blend
-            if dx * dx + dy * dy + dz * dz > reach * reach:
-                continue
-            sd = _query(codes, prms, poses, m, P0[i, 0], P0[i, 1], P0[i, 2])[3]
-            loc[f, i] = falloff(sd, rng, blend)
-    return loc
+def external_forces(P, P0, fields, geo, k_self, k_obs):
+    """``F_ext (N, 3)`` and the speed log-factor ``(N,)`` at positions ``P`` (initial path ``P0``)."""
+    n, n_obj = P.shape[0], geo.shape[0]
+    out, out_logv = np.zeros((n, 3)), np.zeros(n)
+    reach = object_reach(fields, geo)
+    reach[:, 1] = -np.inf
+    skip = np.zeros((n, n_obj), dtype=np.int64)
+    cache = np.full((n, n_obj), -np.inf)
+    locality = cartesian_locality(P0, fields, geo)
+    external_pass(P, P0, fields, locality, geo, reach, skip, cache, k_self, k_obs, 1.0, 0, out, out_logv)
+    return out, out_logv
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def solve_loop(
-    W0, kinds, targets, fparams, codes, prms, poses, radii, rep_range,
-    k, k_ang, k_self, k_speed, k_obs, eta, iterations, tol, max_step, fix_goal, W, norms,
-):  # fmt: skip
+    W0, fields, geo, k, k_ang, k_self, k_speed, k_obs, eta, iterations, tol, max_step, fix_goal, W, norms
+):
     """Algorithm 1 from ``W0 (N, 4)`` into ``W (N, 4)``.
 
-    ``norms (5,)`` receives the Frobenius norms of ``F_wp, F_ang, F_ext, F_self, F_v`` over the movable
-    waypoints at the last iteration.
+    Jacobi: every term of iteration ``j`` is computed from ``xi^(j)`` before any waypoint moves.
+    ``norms (5,)`` receives the Frobenius norms of ``F_wp, F_ang, F_ext, F_self, F_v`` over the
+    movable waypoints at the last iteration.
 
     Returns:
         ``(iterations_run, converged)``.
     """
-    n = W0.shape[0]
+    n, n_obj = W0.shape[0], geo.shape[0]
     W[:, :] = W0
-    L0 = np.empty(max(n - 1, 0))
-    for i in range(n - 1):
-        d = W0[i + 1, :3] - W0[i, :3]
-        L0[i] = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
-    c0 = np.empty(max(n - 2, 0))
-    for i in range(n - 2):
-        c = 0.5 * (W0[i + 2, :3] - 2.0 * W0[i + 1, :3] + W0[i, :3])
-        c0[i] = np.sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2])
-    locality = cartesian_locality(W0, kinds, targets, fparams, codes, prms, poses, radii)
-    reach = object_reach(kinds, targets, fparams, rep_range, codes, prms)
-    skip_until = np.zeros((n, codes.shape[0]), dtype=np.int64)
-    f_wp = np.zeros((n, 3))
+    L0, c0 = rest_shape(W0)
+    locality = cartesian_locality(W0, fields, geo)
+    reach = object_reach(fields, geo)
+    skip = np.zeros((n, n_obj), dtype=np.int64)
+    cache = np.full((n, n_obj), -np.inf)
+    f_ext, logvs = np.zeros((n, 3)), np.zeros(n)
+    sf = np.zeros((max(n - 1, 0), 3))
     f_ang = np.zeros((n, 3))
-    f_ext = np.zeros((n, 3))
-    logv = np.zeros(n)
     last = n - 1 if fix_goal else n
     max_step2 = max_step * max_step
     done = 0
     converged = False
     for j in range(iterations):
-        f_wp[:, :] = 0.0
-        f_ang[:, :] = 0.0
-        spring_forces(W, L0, k, f_wp)
-        curvature_forces(W, c0, k_ang, f_ang)
-        external_forces(
-            W, W0, kinds, targets, fparams, locality, codes, prms, poses, radii, rep_range, reach,
-            k_self, k_obs, max_step, j, skip_until, f_ext, logv,
-        )  # fmt: skip
+        segment_forces(W, L0, k, sf)
+        curvature_terms(W, c0, k_ang, f_ang)
+        external_pass(
+            W, W0, fields, locality, geo, reach, skip, cache, k_self, k_obs, max_step, j, f_ext, logvs
+        )
         s_wp = s_ang = s_ext = s_self = s_v = 0.0
         step_max2 = 0.0
-        for i in range(1, last):
-            gx, gy, gz = (
-                k_self * (W0[i, 0] - W[i, 0]),
-                k_self * (W0[i, 1] - W[i, 1]),
-                k_self * (W0[i, 2] - W[i, 2]),
-            )
-            ax, ay, az = f_wp[i, 0], f_wp[i, 1], f_wp[i, 2]
+        for i in range(n):
+            # speed channel: F_v = k_speed (v0 exp(logv) - v)
+            target = W0[i, 3] * np.exp(logvs[i]) if logvs[i] != 0.0 else W0[i, 3]
+            fv = k_speed * (target - W[i, 3])
+            dv = eta * fv
+            W[i, 3] += dv
+            s_v += fv * fv
+            if dv * dv > step_max2:
+                step_max2 = dv * dv
+            if i == 0 or i >= last:
+                continue
+            # F_wp,i = f_i - f_{i-1} (i >= 1 here; f_{N-1} = 0)
+            ax, ay, az = -sf[i - 1, 0], -sf[i - 1, 1], -sf[i - 1, 2]
+            if i < n - 1:
+                ax, ay, az = ax + sf[i, 0], ay + sf[i, 1], az + sf[i, 2]
             bx, by, bz = f_ang[i, 0], f_ang[i, 1], f_ang[i, 2]
             ex, ey, ez = f_ext[i, 0], f_ext[i, 1], f_ext[i, 2]
+            x, y, z = W[i, 0], W[i, 1], W[i, 2]
+            gx, gy, gz = k_self * (W0[i, 0] - x), k_self * (W0[i, 1] - y), k_self * (W0[i, 2] - z)
             s_wp += ax * ax + ay * ay + az * az
             s_ang += bx * bx + by * by + bz * bz
             s_ext += ex * ex + ey * ey + ez * ez
             s_self += gx * gx + gy * gy + gz * gz
-            tx, ty, tz = ax + bx + ex + gx, ay + by + ey + gy, az + bz + ez + gz
-            sx, sy, sz = eta * tx, eta * ty, eta * tz
+            sx = eta * (ax + bx + ex + gx)
+            sy = eta * (ay + by + ey + gy)
+            sz = eta * (az + bz + ez + gz)
             step2 = sx * sx + sy * sy + sz * sz
             if step2 > max_step2:  # clamp the step to max_step
                 scale = max_step / np.sqrt(step2)
                 sx, sy, sz, step2 = sx * scale, sy * scale, sz * scale, max_step2
-            W[i, 0] += sx
-            W[i, 1] += sy
-            W[i, 2] += sz
+            W[i, 0] = x + sx
+            W[i, 1] = y + sy
+            W[i, 2] = z + sz
             if step2 > step_max2:
                 step_max2 = step2
-        for i in range(n):
-            target = W0[i, 3] * np.exp(logv[i]) if logv[i] != 0.0 else W0[i, 3]
-            fv = k_speed * (target - W[i, 3])
-            s_v += fv * fv
-            dv = eta * fv
-            W[i, 3] += dv
-            if dv * dv > step_max2:
-                step_max2 = dv * dv
         done += 1
         norms[0], norms[1], norms[2] = np.sqrt(s_wp), np.sqrt(s_ang), np.sqrt(s_ext)
         norms[3], norms[4] = np.sqrt(s_self), np.sqrt(s_v)
@@ -402,121 +486,3 @@ def solve_loop(
             converged = True
             break
     return done, converged
-
-
-@njit(cache=True)
-def _n_samples(P, i, spacing):
-    d = P[i + 1, :3] - P[i, :3]
-    length = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
-    return int(np.ceil(length / spacing))
-
-
-@njit(cache=True)
-def clearance_scan(P, codes, prms, poses, radii, margin, spacing, exempt):
-    """Safety of a path against the real primitives, at the waypoints and along the segments.
-
-    Segments are sampled at most ``spacing`` metres apart. A waypoint flagged in ``exempt (N,)`` (a
-    fixed end that was already closer than the margin) need not keep the margin, and the samples of
-    its segments need only stay outside (``>= 0``).
-
-    Returns:
-        ``(min_clearance_m, penetrating_waypoints, violations)``: the smallest signed distance seen,
-        the number of waypoints inside some solid, and the number of points below their threshold.
-    """
-    n, n_obj = P.shape[0], codes.shape[0]
-    best = np.inf
-    penetrating = 0
-    violations = 0
-    for i in range(n):
-        inside = False
-        for m in range(n_obj):
-            sd = _query(codes, prms, poses, m, P[i, 0], P[i, 1], P[i, 2])[3]
-            best = min(best, sd)
-            if sd < 0.0:
-                inside = True
-            if sd < margin and not exempt[i]:
-                violations += 1
-        if inside:
-            penetrating += 1
-    for i in range(n - 1):
-        n_s = _n_samples(P, i, spacing)
-        threshold = 0.0 if (exempt[i] or exempt[i + 1]) else margin
-        for s in range(1, n_s):
-            t = s / n_s
-            x = (1.0 - t) * P[i, 0] + t * P[i + 1, 0]
-            y = (1.0 - t) * P[i, 1] + t * P[i + 1, 1]
-            z = (1.0 - t) * P[i, 2] + t * P[i + 1, 2]
-            for m in range(n_obj):
-                dx, dy, dz = x - poses[m, 9], y - poses[m, 10], z - poses[m, 11]
-                lower = np.sqrt(dx * dx + dy * dy + dz * dz) - radii[m]  # sd >= this for every primitive
-                if lower > best and lower > threshold:
-                    continue
-                sd = _query(codes, prms, poses, m, x, y, z)[3]
-                best = min(best, sd)
-                if sd < threshold:
-                    violations += 1
-    return best, penetrating, violations
-
-
-@njit(cache=True)
-def repair(P, movable, exempt, codes, prms, poses, radii, margin, spacing, rounds):
-    """Project a path ``P (N, >=3)`` in place until it keeps ``margin`` from every primitive.
-
-    A waypoint closer than the margin moves out along the normal by its deficit; a segment sample moves
-    its two end waypoints by the least-norm split of the deficit (``(1 - t, t)`` weights). Fixed
-    waypoints (``movable`` false) never move.
-
-    Returns:
-        ``(passes, clean)``: the passes run and whether the last found nothing to fix.
-    """
-    n, n_obj = P.shape[0], codes.shape[0]
-    push = margin * (1.0 + 1e-3) + 1e-7
-    for r in range(rounds):
-        moved = False
-        for i in range(n):
-            if not movable[i]:
-                continue
-            for m in range(n_obj):
-                dx, dy, dz = P[i, 0] - poses[m, 9], P[i, 1] - poses[m, 10], P[i, 2] - poses[m, 11]
-                if np.sqrt(dx * dx + dy * dy + dz * dz) - radii[m] > push:
-                    continue
-                nx, ny, nz, sd = _query(codes, prms, poses, m, P[i, 0], P[i, 1], P[i, 2])
-                if sd < push:
-                    d = push - sd
-                    P[i, 0] += d * nx
-                    P[i, 1] += d * ny
-                    P[i, 2] += d * nz
-                    moved = True
-        for i in range(n - 1):
-            if not (movable[i] or movable[i + 1]):
-                continue
-            goal = push if not (exempt[i] or exempt[i + 1]) else 1e-7
-            n_s = _n_samples(P, i, spacing)
-            fixed_one = False
-            for s in range(1, n_s):
-                t = s / n_s
-                x = (1.0 - t) * P[i, 0] + t * P[i + 1, 0]
-                y = (1.0 - t) * P[i, 1] + t * P[i + 1, 1]
-                z = (1.0 - t) * P[i, 2] + t * P[i + 1, 2]
-                for m in range(n_obj):
-                    dx, dy, dz = x - poses[m, 9], y - poses[m, 10], z - poses[m, 11]
-                    if np.sqrt(dx * dx + dy * dy + dz * dz) - radii[m] > goal:
-                        continue
-                    nx, ny, nz, sd = _query(codes, prms, poses, m, x, y, z)
-                    if sd >= goal:
-                        continue
-                    d = goal - sd
-                    a, b = (1.0 - t) if movable[i] else 0.0, t if movable[i + 1] else 0.0
-                    denom = a * a + b * b
-                    for c in range(3):
-                        nc = nx if c == 0 else (ny if c == 1 else nz)
-                        P[i, c] += a * d / denom * nc
-                        P[i + 1, c] += b * d / denom * nc
-                    moved = True
-                    fixed_one = True
-                    break
-                if fixed_one:
-                    break
-        if not moved:
-            return r + 1, True
-    return rounds, False

@@ -3,7 +3,7 @@
 :func:`solve` accepts any trajectory as its initial path — ``F_self`` and the rest lengths of
 ``F_wp``/``F_ang`` refer to the path it is given — so sequential agents can chain solves, each from the
 previous result. After the iterations, the geometry-aware mode projects the path out of every primitive
-(:func:`gelato.engine.kernels.repair`) and measures it again at the waypoints and along the segments;
+(:func:`gelato.engine.safety.repair`) and measures it again at the waypoints and along the segments;
 ``safe`` says whether every point keeps the margin. Point-based mode skips the projection and reports
 its clearance against the real primitives, so its penetrations show.
 """
@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from gelato.constraints import ConstraintRecord
-from gelato.engine import kernels
+from gelato.engine import kernels, safety
 from gelato.engine.config import EngineConfig
 from gelato.engine.fields import FieldSet, build_fields
 from gelato.scene import Scene
@@ -104,15 +104,10 @@ class SolveResult:
 
 def _exempt(points: NDArray[np.float64], fixed: NDArray[np.bool_], fields: FieldSet, margin: float) -> Any:
     """Fixed waypoints that are already closer than the margin cannot be helped: exempt them."""
-    codes, params, poses, radii = fields.safety_geometry
     exempt = np.zeros(len(points), dtype=np.bool_)
-    if not len(codes):
-        return exempt
     for i in np.flatnonzero(fixed):
         one = np.ascontiguousarray(points[i : i + 1])
-        best, _, _ = kernels.clearance_scan(
-            one, codes, params, poses, radii, margin, 1.0, np.zeros(1, dtype=np.bool_)
-        )
+        best, _, _ = safety.clearance_scan(one, fields.safety_geometry, margin, 1.0, exempt[:1] & False)
         exempt[i] = best < margin
     return exempt
 
@@ -122,13 +117,10 @@ def check_safety(
 ) -> SafetyReport:
     """Clearance of positions ``(N, 3)`` against the real primitives of ``fields.scene``."""
     p = np.ascontiguousarray(np.asarray(positions, dtype=np.float64)[:, :3])
-    codes, params, poses, radii = fields.safety_geometry
     if exempt is None:
         exempt = np.zeros(len(p), dtype=np.bool_)
-    if not len(codes):
-        return SafetyReport(float("inf"), 0, 0)
-    best, penetrating, violations = kernels.clearance_scan(
-        p, codes, params, poses, radii, config.margin_m, config.sample_spacing_m, exempt
+    best, penetrating, violations = safety.clearance_scan(
+        p, fields.safety_geometry, config.margin_m, config.sample_spacing_m, exempt
     )
     return SafetyReport(float(best), int(penetrating), int(violations))
 
@@ -161,24 +153,25 @@ def solve(
     if not fields.fields:
         w, done, converged = w0.copy(), 0, True
     else:
-        kinds, targets, rows = fields.table()
-        codes, params, poses, radii = fields.geometry
         w = np.empty_like(w0)
         done, converged = kernels.solve_loop(
-            w0, kinds, targets, rows, codes, params, poses, radii, fields.repulsion_range_m,
-            cfg.k, cfg.k_ang, cfg.k_self, cfg.k_speed, cfg.k_obstacle, cfg.eta, cfg.iterations,
+            w0, fields.table(), fields.geometry, cfg.k, cfg.k_ang, cfg.k_self, cfg.k_speed, cfg.k_obstacle, cfg.eta, cfg.iterations,
             cfg.tolerance, cfg.max_step_m, cfg.goal == "fixed", w, norms,
         )  # fmt: skip
     exempt = _exempt(w0[:, :3], fixed, fields, cfg.margin_m)
     passes = 0
     report = check_safety(w, fields, cfg, exempt)
     if fields.fields and not report.safe and not fields.point_based and cfg.repair:
-        codes, params, poses, radii = fields.safety_geometry
         positions = np.ascontiguousarray(w[:, :3])
-        passes, _ = kernels.repair(
-            positions, ~fixed, exempt, codes, params, poses, radii, cfg.margin_m,
-            cfg.sample_spacing_m, cfg.repair_rounds,
-        )  # fmt: skip
+        passes, _ = safety.repair(
+            positions,
+            ~fixed,
+            exempt,
+            fields.safety_geometry,
+            cfg.margin_m,
+            cfg.sample_spacing_m,
+            cfg.repair_rounds,
+        )
         w[:, :3] = positions
         report = check_safety(w, fields, cfg, exempt)
     if not report.safe:
