@@ -133,3 +133,16 @@ def test_bad_targets_raise_input_errors(tmp_path: Path) -> None:
         plot_reshape(_path(), _path(), SCENE, None, tmp_path / "missing" / "r.png")
     with pytest.raises(InputError, match="folder"):
         plot_agents(_path(), {}, SCENE, tmp_path)
+
+
+def test_constraint_lines_name_failing_sanity_checks() -> None:
+    from gelato.constraints import parse_constraints
+    from gelato.viz.figures import _constraint_lines
+
+    path = _path()
+    moved_start = _modified(path)
+    moved_start[0, :3] += 0.05
+    verdict = observe(path, moved_start, SCENE, CONSTRAINTS[:1])
+    lines = _constraint_lines(parse_constraints(CONSTRAINTS[:1], SCENE.names), verdict)
+    assert lines[0].startswith("0: [ok] go closer to 'red bowl'")
+    assert lines[-1].startswith("[FAILED]") and "fixed start" in lines[-1]

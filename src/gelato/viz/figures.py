@@ -125,6 +125,8 @@ def _constraint_lines(constraints: list[Any], verdict: Verdict | None) -> list[s
         if verdict is not None:
             mark = "[ok] " if verdict.constraint_passed(i) else "[FAILED] "
         lines.append(f"{i}: {mark}{c.describe()}")
+    if verdict is not None and verdict.failed_sanity:
+        lines.append("[FAILED] " + ", ".join(k.replace("_", " ") for k in verdict.failed_sanity))
     return lines
 
 
