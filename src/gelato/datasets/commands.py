@@ -1,0 +1,286 @@
+"""Which constraints a household sample asks for: single commands (DS.1) and interacting sets (DS.2/3).
+
+:func:`draw_record` draws one constraint record for a scene — one of the paper's three categories
+(cartesian, speed, object-relative distance) or ``above`` / ``below`` — with an intensity or, in about
+a third of the cases, a metric target (``amount``, ``factor``, ``within``, ``min_distance``,
+``max_distance``, ``clearance``). Targets are mostly objects the initial path passes within the usual
+influence range, and sometimes objects beyond it, so that the refinement loop matters.
+
+:func:`draw_command_set` draws 2–4 records, often built around a deliberate interaction from
+:data:`INTERACTIONS` (e.g. closer to A but farther from B where A and B stand next to each other).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from gelato.datasets.household import HouseholdScene
+
+__all__ = ["INTERACTIONS", "CommandConfig", "SceneContext", "draw_command_set", "draw_record", "refer"]
+
+_INTENSITIES = (0.7, 1.0, 1.5)
+_MAX_DISTANCES_M = (0.02, 0.03, 0.05, 0.08, 0.1)
+_MIN_DISTANCES_M = (0.1, 0.15, 0.2, 0.25, 0.3)
+_AMOUNTS_M = (0.03, 0.05, 0.1, 0.15, 0.2)
+_SLOWER_FACTORS = (0.25, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8)
+_FASTER_FACTORS = (1.2, 1.3, 1.5, 2.0, 3.0)
+_WITHIN_M = (0.05, 0.1, 0.15, 0.2)
+_CLEARANCES_M = (0.03, 0.05, 0.08, 0.1, 0.15)
+_DIRECTIONS = ("left", "right", "front", "back", "up", "down")
+
+
+@dataclass(frozen=True)
+class CommandConfig:
+    """How commands are drawn."""
+
+    type_weights: tuple[tuple[str, float], ...] = (
+        ("cartesian", 0.25),
+        ("speed", 0.25),
+        ("distance", 0.30),
+        ("above_below", 0.20),
+    )
+    metric_probability: float = 0.3  #: a metric target instead of an intensity word
+    intensity_p: tuple[float, float, float] = (0.25, 0.5, 0.25)  #: of weights 0.7, 1.0, 1.5
+    influence_range_m: float = 0.3  #: "near" objects: the initial path passes closer than this
+    far_target_probability: float = 0.35  #: a target beyond the influence range, when there is one
+    category_reference_probability: float = 0.3  #: "the vase" for the only vase
+    cartesian_target_probability: float = 0.2  #: "go higher when passing the bowl"
+    global_speed_probability: float = 0.2  #: "slow down" with no object
+    below_probability: float = 0.35  #: of above/below commands, when something hangs above the table
+    interaction_probability: float = 0.6  #: DS.2/3: build the set around a deliberate interaction
+    commands: tuple[int, int] = (2, 5)  #: DS.2/3: U{2..4} commands
+
+
+@dataclass(frozen=True)
+class SceneContext:
+    """A scene with its initial path's clearance to each object (metres)."""
+
+    household: HouseholdScene
+    clearance_m: dict[str, float] = field(default_factory=dict)
+
+    def split_by_range(self, names: list[str], range_m: float) -> tuple[list[str], list[str]]:
+        near = [n for n in names if self.clearance_m[n] < range_m]
+        return near, [n for n in names if self.clearance_m[n] >= range_m]
+
+
+def _choice(rng: np.random.Generator, values: tuple[Any, ...] | list[Any]) -> Any:
+    return values[int(rng.integers(len(values)))]
+
+
+def refer(rng: np.random.Generator, ctx: SceneContext, name: str, cfg: CommandConfig) -> str:
+    """How the instruction calls an object: its name, or its category when that is unique."""
+    categories = ctx.household.categories
+    category = categories.get(name, name)
+    unique = sum(1 for c in categories.values() if c == category) == 1
+    return category if unique and rng.random() < cfg.category_reference_probability else name
+
+
+def _target(rng: np.random.Generator, ctx: SceneContext, names: list[str], cfg: CommandConfig) -> str:
+    near, far = ctx.split_by_range(names, cfg.influence_range_m)
+    if far and (not near or rng.random() < cfg.far_target_probability):
+        return str(_choice(rng, far))
+    return str(_choice(rng, near))
+
+
+def _prefer(rng: np.random.Generator, values: tuple[float, ...], keep: Callable[[float], bool]) -> float:
+    """A value that makes the command non-trivial (``keep``), else any value."""
+    good = [v for v in values if keep(v)]
+    return float(_choice(rng, good or list(values)))
+
+
+def _intensity(rng: np.random.Generator, cfg: CommandConfig) -> float:
+    return float(_INTENSITIES[int(rng.choice(3, p=cfg.intensity_p))])
+
+
+def draw_record(
+    rng: np.random.Generator, ctx: SceneContext, cfg: CommandConfig, kind: str | None = None
+) -> dict[str, Any]:
+    """One constraint record (keys in the contract's order; no ``text`` yet)."""
+    hs = ctx.household
+    if kind is None:
+        kinds, weights = zip(*cfg.type_weights, strict=True)
+        kind = str(kinds[int(rng.choice(len(kinds), p=np.asarray(weights) / sum(weights)))])
+    metric = bool(rng.random() < cfg.metric_probability)
+    tabletop = list(hs.tabletop)
+    if kind == "distance":
+        target = _target(rng, ctx, tabletop + list(hs.overhead), cfg)
+        closer = bool(rng.random() < 0.5)
+        record: dict[str, Any] = {
+            "type": "distance",
+            "direction": "closer" if closer else "farther",
+            "target": target,
+        }
+        now = ctx.clearance_m[target]
+        if not metric:
+            record["intensity"] = _intensity(rng, cfg)
+        elif closer:
+            record.update(intensity=1.0, max_distance=_prefer(rng, _MAX_DISTANCES_M, lambda v: v < now))
+        else:
+            record.update(intensity=1.0, min_distance=_prefer(rng, _MIN_DISTANCES_M, lambda v: v > now))
+        return record
+    if kind == "cartesian":
+        record = {"type": "cartesian", "direction": str(_choice(rng, _DIRECTIONS))}
+        if metric:
+            record.update(intensity=1.0, amount=float(_choice(rng, _AMOUNTS_M)))
+        else:
+            if rng.random() < cfg.cartesian_target_probability:
+                record["target"] = _target(rng, ctx, tabletop, cfg)
+            record["intensity"] = _intensity(rng, cfg)
+        return record
+    if kind == "speed":
+        slower = bool(rng.random() < 0.5)
+        record = {"type": "speed", "direction": "slower" if slower else "faster"}
+        if rng.random() >= cfg.global_speed_probability:
+            record["target"] = _target(rng, ctx, tabletop + list(hs.overhead), cfg)
+        if not metric:
+            record["intensity"] = _intensity(rng, cfg)
+        elif "target" in record and rng.random() < 0.4:
+            record.update(intensity=1.0, within=float(_choice(rng, _WITHIN_M)))
+        else:
+            record.update(
+                intensity=1.0, factor=float(_choice(rng, _SLOWER_FACTORS if slower else _FASTER_FACTORS))
+            )
+        return record
+    below = bool(hs.overhead) and rng.random() < cfg.below_probability
+    record = {
+        "type": "below" if below else "above",
+        "direction": "down" if below else "up",
+        "target": _target(rng, ctx, list(hs.overhead) if below else tabletop, cfg),
+        "intensity": 1.0,
+    }
+    if metric:
+        record["clearance"] = float(_choice(rng, _CLEARANCES_M))
+    return record
+
+
+# -- DS.2 / DS.3: sets of commands ------------------------------------------------------------------
+def _closer_farther_neighbours(
+    rng: np.random.Generator, ctx: SceneContext, cfg: CommandConfig
+) -> list[dict[str, Any]]:
+    hs = ctx.household
+    names = list(hs.tabletop)
+    pairs = [
+        (float(np.linalg.norm(hs.scene.object(a).position - hs.scene.object(b).position)), a, b)
+        for i, a in enumerate(names)
+        for b in names[i + 1 :]
+    ]
+    close = [p for p in pairs if p[0] < 0.35]
+    if not close:
+        return []
+    _, a, b = close[int(rng.integers(len(close)))]
+    if rng.random() < 0.5:
+        a, b = b, a
+    return [
+        {"type": "distance", "direction": "closer", "target": a, "intensity": _intensity(rng, cfg)},
+        {"type": "distance", "direction": "farther", "target": b, "intensity": _intensity(rng, cfg)},
+    ]
+
+
+def _local_and_global_speed(
+    rng: np.random.Generator, ctx: SceneContext, cfg: CommandConfig
+) -> list[dict[str, Any]]:
+    slower_near = bool(rng.random() < 0.5)
+    target = _target(rng, ctx, list(ctx.household.tabletop), cfg)
+    return [
+        {
+            "type": "speed",
+            "direction": "slower" if slower_near else "faster",
+            "target": target,
+            "intensity": _intensity(rng, cfg),
+        },
+        {
+            "type": "speed",
+            "direction": "faster" if slower_near else "slower",
+            "intensity": _intensity(rng, cfg),
+        },
+    ]
+
+
+def _above_and_down(rng: np.random.Generator, ctx: SceneContext, cfg: CommandConfig) -> list[dict[str, Any]]:
+    target = _target(rng, ctx, list(ctx.household.tabletop), cfg)
+    return [
+        {"type": "above", "direction": "up", "target": target, "intensity": 1.0},
+        {"type": "cartesian", "direction": "down", "intensity": _intensity(rng, cfg)},
+    ]
+
+
+def _closer_and_slower(
+    rng: np.random.Generator, ctx: SceneContext, cfg: CommandConfig
+) -> list[dict[str, Any]]:
+    target = _target(rng, ctx, list(ctx.household.tabletop), cfg)
+    return [
+        {"type": "distance", "direction": "closer", "target": target, "intensity": _intensity(rng, cfg)},
+        {"type": "speed", "direction": "slower", "target": target, "intensity": _intensity(rng, cfg)},
+    ]
+
+
+def _farther_and_sideways(
+    rng: np.random.Generator, ctx: SceneContext, cfg: CommandConfig
+) -> list[dict[str, Any]]:
+    target = _target(rng, ctx, list(ctx.household.tabletop), cfg)
+    return [
+        {"type": "distance", "direction": "farther", "target": target, "intensity": _intensity(rng, cfg)},
+        {
+            "type": "cartesian",
+            "direction": str(_choice(rng, ("left", "right", "front", "back"))),
+            "intensity": _intensity(rng, cfg),
+        },
+    ]
+
+
+#: interaction name -> (builder, whether its two commands pull against each other)
+INTERACTIONS: dict[str, tuple[Callable[..., list[dict[str, Any]]], bool]] = {
+    "closer_farther_neighbours": (_closer_farther_neighbours, True),
+    "local_and_global_speed": (_local_and_global_speed, True),
+    "above_and_down": (_above_and_down, True),
+    "closer_and_slower": (_closer_and_slower, False),
+    "farther_and_sideways": (_farther_and_sideways, False),
+}
+
+
+def _slot(record: dict[str, Any]) -> tuple[str, str | None]:
+    """Records sharing a slot would repeat or contradict each other outright."""
+    kind = record["type"]
+    if kind == "cartesian" and not record.get("target"):
+        return (
+            "cartesian-"
+            + {"left": "x", "right": "x", "front": "y", "back": "y"}.get(record["direction"], "z"),
+            None,
+        )
+    return ("vertical" if kind in ("above", "below") else kind, record.get("target"))
+
+
+def draw_command_set(
+    rng: np.random.Generator, ctx: SceneContext, cfg: CommandConfig
+) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """2–4 records in the user's order (``order`` set) and the deliberate interactions among them."""
+    k = int(rng.integers(*cfg.commands))
+    records: list[dict[str, Any]] = []
+    interactions: list[dict[str, Any]] = []
+    if rng.random() < cfg.interaction_probability:
+        names = list(INTERACTIONS)
+        for name in rng.permutation(names):
+            builder, conflict = INTERACTIONS[str(name)]
+            pair = builder(rng, ctx, cfg)
+            if pair:
+                records.extend(pair)
+                interactions.append({"kind": str(name), "constraints": [0, 1], "conflict": conflict})
+                break
+    taken = {_slot(r) for r in records}
+    for _ in range(40):
+        if len(records) >= k:
+            break
+        record = draw_record(rng, ctx, cfg)
+        if _slot(record) not in taken:
+            taken.add(_slot(record))
+            records.append(record)
+    order = [int(i) for i in rng.permutation(len(records))]
+    position = {old: new for new, old in enumerate(order)}
+    ordered = [dict(records[old], order=new) for new, old in enumerate(order)]
+    for item in interactions:
+        item["constraints"] = sorted(position[i] for i in item["constraints"])
+    return ordered, interactions
