@@ -102,14 +102,22 @@ def reference_solve(trajectory: Trajectory, fields: FieldSet, cfg: EngineConfig)
     rest = np.linalg.norm(np.diff(p0, axis=0), axis=1)
     c0 = np.linalg.norm(0.5 * (p0[2:] - 2 * p0[1:-1] + p0[:-2]), axis=1)
     locality = np.zeros((len(rows), n))
+    arc = np.concatenate([[0.0], np.cumsum(rest)])
     for f, (kind, m, row) in enumerate(zip(kinds, targets, rows, strict=True)):
-        if kind == K.KIND_CARTESIAN:
-            for i in range(n):
-                if m < 0:
-                    locality[f, i] = 1.0
-                else:
-                    _, sd = geo.query(p0[i])
-                    locality[f, i] = _falloff(sd[m], row[K.COL_RANGE], row[K.COL_BLEND])
+        if kind != K.KIND_CARTESIAN:
+            continue
+        ramp = row[K.COL_RAMP] * arc[-1]
+        for i in range(n):
+            if m < 0:
+                weight = 1.0
+            else:
+                _, sd = geo.query(p0[i])
+                weight = _falloff(sd[m], row[K.COL_RANGE], row[K.COL_BLEND])
+            if ramp > 0:  # fade in from the fixed start (and the fixed goal)
+                weight *= _falloff(ramp - arc[i], 0.0, ramp)
+                if cfg.goal == "fixed":
+                    weight *= _falloff(ramp - (arc[-1] - arc[i]), 0.0, ramp)
+            locality[f, i] = weight
     w = w0.copy()
     last = n - 1 if cfg.goal == "fixed" else n
     rep = np.array(fields.repulsion_range_m)
@@ -250,7 +258,7 @@ def main(argv: list[str] | None = None) -> int:
     sizes_m = (1, 10) if args.quick else (1, 10, 50)
     diff = check_agreement(cfg)
     print(f"engine vs reference, N=40, M=10, J={cfg.iterations}: max |difference| = {diff:.2e}")
-    print(f"| N | M | engine (ms) | reference (ms) | ratio | engine ns per N*M*J |")
+    print("| N | M | engine (ms) | reference (ms) | ratio | engine ns per N*M*J |")
     print("|---:|---:|---:|---:|---:|---:|")
     for m in sizes_m:
         scene = bench_scene(m)
@@ -263,10 +271,15 @@ def main(argv: list[str] | None = None) -> int:
             ref_cfg = replace(cfg, iterations=j_ref)
             t_ref = _median_time(lambda: reference_solve(traj, fields, ref_cfg), 1) * cfg.iterations / j_ref  # noqa: B023
             per = t_engine / (n * m * cfg.iterations) * 1e9
-            print(
-                f"| {n} | {m} | {t_engine * 1e3:.2f} | {t_ref * 1e3:.0f} | {t_ref / t_engine:.0f}x | {per:.1f} |",
-                flush=True,
-            )
+            cells = [
+                n,
+                m,
+                f"{t_engine * 1e3:.2f}",
+                f"{t_ref * 1e3:.0f}",
+                f"{t_ref / t_engine:.0f}x",
+                f"{per:.1f}",
+            ]
+            print("| " + " | ".join(str(c) for c in cells) + " |", flush=True)
     return 0
 
 

@@ -26,6 +26,7 @@ _NON_NEGATIVE = (
     "blend_fraction",
     "closer_standoff_m",
     "default_clearance_m",
+    "cartesian_ramp_fraction",
 )
 _POSITIVE = (
     "eta",
@@ -85,6 +86,8 @@ class EngineConfig:
         closer_standoff_m: ``closer`` without metric fields pulls towards this distance from the
             surface, metres (never below ``margin_m``).
         default_amount_m: Cartesian shift per unit of weight without ``amount``, metres.
+        cartesian_ramp_fraction: a Cartesian shift fades in (smoothstep) over this fraction of the
+            path's length from the fixed start (and from the goal when it is fixed); 0: no ramp.
         default_slower_factor, default_faster_factor: speed multiplier per unit of weight without
             ``factor`` (raised to the weight).
         default_clearance_m: ``above`` / ``below`` clearance without ``clearance``, metres.
@@ -110,7 +113,7 @@ class EngineConfig:
     repulsion_range_m: float = 0.03
     distance_range_m: float = 0.3
     cartesian_range_m: float = 0.3
-    speed_range_m: float = 0.15
+    speed_range_m: float = 0.3
     above_range_m: float = 0.3
     blend_fraction: float = 0.5
     distance_gain: float = 0.4
@@ -121,6 +124,7 @@ class EngineConfig:
     max_gain: float = 8.0
     closer_standoff_m: float = 0.03
     default_amount_m: float = 0.1
+    cartesian_ramp_fraction: float = 0.1
     default_slower_factor: float = 0.5
     default_faster_factor: float = 1.5
     default_clearance_m: float = 0.05

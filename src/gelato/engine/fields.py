@@ -28,14 +28,14 @@ above / below  ``k_cos (c - h) u`` for waypoints over the footprint whose height
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from gelato.constraints import ConstraintRecord, parse_constraints
+from gelato.constraints import parse_constraints
 from gelato.engine import kernels
 from gelato.engine.config import EngineConfig
 from gelato.errors import ValidationError
@@ -71,6 +71,7 @@ class Field:
         amount_m: Cartesian displacement, metres.
         speed_factor: speed multiplier of a speed field (1 otherwise).
         speed_exponent: weight ``a`` of the speed factor.
+        ramp_fraction: Cartesian shifts fade in over this fraction of the path's length from a fixed end.
     """
 
     index: int
@@ -85,6 +86,7 @@ class Field:
     amount_m: float = 0.0
     speed_factor: float = 1.0
     speed_exponent: float = 0.0
+    ramp_fraction: float = 0.0
 
     @property
     def kind_code(self) -> int:
@@ -103,6 +105,7 @@ class Field:
         r[kernels.COL_EXPONENT] = self.speed_exponent
         r[kernels.COL_KIND] = self.kind_code
         r[kernels.COL_TARGET] = self.target_index
+        r[kernels.COL_RAMP] = self.ramp_fraction
         return r
 
 
@@ -193,6 +196,7 @@ def _build_cartesian(rec: Any, index: int, scene: Scene, cfg: EngineConfig, w: f
     return Field(
         index, rec, "cartesian", target, gain, rng, cfg.blend_fraction * rng,
         direction=tuple(float(c) for c in u), amount_m=float(amount),  # type: ignore[arg-type]
+        ramp_fraction=cfg.cartesian_ramp_fraction,
     )  # fmt: skip
 
 
@@ -267,7 +271,7 @@ def _per_constraint(values: Sequence[float] | None, n: int, what: str) -> list[f
 
 def build_fields(
     scene: Scene,
-    constraints: Iterable[Mapping[str, Any] | ConstraintRecord],
+    constraints: Iterable[Any],
     config: EngineConfig | None = None,
     *,
     range_scale: Sequence[float] | None = None,
@@ -291,7 +295,7 @@ def build_fields(
     ranges = _per_constraint(range_scale, len(records), "range_scale")
     gains = _per_constraint(gain_scale, len(records), "gain_scale")
     built = []
-    for i, (rec, rs, gs) in enumerate(zip(records, ranges, gains)):
+    for i, (rec, rs, gs) in enumerate(zip(records, ranges, gains, strict=True)):
         weight = constraint_weight(rec, cfg, gs)
         if weight <= 0.0:
             continue

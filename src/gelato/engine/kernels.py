@@ -45,6 +45,7 @@ __all__ = [
     "COL_GOAL",
     "COL_KIND",
     "COL_LOG_FACTOR",
+    "COL_RAMP",
     "COL_RANGE",
     "COL_TARGET",
     "COL_UX",
@@ -89,7 +90,8 @@ COL_LOG_FACTOR = 8  # ln of the speed factor
 COL_EXPONENT = 9  # weight a_c of the speed factor
 COL_KIND = 10  # KIND_* code
 COL_TARGET = 11  # object index, -1 for none
-N_COLUMNS = 12
+COL_RAMP = 12  # Cartesian: fraction of the path length over which a shift fades in from a fixed end
+N_COLUMNS = 13
 
 # columns of an object row (float64)
 G_CODE, G_PARAMS, G_ROT, G_POS, G_RADIUS, G_REPULSION = 0, 1, 4, 13, 16, 17
@@ -170,7 +172,7 @@ def internal_forces(P, P0, k, k_ang):
 
 @njit(cache=True, inline="always")
 def query(geo, m, x, y, z):
-    """Outward unit normal and signed distance ``(nx, ny, nz, sd)`` of world point ``(x, y, z)`` to object ``m``.
+    """Outward unit normal and signed distance ``(nx, ny, nz, sd)`` of world point ``(x, y, z)`` to ``m``.
 
     Calls the geometry stage's :func:`~gelato.geometry.kernels.local_query` in the object's frame. The
     pose is read as twelve scalars (``_query_one`` takes ``R[m]`` views, which cost reference counting
@@ -261,7 +263,7 @@ def object_reach(fields, geo):
         if kind == KIND_FARTHER:
             r = fields[f, COL_GOAL]
             out[m, 1] = -np.inf
-        elif kind == KIND_ABOVE or kind == KIND_BELOW:
+        elif kind in (KIND_ABOVE, KIND_BELOW):
             # acts within the clearance of the surface; a point object's footprint is the range wide
             r = fields[f, COL_GOAL] + (fields[f, COL_RANGE] if _is_point(geo, m) else 0.0)
             out[m, 1] = -np.inf
@@ -280,20 +282,37 @@ def object_reach(fields, geo):
 
 
 @njit(cache=True)
-def cartesian_locality(P0, fields, geo):
-    """``(F, N)`` weight of each Cartesian field at each waypoint of the initial path (0 elsewhere)."""
+def cartesian_locality(P0, fields, geo, fix_goal):
+    """``(F, N)`` weight ``s_i`` of each Cartesian field at each waypoint of the initial path (0 elsewhere).
+
+    ``s_i = phi(d_i)`` near a target (1 without one), times a smoothstep in the arc length from the
+    fixed start (and from the goal when it is fixed) over ``COL_RAMP`` of the path's length, so that
+    a shift fades in instead of kinking next to a waypoint that cannot move.
+    """
     n, n_f = P0.shape[0], fields.shape[0]
     loc = np.zeros((n_f, n))
+    arc = np.zeros(n)
+    for i in range(1, n):
+        dx, dy, dz = P0[i, 0] - P0[i - 1, 0], P0[i, 1] - P0[i - 1, 1], P0[i, 2] - P0[i - 1, 2]
+        arc[i] = arc[i - 1] + np.sqrt(dx * dx + dy * dy + dz * dz)
     for f in range(n_f):
         if int(fields[f, COL_KIND]) != KIND_CARTESIAN:
             continue
         m = int(fields[f, COL_TARGET])
         rng, blend = fields[f, COL_RANGE], fields[f, COL_BLEND]
+        ramp = fields[f, COL_RAMP] * arc[n - 1]
         for i in range(n):
             if m < 0:
-                loc[f, i] = 1.0
+                w = 1.0
             elif _lower_bound(geo, m, P0[i, 0], P0[i, 1], P0[i, 2]) <= rng + blend:
-                loc[f, i] = falloff(query(geo, m, P0[i, 0], P0[i, 1], P0[i, 2])[3], rng, blend)
+                w = falloff(query(geo, m, P0[i, 0], P0[i, 1], P0[i, 2])[3], rng, blend)
+            else:
+                continue
+            if ramp > 0.0:
+                w *= falloff(ramp - arc[i], 0.0, ramp)
+                if fix_goal:
+                    w *= falloff(ramp - (arc[n - 1] - arc[i]), 0.0, ramp)
+            loc[f, i] = w
     return loc
 
 
@@ -368,7 +387,7 @@ def external_pass(
             if not near[m]:
                 continue
             goal = fields[f, COL_GOAL]
-            if kind == KIND_ABOVE or kind == KIND_BELOW:
+            if kind in (KIND_ABOVE, KIND_BELOW):
                 footprint = fields[f, COL_RANGE]  # used by point objects only
                 if sdm[m] > goal + (footprint if _is_point(geo, m) else 0.0):
                     continue
@@ -404,7 +423,7 @@ def external_forces(P, P0, fields, geo, k_self, k_obs):
     reach[:, 1] = -np.inf
     skip = np.zeros((n, n_obj), dtype=np.int64)
     cache = np.full((n, n_obj), -np.inf)
-    locality = cartesian_locality(P0, fields, geo)
+    locality = cartesian_locality(P0, fields, geo, False)
     external_pass(P, P0, fields, locality, geo, reach, skip, cache, k_self, k_obs, 1.0, 0, out, out_logv)
     return out, out_logv
 
@@ -425,7 +444,7 @@ def solve_loop(
     n, n_obj = W0.shape[0], geo.shape[0]
     W[:, :] = W0
     L0, c0 = rest_shape(W0)
-    locality = cartesian_locality(W0, fields, geo)
+    locality = cartesian_locality(W0, fields, geo, fix_goal)
     reach = object_reach(fields, geo)
     skip = np.zeros((n, n_obj), dtype=np.int64)
     cache = np.full((n, n_obj), -np.inf)

@@ -19,7 +19,6 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from gelato.constraints import ConstraintRecord
 from gelato.engine import kernels, safety
 from gelato.engine.config import EngineConfig
 from gelato.engine.fields import FieldSet, build_fields
@@ -155,8 +154,9 @@ def solve(
     else:
         w = np.empty_like(w0)
         done, converged = kernels.solve_loop(
-            w0, fields.table(), fields.geometry, cfg.k, cfg.k_ang, cfg.k_self, cfg.k_speed, cfg.k_obstacle, cfg.eta, cfg.iterations,
-            cfg.tolerance, cfg.max_step_m, cfg.goal == "fixed", w, norms,
+            w0, fields.table(), fields.geometry, cfg.k, cfg.k_ang, cfg.k_self, cfg.k_speed,
+            cfg.k_obstacle, cfg.eta, cfg.iterations, cfg.tolerance, cfg.max_step_m, cfg.goal == "fixed",
+            w, norms,
         )  # fmt: skip
     exempt = _exempt(w0[:, :3], fixed, fields, cfg.margin_m)
     passes = 0
@@ -184,7 +184,7 @@ def solve(
         initial=initial,
         iterations=int(done),
         converged=bool(converged),
-        force_norms=MappingProxyType({k: float(v) for k, v in zip(FORCE_TERMS, norms)}),
+        force_norms=MappingProxyType({k: float(v) for k, v in zip(FORCE_TERMS, norms, strict=True)}),
         min_clearance=report.min_clearance,
         penetrating_waypoints=report.penetrating_waypoints,
         safe=report.safe,
@@ -197,7 +197,7 @@ def solve(
 def reshape_once(
     trajectory: Trajectory | ArrayLike,
     scene: Scene,
-    constraints: Iterable[Mapping[str, Any] | ConstraintRecord],
+    constraints: Iterable[Any],
     config: EngineConfig | None = None,
     *,
     range_scale: Sequence[float] | None = None,
