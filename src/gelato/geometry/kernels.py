@@ -29,6 +29,8 @@ and the signed distance ``sd`` (negative inside; never negative for the finite p
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numba import njit, prange
 from numpy.typing import NDArray
@@ -255,7 +257,7 @@ def _points_body(code, mode, prm, R, t, points, q_out, n_out, sd_out):  # pragma
             sd_out[i] = sd
 
 
-def _make_points_loop(mode: int, parallel: bool):  # type: ignore[no-untyped-def]
+def _make_points_loop(mode: int, parallel: bool) -> Any:
     """Compile (lazily, on first call) the batched loop of one output ``mode``, on one or all cores."""
 
     def loop(code, prm, R, t, points, q_out, n_out, sd_out):  # pragma: no cover - compiled
