@@ -1,128 +1,117 @@
-"""The top-level pipeline functions re-exported as ``gelato.reshape`` and ``gelato.parse_instruction``.
+"""The top-level pipeline: ``gelato.reshape`` and ``gelato.parse_instruction``.
 
-Until the agents land (issue 5), :func:`reshape` runs one pass of the engine (:mod:`gelato.engine`):
-the fields of every constraint at once, one solve, the safety guarantee. Its result already has the
-contract's shape (``.trajectory``, ``.success``, ``.to_dict()``); ``checks`` stays empty because no
-observer judges the constraints yet, so ``success`` only means "ran, and the path is safe".
+``reshape`` = language (unless constraints are given) -> agents x observer x refinement -> result.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from dataclasses import dataclass, field, fields, replace
+import os
+import time
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from gelato.errors import InputError, ValidationError
+from gelato.errors import ValidationError
+from gelato.scene import Scene, load_scene
+from gelato.trajectory import Trajectory
+
+__all__ = ["parse_instruction", "reshape"]
 
 
-def parse_instruction(text: str, scene: Any, **options: Any) -> dict[str, Any]:
-    """Instruction text -> ``{"constraints": [...], "unsupported": [...]}`` (the ``gelato parse`` output)."""
+def parse_instruction(text: str, scene: Scene, **options: Any) -> dict[str, Any]:
+    """Instruction text -> ``{"constraints": [...], "unsupported": [...]}`` (the ``gelato parse`` output).
+
+    Options are those of :func:`gelato.language.parse_instruction` (``backend``, ``llm_config``,
+    ``fallback``).
+    """
     from gelato.language import parse_instruction as _parse
 
     return _parse(text, scene, **options)
 
 
-@dataclass(frozen=True)
-class SinglePassResult:
-    """Result of :func:`reshape` while it runs one optimiser pass.
+def _parse_any(instruction: Any, scene: Scene, options: Mapping[str, Any]) -> dict[str, Any]:
+    from gelato.language import parse_instruction as parse_one
+    from gelato.language import parse_instructions as parse_many
 
-    Attributes:
-        trajectory: the reshaped path (same number of waypoints as the input).
-        original: the input path.
-        constraints: the constraint dicts that were applied.
-        unsupported: parts of the instruction no constraint covers (from the parser).
-        solve: the engine's full diagnostics.
-    """
-
-    trajectory: Any
-    original: Any
-    constraints: list[dict[str, Any]]
-    unsupported: list[dict[str, Any]] = field(default_factory=list)
-    solve: Any = None
-
-    @property
-    def success(self) -> bool:
-        return bool(self.solve is not None and self.solve.safe and not self.unsupported)
-
-    def to_dict(self) -> dict[str, Any]:
-        """The ``OUT.json`` of ``shared/contracts.md``."""
-        clearance = self.solve.min_clearance
-        diagnostics = self.solve.to_dict()
-        del diagnostics["trajectory"]
-        return {
-            "trajectory": self.trajectory.to_list(),
-            "original": self.original.to_list(),
-            "constraints": self.constraints,
-            "checks": [],
-            "safety": {
-                "min_clearance": float(clearance) if np.isfinite(clearance) else None,
-                "penetrating_waypoints": int(self.solve.penetrating_waypoints),
-            },
-            "unsupported": self.unsupported,
-            "success": self.success,
-            "agent": "single-pass",
-            "rounds": 1,
-            "agents": [{"name": "single-pass", "success": self.success, "rounds": 1}],
-            "diagnostics": diagnostics,
-        }
+    if isinstance(instruction, str):
+        return parse_one(instruction, scene, **options)
+    if not isinstance(instruction, Sequence):
+        raise ValidationError(
+            "the instruction must be a string, a list of strings, or a list of constraint dicts; "
+            f"got {type(instruction).__name__}"
+        )
+    items = list(instruction)
+    if all(isinstance(i, str) for i in items) and items:
+        return parse_many(items, scene, **options)
+    if any(isinstance(i, str) for i in items):
+        raise ValidationError("give either instruction strings or constraint dicts, not a mix of both")
+    return {"constraints": items, "unsupported": []}
 
 
-def _constraints_from(instruction: Any, scene: Any) -> tuple[list[Any], list[dict[str, Any]]]:
-    """Constraint records and unsupported parts from text, a list of texts, or constraint dicts."""
-    items = [instruction] if isinstance(instruction, (str, Mapping)) else list(instruction)
-    texts = [i for i in items if isinstance(i, str)]
-    if texts and len(texts) != len(items):
-        raise InputError("give either instruction texts or constraint dicts, not a mix of both")
-    if not texts:
-        return items, []
-    try:
-        from gelato.language import parse_instruction as _parse
-    except ImportError:
-        raise InputError(
-            "text instructions need the language layer (gelato.language), which is not installed yet; "
-            "pass constraint dicts instead"
-        ) from None
-    constraints: list[Any] = []
-    unsupported: list[dict[str, Any]] = []
-    for text in texts:
-        parsed = _parse(text, scene)
-        constraints += parsed.get("constraints", [])
-        unsupported += parsed.get("unsupported", [])
-    return constraints, unsupported
-
-
-def reshape(trajectory: Any, scene: Any, instruction: Any, **options: Any) -> Any:
+def reshape(
+    trajectory: Trajectory | ArrayLike,
+    scene: Scene | str | os.PathLike[str],
+    instruction: str | Sequence[str] | Sequence[Mapping[str, Any]],
+    *,
+    agents: Sequence[str] | None = None,
+    rounds: int = 3,
+    engine: Any = None,
+    observer: Any = None,
+    concurrent: bool = True,
+    **language_options: Any,
+) -> Any:
     """Reshape ``trajectory`` in ``scene`` from text, a list of texts, or a list of constraint dicts.
 
     Args:
-        trajectory: a :class:`~gelato.trajectory.Trajectory` or an ``(N, 4)`` array ``[x, y, z, v]``.
-        scene: a :class:`~gelato.scene.Scene`.
-        instruction: constraint dicts/records (no parsing), or text (needs :mod:`gelato.language`).
-        **options: ``config=EngineConfig(...)`` and/or any :class:`~gelato.engine.EngineConfig` field.
+        trajectory: ``(N, 4)`` waypoints ``[x, y, z, v]`` in the scene frame (metres, m/s).
+        scene: a :class:`~gelato.scene.Scene` or the path of a scene/sample file.
+        instruction: one instruction (may hold several clauses), a list of separate instructions, or
+            constraint dicts (no parsing).
+        agents: agent names (default: all of :data:`gelato.agents.AGENTS`).
+        rounds: rounds of agents + refinement at most (the paper's 3).
+        engine: :class:`gelato.engine.EngineConfig` (defaults when None).
+        observer: :class:`gelato.agents.ObserverConfig` (defaults when None).
+        concurrent: run the agents of a round in threads.
+        **language_options: passed to the parser (``backend="llm"``, ``llm_config=...``, ``fallback``).
 
-    Raises:
-        ConstraintError: a malformed constraint or an unknown target.
-        ValidationError: an unknown option or a bad trajectory.
+    Returns:
+        A :class:`gelato.agents.ReshapeResult`: ``.trajectory``, ``.success``, ``.to_dict()``.
     """
+    from gelato.agents import (
+        AgentContext,
+        ObserverConfig,
+        RefinementConfig,
+        ReshapeResult,
+        observe,
+        orchestrate,
+    )
     from gelato.constraints import constraints_to_dicts, parse_constraints
-    from gelato.engine import EngineConfig, reshape_once
-    from gelato.trajectory import Trajectory
+    from gelato.engine import EngineConfig
 
-    config = options.pop("config", None) or EngineConfig()
-    valid = {f.name for f in fields(EngineConfig)}
-    unknown = sorted(set(options) - valid)
-    if unknown:
-        raise ValidationError(
-            f"unknown option(s) {', '.join(unknown)}; options: config, {', '.join(sorted(valid))}"
-        )
-    config = replace(config, **options) if options else config
-    traj = trajectory if isinstance(trajectory, Trajectory) else Trajectory(np.asarray(trajectory))
-    raw, unsupported = _constraints_from(instruction, scene)
-    records = parse_constraints(raw, scene.names)
-    result = reshape_once(traj, scene, records, config)
-    return SinglePassResult(result.trajectory, traj, constraints_to_dicts(records), unsupported, result)
-
-
-__all__ = ["SinglePassResult", "parse_instruction", "reshape"]
+    t0 = time.perf_counter()
+    if not isinstance(scene, Scene):
+        scene = load_scene(scene)
+    original = (
+        trajectory if isinstance(trajectory, Trajectory) else Trajectory(np.asarray(trajectory, dtype=float))
+    )
+    parsed = _parse_any(instruction, scene, language_options)
+    records = tuple(parse_constraints(parsed["constraints"], scene.names))
+    unsupported = tuple(dict(u) for u in parsed.get("unsupported", []))
+    ctx = AgentContext(original, scene, records, engine or EngineConfig(), observer or ObserverConfig())
+    if records:
+        outcome = orchestrate(ctx, agents, RefinementConfig(max_rounds=rounds), concurrent=concurrent)
+        chosen, verdict = outcome.chosen.trajectory, outcome.chosen.verdict
+    else:
+        outcome, chosen = None, original
+        verdict = observe(original, original, scene, (), ctx.observer)
+    return ReshapeResult(
+        trajectory=chosen.waypoints,
+        original=original.waypoints,
+        constraints=tuple(constraints_to_dicts(records)),
+        unsupported=unsupported,
+        verdict=verdict,
+        outcome=outcome,
+        elapsed_s=time.perf_counter() - t0,
+    )

@@ -1,31 +1,12 @@
-"""Agents: strategies, the observer and the refinement planner."""
+"""Agents: the four strategies, the observer, the refinement planner and their orchestration."""
 
 from gelato.agents.checks import CHECKS, CheckKind, Observation
 from gelato.agents.footprint import LineInterval, line_interval
 from gelato.agents.observer import Observer, observe
-from gelato.agents.safety import bending_energy, safety_report
-from gelato.agents.verdict import Check, ObserverConfig, Safety, Verdict
-
-__all__ = [
-    "CHECKS",
-    "Check",
-    "CheckKind",
-    "LineInterval",
-    "Observation",
-    "Observer",
-    "ObserverConfig",
-    "Safety",
-    "Verdict",
-    "bending_energy",
-    "line_interval",
-    "observe",
-    "safety_report",
-]
-
-# Orchestration (strategies, refinement, the multi-agent loop) and the pipeline's result.
 from gelato.agents.orchestrator import Outcome, orchestrate, resolve_agents
 from gelato.agents.refinement import RefinementConfig, RefinementStep, plan_refinement
 from gelato.agents.result import ReshapeResult
+from gelato.agents.safety import bending_energy, safety_report
 from gelato.agents.strategies import (
     AGENTS,
     Adjustments,
@@ -37,22 +18,36 @@ from gelato.agents.strategies import (
     run_agent,
     user_order,
 )
+from gelato.agents.verdict import Check, ObserverConfig, Safety, Verdict
 
-__all__ += [
+__all__ = [
     "AGENTS",
+    "CHECKS",
     "Adjustments",
     "AgentContext",
     "Attempt",
+    "Check",
+    "CheckKind",
+    "LineInterval",
+    "Observation",
+    "Observer",
+    "ObserverConfig",
     "Outcome",
     "RefinementConfig",
     "RefinementStep",
     "ReshapeResult",
+    "Safety",
     "Strategy",
+    "Verdict",
+    "bending_energy",
     "deviation_score",
+    "line_interval",
+    "observe",
     "orchestrate",
     "plan_refinement",
     "priority_order",
     "resolve_agents",
     "run_agent",
+    "safety_report",
     "user_order",
 ]

@@ -19,11 +19,12 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from typing import Any
 
 import numpy as np
 
-from gelato.agents.observer import observe
+from gelato.agents.observer import Observer
 from gelato.agents.verdict import ObserverConfig, Verdict
 from gelato.engine import EngineConfig, SolveResult, build_fields, solve
 from gelato.scene import Scene
@@ -49,6 +50,11 @@ class AgentContext:
     constraints: tuple[Any, ...]  # validated constraint records
     engine: EngineConfig = field(default_factory=EngineConfig)
     observer: ObserverConfig = field(default_factory=ObserverConfig)
+
+    @cached_property
+    def judge(self) -> Observer:
+        """The observer of every constraint against the original, built once for all agents and rounds."""
+        return Observer(self.trajectory, self.scene, self.constraints, self.observer)
 
 
 @dataclass(frozen=True)
@@ -185,7 +191,7 @@ def run_agent(name: str, strategy: Strategy, ctx: AgentContext, adj: Adjustments
     """Run one strategy and let the observer judge its path against the original."""
     t0 = time.perf_counter()
     trajectory, solves = strategy(ctx, adj)
-    verdict = observe(ctx.trajectory, trajectory, ctx.scene, ctx.constraints, ctx.observer)
+    verdict = ctx.judge.observe(trajectory)
     return Attempt(name, trajectory, verdict, solves, adj, round_no, time.perf_counter() - t0)
 
 
