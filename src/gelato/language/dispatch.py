@@ -105,7 +105,19 @@ def parse_instructions(
         warnings.warn(message, LLMFallbackWarning, stacklevel=2)
         constraints, unsupported = BACKENDS["embedded"](texts, scene, None)
     records = parse_constraints(constraints, target_names=names)
-    return {"constraints": constraints_to_dicts(records), "unsupported": [dict(u) for u in unsupported]}
+    dumped = [_readable(d) for d in constraints_to_dicts(records)]
+    return {"constraints": dumped, "unsupported": [dict(u) for u in unsupported]}
+
+
+_KEY_ORDER = ("type", "direction", "target", "intensity", "importance", "order")
+
+
+def _readable(record: dict[str, Any]) -> dict[str, Any]:
+    """The same dict with its keys in reading order: type, direction, target, ..., metric fields, text."""
+    head = {k: record[k] for k in _KEY_ORDER if k in record}
+    rest = {k: v for k, v in record.items() if k not in head and k != "text"}
+    tail = {"text": record["text"]} if "text" in record else {}
+    return {**head, **rest, **tail}
 
 
 def parse_instruction(
