@@ -108,6 +108,7 @@ def orchestrate(
     adj = Adjustments.neutral(len(ctx.constraints))
     attempts: list[Attempt] = []
     steps: list[RefinementStep] = []
+    _ = ctx.judge  # build the shared observer before any thread needs it
     pool = ThreadPoolExecutor(max_workers=len(strategies)) if concurrent and len(strategies) > 1 else None
     try:
         for round_no in range(1, cfg.max_rounds + 1):
