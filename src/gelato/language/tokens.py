@@ -77,8 +77,8 @@ def tokenize(text: str) -> list[Token]:
 
 
 def words_of(text: str) -> tuple[str, ...]:
-    """The normalised words of a name or phrase (punctuation dropped)."""
-    return tuple(t.text for t in tokenize(text) if t.kind != "punct")
+    """The normalised words of a name or phrase (punctuation other than ``%`` dropped)."""
+    return tuple(t.text for t in tokenize(text) if t.kind != "punct" or t.text == "%")
 
 
 @dataclass(frozen=True)
