@@ -94,7 +94,7 @@ def test_conflict_level_raises_the_weight_of_a_constraint_met_alone() -> None:
             refinement=RefinementConfig(max_rounds=1),
             concurrent=False,
         )
-        assert alone.success  # met when solved alone, as the planner said
+        assert alone.chosen.verdict.constraint_passed(0)  # its checks pass when solved alone
         assert step.gain_scale == pytest.approx(RefinementConfig().conflict_gain_factor)
         assert step.range_scale == 1.0
 
