@@ -32,6 +32,13 @@ _MAX_PHRASE = 6
 _DETS = frozenset(["the", "a", "an", "this", "that", "these", "those", "both", "each", "every", "its"])
 #: an action phrase ending in one of these opens a noun phrase ("away from the vase")
 _PREPOSITIONS = frozenset(["from", "of", "to", "into", "with", "toward", "towards"])
+#: fillers that are verbs: with one, a lone locative is a change ("go near the vase")
+_VERBS = frozenset(["go", "going", "stay", "staying", "keep", "keeping", "get", "getting", "come", "coming",
+                    "move", "moving", "pass", "walk", "walking", "drive", "driving", "fly", "flying", "head",
+                    "heading", "travel", "remain", "be", "is", "are", "am", "you're", "let", "proceed",
+                    "continue", "bring", "shift", "push", "steer", "stays", "moves", "goes"])  # fmt: skip
+_PASSING = frozenset(["pass", "passing", "passes", "go past", "going past", "go by", "going by", "pass by",
+                      "passing by", "get past"])  # fmt: skip
 #: what may precede a bare noun phrase that opens a clause ("especially the vase")
 _PREFIX = frozenset(["filler", "emphasis", "hedge", "intensity"])
 _DEICTIC_DETERMINERS = frozenset(["this", "that", "these", "those"])
@@ -91,6 +98,8 @@ class Clause:
     too: bool = False
     emphasis: bool = False
     hedge: bool = False
+    has_verb: bool = False  #: a verb ("go", "stay", "keep") or a non-locative action is present
+    locative_only: bool = False  #: the only change is a locative and no verb: "Near the vase, ..."
     unsupported: str | None = None
     unsupported_phrase: str = ""
     content: list[str] = field(default_factory=list)
@@ -228,7 +237,11 @@ def _resolve_actions(
     if clause.subordinate:
         weak = []  # "when passing near the X": a place, not a change
     primary = strong or adverbs[:1] or weak[:1]  # "slowly near the vase": a manner, then a place
+    clause.locative_only = bool(primary) and not (strong or adverbs or clause.has_verb or clause.inverted)
     chosen = primary + [f for f in adverbs if f not in primary]
+    factored = [f for f in chosen if f[0].type == "speed" and f[0].factor is not None]
+    if factored:  # "slow down to half speed": the stated factor decides the speed change
+        chosen = [f for f in chosen if f[0].type != "speed" or f is factored[0]]
     if len(chosen) > 1 and not clause.mentions:
         # "much further to the left": a distance word with no object only grades the other change
         chosen = [f for f in chosen if f[0].type != "distance"] or chosen
@@ -291,6 +304,7 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
                 continue
             found.append((item.value, item.text, k, False))
         elif cat in ("cue", "object"):
+            clause.has_verb |= item.text in _PASSING
             mention, nxt = _noun_phrase(items, k + 1 if cat == "cue" else k, anchored=True)
             if mention:
                 clause.mentions.append(mention)
@@ -342,6 +356,8 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
                 clause.unsupported_phrase = item.text
         elif cat == "word":
             clause.content.append(item.text)
+        elif cat == "filler" and item.text in _VERBS:
+            clause.has_verb = True
         k += 1
     _speed_from_amounts(items, found)
     _resolve_actions(clause, found, intensities)

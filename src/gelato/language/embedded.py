@@ -79,6 +79,7 @@ class _Pending:
     emphasis: bool = False
     hedge: bool = False
     excepting: bool = False
+    fallback: Clause | None = None  #: "Near the vase." with nothing after it: go near the vase
 
 
 class _Skip(Exception):
@@ -162,7 +163,9 @@ class _Discourse:
             self.frames, self.last_unsupported = [], True
             return
         try:
-            if clause.modifiers_only:
+            if clause.locative_only and clause.mentions:
+                self._verbless(replace(clause, actions=[], action_phrases=[], action_intensity=[]), clause)
+            elif clause.modifiers_only:
                 self._modifiers(clause)
             elif not clause.actions:
                 self._verbless(clause)
@@ -181,7 +184,7 @@ class _Discourse:
                 d.intensity = clause.intensity
                 d.end = max(d.end, clause.segment.end)
 
-    def _verbless(self, clause: Clause) -> None:
+    def _verbless(self, clause: Clause, fallback: Clause | None = None) -> None:
         seg = clause.segment
         if clause.content or not clause.mentions:
             names = self._targets(clause) if clause.mentions and not clause.content else None
@@ -228,7 +231,7 @@ class _Discourse:
             self.frames = copies
             self.last_targets = targets
             return
-        self.pending.append(_Pending(seg.start, targets, clause.emphasis, clause.hedge))
+        self.pending.append(_Pending(seg.start, targets, clause.emphasis, clause.hedge, fallback=fallback))
 
     def _copy_for_more_targets(self, frames: list[Draft], more: Sequence[str]) -> None:
         for name in more:
@@ -337,7 +340,11 @@ class _Discourse:
 
     def _flush_pending(self) -> None:
         """Modifiers left at the end of an instruction."""
-        for p in self.pending:
+        pending, self.pending = self.pending, []
+        for p in pending:
+            if p.fallback is not None:
+                self._changes(p.fallback)
+                continue
             if p.excepting and p.targets and self.frames:
                 # "go fast, except near the person": the opposite change there
                 for name in p.targets:
@@ -363,7 +370,6 @@ class _Discourse:
                 for d in self.frames:
                     d.emphasis |= p.emphasis
                     d.hedge |= p.hedge
-        self.pending = []
 
 
 def _lexicon_spans(words: Sequence[str]) -> list[tuple[int, int]]:

@@ -12,9 +12,11 @@ unknown word may be dropped only when it is an adjective that is not a colour ("
 
 from __future__ import annotations
 
+import json
 import logging
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 from rapidfuzz.distance import OSA
@@ -71,11 +73,18 @@ class ObjectTerms:
         return cls(name, frozenset(words), frozenset(heads), "".join(name_words), name_words)
 
 
+@lru_cache(maxsize=4096)
+def _terms(name: str, attributes_json: str) -> ObjectTerms:
+    return ObjectTerms.from_object(name, json.loads(attributes_json))
+
+
 class Grounder:
     """Resolves noun phrases against one scene's objects (see the module docstring for the rules)."""
 
     def __init__(self, objects: Iterable[tuple[str, Mapping[str, Any] | None]]) -> None:
-        self.terms = [ObjectTerms.from_object(name, attrs) for name, attrs in objects]
+        self.terms = [
+            _terms(name, json.dumps(attrs or {}, sort_keys=True, default=str)) for name, attrs in objects
+        ]
         self.names = [t.name for t in self.terms]
         self.vocabulary = frozenset().union(*(t.words for t in self.terms), {t.joined for t in self.terms})
         # exact name word sequences (singular) -> name, for masking full mentions before parsing

@@ -61,15 +61,18 @@ def tokenize(text: str) -> list[Token]:
     """Split ``text`` into :class:`Token` s (quotes, brackets and symbols other than ``%`` dropped)."""
     # NFKC can change lengths, so match on a per-character normalisation that keeps offsets: each
     # character is replaced by its normal form only when that form is one character long.
-    chars = []
-    for ch in text:
-        norm = unicodedata.normalize("NFKC", ch).translate(_APOSTROPHES)
-        chars.append(norm if len(norm) == 1 else ch)
-    flat = "".join(chars)
+    if text.isascii():
+        flat = text.replace("`", "'")
+    else:
+        chars = []
+        for ch in text:
+            norm = unicodedata.normalize("NFKC", ch).translate(_APOSTROPHES)
+            chars.append(norm if len(norm) == 1 else ch)
+        flat = "".join(chars)
     tokens = []
     for m in _TOKEN.finditer(flat):
         kind = m.lastgroup or "word"
-        word = normalise_word(m.group())
+        word = m.group().lower() if flat.isascii() else normalise_word(m.group())
         if kind == "word" and word.endswith("'"):
             word = word.rstrip("'")
         tokens.append(Token(word, m.start(), m.end(), kind))
