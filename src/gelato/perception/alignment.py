@@ -56,7 +56,7 @@ class AlignmentConfig:
 
     enabled: bool = True
     threshold_m: float = 0.02
-    voxel_m: float = 0.008
+    voxel_m: float = 0.01
     normal_radius_m: float = 0.02
     max_iterations: int = 30
     min_fitness: float = 0.3

@@ -59,10 +59,26 @@ class Cloud:
         return cls(np.asarray(pcd.points).copy(), np.clip(np.rint(colors * 255.0), 0, 255).astype(np.uint8))
 
     def voxel_downsample(self, voxel_m: float) -> Cloud:
-        """One point per occupied cube of edge ``voxel_m`` (the mean of its points and colours)."""
+        """One point per occupied cube of edge ``voxel_m`` (the mean of its points and colours).
+
+        The result is ordered by cube (x-major), so it does not depend on the input's order or on
+        thread scheduling: registration is repeatable.
+        """
         if len(self) == 0 or voxel_m <= 0:
             return self
-        return Cloud.from_open3d(self.to_open3d().voxel_down_sample(voxel_m))
+        cells = np.floor(self.points / voxel_m).astype(np.int64)
+        cells -= cells.min(axis=0)
+        span = cells.max(axis=0) + 1
+        keys = (cells[:, 0] * span[1] + cells[:, 1]) * span[2] + cells[:, 2]
+        _, inverse, counts = np.unique(keys, return_inverse=True, return_counts=True)
+        inverse = inverse.reshape(-1)
+
+        def mean(values: NDArray[Any]) -> NDArray[np.float64]:
+            sums = np.stack([np.bincount(inverse, weights=values[:, k]) for k in range(3)], axis=1)
+            return sums / counts[:, None]
+
+        colors = np.clip(np.rint(mean(self.colors.astype(np.float64))), 0, 255).astype(np.uint8)
+        return Cloud(mean(self.points), colors)
 
 
 @dataclass(frozen=True)

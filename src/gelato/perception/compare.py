@@ -22,8 +22,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from gelato.geometry import Cuboid, Primitive
-from gelato.perception.fitting import box_symmetries
 from gelato.perception.naming import parse_label
+from gelato.perception.obb import box_symmetries
 from gelato.scene import Scene, SceneObject
 
 __all__ = ["ObjectMatch", "SceneComparison", "compare_scenes", "extents"]

@@ -34,13 +34,15 @@ from numpy.typing import NDArray
 
 from gelato.errors import InputError
 from gelato.geometry import SHAPES, Pose, Primitive, kernels, quaternion_xyzw_from_matrix
-from gelato.perception.obb import OrientedBox, pca_box, support_aligned_box
+from gelato.perception.obb import OrientedBox, box_closest_to_identity, pca_box, support_aligned_box
 from gelato.perception.segmentation import SupportPlane
 from gelato.perception.solver import robust_least_squares
 
-__all__ = ["Fit", "FittingConfig", "fit_best", "fit_shape", "rotation_from_rotvec"]
+__all__ = ["Fit", "FittingConfig", "fit_best", "fit_shape", "resting_on", "rotation_from_rotvec"]
 
 FloatArray = NDArray[np.float64]
+#: sizes are fitted as logarithms, kept within [0.1 mm, 20 m] so that a wild trial step stays finite
+_LOG_SIZE_MIN, _LOG_SIZE_MAX = float(np.log(1e-4)), float(np.log(20.0))
 
 
 @dataclass(frozen=True)
@@ -190,7 +192,7 @@ class _Problem:
         omega = np.zeros(3)
         omega[: self.spec.n_rot] = x[n_c : n_c + self.spec.n_rot]
         R = self.R0 @ rotation_from_rotvec(omega)
-        sizes = np.exp(x[n_c + self.spec.n_rot :])
+        sizes = np.exp(np.clip(x[n_c + self.spec.n_rot :], _LOG_SIZE_MIN, _LOG_SIZE_MAX))
         if self.support is None:
             return x[:3].copy(), R, sizes
         n = self.support.normal
@@ -215,7 +217,7 @@ def _canonical(shape: str, center: FloatArray, R: FloatArray, sizes: FloatArray)
     if shape == "sphere":
         R = np.eye(3)
     elif shape == "cuboid":
-        R, sizes = _box_closest_to_identity(R, sizes)
+        R, sizes = box_closest_to_identity(R, sizes)
     else:  # axial: the shortest rotation taking +z to the axis; the turn about the axis is arbitrary
         a = R[:, 2]
         if shape != "cone" and a[2] < 0:  # a cylinder or capsule is the same upside down
@@ -236,27 +238,6 @@ def _rotation_z_to(a: FloatArray) -> FloatArray:
     if s < 1e-12:
         return np.eye(3) if c > 0 else np.diag([1.0, -1.0, -1.0])
     return rotation_from_rotvec(axis / s * np.arctan2(s, c))
-
-
-def box_symmetries() -> list[tuple[FloatArray, NDArray[np.int64]]]:
-    """The 24 proper signed permutations ``G`` (``(3, 3)``) with the axis order each one applies."""
-    import itertools
-
-    out = []
-    for perm in itertools.permutations(range(3)):
-        for signs in itertools.product((1.0, -1.0), repeat=3):
-            G = np.zeros((3, 3))
-            for col, (row, sign) in enumerate(zip(perm, signs, strict=True)):
-                G[row, col] = sign
-            if np.linalg.det(G) > 0:
-                out.append((G, np.asarray(perm, dtype=np.int64)))
-    return out
-
-
-def _box_closest_to_identity(R: FloatArray, sizes: FloatArray) -> tuple[FloatArray, FloatArray]:
-    best = max(box_symmetries(), key=lambda gp: float(np.trace(R @ gp[0])))
-    G, perm = best
-    return R @ G, sizes[perm]
 
 
 def _clipped_rms(sd: FloatArray, truncate_m: float) -> float:

@@ -67,15 +67,16 @@ class DepthNoise:
         z = np.array(depth_m, dtype=np.float64)
         valid = z > 0.0
         fb = self.focal_px * self.baseline_m
-        if self.disparity_sigma_px > 0:
+        if self.disparity_sigma_px > 0 or self.subpixel_steps > 0:
             disparity = np.where(valid, fb / np.where(valid, z, 1.0), 0.0)
-            noise = rng.standard_normal(z.shape)
-            if self.correlation_px > 0:
-                from scipy.ndimage import gaussian_filter
+            if self.disparity_sigma_px > 0:
+                noise = rng.standard_normal(z.shape)
+                if self.correlation_px > 0:
+                    from scipy.ndimage import gaussian_filter
 
-                noise = gaussian_filter(noise, self.correlation_px)
-                noise /= max(float(noise.std()), 1e-12)
-            disparity = disparity + self.disparity_sigma_px * noise
+                    noise = gaussian_filter(noise, self.correlation_px)
+                    noise /= max(float(noise.std()), 1e-12)
+                disparity = disparity + self.disparity_sigma_px * noise
             if self.subpixel_steps > 0:
                 disparity = np.round(disparity * self.subpixel_steps) / self.subpixel_steps
             ok = valid & (disparity > 0)

@@ -14,7 +14,17 @@ from numpy.typing import NDArray
 
 from gelato.geometry import Cuboid, Pose, quaternion_xyzw_from_matrix
 
-__all__ = ["OrientedBox", "min_area_rectangle", "pca_box", "plane_basis", "support_aligned_box"]
+__all__ = [
+    "OrientedBox",
+    "box_closest_to_identity",
+    "box_symmetries",
+    "min_area_rectangle",
+    "pca_box",
+    "plane_basis",
+    "support_aligned_box",
+]
+
+FloatArray = NDArray[np.float64]
 
 #: No box edge is reported shorter than this (a flat patch still has a thickness), metres.
 MIN_EXTENT_M = 0.002
@@ -35,9 +45,33 @@ class OrientedBox:
     extents: NDArray[np.float64]
 
     def to_cuboid(self, name: str = "") -> Cuboid:
-        pose = Pose(position=self.center, quaternion_xyzw=quaternion_xyzw_from_matrix(self.R))
-        lx, ly, lz = np.maximum(self.extents, MIN_EXTENT_M).tolist()
+        """The box as a cuboid, described by the rotation closest to the identity."""
+        R, extents = box_closest_to_identity(self.R, self.extents)
+        pose = Pose(position=self.center, quaternion_xyzw=quaternion_xyzw_from_matrix(R))
+        lx, ly, lz = np.maximum(extents, MIN_EXTENT_M).tolist()
         return Cuboid(size=(lx, ly, lz), pose=pose, name=name)
+
+
+def box_symmetries() -> list[tuple[FloatArray, NDArray[np.int64]]]:
+    """The 24 proper signed permutations ``G`` (``(3, 3)``) with the axis order each one applies."""
+    import itertools
+
+    out = []
+    for perm in itertools.permutations(range(3)):
+        for signs in itertools.product((1.0, -1.0), repeat=3):
+            G = np.zeros((3, 3))
+            for col, (row, sign) in enumerate(zip(perm, signs, strict=True)):
+                G[row, col] = sign
+            if np.linalg.det(G) > 0:
+                out.append((G, np.asarray(perm, dtype=np.int64)))
+    return out
+
+
+def box_closest_to_identity(R: FloatArray, sizes: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The same box described by the rotation closest to the identity (and its sizes in that order)."""
+    best = max(box_symmetries(), key=lambda gp: float(np.trace(R @ gp[0])))
+    G, perm = best
+    return R @ G, sizes[perm]
 
 
 def plane_basis(normal: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -49,7 +49,9 @@ class RegistrationConfig:
     """All options of :func:`register_views` (metres; every stage's own config is nested).
 
     Attributes:
-        voxel_m: grid the fused clouds are reduced to (one point per cube of this edge).
+        voxel_m: grid the objects' fused clouds are reduced to (one point per cube of this edge).
+        coarse_step: every this-many-th depth reading forms the coarse cloud that ICP and the support
+            plane use (they need no full resolution; the objects keep it).
         min_depth_m, max_depth_m: depth readings outside this range are ignored.
         use_masks: use the views' masks when there are any (False: always segment automatically).
         add_table: add the support plane as an object named ``table``.
@@ -58,6 +60,7 @@ class RegistrationConfig:
     """
 
     voxel_m: float = 0.004
+    coarse_step: int = 7
     min_depth_m: float = 0.1
     max_depth_m: float = 3.0
     use_masks: bool = True
@@ -115,6 +118,7 @@ class RegistrationResult:
     support: SupportPlane | None
     segmentation: str  #: "masks" or "automatic"
     seconds: float
+    timings: dict[str, float] = field(default_factory=dict)  #: seconds per stage
 
     def to_dict(self) -> dict[str, Any]:
         support = None
@@ -123,6 +127,7 @@ class RegistrationResult:
         return {
             "segmentation": self.segmentation,
             "seconds": self.seconds,
+            "timings": self.timings,
             "support_plane": support,
             "alignment": [a.to_dict() for a in self.alignment],
             "objects": [o.to_dict() for o in self.objects],
@@ -188,7 +193,15 @@ def register_views(
         mask_provider: optional plug-in giving masks for views without them (e.g. Grounding-DINO+SAM2).
         namer: optional plug-in naming objects and choosing their shapes (e.g. a VLM).
     """
-    started = time.perf_counter()
+    started = clock = time.perf_counter()
+    timings: dict[str, float] = {}
+
+    def lap(stage: str) -> None:
+        nonlocal clock
+        now = time.perf_counter()
+        timings[stage] = timings.get(stage, 0.0) + now - clock
+        clock = now
+
     config = config or RegistrationConfig()
     if not views:
         raise InputError("registration needs at least one view")
@@ -198,27 +211,36 @@ def register_views(
     raw = [_view_cloud(v, config) for v in views]
     if sum(len(c) for c, _ in raw) == 0:
         raise InputError("no view has a depth reading in range; check depth.png and depth_scale")
-    alignment = align_views([v.camera.name for v in views], [c for c, _ in raw], config.alignment)
+    step = max(config.coarse_step, 1)
+    lap("back-projection")
+    names = [v.camera.name for v in views]
+    alignment = align_views(names, [c.select(slice(None, None, step)) for c, _ in raw], config.alignment)
     clouds = [
         _transform(c, a.correction) if a.applied else c for (c, _), a in zip(raw, alignment, strict=True)
     ]
     pixels = [p for _, p in raw]
+    lap("alignment")
 
     use_masks = config.use_masks and any(v.masks for v in views)
+    seg = config.segmentation
     if use_masks:
         candidates, rest = _mask_candidates(views, clouds, pixels, config.voxel_m)
-        support_points = [c.cloud for c in candidates if parse_label(c.label).support] or [rest]
-        support = find_support_plane(Cloud.concatenate(support_points), config.segmentation, config.seed)
+        support_points = [c.cloud for c in candidates if parse_label(c.label).support]
+        if not support_points:
+            support_points = [rest.select(slice(None, None, step)).voxel_downsample(seg.table_voxel_m)]
+        support = find_support_plane(Cloud.concatenate(support_points), seg, config.seed)
         candidates = [c for c in candidates if not parse_label(c.label).support]
     else:
-        fused = Cloud.concatenate(clouds).voxel_downsample(config.voxel_m)
-        support = find_support_plane(fused, config.segmentation, config.seed)
+        coarse = Cloud.concatenate([c.select(slice(None, None, step)) for c in clouds])
+        support = find_support_plane(coarse.voxel_downsample(seg.table_voxel_m), seg, config.seed)
         if support is None:
             raise InputError(
                 "no support plane (table) found, so objects cannot be segmented automatically; "
                 "give masks in <camera>/masks/*.png"
             )
-        candidates = [_Candidate("", c, ()) for c in segment_tabletop(fused, support, config.segmentation)]
+        fused = Cloud.concatenate(clouds)
+        candidates = [_Candidate("", c, ()) for c in segment_tabletop(fused, support, seg, config.voxel_m)]
+    lap("segmentation")
 
     objects: list[SceneObject] = []
     reports: list[ObjectReport] = []
@@ -227,6 +249,7 @@ def register_views(
         if result is not None:
             objects.append(result[0])
             reports.append(result[1])
+    lap("fitting")
     names = unique_names([o.name for o in objects])
     objects = [SceneObject(n, o.primitive, o.attributes) for n, o in zip(names, objects, strict=True)]
     reports = [
@@ -252,6 +275,7 @@ def register_views(
         support,
         "masks" if use_masks else "automatic",
         seconds,
+        timings,
     )
 
 

@@ -63,7 +63,8 @@ def mask_label(name: str) -> str:
 
 def object_rgb(obj: SceneObject, index: int) -> tuple[int, int, int]:
     """The colour an object is painted with (see the module docstring)."""
-    for candidate in (obj.attributes.get("color"), parse_label(obj.name).color):
+    words = [w for w in obj.name.lower().replace("_", " ").split() if w in COLOR_RGB]  # "orange" too
+    for candidate in (obj.attributes.get("color"), parse_label(obj.name).color, *words):
         if isinstance(candidate, str) and candidate.lower() in COLOR_RGB:
             return COLOR_RGB[candidate.lower()]
     if parse_label(obj.name).support:

@@ -46,6 +46,8 @@ class SegmentationConfig:
         cluster_eps_m: DBSCAN radius separating objects.
         cluster_min_points: DBSCAN core-point threshold; smaller clusters are dropped.
         min_object_points: fewest points an object needs to be fitted.
+        min_object_height_m: a cluster whose highest point is lower than this above the plane is sensor
+            noise (far readings of the table scatter by several millimetres), not an object.
     """
 
     up_base: tuple[float, float, float] = (0.0, 0.0, 1.0)
@@ -60,8 +62,9 @@ class SegmentationConfig:
     max_height_m: float = 0.6
     footprint_margin_m: float = 0.02
     cluster_eps_m: float = 0.012
-    cluster_min_points: int = 30
-    min_object_points: int = 30
+    cluster_min_points: int = 10
+    min_object_points: int = 50
+    min_object_height_m: float = 0.012
 
 
 @dataclass(frozen=True)
@@ -152,15 +155,27 @@ def _support(
     return SupportPlane(normal, offset, flat, inliers)
 
 
-def segment_tabletop(cloud: Cloud, plane: SupportPlane, config: SegmentationConfig) -> list[Cloud]:
-    """Clusters ``(one Cloud per object)`` of the points standing on the support plane, largest first."""
+def segment_tabletop(
+    cloud: Cloud, plane: SupportPlane, config: SegmentationConfig, voxel_m: float = 0.0
+) -> list[Cloud]:
+    """Clusters (one Cloud per object) of the points standing on the support plane, largest first.
+
+    The points above the plane are reduced to a ``voxel_m`` grid before clustering (the table's many
+    points never are).
+    """
     height = plane.height(cloud.points)
     keep = (height > config.min_height_m) & (height < config.max_height_m)
     keep &= plane.over_footprint(cloud.points, config.footprint_margin_m)
-    above = cloud.select(keep)
+    above = cloud.select(keep).voxel_downsample(voxel_m)
     labels = dbscan_labels(above, config.cluster_eps_m, config.cluster_min_points)
     if labels.size == 0 or labels.max() < 0:
         return []
     counts = np.bincount(labels[labels >= 0])
-    order = np.argsort(-counts)
-    return [above.select(labels == k) for k in order if counts[k] >= config.min_object_points]
+    clusters = []
+    for k in np.argsort(-counts):
+        if counts[k] < config.min_object_points:
+            break
+        cluster = above.select(labels == k)
+        if float(plane.height(cluster.points).max()) >= config.min_object_height_m:
+            clusters.append(cluster)
+    return clusters

@@ -85,7 +85,7 @@ def robust_least_squares(
                 continue
             r_new = fun(x + delta)
             evaluations += 1
-            cost_new = _cost(r_new, f_scale)
+            cost_new = _cost(r_new, f_scale) if np.all(np.isfinite(r_new)) else np.inf
             if cost_new < cost:
                 converged = cost - cost_new <= tolerance * max(cost, 1e-30)
                 x, r, cost = x + delta, r_new, cost_new
