@@ -43,8 +43,8 @@ class Cloud:
             return cls.empty()
         return cls(np.vstack([c.points for c in clouds]), np.vstack([c.colors for c in clouds]))
 
-    def select(self, index: NDArray[Any]) -> Cloud:
-        """The points at ``index`` (integer indices or a boolean mask)."""
+    def select(self, index: NDArray[Any] | slice) -> Cloud:
+        """The points at ``index`` (integer indices, a boolean mask or a slice)."""
         return Cloud(self.points[index], self.colors[index])
 
     def to_open3d(self) -> Any:
