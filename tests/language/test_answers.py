@@ -46,12 +46,14 @@ def test_strict_schema_closes_every_object_and_requires_every_property():
 
 def test_validation_grounds_fills_text_and_renumbers(kitchen, recorded):
     grounder = Grounder.from_scene(kitchen)
-    answer = json.dumps({"constraints": [
+    records = [
         {"type": "speed", "direction": "slower", "target": "VASE", "order": 5, "text": None},
-        {"type": "cartesian", "direction": "up", "order": 2, "target": None}], "unsupported": []})  # fmt: skip
-    constraints, unsupported = validate_answer(answer, grounder, kitchen.names, "the instruction")
-    assert [(c["type"], c["order"]) for c in constraints] == [("speed", 1), ("cartesian", 0)]
-    assert constraints[0]["target"] == "vase" and constraints[0]["text"] == "the instruction"
+        {"type": "cartesian", "direction": "up", "order": 2, "target": None},
+    ]
+    answer = json.dumps({"constraints": records, "unsupported": []})
+    constraints, _ = validate_answer(answer, grounder, kitchen.names, "the instruction")
+    assert [(c["type"], c["order"]) for c in constraints] == [("cartesian", 0), ("speed", 1)]
+    assert constraints[1]["target"] == "vase" and constraints[1]["text"] == "the instruction"
     for bad in (
         "",
         "null",

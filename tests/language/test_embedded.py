@@ -16,8 +16,8 @@ def _short(out):
 
 
 def test_a_shared_verb_and_an_anaphor(kitchen):
-    out = parse_instruction("stay away from the vase and the mug, then approach the table and slow down there",
-                            kitchen)  # fmt: skip
+    text = "stay away from the vase and the mug, then approach the table and slow down there"
+    out = parse_instruction(text, kitchen)
     assert [(c["type"], c["direction"], c["target"]) for c in out["constraints"]] == [
         ("distance", "farther", "vase"), ("distance", "farther", "white mug"),
         ("distance", "closer", "table"), ("speed", "slower", "table")]  # fmt: skip
