@@ -98,7 +98,8 @@ def check_distance(c: DistanceConstraint, index: int, obs: Observation) -> list[
 
     closer:  ``before - after >= I * min(d_change, f * (before - floor))`` where ``floor`` is the safety
              margin (or ``min_distance``) the path may not cross — the room left to get closer;
-    farther: ``after - before >= I * d_change``.
+    farther: ``after - before >= I * min(d_change, max(min_distance - min_i d0_i, 0))`` — with a
+             ``min_distance`` the path only has to get as far as that target asks.
     ``min_distance`` holds at every waypoint; ``max_distance`` at each of the nearest waypoints.
     """
     cfg = obs.config
@@ -117,6 +118,8 @@ def check_distance(c: DistanceConstraint, index: int, obs: Observation) -> list[
         passed, rule = before - after >= threshold - 1e-12, "before - after >= threshold"
     else:
         threshold = c.intensity * cfg.distance_change_m
+        if c.min_distance is not None:  # the metric target is the request: no more than it is needed
+            threshold = min(threshold, max(c.min_distance - float(d0.min()), 0.0))
         passed, rule = after - before >= threshold - 1e-12, "after - before >= threshold"
     checks = [Check(index, "distance", bool(passed), measure, before, after, threshold, rule)]
     tol = cfg.metric_tolerance_m
