@@ -8,7 +8,7 @@ import pytest
 
 from gelato.language import Grounder
 from gelato.language.answers import AnswerError, answer_schema, strict_schema, validate_answer
-from gelato.language.prompts import PROMPT_VERSION, load_prompt, render
+from gelato.language.templates import PROMPT_VERSION, load_prompt, render
 
 
 def _objects(node):

@@ -37,7 +37,7 @@ from gelato.errors import LLMError
 from gelato.language.answers import AnswerError, answer_schema, strict_schema, validate_answer
 from gelato.language.cache import AnswerCache, cache_key, default_cache_dir
 from gelato.language.grounding import Grounder
-from gelato.language.prompts import PROMPT_VERSION, instructions_block, render, scene_summary
+from gelato.language.templates import PROMPT_VERSION, instructions_block, render, scene_summary
 
 __all__ = ["FORMATS", "LLMConfig", "parse_with_llm"]
 
