@@ -22,10 +22,17 @@ def _benchmark():
     return module
 
 
-@pytest.mark.parametrize(("name", "floor"), [("paraphrases.json", 0.95), ("paraphrases_heldout.json", 0.9)])
-def test_paraphrase_sets_stay_above_their_floor(name, floor):
+@pytest.mark.parametrize(
+    ("name", "size", "floor"),
+    [
+        ("paraphrases.json", 150, 0.95),
+        ("paraphrases_heldout.json", 150, 0.9),
+        ("paraphrases_blind.json", 80, 0.9),
+    ],
+)
+def test_paraphrase_sets_stay_above_their_floor(name, size, floor):
     data = json.loads((DATA / name).read_text(encoding="utf-8"))
     report = _benchmark().score_cases(data)
-    assert report.instructions >= 150
+    assert report.instructions >= size
     assert report.exact_rate >= floor, report.failures[:10]
     assert min(report.field_rates.values()) >= floor

@@ -37,6 +37,8 @@ _VERBS = frozenset(["go", "going", "stay", "staying", "keep", "keeping", "get", 
                     "move", "moving", "pass", "walk", "walking", "drive", "driving", "fly", "flying", "head",
                     "heading", "travel", "remain", "be", "is", "are", "am", "you're", "let", "proceed",
                     "continue", "bring", "shift", "push", "steer", "stays", "moves", "goes"])  # fmt: skip
+_DIRECTIONAL = frozenset(["toward", "towards", "go to", "move to", "head to", "head for", "head towards",
+                          "come to"])  # fmt: skip
 _PASSING = frozenset(["pass", "passing", "passes", "go past", "going past", "go by", "going by", "pass by",
                       "passing by", "get past"])  # fmt: skip
 #: what may precede a bare noun phrase that opens a clause ("especially the vase")
@@ -214,7 +216,7 @@ def _noun_phrase(items: Sequence[Item], k: int, anchored: bool) -> tuple[Mention
         ), k
     if words:
         return Mention(phrase=tuple(words), plural=plural, anchored=anchored, start=start, end=end), k
-    if deictic:
+    if deictic and anchored:  # "avoid that"; at a clause's start "that" is a conjunction ("... that you")
         kind = "all" if deictic in ("these", "those") else "one"
         return Mention(anaphor=kind, word=deictic, start=start, end=end), k
     return None, k
@@ -236,8 +238,12 @@ def _resolve_actions(
     adverbs = [f for f in found if f[0].kind == "adverb"]
     if clause.subordinate:
         weak = []  # "when passing near the X": a place, not a change
-    primary = strong or adverbs[:1] or weak[:1]  # "slowly near the vase": a manner, then a place
-    clause.locative_only = bool(primary) and not (strong or adverbs or clause.has_verb or clause.inverted)
+    # "slowly near the vase": a manner, then a place; but "towards the door slowly": a way to go
+    directional = [f for f in weak if f[1] in _DIRECTIONAL and f[3]]
+    primary = strong or directional[:1] or adverbs[:1] or weak[:1]
+    clause.locative_only = bool(primary) and not (
+        strong or directional or adverbs or clause.has_verb or clause.inverted
+    )
     chosen = primary + [f for f in adverbs if f not in primary]
     factored = [f for f in chosen if f[0].type == "speed" and f[0].factor is not None]
     if factored:  # "slow down to half speed": the stated factor decides the speed change

@@ -163,7 +163,7 @@ class _Discourse:
             self.frames, self.last_unsupported = [], True
             return
         try:
-            if clause.locative_only and clause.mentions:
+            if clause.locative_only and clause.mentions and self._is_place(clause):
                 self._verbless(replace(clause, actions=[], action_phrases=[], action_intensity=[]), clause)
             elif clause.modifiers_only:
                 self._modifiers(clause)
@@ -174,6 +174,11 @@ class _Discourse:
         except _Skip as skip:
             self._skip(seg, skip.reason)
             self.frames, self.last_unsupported = [], True
+
+    def _is_place(self, clause: Clause) -> bool:
+        """A verbless locative is a place for a change ("Near the vase, slow down", "... and near the
+        glass") unless the previous change had no place to share it with ("go up and over the train")."""
+        return not self.frames or clause.subordinate or all(d.target is not None for d in self.frames)
 
     def _modifiers(self, clause: Clause) -> None:
         """ "Above all, ...", "..., a lot": emphasis waits for the next change, intensity amends the last."""
@@ -187,11 +192,10 @@ class _Discourse:
     def _verbless(self, clause: Clause, fallback: Clause | None = None) -> None:
         seg = clause.segment
         if clause.content or not clause.mentions:
-            names = self._targets(clause) if clause.mentions and not clause.content else None
-            if names is None:
-                raise _Skip(
-                    "no constraint type expresses this (supported: distance, cartesian, speed, above/below)"
-                )
+            self._remember(clause)  # "the printer is hot, keep away": the printer is still named
+            raise _Skip(
+                "no constraint type expresses this (supported: distance, cartesian, speed, above/below)"
+            )
         targets = self._targets(clause)
         if targets is None:
             raise _Skip(
@@ -232,6 +236,18 @@ class _Discourse:
             self.last_targets = targets
             return
         self.pending.append(_Pending(seg.start, targets, clause.emphasis, clause.hedge, fallback=fallback))
+
+    def _remember(self, clause: Clause) -> None:
+        """Note the objects a clause names definitely, even when the clause itself is unsupported."""
+        for mention in clause.mentions:
+            if mention.anaphor or not mention.definite:
+                continue
+            try:
+                names = self._resolve(mention)
+            except (GelatoError, _Skip):
+                continue
+            if names:
+                self.last_targets = names
 
     def _copy_for_more_targets(self, frames: list[Draft], more: Sequence[str]) -> None:
         for name in more:

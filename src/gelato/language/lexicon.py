@@ -73,6 +73,7 @@ _DISTANCE = {
     "hitting": ("closer", "direct"), "collide with": ("closer", "direct"), "reach": ("closer", "direct"),
     "brush": ("closer", "direct"), "graze": ("closer", "direct"), "run into": ("closer", "direct"),
     "crash into": ("closer", "direct"), "knock into": ("closer", "direct"),
+    "knock over": ("closer", "direct"), "knock down": ("closer", "direct"), "tip over": ("closer", "direct"),
     "near": ("closer", "weak"), "nearby": ("closer", "weak"), "close to": ("closer", "weak"),
     "close by": ("closer", "weak"), "close": ("closer", "weak"), "next to": ("closer", "weak"),
     "right next to": ("closer", "weak"), "beside": ("closer", "weak"), "alongside": ("closer", "weak"),
@@ -129,6 +130,7 @@ _SPEED = {
     "ease up": ("slower", "strong"), "brake": ("slower", "strong"), "be gentle": ("slower", "strong"),
     "be careful": ("slower", "strong"), "careful": ("slower", "strong"), "crawl": ("slower", "strong"),
     "creep": ("slower", "strong"), "not so fast": ("slower", "strong"),
+    "slow right down": ("slower", "strong"),
     "speed low": ("slower", "strong"), "low speed": ("slower", "strong"), "slow speed": ("slower", "strong"),
     "reduced speed": ("slower", "strong"), "speed high": ("faster", "strong"),
     "high speed": ("faster", "strong"), "higher speed": ("faster", "strong"),
@@ -204,7 +206,8 @@ INTENSITY: dict[str, float] = {
         ["much", "a lot", "very", "way", "far more", "much more", "a lot more", "way more", "considerably",
          "significantly", "substantially", "really", "extremely", "lots", "a great deal", "a whole lot",
          "greatly", "drastically", "dramatically", "hugely", "super", "as possible", "as much as possible",
-         "by a lot", "a good deal", "noticeably", "very much", "much much", "extra", "extremely"],
+         "by a lot", "a good deal", "noticeably", "very much", "much much", "extra", "extremely",
+         "as you can", "as much as you can", "as far as you can"],
         1.5,
     ),
 }
@@ -222,7 +225,10 @@ EMPHASIS = frozenset(
      "it is crucial", "it's crucial", "it is critical", "it's critical", "it is important",
      "it's important", "whatever you do", "make sure", "make sure to", "be sure to", "absolutely",
      "especially", "in particular", "particularly", "at all costs", "first and foremost", "definitely",
-     "by all means", "priority", "top priority", "essential", "it is essential", "it's essential"]
+     "by all means", "priority", "top priority", "essential", "it is essential", "it's essential",
+     "at all cost", "no matter what", "important", "very important", "really important", "crucial",
+     "critical", "vital", "it is really important", "it's really important", "it is very important",
+     "it's very important", "it is vital", "it's vital"]
 )
 #: hedges lower the clause's importance.
 HEDGES = frozenset(
@@ -323,7 +329,7 @@ UNSUPPORTED: dict[str, str] = {
                      "straighten"], _SHAPE),
     **dict.fromkeys(["stop", "pause", "wait", "halt", "stand still", "freeze", "stop at", "stop by"], _STOP),
     **dict.fromkeys(["pick", "pick up", "grab", "grasp", "place", "put", "release", "open the gripper",
-                     "close the gripper", "pour", "knock over", "lift up", "hand over", "hold", "carry",
+                     "close the gripper", "pour", "lift up", "hand over", "hold", "carry",
                      "throw", "press"], _MANIPULATION),
     **dict.fromkeys(["reverse", "in reverse", "return to the start", "go back to the start", "repeat",
                      "retrace"], "no constraint type reverses or repeats the path"),

@@ -35,7 +35,7 @@ SYNONYM_GROUPS: tuple[frozenset[str], ...] = tuple(
         "table,desk",
         "box,crate,carton,case",
         "lamp,light",
-        "plant,potted plant,houseplant,flowerpot,pot plant",
+        "plant,potted plant,houseplant,flowerpot,pot plant,fern,cactus,succulent,bonsai,flower,palm",
         "bike,bicycle,cycle",
         "car,automobile,vehicle",
         "dog,puppy,hound,doggy",
