@@ -48,6 +48,7 @@ class Tally:
     truths: int = 0
     estimates: int = 0
     seconds: list[float] = field(default_factory=list)
+    stages: dict[str, list[float]] = field(default_factory=dict)
 
     def row(self) -> dict[str, float]:
         m = self.matches
@@ -120,6 +121,8 @@ def main() -> None:
             tally.truths += len(cmp.matches) + len(cmp.missed)
             tally.estimates += len(cmp.matches) + len(cmp.spurious)
             tally.seconds.append(seconds)
+            for stage, t in result.timings.items():
+                tally.stages.setdefault(stage, []).append(t)
             if name == "masks":
                 icp_mm += [1000 * a.translation_m for a in result.alignment[1:]]
             if args.verbose:
@@ -140,6 +143,9 @@ def main() -> None:
     print(f"{'':10s}" + "".join(f"{k:>11s}" for k in keys))
     for name, row in rows.items():
         print(f"{name:10s}" + "".join(f"{row[k]:11.3f}" for k in keys))
+    for name, tally in tallies.items():
+        stages = ", ".join(f"{k} {np.median(v):.3f}" for k, v in tally.stages.items())
+        print(f"{name:10s} median seconds per stage: {stages}")
     base = rows["baseline"]
     for name in ("masks", "automatic"):
         ratios = {

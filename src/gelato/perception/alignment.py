@@ -58,7 +58,7 @@ class AlignmentConfig:
     threshold_m: float = 0.02
     voxel_m: float = 0.01
     normal_radius_m: float = 0.02
-    max_iterations: int = 30
+    max_iterations: int = 15
     min_fitness: float = 0.3
     max_translation_m: float = 0.05
     max_rotation_deg: float = 5.0

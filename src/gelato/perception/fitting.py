@@ -64,7 +64,7 @@ class FittingConfig:
 
     shapes: tuple[str, ...] = ("sphere", "cylinder", "cone", "cuboid")
     complexity_penalty: float = 0.05
-    max_points: int = 1200
+    max_points: int = 600
     f_scale_m: float = 0.003
     truncate_m: float = 0.01
     support_gap_m: float = 0.03

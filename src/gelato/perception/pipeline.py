@@ -139,6 +139,7 @@ class _Candidate:
     label: str
     cloud: Cloud
     cameras: tuple[str, ...]
+    cleaned: bool = False  #: already cleaned (automatic segmentation cleans before clustering)
 
 
 def _view_cloud(view: View, config: RegistrationConfig) -> tuple[Cloud, np.ndarray]:
@@ -239,7 +240,8 @@ def register_views(
                 "give masks in <camera>/masks/*.png"
             )
         fused = Cloud.concatenate(clouds)
-        candidates = [_Candidate("", c, ()) for c in segment_tabletop(fused, support, seg, config.voxel_m)]
+        clusters = segment_tabletop(fused, support, seg, config.voxel_m, config.cleaning)
+        candidates = [_Candidate("", c, (), cleaned=True) for c in clusters]
     lap("segmentation")
 
     objects: list[SceneObject] = []
@@ -286,7 +288,7 @@ def _fit_candidate(
     rng: np.random.Generator,
     namer: Namer | None,
 ) -> tuple[SceneObject, ObjectReport] | None:
-    cloud = clean_object_cloud(cand.cloud, config.cleaning)
+    cloud = cand.cloud if cand.cleaned else clean_object_cloud(cand.cloud, config.cleaning)
     if len(cloud) < config.segmentation.min_object_points:
         logger.info("dropped %s: %d points after cleaning", cand.label or "a cluster", len(cloud))
         return None

@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from gelato.geometry import Cuboid
-from gelato.perception.clouds import Cloud, dbscan_labels
+from gelato.perception.clouds import CleaningConfig, Cloud, dbscan_labels, remove_statistical_outliers
 from gelato.perception.obb import OrientedBox, support_aligned_box
 
 __all__ = ["SegmentationConfig", "SupportPlane", "find_support_plane", "segment_tabletop"]
@@ -156,17 +156,25 @@ def _support(
 
 
 def segment_tabletop(
-    cloud: Cloud, plane: SupportPlane, config: SegmentationConfig, voxel_m: float = 0.0
+    cloud: Cloud,
+    plane: SupportPlane,
+    config: SegmentationConfig,
+    voxel_m: float = 0.0,
+    cleaning: CleaningConfig | None = None,
 ) -> list[Cloud]:
     """Clusters (one Cloud per object) of the points standing on the support plane, largest first.
 
-    The points above the plane are reduced to a ``voxel_m`` grid before clustering (the table's many
-    points never are).
+    The points above the plane are reduced to a ``voxel_m`` grid (the table's many points never are)
+    and, with ``cleaning``, rid of statistical outliers before DBSCAN clusters them: the paper's two
+    cleaning steps, with DBSCAN doing the segmentation too (so ``cleaning.dbscan_*`` is not used).
     """
     height = plane.height(cloud.points)
-    keep = (height > config.min_height_m) & (height < config.max_height_m)
-    keep &= plane.over_footprint(cloud.points, config.footprint_margin_m)
-    above = cloud.select(keep).voxel_downsample(voxel_m)
+    above = cloud.select((height > config.min_height_m) & (height < config.max_height_m))
+    above = above.select(plane.over_footprint(above.points, config.footprint_margin_m)).voxel_downsample(
+        voxel_m
+    )
+    if cleaning is not None:
+        above = remove_statistical_outliers(above, cleaning.outlier_neighbors, cleaning.outlier_std_ratio)
     labels = dbscan_labels(above, config.cluster_eps_m, config.cluster_min_points)
     if labels.size == 0 or labels.max() < 0:
         return []
