@@ -9,7 +9,8 @@ An instruction is split into clauses (:func:`~gelato.language.tokens.split_claus
   previous change applies ("go faster when passing near the pot"); opening the instruction ("Near the
   vase, slow down") it waits for the next clause;
 - pronouns ("it", "them", "there") refer to the latest object(s);
-- negation and "too" invert the change; metric amounts fill the metric fields;
+- negation and "too" invert the change; metric amounts fill the metric fields
+  (:mod:`gelato.language.metrics`);
 - anything no constraint type expresses goes to ``unsupported`` with a reason, and the rest is kept.
 """
 
@@ -21,9 +22,10 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from gelato.errors import GelatoError, InputError
-from gelato.language.clauses import Clause, Mention, analyse_segment, find_names, is_comparative
+from gelato.language.clauses import Clause, Mention, analyse_segment, find_names
 from gelato.language.grounding import Grounder
 from gelato.language.lexicon import phrase_table
+from gelato.language.metrics import fill_metrics
 from gelato.language.priority import PriorityConfig, compute_importance, is_fragile
 from gelato.language.tokens import MAX_INSTRUCTION_CHARS, Segment, split_clauses, tokenize
 
@@ -49,7 +51,6 @@ OPPOSITE: dict[tuple[str, str | None], tuple[str, str | None]] = {
 _NEEDS_TARGET = frozenset(["distance", "above", "below"])
 _ATTACHING = frozenset(["when", "while", "whenever", "where"])
 _EXCEPTING = frozenset(["except", "except for", "apart from", "other than"])
-_FLIP_BOUND = {"min": "max", "max": "min"}
 _SPLITTING_WORDS = frozenset(["and", "then", "when", "where", "first", "or", "but", "while"])
 _CONNECTIVE_PHRASES = [p for p in phrase_table() if len(p) > 1 and set(p) & _SPLITTING_WORDS]
 
@@ -303,56 +304,11 @@ class _Discourse:
             self.last_targets = list(dict.fromkeys(named))
 
     def _metrics(self, d: Draft, clause: Clause, phrase: str, phrase_factor: float | None) -> None:
-        """Fill the metric fields of ``d`` from the clause's amounts (see the module docstring)."""
-        factor = None if clause.inverted else phrase_factor
-        for amount, bound, before, after in clause.amounts:
-            if clause.inverted and bound:
-                bound = _FLIP_BOUND[bound]
-            kind, value = amount.kind, amount.value
-            if kind == "angle":
-                self._skip(clause.segment, "no constraint type rotates the path (an angle was given)")
-            elif kind in ("length", "bare"):
-                self._length(d, clause, phrase, bound, value)
-            elif d.type == "speed" and not clause.inverted:
-                if kind == "percent":
-                    absolute = before in ("to", "at") or after in ("speed", "pace", "of")
-                    factor = value if absolute else (1 - value if d.direction == "slower" else 1 + value)
-                elif kind == "factor":
-                    factor = 1.0 / value if d.direction == "slower" and value > 1 else value
-                elif kind == "half":
-                    factor = 0.5 if d.direction == "slower" else 1.5
-            elif kind in ("percent", "factor", "half") and d.type != "speed":
-                self._skip(clause.segment, f"a {kind} ({amount.value:g}) only applies to speed")
-        if factor is not None and d.type == "speed":
-            if factor <= 0:
-                self._skip(clause.segment, "a speed factor must be above zero (cannot stop the motion)")
-            elif factor != 1.0:
-                d.fields["factor"] = round(factor, 6)
-                d.direction = "faster" if factor > 1 else "slower"
-
-    def _length(self, d: Draft, clause: Clause, phrase: str, bound: str | None, value: float) -> None:
-        if value <= 0:
-            return
-        if d.type == "distance":
-            if bound is None and is_comparative(phrase):
-                self._skip(
-                    clause.segment,
-                    f"a change of distance by {value:g} m has no metric field; kept as plain '{d.direction}'",
-                )
-                return
-            key = {"min": "min_distance", "max": "max_distance"}.get(bound or "")
-            if key is None:
-                key = "min_distance" if d.direction == "farther" else "max_distance"
-            d.fields[key] = value
-        elif d.type == "cartesian":
-            d.fields["amount"] = value
-        elif d.type in ("above", "below"):
-            d.fields["clearance"] = value
-        elif d.type == "speed":
-            if d.target is None:
-                self._skip(clause.segment, f"a speed change within {value:g} m needs an object")
-            else:
-                d.fields["within"] = value
+        """Fill the metric fields of ``d`` (:func:`~gelato.language.metrics.fill_metrics`)."""
+        for note in fill_metrics(d.type, d.direction, d.target, d.fields, clause, phrase, phrase_factor):
+            self._skip(clause.segment, note)
+        if "factor" in d.fields:
+            d.direction = "faster" if d.fields["factor"] > 1 else "slower"
 
     def _flush_pending(self) -> None:
         """Modifiers left at the end of an instruction."""
