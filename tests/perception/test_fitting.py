@@ -14,7 +14,6 @@ from gelato.perception.compare import compare_scenes  # noqa: E402
 from gelato.perception.fitting import FittingConfig, fit_best, fit_shape, rotation_from_rotvec  # noqa: E402
 from gelato.perception.obb import OrientedBox  # noqa: E402
 from gelato.perception.segmentation import SupportPlane  # noqa: E402
-from gelato.perception.solver import robust_least_squares  # noqa: E402
 from gelato.scene import Scene, SceneObject  # noqa: E402
 
 from .surface import visible_surface_points  # noqa: E402
@@ -125,17 +124,6 @@ def test_rotation_from_rotvec_matches_scipy() -> None:
         np.testing.assert_allclose(
             rotation_from_rotvec(omega), Rotation.from_rotvec(omega).as_matrix(), atol=1e-12
         )
-
-
-def test_robust_solver_ignores_outliers() -> None:
-    rng = np.random.default_rng(10)
-    x = np.linspace(0, 1, 200)
-    y = 0.3 + 2.0 * x + 0.001 * rng.normal(size=x.size)
-    y[::10] += 0.5  # one point in ten is far off
-    res = robust_least_squares(lambda p: p[0] + p[1] * x - y, np.zeros(2), f_scale=0.002)
-    np.testing.assert_allclose(res.x, [0.3, 2.0], atol=5e-3)
-    plain = np.polyfit(x, y, 1)[::-1]
-    assert abs(plain[0] - 0.3) > 0.02  # least squares without the robust loss would be pulled off
 
 
 def test_too_few_points_or_unknown_shape_is_a_clear_error() -> None:

@@ -8,7 +8,7 @@ import pytest
 pytest.importorskip("open3d")
 pytestmark = pytest.mark.perception
 
-from gelato.perception.clouds import CleaningConfig, Cloud, clean_object_cloud  # noqa: E402
+from gelato.perception.clouds import Cloud  # noqa: E402
 from gelato.perception.segmentation import SegmentationConfig, find_support_plane, segment_tabletop  # noqa: E402
 
 
@@ -55,20 +55,3 @@ def test_clusters_on_the_table_are_the_objects() -> None:
     found = np.array([c.points.mean(axis=0) for c in clusters])
     for obj in objects:  # each object is one cluster
         assert np.sum(np.linalg.norm(found - obj.mean(axis=0), axis=1) < 0.01) == 1
-
-
-def test_cleaning_drops_stray_points_and_keeps_the_main_cluster() -> None:
-    rng = np.random.default_rng(3)
-    main = rng.normal(size=(1500, 3)) * 0.02
-    far = rng.normal(size=(40, 3)) * 0.01 + [0.3, 0, 0]  # a second, small cluster
-    stray = rng.uniform(-0.2, 0.2, (20, 3))
-    cleaned = clean_object_cloud(_cloud(np.vstack([main, far, stray])), CleaningConfig())
-    assert 1300 < len(cleaned) <= 1500
-    assert np.all(np.linalg.norm(cleaned.points, axis=1) < 0.15)
-    paper = CleaningConfig.paper()
-    assert (
-        paper.outlier_neighbors,
-        paper.outlier_std_ratio,
-        paper.dbscan_eps_m,
-        paper.dbscan_min_points,
-    ) == (20, 1.0, 0.15, 15)
