@@ -68,4 +68,19 @@ def test_one_typo_in_a_long_word_is_corrected(grounder):
 
 def test_short_words_are_never_corrected(grounder):
     assert grounder.correct("vse") == "vse"
-    assert max_typo_distance("mug") == 0 and max_typo_distance("laptop") == 2
+    assert max_typo_distance("mug") == 0 and max_typo_distance("laptop") == 1
+    assert max_typo_distance("microscope") == 2
+
+
+def test_another_real_word_is_not_a_typo():
+    grounder = Grounder([("door", None), ("bed", None)])
+    with pytest.raises(UnknownObjectError):
+        grounder.resolve("doctor")
+
+
+def test_kinds_of_things_match_their_members():
+    grounder = Grounder([("apple", None), ("banana", None), ("golden retriever", None)])
+    assert grounder.resolve("dog") == ["golden retriever"]
+    assert grounder.resolve("fruits") == ["apple", "banana"]
+    with pytest.raises(AmbiguousObjectError):
+        grounder.resolve("fruit")

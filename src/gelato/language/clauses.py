@@ -239,11 +239,11 @@ def _resolve_actions(
     if clause.subordinate:
         weak = []  # "when passing near the X": a place, not a change
     # "slowly near the vase": a manner, then a place; but "towards the door slowly": a way to go
-    directional = [f for f in weak if f[1] in _DIRECTIONAL and f[3]]
+    # vertical locatives are constraints of their own: "pass over the bowl slowly" -> above + slower
+    directional = [f for f in weak if f[3] and (f[1] in _DIRECTIONAL or f[0].type in ("above", "below"))]
     primary = strong or directional[:1] or adverbs[:1] or weak[:1]
-    clause.locative_only = bool(primary) and not (
-        strong or directional or adverbs or clause.has_verb or clause.inverted
-    )
+    clause.locative_only = bool(primary) and not (strong or adverbs or clause.has_verb or clause.inverted)
+    clause.locative_only &= not any(f[1] in _DIRECTIONAL for f in directional)
     chosen = primary + [f for f in adverbs if f not in primary]
     factored = [f for f in chosen if f[0].type == "speed" and f[0].factor is not None]
     if factored:  # "slow down to half speed": the stated factor decides the speed change

@@ -177,9 +177,12 @@ class _Discourse:
             self.frames, self.last_unsupported = [], True
 
     def _is_place(self, clause: Clause) -> bool:
-        """A verbless locative is a place for a change ("Near the vase, slow down", "... and near the
-        glass") unless the previous change had no place to share it with ("go up and over the train")."""
-        return not self.frames or clause.subordinate or all(d.target is not None for d in self.frames)
+        """Is a verbless locative a place for a change ("Near the vase, slow down", "go left, near the
+        pot", "... and near the glass")? Yes for "near"-like words; "above"/"below" are places only when
+        the previous change already has one, else their own change ("go up and over the train")."""
+        if clause.actions[0].type == "distance" or not self.frames or clause.subordinate:
+            return True
+        return all(d.target is not None for d in self.frames)
 
     def _modifiers(self, clause: Clause) -> None:
         """ "Above all, ...", "..., a lot": emphasis waits for the next change, intensity amends the last."""
@@ -205,7 +208,7 @@ class _Discourse:
         if clause.connective in _EXCEPTING:
             self.pending.append(_Pending(seg.start, targets, clause.emphasis, clause.hedge, excepting=True))
             return
-        if clause.connective in _ATTACHING:
+        if clause.connective in _ATTACHING or fallback is not None:
             open_frames = [d for d in self.frames if d.target is None]
             if open_frames:
                 for d in open_frames:
@@ -215,13 +218,13 @@ class _Discourse:
                 self._copy_for_more_targets(open_frames, targets[1:])
                 self.last_targets = targets
                 return
-            if self.frames:
+            if self.frames and fallback is None:
                 raise _Skip("this place adds a second object to a change that already has one")
         if self.last_unsupported and clause.connective:
             start, _, _, reason = self.unsupported.pop()
             self.unsupported.append((start, seg.end, self._span_text(start, seg.end), reason))
             return
-        if self.frames and clause.connective not in _ATTACHING:
+        if self.frames and (clause.connective not in _ATTACHING or fallback is not None):
             copies = []
             for name in targets:
                 for frame in self.frames:

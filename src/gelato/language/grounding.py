@@ -23,7 +23,7 @@ from rapidfuzz.distance import OSA
 
 from gelato.errors import AmbiguousObjectError, UnknownObjectError
 from gelato.language.tokens import words_of
-from gelato.language.vocabulary import COLORS, GENERIC_HEADS, singular, synonyms
+from gelato.language.vocabulary import COLORS, GENERIC_HEADS, hypernyms, singular, synonyms
 
 __all__ = ["Grounder", "ObjectTerms", "max_typo_distance"]
 
@@ -31,9 +31,11 @@ log = logging.getLogger(__name__)
 
 
 def max_typo_distance(word: str) -> int:
-    """Edits (insert, delete, substitute, swap) tolerated in a word of this length: 0 up to 3 letters."""
+    """Edits (insert, delete, substitute, swap) tolerated in a word: none up to 3 letters, 1 up to 7,
+    2 up to 11, then 3 — few enough that another real word is not taken for a typo ("doctor" is not
+    "door")."""
     n = len(word)
-    return 0 if n <= 3 else 1 if n <= 5 else 2 if n <= 9 else 3
+    return 0 if n <= 3 else 1 if n <= 7 else 2 if n <= 11 else 3
 
 
 @dataclass(frozen=True)
@@ -61,6 +63,7 @@ class ObjectTerms:
         heads: set[str] = set()
         if name_words:
             heads |= synonyms(name_words[-1]) | synonyms(" ".join(name_words))
+            heads |= hypernyms(name_words)
         for key in ("color", "category", "type", "label"):
             value = attributes.get(key)
             if isinstance(value, str) and value.strip():
@@ -123,7 +126,7 @@ class Grounder:
             elif d == best_d:
                 best.append(candidate)
         if len(best) == 1:
-            log.debug("grounding: read %r as %r", word, best[0])
+            log.info("grounding: read %r as %r (a typo?)", word, best[0])
             return best[0]
         return word
 

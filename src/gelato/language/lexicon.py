@@ -73,7 +73,8 @@ _DISTANCE = {
     "hitting": ("closer", "direct"), "collide with": ("closer", "direct"), "reach": ("closer", "direct"),
     "brush": ("closer", "direct"), "graze": ("closer", "direct"), "run into": ("closer", "direct"),
     "crash into": ("closer", "direct"), "knock into": ("closer", "direct"),
-    "knock over": ("closer", "direct"), "knock down": ("closer", "direct"), "tip over": ("closer", "direct"),
+    "bump": ("closer", "direct"), "bump against": ("closer", "direct"), "knock over": ("closer", "direct"),
+    "knock down": ("closer", "direct"), "tip over": ("closer", "direct"),
     "near": ("closer", "weak"), "nearby": ("closer", "weak"), "close to": ("closer", "weak"),
     "close by": ("closer", "weak"), "close": ("closer", "weak"), "next to": ("closer", "weak"),
     "right next to": ("closer", "weak"), "beside": ("closer", "weak"), "alongside": ("closer", "weak"),
@@ -130,7 +131,10 @@ _SPEED = {
     "ease up": ("slower", "strong"), "brake": ("slower", "strong"), "be gentle": ("slower", "strong"),
     "be careful": ("slower", "strong"), "careful": ("slower", "strong"), "crawl": ("slower", "strong"),
     "creep": ("slower", "strong"), "not so fast": ("slower", "strong"),
-    "slow right down": ("slower", "strong"),
+    "slow right down": ("slower", "strong"), "gentler": ("slower", "strong"),
+    "more gently": ("slower", "strong"),
+    "more carefully": ("slower", "strong"), "more cautiously": ("slower", "strong"),
+    "calmer": ("slower", "strong"), "more calmly": ("slower", "strong"),
     "speed low": ("slower", "strong"), "low speed": ("slower", "strong"), "slow speed": ("slower", "strong"),
     "reduced speed": ("slower", "strong"), "speed high": ("faster", "strong"),
     "high speed": ("faster", "strong"), "higher speed": ("faster", "strong"),
@@ -265,8 +269,8 @@ DETERMINERS = frozenset(
 )
 #: determiners that make the noun phrase plural (every matching object).
 PLURAL_DETERMINERS = frozenset(
-    ["both", "all", "each", "every", "the two", "both of the", "all the", "all of the", "each of the",
-     "these", "those"]
+    ["both", "all", "each", "every", "either", "neither", "any of the", "the two", "both of the", "all the",
+     "all of the", "each of the", "these", "those"]
 )
 #: words that refer back to the latest object(s): "slow down there", "move away from it".
 ANAPHORS: dict[str, str] = {

@@ -11,7 +11,9 @@ __all__ = [
     "COLORS",
     "FRAGILE_WORDS",
     "GENERIC_HEADS",
+    "HYPERNYMS",
     "SYNONYM_GROUPS",
+    "hypernyms",
     "singular",
     "synonyms",
 ]
@@ -52,6 +54,38 @@ SYNONYM_GROUPS: tuple[frozenset[str], ...] = tuple(
         "chair,seat",
     )
 )
+
+#: kinds of things -> words of their members: "the fruit" can be the apple, "the dog" the retriever.
+HYPERNYMS: dict[str, frozenset[str]] = {
+    kind: frozenset(members.split(","))
+    for kind, members in {
+        "fruit": "apple,banana,orange,pear,lemon,lime,grape,peach,plum,strawberry,cherry,mango,pineapple,"
+        "melon,watermelon,kiwi,apricot,fig,pomegranate,smith",
+        "vegetable": "carrot,potato,tomato,cucumber,pepper,onion,broccoli,cabbage,lettuce,zucchini,eggplant",
+        "dog": "retriever,poodle,terrier,husky,labrador,corgi,bulldog,chihuahua,beagle,dachshund,shepherd,"
+        "spaniel,collie,pug,boxer,rottweiler,greyhound,dalmatian,malamute,pomeranian,setter,pointer",
+        "cat": "tabby,siamese,persian,kitten",
+        "bird": "parrot,heron,eagle,owl,penguin,flamingo,toucan,peacock,ostrich,pigeon,sparrow,crane,"
+        "drake,hen",
+        "utensil": "spoon,fork,knife,spatula,ladle,whisk,tongs",
+        "cutlery": "spoon,fork,knife",
+        "tool": "hammer,drill,wrench,screwdriver,saw,pliers,chisel,spanner",
+        "furniture": "chair,table,sofa,couch,desk,shelf,bed,cabinet,bench,stool,bookshelf,wardrobe,dresser",
+        "vehicle": "car,truck,bike,bicycle,bus,forklift,van,tractor,motorcycle,scooter,cart,kart",
+        "drink": "coffee,tea,water,juice,milk,soda,beer,wine",
+        "container": "box,crate,jar,bin,can,carton,basket,bucket,tub,bottle",
+        "toy": "teddy,doll,ball,block,puzzle,train,kite,yo-yo",
+        "animal": "dog,cat,bird,horse,cow,sheep,pig,goat,rabbit,mouse,fish,shark,whale,bear,lion,tiger",
+    }.items()
+}
+
+
+def hypernyms(words: tuple[str, ...] | list[str]) -> frozenset[str]:
+    """The kinds any of these words is a member of ("retriever" -> {"dog", "animal"} via "dog")."""
+    kinds = {kind for kind, members in HYPERNYMS.items() if any(w in members for w in words)}
+    kinds |= {kind for kind, members in HYPERNYMS.items() if kinds & members}
+    return frozenset(kinds)
+
 
 #: colour words: a colour in the phrase must agree with an object's ``color`` attribute or its name.
 COLORS = frozenset([
