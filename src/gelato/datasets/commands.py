@@ -242,16 +242,30 @@ INTERACTIONS: dict[str, tuple[Callable[..., list[dict[str, Any]]], bool]] = {
 }
 
 
-def _slot(record: dict[str, Any]) -> tuple[str, str | None]:
-    """Records sharing a slot would repeat or contradict each other outright."""
-    kind = record["type"]
-    if kind == "cartesian" and not record.get("target"):
-        return (
-            "cartesian-"
-            + {"left": "x", "right": "x", "front": "y", "back": "y"}.get(record["direction"], "z"),
-            None,
+_AXIS = {"left": "x", "right": "x", "front": "y", "back": "y", "up": "z", "down": "z"}
+
+
+def _clash(a: dict[str, Any], b: dict[str, Any]) -> bool:
+    """Whether two records repeat or pull against each other (only deliberate interactions may)."""
+    ta, tb = a["type"], b["type"]
+    same_target = a.get("target") == b.get("target")
+    if ta == tb and a["direction"] == b["direction"] and same_target:
+        return True
+    if ta == tb == "distance":
+        return same_target
+    if ta == tb == "speed":
+        # opposite changes at one place, or a global change beside a local one in the other sense
+        return a["direction"] != b["direction"] and (
+            same_target or not a.get("target") or not b.get("target")
         )
-    return ("vertical" if kind in ("above", "below") else kind, record.get("target"))
+    if ta == tb == "cartesian":
+        return _AXIS[a["direction"]] == _AXIS[b["direction"]]
+    vertical = {ta, tb} & {"above", "below"}
+    if vertical and "cartesian" in (ta, tb):
+        box, cart = (a, b) if ta != "cartesian" else (b, a)
+        against = "down" if box["type"] == "above" else "up"
+        return cart["direction"] == against and cart.get("target") in (None, box["target"])
+    return False
 
 
 def draw_command_set(
@@ -270,13 +284,11 @@ def draw_command_set(
                 records.extend(pair)
                 interactions.append({"kind": str(name), "constraints": [0, 1], "conflict": conflict})
                 break
-    taken = {_slot(r) for r in records}
     for _ in range(40):
         if len(records) >= k:
             break
         record = draw_record(rng, ctx, cfg)
-        if _slot(record) not in taken:
-            taken.add(_slot(record))
+        if not any(_clash(record, other) for other in records):
             records.append(record)
     order = [int(i) for i in rng.permutation(len(records))]
     position = {old: new for new, old in enumerate(order)}

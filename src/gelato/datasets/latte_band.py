@@ -85,6 +85,7 @@ def _relax_positions(
 ) -> NDArray[np.float64]:
     n = p0.shape[0]
     p = p0.copy()
+    q = p0.copy()
     rest = np.empty(n - 1)
     for j in range(n - 1):
         rest[j] = np.sqrt(((p0[j + 1] - p0[j]) ** 2).sum())
@@ -92,46 +93,36 @@ def _relax_positions(
     for i in range(1, n - 1):
         for k in range(3):
             bend0[i, k] = 0.5 * (p0[i + 1, k] + p0[i - 1, k]) - p0[i, k]
-    force = np.empty((n, 3))
+    spring = np.empty((n - 1, 3))  # F_wp of segment j on its far end p_{j+1} (the near end gets −)
     for _ in range(steps):
-        for i in range(n):
-            for k in range(3):
-                force[i, k] = -k_self * (p[i, k] - p0[i, k])
         for j in range(n - 1):
             e0 = p[j + 1, 0] - p[j, 0]
             e1 = p[j + 1, 1] - p[j, 1]
             e2 = p[j + 1, 2] - p[j, 2]
             length = np.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
-            if length > 1e-12:
-                g = -k_wp * (length - rest[j]) / length
-                force[j + 1, 0] += g * e0
-                force[j + 1, 1] += g * e1
-                force[j + 1, 2] += g * e2
-                force[j, 0] -= g * e0
-                force[j, 1] -= g * e1
-                force[j, 2] -= g * e2
-        for i in range(1, n - 1):
-            for k in range(3):
-                bend = 0.5 * (p[i + 1, k] + p[i - 1, k]) - p[i, k]
-                force[i, k] += k_ang * (bend - bend0[i, k])
-        if kind == 0:
-            for i in range(n):
+            g = -k_wp * (length - rest[j]) / length if length > 1e-12 else 0.0
+            spring[j, 0] = g * e0
+            spring[j, 1] = g * e1
+            spring[j, 2] = g * e2
+        for i in range(1, n):  # waypoint 0 is pinned
+            ext0 = ext1 = ext2 = 0.0
+            if kind == 0:
                 u0 = p[i, 0] - obj[0]
                 u1 = p[i, 1] - obj[1]
                 u2 = p[i, 2] - obj[2]
                 d = np.sqrt(u0 * u0 + u1 * u1 + u2 * u2)
                 if d > r_min and d < radius and d > 1e-12:
                     g = k_dist * sw / d
-                    force[i, 0] += g * u0
-                    force[i, 1] += g * u1
-                    force[i, 2] += g * u2
-        elif kind == 1:
-            for i in range(n):
-                for k in range(3):
-                    force[i, k] += k_cart * direction[k]
-        for i in range(1, n):
+                    ext0, ext1, ext2 = g * u0, g * u1, g * u2
+            elif kind == 1:
+                ext0, ext1, ext2 = k_cart * direction[0], k_cart * direction[1], k_cart * direction[2]
             for k in range(3):
-                p[i, k] += step * force[i, k]
+                f = -k_self * (p[i, k] - p0[i, k]) + spring[i - 1, k]
+                if i < n - 1:
+                    f -= spring[i, k]
+                    f += k_ang * (0.5 * (p[i + 1, k] + p[i - 1, k]) - p[i, k] - bend0[i, k])
+                q[i, k] = p[i, k] + step * (f + (ext0 if k == 0 else ext1 if k == 1 else ext2))
+        p, q = q, p
     return p
 
 

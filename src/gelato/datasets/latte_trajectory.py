@@ -1,16 +1,21 @@
 """LaTTe's initial trajectories and point objects (normalised units, not metres).
 
-A 3-D lattice random walk (``N ~ U{50..99}`` unit steps along ±x, ±y or ±z) with a parallel 1-D speed
-walk (−1, 0, +1 with probabilities 1/6, 4/6, 1/6) is smoothed twice: an interpolating cubic B-spline
-through the walk is sampled at ``n_int ~ U{3..14}`` points, and a second cubic spline through those is
-sampled at 40 waypoints. Positions are then normalised with one scale for all axes,
-``p' = (p − min_axis) / max_range · 0.6 − 0.3`` (every axis starts at −0.3, the longest spans
-[−0.3, 0.3]); speeds are min-max scaled to exactly [−0.3, 0.3].
+A 3-D lattice random walk (``N`` unit steps along ±x, ±y or ±z) with a parallel 1-D speed walk (−1, 0,
++1 with probabilities 1/6, 4/6, 1/6) is smoothed twice: an interpolating cubic B-spline through the walk
+is sampled at ``n_int`` points, and a second cubic spline through those is sampled at 40 waypoints.
+Positions are then normalised with one scale for all axes, ``p' = (p − min_axis) / max_range · 0.6 − 0.3``
+(every axis starts at −0.3, the longest spans [−0.3, 0.3]); speeds are min-max scaled to exactly
+[−0.3, 0.3].
+
+The reference code passes ``N=[50, 100]`` and ``n_int=[3, 15]``. Read as half-open ranges (``U{50..99}``,
+``U{3..14}``) they give a copy-the-input MSE of 0.00411 (20,000 samples); read as closed ranges
+(``U{50..100}``, ``U{3..15}``, what Python's ``random.randint`` draws) they give 0.00448, against LaTTe's
+published 0.00437 and the 0.00463 its own generator gave on 1,500 samples. The ranges here are closed.
 
 A cubic spline needs four distinct points, so a draw of ``n_int = 3``, or one whose resampled points
 coincide (the walk revisits a lattice point exactly there), cannot be smoothed a second time; as with the
-reference generator, where scipy refuses such a draw, it is redrawn. The effective ``n_int`` is therefore
-``U{4..14}``, which gives the reference's mean waypoint spacing ``L̄ ≈ 0.047``.
+reference generator, where scipy refuses such a draw, it is redrawn (the effective ``n_int`` is
+``U{4..15}``).
 """
 
 from __future__ import annotations
@@ -32,13 +37,13 @@ _SPEED_STEP_P = np.array([1.0, 4.0, 1.0]) / 6.0
 
 @dataclass(frozen=True)
 class LatteShapeConfig:
-    """Sizes of LaTTe's synthetic scenes (half-open integer ranges ``[low, high)``)."""
+    """Sizes of LaTTe's synthetic scenes (closed integer ranges ``[low, high]``)."""
 
-    walk_steps: tuple[int, int] = (50, 100)  #: random-walk length N ~ U{50..99}
-    intermediate_points: tuple[int, int] = (3, 15)  #: n_int ~ U{3..14} (3 is redrawn, see module doc)
+    walk_steps: tuple[int, int] = (50, 100)  #: random-walk length N ~ U{50..100}
+    intermediate_points: tuple[int, int] = (3, 15)  #: n_int ~ U{3..15} (3 is redrawn, see module doc)
     n_waypoints: int = 40
     half_extent: float = 0.3  #: the box [−0.3, 0.3]³ (margin 0.4 of the unit cube)
-    objects: tuple[int, int] = (2, 7)  #: 2–6 point objects
+    objects: tuple[int, int] = (2, 6)  #: 2–6 point objects
 
 
 def _smooth(
@@ -74,11 +79,11 @@ def _normalise(rows: NDArray[np.float64], half_extent: float) -> NDArray[np.floa
 def initial_trajectory(rng: np.random.Generator, config: LatteShapeConfig) -> NDArray[np.float64]:
     """One initial trajectory ``(n_waypoints, 4)``, normalised; deterministic for the generator's state."""
     while True:
-        n_steps = int(rng.integers(*config.walk_steps))
+        n_steps = int(rng.integers(*config.walk_steps, endpoint=True))
         steps = _UNIT_STEPS[rng.integers(0, len(_UNIT_STEPS), n_steps)]
         walk = np.vstack([np.zeros(3), np.cumsum(steps, axis=0)])
         speeds = np.concatenate([[0.0], np.cumsum(rng.choice(_SPEED_STEPS, size=n_steps, p=_SPEED_STEP_P))])
-        n_int = int(rng.integers(*config.intermediate_points))
+        n_int = int(rng.integers(*config.intermediate_points, endpoint=True))
         rows = _smooth(walk, speeds, n_int, config.n_waypoints)
         if rows is not None:
             return _normalise(rows, config.half_extent)
@@ -86,6 +91,6 @@ def initial_trajectory(rng: np.random.Generator, config: LatteShapeConfig) -> ND
 
 def point_objects(rng: np.random.Generator, config: LatteShapeConfig) -> NDArray[np.float64]:
     """``(M, 3)`` point objects, M ~ U{2..6}, uniform in the normalised box."""
-    m = int(rng.integers(*config.objects))
+    m = int(rng.integers(*config.objects, endpoint=True))
     h = config.half_extent
     return rng.uniform(-h, h, size=(m, 3))

@@ -38,11 +38,24 @@ _CARTESIAN_PLAIN = (
     "stay {cmp}more {to}",
     "keep {cmp}more {to}",
 )
-_CARTESIAN_COMPARATIVE = ("go {cmp}{comp}", "stay {cmp}{comp}", "move {cmp}{comp}")
+_CARTESIAN_VERTICAL = (
+    "go {cmp}{comp}",
+    "stay {cmp}{comp}",
+    "move {cmp}{comp}",
+    "shift the path{adv} {to}",
+    "go {bare}{adv}",
+    "move {bare}{adv}",
+)
 _CARTESIAN_TARGETED = (
     "move {cmp}more {to} near the {obj}",
     "shift the path{adv} {to} around the {obj}",
     "stay {cmp}more {to} next to the {obj}",
+    "go {bare}{adv} when passing the {obj}",
+)
+_CARTESIAN_TARGETED_VERTICAL = (
+    "go {cmp}{comp} when passing the {obj}",
+    "stay {cmp}{comp} near the {obj}",
+    "shift the path{adv} {to} around the {obj}",
     "go {bare}{adv} when passing the {obj}",
 )
 _CARTESIAN_AMOUNT = ("move {dist} {to}", "shift the path {dist} {to}", "move {bare} by {dist}")
@@ -148,8 +161,8 @@ TEMPLATES: dict[tuple[str, str, str], tuple[str, ...]] = {
     ),
 }
 for _d, (_to, _bare, _comp) in _DIRECTION_WORDS.items():
-    TEMPLATES[("cartesian", _d, "plain")] = _CARTESIAN_PLAIN + (_CARTESIAN_COMPARATIVE if _comp else ())
-    TEMPLATES[("cartesian", _d, "targeted")] = _CARTESIAN_TARGETED
+    TEMPLATES[("cartesian", _d, "plain")] = _CARTESIAN_VERTICAL if _comp else _CARTESIAN_PLAIN
+    TEMPLATES[("cartesian", _d, "targeted")] = _CARTESIAN_TARGETED_VERTICAL if _comp else _CARTESIAN_TARGETED
     TEMPLATES[("cartesian", _d, "amount")] = _CARTESIAN_AMOUNT + (("go {dist} {comp}",) if _comp else ())
 
 

@@ -1,0 +1,149 @@
+"""``gelato dataset generate``: files, schema of every line, determinism, splits, refusals, exit codes."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from gelato.cli.main import main
+from gelato.constraints import parse_constraints
+from gelato.datasets import generate_dataset, load_dataset, split_counts
+from gelato.errors import InputError
+from gelato.scene import scene_from_dict
+from gelato.trajectory import trajectory_from_data
+
+N = {"ds1": 40, "ds2": 30, "ds3": 30, "latte": 30}
+
+
+@pytest.fixture(scope="module")
+def generated(tmp_path_factory) -> dict[str, Path]:
+    root = tmp_path_factory.mktemp("datasets")
+    return {kind: _generate(kind, root / kind) for kind in N}
+
+
+def _generate(kind: str, out: Path, **kw) -> Path:
+    generate_dataset(kind, kw.pop("n", N[kind]), kw.pop("seed", 3), out, **kw)
+    return out
+
+
+def _lines(path: Path) -> list[dict]:
+    return [json.loads(line) for line in (path / "samples.jsonl").read_text().splitlines()]
+
+
+@pytest.mark.parametrize("kind", list(N))
+def test_every_line_follows_the_schema(generated, kind):
+    manifest = json.loads((generated[kind] / "manifest.json").read_text())
+    samples = _lines(generated[kind])
+    assert manifest["kind"] == kind and manifest["n"] == len(samples) == N[kind] and manifest["seed"] == 3
+    assert manifest["counts"] == split_counts(len(samples))
+    assert {s["split"] for s in samples} <= {"train", "val", "test"}
+    assert {k: sum(s["split"] == k for s in samples) for k in ("train", "val", "test")} == manifest["counts"]
+    assert [s["id"] for s in samples] == [f"{kind}-{i:06d}" for i in range(len(samples))]
+    for s in samples:
+        scene = scene_from_dict(s)
+        trajectory_from_data(s)
+        records = s["expected"]["constraints"]
+        parse_constraints(records, target_names=scene.names)
+        if kind == "ds2":
+            assert "instruction" not in s and len(s["instructions"]) == len(records) >= 2
+        else:
+            assert isinstance(s["instruction"], str) and "instructions" not in s
+        if kind == "latte":
+            assert len(s["expected"]["trajectory"]) == len(s["trajectory"]) == 40
+            assert s["expected"]["locality_radius"] == s["locality_radius"]
+        if kind == "ds1":
+            assert len(records) == 1 and records[0]["text"] == s["instruction"]
+    if kind == "latte":
+        assert manifest["speed_shift"] == 0.3 and manifest["mode"] == "faithful"
+        assert manifest["draws"] == N[kind] + manifest["dropped"]
+
+
+def test_ds2_and_ds3_hold_the_same_contents(generated):
+    for a, b in zip(_lines(generated["ds2"]), _lines(generated["ds3"]), strict=True):
+        assert a["objects"] == b["objects"] and a["trajectory"] == b["trajectory"]
+        strip = [{k: v for k, v in r.items() if k != "text"} for r in a["expected"]["constraints"]]
+        assert strip == [{k: v for k, v in r.items() if k != "text"} for r in b["expected"]["constraints"]]
+        sentence = b["instruction"].lower()
+        position = 0
+        for record in b["expected"]["constraints"]:  # every clause, in order, inside the one sentence
+            found = sentence.find(record["text"].lower(), position)
+            assert found >= 0
+            position = found + len(record["text"])
+        for text, record in zip(a["instructions"], a["expected"]["constraints"], strict=True):
+            assert record["text"] == text
+
+
+@pytest.mark.parametrize("kind", ["ds1", "latte"])
+def test_same_seed_same_bytes_whatever_the_workers(generated, tmp_path, kind):
+    again = _generate(kind, tmp_path / "again", workers=2)
+    for name in ("manifest.json", "samples.jsonl"):
+        assert (again / name).read_bytes() == (generated[kind] / name).read_bytes()
+    other = _generate(kind, tmp_path / "other", seed=4)
+    assert (other / "samples.jsonl").read_bytes() != (generated[kind] / "samples.jsonl").read_bytes()
+
+
+def test_fixed_mode_is_recorded(tmp_path):
+    manifest = json.loads((_generate("latte", tmp_path / "f", n=5, fixed=True) / "manifest.json").read_text())
+    assert manifest["mode"] == "fixed" and manifest["options"]["mode"] == "fixed"
+
+
+def test_refuses_a_non_empty_folder_and_force_keeps_other_files(tmp_path):
+    out = tmp_path / "d"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    with pytest.raises(InputError, match="not empty"):
+        generate_dataset("ds1", 3, 0, out)
+    assert sorted(p.name for p in out.iterdir()) == ["notes.txt"]
+    generate_dataset("ds1", 3, 0, out, force=True)
+    generate_dataset("ds1", 4, 1, out, force=True)
+    assert sorted(p.name for p in out.iterdir()) == ["manifest.json", "notes.txt", "samples.jsonl"]
+    assert (out / "notes.txt").read_text() == "mine" and load_dataset(out).manifest["n"] == 4
+
+
+def _run(argv, capsys) -> tuple[int, str, str]:
+    with pytest.raises(SystemExit) as exit_info:
+        main(argv)
+    captured = capsys.readouterr()
+    return int(exit_info.value.code or 0), captured.out, captured.err
+
+
+def test_cli_generates_and_reports(tmp_path, capsys):
+    code, out, _ = _run(
+        ["dataset", "generate", "latte", "--n", "4", "--seed", "1", "--out", str(tmp_path / "l")], capsys
+    )
+    assert code == 0 and "wrote 4 latte samples" in out and "shifted by +0.3" in out
+    code, out, _ = _run(["dataset", "info", str(tmp_path / "l")], capsys)
+    assert code == 0 and json.loads(out)["samples"] == 4
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["generate", "ds9", "--out", "{tmp}/a"],
+        ["generate", "ds1", "--n", "0", "--out", "{tmp}/a"],
+        ["generate", "ds1", "--n", "ten", "--out", "{tmp}/a"],
+        ["generate", "ds1", "--seed", "-1", "--out", "{tmp}/a"],
+        ["generate", "ds1", "--fixed", "--out", "{tmp}/a"],
+        ["generate", "ds1", "--n", "2"],
+        ["generate", "ds1", "--n", "2", "--out", "{tmp}/full"],
+        ["generate", "ds1", "--n", "2", "--out", "{tmp}/full/x.txt"],
+        ["info", "{tmp}/missing"],
+    ],
+)
+def test_bad_arguments_exit_2_with_one_sentence(tmp_path, capsys, args):
+    (tmp_path / "full").mkdir()
+    (tmp_path / "full" / "x.txt").write_text("x")
+    code, out, err = _run(["dataset", *[a.format(tmp=tmp_path) for a in args]], capsys)
+    assert code == 2 and out == ""
+    first = err.splitlines()[0]
+    assert first.startswith("gelato: ") and first.endswith(".") and "Traceback" not in err
+    assert len(err.splitlines()) <= 2  # the sentence, and for usage errors a "Try --help" hint
+
+
+def test_latte_speeds_shifted_in_files(generated):
+    for s in _lines(generated["latte"]):
+        v = np.array(s["trajectory"])[:, 3]
+        assert v.min() == pytest.approx(0.0, abs=1e-6) and v.max() == pytest.approx(0.6, abs=1e-6)
