@@ -73,8 +73,10 @@ class AlignmentReport:
         camera: its name.
         correction: ``(4, 4)`` ``T_corr`` applied: ICP's, restricted to the constrained directions
             (identity for the reference camera, or when not applied).
-        translation_m, rotation_deg: size of that correction.
-        icp_translation_m, icp_rotation_deg: size of the unrestricted ICP result.
+        translation_m, rotation_deg: size of that correction: how far it moves the centroid of the
+            camera's points (metres; a rotation about the far-away base origin would inflate the
+            translation of ``T_corr`` itself) and its rotation angle.
+        icp_translation_m, icp_rotation_deg: the same for the unrestricted ICP result.
         constrained: how many of the 6 directions of motion the overlap constrains.
         fitness: share of its points with a correspondence within the threshold.
         rmse_m: RMS distance of those correspondences after ICP.
@@ -173,9 +175,10 @@ def align_views(names: list[str], clouds: list[Cloud], config: AlignmentConfig) 
             reg.ICPConvergenceCriteria(max_iteration=config.max_iterations),
         )
         T_icp = np.asarray(result.transformation, dtype=np.float64).copy()
-        icp_translation, icp_rotation = rigid_correction(T_icp)
+        centroid = np.asarray(source.points).mean(axis=0)
+        icp_translation, icp_rotation = _size_at(T_icp, centroid)
         T, constrained = _constrained_part(T_icp, source, target, config)
-        translation, rotation = rigid_correction(T)
+        translation, rotation = _size_at(T, centroid)
         reason = ""
         if result.fitness < config.min_fitness:
             reason = f"overlap too small (fitness {result.fitness:.2f} < {config.min_fitness})"
@@ -211,6 +214,12 @@ def align_views(names: list[str], clouds: list[Cloud], config: AlignmentConfig) 
             source.transform(T)
         target += source
     return reports
+
+
+def _size_at(T: NDArray[np.float64], point: NDArray[np.float64]) -> tuple[float, float]:
+    """``(|T p - p|, rotation angle in degrees)`` of a rigid ``T`` (4, 4) at ``point`` (3,)."""
+    _, angle = rigid_correction(T)
+    return float(np.linalg.norm(T[:3, :3] @ point + T[:3, 3] - point)), angle
 
 
 def _constrained_part(
