@@ -1,0 +1,155 @@
+"""Running the methods over a dataset: one sample at a time, in a process pool, rows in sample order.
+
+A sample whose evaluation raises is not fatal: a :class:`~gelato.errors.GelatoError` (bad sample, a
+target the scene does not have) becomes an error row for every method, and any other exception (a
+bug) too, logged with its type, so one bad line does not lose a 10,000-sample run. The report counts
+both.
+
+Workers are forked from a process that has already run one sample, so every compiled kernel is
+loaded once and inherited; with ``workers = 1`` everything runs in the calling process.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import multiprocessing
+import os
+import time
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from gelato.errors import GelatoError, ValidationError
+from gelato.evaluation.cases import EvalSettings, SampleCase
+from gelato.evaluation.methods import METHODS
+
+__all__ = ["EvalRun", "check_methods", "evaluate_one", "evaluate_samples"]
+
+log = logging.getLogger(__name__)
+
+Row = dict[str, Any]
+
+
+@dataclass(frozen=True)
+class EvalRun:
+    """The rows of a run and how long it took.
+
+    Attributes:
+        rows: one dict per sample x method (x agent), in sample order.
+        n_samples: samples evaluated.
+        wall_s: wall time of the evaluation (the warm-up sample excluded), seconds.
+        workers: processes used.
+    """
+
+    rows: list[Row]
+    n_samples: int
+    wall_s: float
+    workers: int
+
+    @property
+    def samples_per_s(self) -> float:
+        return self.n_samples / max(self.wall_s, 1e-9)
+
+
+def check_methods(names: Sequence[str]) -> tuple[str, ...]:
+    """Validated method names (unknown ones list every valid name)."""
+    out = []
+    for name in names:
+        key = name.strip().lower()
+        if key not in METHODS:
+            raise ValidationError(f"unknown method {name!r}; methods: {', '.join(METHODS)}")
+        if key not in out:
+            out.append(key)
+    if not out:
+        raise ValidationError(f"no method selected; methods: {', '.join(METHODS)}")
+    return tuple(out)
+
+
+def _error_rows(raw: Row, settings: EvalSettings, message: str) -> list[Row]:
+    return [
+        {
+            "id": str(raw.get("id", "?")), "split": raw.get("split", ""), "kind": settings.kind,
+            "method": m, "agent": "", "ok": False, "error": message, "success": False,
+        }
+        for m in settings.methods
+    ]  # fmt: skip
+
+
+def evaluate_one(raw: Row, settings: EvalSettings) -> list[Row]:
+    """Every method of ``settings`` on one sample dict."""
+    try:
+        case = SampleCase(raw, settings)
+    except GelatoError as exc:
+        return _error_rows(raw, settings, f"bad sample: {exc}")
+    rows: list[Row] = []
+    for name in settings.methods:
+        try:
+            rows.extend(METHODS[name](case, settings))
+        except GelatoError as exc:
+            rows.append(case.row(name, case.original, 0.0, error=f"{type(exc).__name__}: {exc}"))
+        except Exception as exc:  # a bug: keep the run going, but say so
+            log.exception("method %s failed on sample %s", name, case.id)
+            rows.append(
+                case.base_row(name) | {"ok": False, "error": f"internal error {type(exc).__name__}: {exc}"}
+            )
+    return rows
+
+
+def _evaluate_chunk(args: tuple[list[Row], EvalSettings]) -> list[list[Row]]:
+    samples, settings = args
+    return [evaluate_one(raw, settings) for raw in samples]
+
+
+def _pool(workers: int) -> Any:
+    if workers <= 1:
+        return contextlib.nullcontext(None)
+    methods = multiprocessing.get_all_start_methods()
+    return multiprocessing.get_context("fork" if "fork" in methods else "spawn").Pool(workers)
+
+
+def _chunks(samples: Sequence[Row], size: int) -> Iterator[list[Row]]:
+    for a in range(0, len(samples), size):
+        yield list(samples[a : a + size])
+
+
+def evaluate_samples(
+    samples: Sequence[Row],
+    settings: EvalSettings,
+    *,
+    workers: int | None = None,
+    chunk_size: int = 8,
+    progress: Callable[[int], None] | None = None,
+) -> EvalRun:
+    """Evaluate every method of ``settings`` on ``samples``.
+
+    Args:
+        samples: sample dicts (``samples.jsonl`` lines or OVITA files).
+        settings: the methods and their options.
+        workers: processes (default: every core); 1 runs in this process.
+        chunk_size: samples per task handed to a worker.
+        progress: called with the number of samples finished after each task.
+    """
+    workers = max(1, int(workers if workers is not None else (os.cpu_count() or 1)))
+    workers = min(workers, max(1, len(samples)))
+    if samples:
+        evaluate_one(samples[0], settings)  # warm-up: load the compiled kernels before forking
+    rows: list[Row] = []
+    t0 = time.perf_counter()
+    tasks = [(chunk, settings) for chunk in _chunks(samples, chunk_size)]
+    with _pool(workers) as pool:
+        results = pool.imap(_evaluate_chunk, tasks) if pool is not None else map(_evaluate_chunk, tasks)
+        for (chunk, _), per_sample in zip(tasks, results, strict=True):
+            for sample_rows in per_sample:
+                rows.extend(sample_rows)
+            if progress is not None:
+                progress(len(chunk))
+    wall = time.perf_counter() - t0
+    log.info(
+        "%d samples in %.2f s (%.1f samples/s, %d workers)",
+        len(samples),
+        wall,
+        len(samples) / max(wall, 1e-9),
+        workers,
+    )
+    return EvalRun(rows, len(samples), wall, workers)
