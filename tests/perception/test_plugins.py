@@ -82,3 +82,19 @@ def test_plugins_plug_into_registration(views: list[View]) -> None:
     # an (empty) mask from a provider switches registration to masks: nothing is labelled, only the table
     masked = register_views(bare, mask_provider=_FakeMasks())
     assert masked.segmentation == "masks" and masked.scene.names == ["table"]
+
+
+def test_without_open3d_register_says_how_to_install_it(
+    views: list[View], tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import sys
+
+    from gelato.cli.main import main
+    from gelato.perception import save_views
+
+    save_views(tmp_path, views)
+    monkeypatch.setitem(sys.modules, "open3d", None)  # makes `import open3d` fail
+    with pytest.raises(SystemExit) as info:
+        main(["register", str(tmp_path), "--out", str(tmp_path / "scene.json")])
+    err = capsys.readouterr().err
+    assert info.value.code == 2 and "pip install 'gelato[perception]'" in err and "Traceback" not in err
