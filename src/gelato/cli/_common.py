@@ -3,18 +3,78 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
+import click
 from rich.console import Console
 from rich.table import Table
 
 from gelato.errors import InputError
 
-__all__ = ["console", "guard_outputs", "print_result"]
+__all__ = ["console", "guard_outputs", "language_options", "llm_options", "print_result"]
 
 console = Console(highlight=False, soft_wrap=False)
 err_console = Console(stderr=True, highlight=False)
+
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+_LLM_OPTIONS = (
+    click.option(
+        "--llm", "use_llm", is_flag=True, help="Use the LLM backend instead of the embedded parser."
+    ),
+    click.option("--llm-base-url", help="OpenAI-compatible endpoint [env GELATO_LLM_BASE_URL]."),
+    click.option("--llm-model", help="Model name [env GELATO_LLM_MODEL]."),
+    click.option("--llm-api-key", help="API key [env GELATO_LLM_API_KEY or OPENAI_API_KEY]."),
+    click.option("--llm-timeout", type=float, help="Seconds per request [env GELATO_LLM_TIMEOUT; 60]."),
+    click.option(
+        "--llm-retries", type=int, help="Extra attempts after a failure [env GELATO_LLM_RETRIES; 2]."
+    ),
+    click.option(
+        "--llm-cache-dir",
+        type=click.Path(file_okay=False),
+        help="Answer cache folder [env GELATO_LLM_CACHE_DIR].",
+    ),
+    click.option("--no-cache", is_flag=True, help="Neither read nor write the LLM answer cache."),
+    click.option("--fallback", is_flag=True, help="If the LLM fails, warn and use the embedded parser."),
+)
+
+
+def llm_options(func: F) -> F:
+    """The options that select and configure the LLM backend, shared by every command that parses text."""
+    for option in reversed(_LLM_OPTIONS):
+        func = option(func)
+    return func
+
+
+def language_options(
+    use_llm: bool,
+    llm_base_url: str | None = None,
+    llm_model: str | None = None,
+    llm_api_key: str | None = None,
+    llm_timeout: float | None = None,
+    llm_retries: int | None = None,
+    llm_cache_dir: str | None = None,
+    no_cache: bool = False,
+    fallback: bool = False,
+) -> dict[str, Any]:
+    """Parser options (``backend``, ``llm_config``, ``fallback``) from the values of :func:`llm_options`."""
+    if not use_llm:
+        return {"backend": "embedded"}
+    from gelato.language import LLMConfig
+
+    config = LLMConfig.from_env(
+        base_url=llm_base_url,
+        model=llm_model,
+        api_key=llm_api_key,
+        timeout_s=llm_timeout,
+        retries=llm_retries,
+        cache_dir=llm_cache_dir,
+        use_cache=False if no_cache else None,
+    )
+    return {"backend": "llm", "llm_config": config, "fallback": fallback}
 
 
 def guard_outputs(inputs: list[str | os.PathLike[str]], outputs: list[str | os.PathLike[str] | None]) -> None:

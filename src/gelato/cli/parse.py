@@ -15,6 +15,7 @@ from typing import Any
 import click
 
 from gelato._jsonio import read_json
+from gelato.cli._common import language_options, llm_options
 from gelato.errors import InputError
 from gelato.scene import scene_from_dict
 
@@ -55,34 +56,14 @@ def _explain(result: dict[str, Any]) -> None:
 @click.argument("file", type=click.Path(dir_okay=False, path_type=Path))
 @click.argument("instruction", required=False)
 @click.option("--explain", is_flag=True, help="Also print each constraint in plain words (on stderr).")
-@click.option("--llm", "use_llm", is_flag=True, help="Use the LLM backend instead of the embedded parser.")
-@click.option("--llm-base-url", help="OpenAI-compatible endpoint [env GELATO_LLM_BASE_URL].")
-@click.option("--llm-model", help="Model name [env GELATO_LLM_MODEL].")
-@click.option("--llm-api-key", help="API key [env GELATO_LLM_API_KEY or OPENAI_API_KEY].")
-@click.option("--llm-timeout", type=float, help="Seconds per request [env GELATO_LLM_TIMEOUT; 60].")
-@click.option("--llm-retries", type=int, help="Extra attempts after a failure [env GELATO_LLM_RETRIES; 2].")
-@click.option(
-    "--llm-cache-dir",
-    type=click.Path(file_okay=False),
-    help="Answer cache folder [env GELATO_LLM_CACHE_DIR].",
-)
-@click.option("--no-cache", is_flag=True, help="Neither read nor write the LLM answer cache.")
-@click.option("--fallback", is_flag=True, help="If the LLM fails, warn and use the embedded parser.")
+@llm_options
 @click.option("--compact", is_flag=True, help="Print the JSON on one line.")
 def parse(
     file: Path,
     instruction: str | None,
     explain: bool,
-    use_llm: bool,
-    llm_base_url: str | None,
-    llm_model: str | None,
-    llm_api_key: str | None,
-    llm_timeout: float | None,
-    llm_retries: int | None,
-    llm_cache_dir: str | None,
-    no_cache: bool,
-    fallback: bool,
     compact: bool,
+    **llm: Any,
 ) -> int:
     """Turn an instruction into constraints (JSON) without reshaping anything.
 
@@ -91,22 +72,15 @@ def parse(
     {"constraints": [...], "unsupported": [...]}. Exit status: 0 all understood, 3 some part
     unsupported, 2 bad input (unknown or ambiguous object, empty instruction).
     """
-    from gelato.language import LLMConfig, parse_instructions
+    from gelato.language import parse_instructions
 
     data = read_json(file)
     scene = scene_from_dict(data, source=str(file))
     texts = _instructions(data, file, instruction)
-    config = None
-    if use_llm:
-        config = LLMConfig.from_env(
-            base_url=llm_base_url, model=llm_model, api_key=llm_api_key, timeout_s=llm_timeout,
-            retries=llm_retries, cache_dir=llm_cache_dir, use_cache=False if no_cache else None,
-        )  # fmt: skip
+    options = language_options(**llm)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        result = parse_instructions(
-            texts, scene, backend="llm" if use_llm else "embedded", llm_config=config, fallback=fallback
-        )
+        result = parse_instructions(texts, scene, **options)
     for warning in caught:
         click.echo(f"gelato: warning: {warning.message}", err=True)
     click.echo(json.dumps(result, indent=None if compact else 2))

@@ -10,44 +10,12 @@ from typing import Any
 import click
 
 from gelato._jsonio import read_json, write_json
-from gelato.cli._common import console, guard_outputs, print_result
+from gelato.cli._common import console, guard_outputs, language_options, llm_options, print_result
 from gelato.errors import InputError
 
-__all__ = ["llm_options", "reshape", "run_and_report"]
+__all__ = ["reshape", "run_and_report"]
 
 logger = logging.getLogger(__name__)
-
-
-def llm_options(func: Any) -> Any:
-    """The options that select and configure the LLM backend (shared by commands that parse text)."""
-    options = [
-        click.option(
-            "--llm",
-            "use_llm",
-            is_flag=True,
-            help="Parse with an OpenAI-compatible LLM instead of the embedded parser.",
-        ),
-        click.option("--llm-base-url", default=None, help="Endpoint (else GELATO_LLM_BASE_URL)."),
-        click.option("--llm-model", default=None, help="Model name (else GELATO_LLM_MODEL)."),
-        click.option("--llm-api-key", default=None, help="API key (else GELATO_LLM_API_KEY)."),
-        click.option(
-            "--llm-fallback",
-            is_flag=True,
-            help="Fall back to the embedded parser, with a warning, when the LLM fails.",
-        ),
-    ]
-    for option in reversed(options):
-        func = option(func)
-    return func
-
-
-def language_options(
-    use_llm: bool, base_url: str | None, model: str | None, api_key: str | None, fallback: bool
-) -> dict[str, Any]:
-    if not use_llm:
-        return {}
-    config = {k: v for k, v in (("base_url", base_url), ("model", model), ("api_key", api_key)) if v}
-    return {"backend": "llm", "llm_config": config or None, "fallback": fallback}
 
 
 def run_and_report(
@@ -144,11 +112,7 @@ def reshape(
     agents: str | None,
     rounds: int,
     quiet: bool,
-    use_llm: bool,
-    llm_base_url: str | None,
-    llm_model: str | None,
-    llm_api_key: str | None,
-    llm_fallback: bool,
+    **llm: Any,
 ) -> int:
     """Reshape the trajectory of SAMPLE from its instruction and write the result to OUT.
 
@@ -174,7 +138,7 @@ def reshape(
     if instruction is None or (isinstance(instruction, str) and not instruction.strip()):
         raise InputError(f"{sample}: no instruction in the file; give one with --instruction")
     agent_names = [a for a in agents.split(",") if a.strip()] if agents else None
-    options = language_options(use_llm, llm_base_url, llm_model, llm_api_key, llm_fallback)
+    options = language_options(**llm)
     status, _ = run_and_report(
         loaded, instruction, out, plot, agents=agent_names, rounds=rounds, options=options, quiet=quiet
     )
