@@ -4,13 +4,20 @@ from __future__ import annotations
 
 import json
 import logging
+import warnings
 from pathlib import Path
 from typing import Any
 
 import click
 
 from gelato._jsonio import read_json, write_json
-from gelato.cli._common import console, guard_outputs, language_options, llm_options, print_result
+from gelato.cli._common import (
+    console,
+    guard_outputs,
+    language_options,
+    llm_options,
+    print_result,
+)
 from gelato.errors import InputError
 
 __all__ = ["reshape", "run_and_report"]
@@ -34,9 +41,13 @@ def run_and_report(
     import gelato
     from gelato.constraints import parse_constraints
 
-    result = gelato.reshape(
-        sample.trajectory, sample.scene, instruction, agents=agents, rounds=rounds, **options
-    )
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = gelato.reshape(
+            sample.trajectory, sample.scene, instruction, agents=agents, rounds=rounds, **options
+        )
+    for warning in caught:
+        click.echo(f"gelato: warning: {warning.message}", err=True)
     if out is not None:
         write_json(out, result.to_dict())
     if plot is not None or agents_plot is not None:

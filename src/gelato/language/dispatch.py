@@ -101,7 +101,7 @@ def parse_instructions(
         if not (fallback and backend == "llm"):
             raise
         message = f"the LLM backend failed ({exc}); using the embedded parser instead"
-        log.warning(message)
+        log.info(message)  # the warning below is how callers (and the CLI) hear of it; no double report
         warnings.warn(message, LLMFallbackWarning, stacklevel=2)
         constraints, unsupported = BACKENDS["embedded"](texts, scene, None)
     records = parse_constraints(constraints, target_names=names)
