@@ -146,4 +146,8 @@ def test_bad_arguments_exit_2_with_one_sentence(tmp_path, capsys, args):
 def test_latte_speeds_shifted_in_files(generated):
     for s in _lines(generated["latte"]):
         v = np.array(s["trajectory"])[:, 3]
-        assert v.min() == pytest.approx(0.0, abs=1e-6) and v.max() == pytest.approx(0.6, abs=1e-6)
+        # min-max scaled to [0, 0.6] after the shift; a flat profile (the smoothed walk is constant) is 0.3
+        assert (v.min(), v.max()) in (
+            (pytest.approx(0.0, abs=1e-6), pytest.approx(0.6, abs=1e-6)),
+            (0.3, 0.3),
+        )

@@ -21,7 +21,7 @@ def test_reads_a_generated_folder_lazily_and_by_split(tmp_path):
     generate_dataset("ds1", 10, 0, tmp_path / "d")
     manifest, samples = load_dataset(tmp_path / "d")
     assert manifest["kind"] == "ds1" and len(samples) == 10
-    assert len(samples.split("test")) == manifest["counts"]["test"]
+    assert len(samples.split("test")) == sum(1 for _ in samples.split("test")) == manifest["counts"]["test"]
     assert [s["id"] for s in samples] == [s["id"] for s in samples]  # iterable again
     assert load_dataset(tmp_path / "d" / "manifest.json").manifest == manifest
     with pytest.raises(InputError, match="unknown split"):

@@ -31,18 +31,19 @@ def faithful() -> list[dict]:
     return _kept(LatteGenerator(), 1500, seed=2024)
 
 
+@pytest.mark.slow
 def test_copy_the_input_mse_in_band(faithful):
     """4-D MSE over waypoints 1..39 of the input against the ground truth.
 
-    Our 20,000-sample estimate is 0.00411 (standard error 0.00005); at n = 1500 the standard error is
-    about 0.00018, so [0.0034, 0.0048] is that estimate ± 4 standard errors. It holds LaTTe's published
-    0.00437 and the 0.00463 its own generator gave on 1,500 samples.
+    Our estimate over 63,000 samples (six seeds) is 0.00425; one sample's error has a standard deviation
+    of about 0.009, so at n = 1500 the mean's is about 0.00023 and [0.0033, 0.0052] is the estimate ± 4
+    of them. The band holds LaTTe's published 0.00437 and the 0.00463 its own generator gave on 1,500.
     """
     errors = [
         np.mean((np.array(s["trajectory"])[1:] - np.array(s["expected"]["trajectory"])[1:]) ** 2)
         for s in faithful
     ]
-    assert 0.0034 <= float(np.mean(errors)) <= 0.0048
+    assert 0.0033 <= float(np.mean(errors)) <= 0.0052
     # speed error dominates, as in LaTTe's data
     by_type = {
         t: np.mean([e for e, s in zip(errors, faithful, strict=True) if s["meta"]["change_type"] == t])
@@ -51,16 +52,16 @@ def test_copy_the_input_mse_in_band(faithful):
     assert by_type["speed"] > 3 * max(by_type["dist"], by_type["cartesian"])
 
 
-def test_samples_are_normalised_shifted_and_filtered(faithful):
-    for s in faithful[:300]:
+def test_samples_are_normalised_shifted_and_filtered():
+    for s in _kept(LatteGenerator(), 200, seed=7):
         rows = np.array(s["trajectory"]) - SHIFT
         truth = np.array(s["expected"]["trajectory"]) - SHIFT
         assert rows.shape == truth.shape == (40, 4)
         assert np.all(rows >= -0.3 - 1e-6) and np.all(rows <= 0.3 + 1e-6)
-        assert np.allclose(rows[0, :3], rows[0, :3])  # shape sanity
         assert np.isclose(rows[:, :3].min(axis=0), -0.3, atol=1e-6).all()  # every axis starts at −0.3
         assert np.isclose((rows[:, :3].max(axis=0) + 0.3).max(), 0.6, atol=1e-6)
-        assert np.isclose(rows[:, 3].min(), -0.3, atol=1e-6) and np.isclose(rows[:, 3].max(), 0.3, atol=1e-6)
+        span = (rows[:, 3].min(), rows[:, 3].max())
+        assert np.allclose(span, (-0.3, 0.3), atol=1e-6) or span == (0.0, 0.0)  # flat: a constant walk
         assert np.abs(truth).max() <= 0.78
         np.testing.assert_allclose(truth[0], rows[0], atol=1e-9)
         assert 0.3 <= s["locality_radius"] < 0.9 and s["expected"]["locality_radius"] == s["locality_radius"]

@@ -61,7 +61,11 @@ def generate(
     split_seed: int,
     workers: int | None,
 ) -> int:
-    """Write KIND's manifest.json and samples.jsonl into --out (same bytes for the same seed and options)."""
+    """Write KIND's manifest.json and samples.jsonl into --out (same bytes for the same seed and options).
+
+    KIND is ds1 (single commands), ds2 (separate commands), ds3 (one compound sentence) or latte
+    (LaTTe's synthetic data, regenerated). Formats: docs/datasets.md.
+    """
     started = time.perf_counter()
     if sys.stderr.isatty():
         from rich.progress import Progress

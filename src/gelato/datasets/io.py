@@ -116,16 +116,23 @@ class Samples:
     and ``expected`` added).
     """
 
-    def __init__(self, root: Path, files: tuple[Path, ...] | None, split: str | None = None) -> None:
+    def __init__(
+        self,
+        root: Path,
+        files: tuple[Path, ...] | None,
+        split: str | None = None,
+        counts: Mapping[str, int] | None = None,
+    ) -> None:
         self._root = root
         self._files = files  # None: samples.jsonl; else OVITA files
         self._split = split
+        self._counts = dict(counts) if counts else None  # from the manifest, for len()
 
     def split(self, name: str) -> Samples:
         """Only the samples of split ``name`` (``train``, ``val`` or ``test``)."""
         if name not in ("train", "val", "test"):
             raise InputError(f"unknown split {name!r}; splits: train, val, test")
-        return Samples(self._root, self._files, name)
+        return Samples(self._root, self._files, name, self._counts)
 
     def __iter__(self) -> Iterator[dict[str, Any]]:
         source = self._jsonl() if self._files is None else self._ovita()
@@ -134,6 +141,8 @@ class Samples:
                 yield sample
 
     def __len__(self) -> int:
+        if self._counts is not None:
+            return sum(self._counts.values()) if self._split is None else self._counts.get(self._split, 0)
         return sum(1 for _ in self)
 
     def _jsonl(self) -> Iterator[dict[str, Any]]:
@@ -207,7 +216,9 @@ def load_dataset(path: str | os.PathLike[str]) -> LoadedDataset:
         manifest = read_json(root / MANIFEST_NAME)
         if not isinstance(manifest, dict) or "kind" not in manifest:
             raise InputError(f"{root / MANIFEST_NAME}: not a dataset manifest (no 'kind')")
-        return LoadedDataset(manifest, Samples(root, None))
+        counts = manifest.get("counts")
+        known = isinstance(counts, dict) and all(isinstance(v, int) for v in counts.values())
+        return LoadedDataset(manifest, Samples(root, None, counts=counts if known else None))
     files = tuple(sorted(p for p in root.glob("*.json") if p.name != MANIFEST_NAME))
     if not files:
         raise InputError(
