@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from gelato.agents import Observer, ObserverConfig, Verdict, bending_energy, safety_report
+from gelato.constraints import parse_constraints
 from gelato.engine import EngineConfig
 from gelato.errors import GelatoError
 from gelato.evaluation.extract import ExtractConfig
@@ -113,6 +114,7 @@ class SampleCase:
         self.original: NDArray[np.float64] = np.asarray(self.sample.trajectory.waypoints, dtype=np.float64)
         expected = raw.get("expected") or {}
         self.expected: list[dict[str, Any]] = [dict(c) for c in expected.get("constraints", [])]
+        parse_constraints(self.expected, self.sample.scene.names)  # a bad ground truth is a bad sample
         truth = expected.get("trajectory")
         self.truth: NDArray[np.float64] | None = None if truth is None else np.asarray(truth, dtype=float)
         radius = raw.get("locality_radius", expected.get("locality_radius"))
