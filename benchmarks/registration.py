@@ -13,8 +13,10 @@ the views are then registered
 
 and compared with the truth (gelato.perception.compare): median centre error, median size error
 (mean |extent difference|), median orientation error (symmetry-aware, non-spheres), shape-type accuracy,
-recall, precision, and median / max wall time per scene of registration from memory (``t_reg``) and of
-reading the folder from disk (``t_io``). Ratios are against the baseline measured in the same run.
+recall, precision, median / max wall time per scene of registration from memory (``t_reg``, ``t_max``),
+its median CPU time over all threads (``t_cpu``; less sensitive than wall time to other processes on a
+shared machine), and the time of reading the folder from disk. Ratios are against the baseline
+measured in the same run.
 Goals (two views): centre <= 10 mm, size <= 15 mm, type >= 95 %, recall >= 90 %, time <= 1.5 s.
 
 Run: python benchmarks/registration.py [--scenes 20] [--seed 0] [--calibration-error-mm 0]
@@ -48,6 +50,7 @@ class Tally:
     truths: int = 0
     estimates: int = 0
     seconds: list[float] = field(default_factory=list)
+    cpu_seconds: list[float] = field(default_factory=list)
     stages: dict[str, list[float]] = field(default_factory=dict)
 
     def row(self) -> dict[str, float]:
@@ -62,6 +65,7 @@ class Tally:
             "precision": len(m) / max(self.estimates, 1),
             "t_reg_s": float(np.median(self.seconds)),
             "t_max_s": float(np.max(self.seconds)),
+            "t_cpu_s": float(np.median(self.cpu_seconds)),
         }
 
 
@@ -112,9 +116,10 @@ def main() -> None:
             register_views(views)
             warm = False
         for name, config in configs.items():
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             result = register_views(views, config)
             seconds = time.perf_counter() - t0
+            tallies[name].cpu_seconds.append(time.process_time() - c0)
             cmp = compare_scenes(scene, result.scene)
             tally = tallies[name]
             tally.matches += cmp.matches

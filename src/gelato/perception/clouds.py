@@ -95,7 +95,7 @@ class CleaningConfig:
 
     outlier_neighbors: int = 20
     outlier_std_ratio: float = 2.0
-    dbscan_eps_m: float = 0.02
+    dbscan_eps_m: float = 0.015
     dbscan_min_points: int = 10
 
     @classmethod
