@@ -57,3 +57,14 @@ def test_refusals(tmp_path):
     (interrupted / "samples.jsonl").write_text("{}\nnot json\n")
     with pytest.raises(InputError, match="line 2"):
         list(load_dataset(interrupted).samples)
+
+
+def test_write_samples_round_trips(tmp_path):
+    from gelato.datasets.io import prepare_output_dir, write_manifest, write_samples
+
+    out = prepare_output_dir(tmp_path / "own")
+    rows = [{"id": f"x-{i}", "split": "test", **OVITA, "expected": {"constraints": []}} for i in range(3)]
+    assert write_samples(out, rows) == 3
+    write_manifest(out, {"kind": "custom", "counts": {"test": 3}})
+    manifest, samples = load_dataset(out)
+    assert manifest["kind"] == "custom" and list(samples) == rows and len(samples) == 3

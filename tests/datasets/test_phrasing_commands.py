@@ -108,7 +108,7 @@ def test_command_sets(contexts):
     for ctx in contexts:
         for _ in range(10):
             records, interactions = draw_command_set(rng, ctx, CommandConfig())
-            assert 2 <= len(records) <= 4 or (len(records) >= 2 and interactions)
+            assert 2 <= len(records) <= 4
             assert [r["order"] for r in records] == list(range(len(records)))
             parse_constraints(records, target_names=ctx.household.scene.names)
             planned = {tuple(i["constraints"]) for i in interactions}

@@ -66,14 +66,14 @@ def join_clauses(rng: np.random.Generator, clauses: list[str], conflicts: set[tu
 class HouseholdGenerator:
     """The DS.1 / DS.2 / DS.3 generator (``kind`` one of ``ds1``, ``ds2``, ``ds3``)."""
 
+    may_drop = False  #: every index gives a sample
+
     def __init__(self, kind: str, config: HouseholdDatasetConfig | None = None) -> None:
         self.kind = kind
         self.config = config or HouseholdDatasetConfig()
 
     def options(self) -> dict[str, Any]:
         return asdict(self.config)
-
-    may_drop = False
 
     def manifest_extra(self) -> dict[str, Any]:
         return {"speed_shift": 0.0}
