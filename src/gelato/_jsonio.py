@@ -52,6 +52,12 @@ def _finite(value: Any) -> Any:
     return value
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def write_json(path: str | os.PathLike[str], data: Any, *, indent: int | None = 2) -> None:
     """Write JSON atomically (temporary file + rename), so a crash never leaves half a file.
 
@@ -64,6 +70,7 @@ def write_json(path: str | os.PathLike[str], data: Any, *, indent: int | None = 
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             json.dump(_finite(data), fh, indent=indent, allow_nan=False)
             fh.write("\n")
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600 files; give the usual permissions
         os.replace(tmp, p)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
