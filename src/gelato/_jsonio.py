@@ -52,10 +52,13 @@ def _finite(value: Any) -> Any:
     return value
 
 
-def _umask() -> int:
+def _read_umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
     return mask
+
+
+_UMASK = _read_umask()  # read once at import: os.umask is process-wide and not thread-safe to query
 
 
 def write_json(path: str | os.PathLike[str], data: Any, *, indent: int | None = 2) -> None:
@@ -70,7 +73,7 @@ def write_json(path: str | os.PathLike[str], data: Any, *, indent: int | None = 
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             json.dump(_finite(data), fh, indent=indent, allow_nan=False)
             fh.write("\n")
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600 files; give the usual permissions
+        os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600 files; give the usual permissions
         os.replace(tmp, p)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
