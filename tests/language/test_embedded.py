@@ -102,3 +102,16 @@ def test_the_latte_quirks(kitchen):
     assert _short(parse_instruction("stay very closer to the vase", kitchen))[0]["intensity"] == 1.5
     for text in ("upper part", "godown", "staydown", "bottom part"):
         assert parse_instruction(text, kitchen)["constraints"][0]["type"] == "cartesian"
+
+
+@pytest.mark.parametrize(
+    ("text", "ctype", "field", "value"),
+    [
+        ("go over the vase with 15 cm of clearance", "above", "clearance", 0.15),
+        ("pass above the table with 5 cm to spare", "above", "clearance", 0.05),
+        ("keep 10 cm of space from the vase", "distance", "min_distance", 0.1),
+    ],
+)
+def test_measure_nouns_after_an_amount_are_not_objects(kitchen, text, ctype, field, value):
+    (constraint,) = parse_instruction(text, kitchen)["constraints"]
+    assert constraint["type"] == ctype and constraint[field] == pytest.approx(value)

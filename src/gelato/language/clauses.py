@@ -145,6 +145,21 @@ def find_names(words: Sequence[str], grounder: Grounder) -> list[tuple[int, int,
     return found
 
 
+#: nouns that measure the amount before them ("15 cm of clearance", "5 cm to spare"), never objects
+_MEASURE_NOUNS = frozenset(
+    ["clearance", "room", "space", "margin", "gap", "headroom", "distance", "leeway", "buffer", "spare"]
+)
+
+
+def _measure_tail(words: Sequence[str], i: int) -> int:
+    """End of a measure phrase after an amount ending at ``i`` ("of clearance", "to spare"), or ``i``."""
+    if i + 1 < len(words) and words[i] in ("of", "to") and words[i + 1] in _MEASURE_NOUNS:
+        return i + 2
+    if i < len(words) and words[i] in _MEASURE_NOUNS:
+        return i + 1
+    return i
+
+
 def tag(words: Sequence[str], grounder: Grounder) -> list[Item]:
     """Tag a clause's words (see the module docstring for the order)."""
     names = {start: (end, name) for start, end, name in find_names(words, grounder)}
@@ -161,8 +176,9 @@ def tag(words: Sequence[str], grounder: Grounder) -> list[Item]:
             continue
         if i in amounts:
             a = amounts[i]
-            items.append(Item("amount", i, a.end, " ".join(words[i : a.end]), a))
-            i = a.end
+            end = _measure_tail(words, a.end)
+            items.append(Item("amount", i, end, " ".join(words[i:end]), a))
+            i = end
             continue
         limit = min(n, i + _MAX_PHRASE)
         for j in range(i + 1, limit + 1):  # a phrase never runs into a name or an amount
