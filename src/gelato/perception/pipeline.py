@@ -157,7 +157,8 @@ def _transform(cloud: Cloud, T: np.ndarray) -> Cloud:
 def _mask_candidates(
     views: list[View], clouds: list[Cloud], pixels: list[np.ndarray], voxel_m: float
 ) -> tuple[list[_Candidate], Cloud]:
-    """Objects from masks (fused by label across cameras) and the fused cloud outside every mask."""
+    """Objects from masks (fused by label across cameras, on the ``voxel_m`` grid) and the points outside
+    every mask (full resolution)."""
     parts: dict[str, list[tuple[str, Cloud]]] = {}
     rest = []
     for view, cloud, pix in zip(views, clouds, pixels, strict=True):
@@ -176,7 +177,7 @@ def _mask_candidates(
         )
         for label, seen in sorted(parts.items())
     ]
-    return candidates, Cloud.concatenate(rest).voxel_downsample(voxel_m)
+    return candidates, Cloud.concatenate(rest)
 
 
 def register_views(
@@ -226,10 +227,9 @@ def register_views(
     seg = config.segmentation
     if use_masks:
         candidates, rest = _mask_candidates(views, clouds, pixels, config.voxel_m)
-        support_points = [c.cloud for c in candidates if parse_label(c.label).support]
-        if not support_points:
-            support_points = [rest.select(slice(None, None, step)).voxel_downsample(seg.table_voxel_m)]
-        support = find_support_plane(Cloud.concatenate(support_points), seg, config.seed)
+        labelled = [c.cloud for c in candidates if parse_label(c.label).support]
+        support_points = Cloud.concatenate(labelled) if labelled else rest.select(slice(None, None, step))
+        support = find_support_plane(support_points.voxel_downsample(seg.table_voxel_m), seg, config.seed)
         candidates = [c for c in candidates if not parse_label(c.label).support]
     else:
         coarse = Cloud.concatenate([c.select(slice(None, None, step)) for c in clouds])

@@ -125,23 +125,40 @@ def find_support_plane(cloud: Cloud, config: SegmentationConfig, seed: int = 0) 
         if normal @ up < 0:
             normal, offset = -normal, -offset
         if np.degrees(np.arccos(np.clip(normal @ up, -1.0, 1.0))) <= config.max_tilt_deg:
-            return _support(cloud.select(remaining[inliers]), normal, offset, config)
+            candidates = cloud.select(remaining)
+            normal, offset, inside = _refine_plane(candidates.points, normal, offset, config.plane_distance_m)
+            return _support(candidates.select(inside), normal, offset, config)
         logger.info("skipped a plane tilted away from up (normal %s)", np.round(normal, 3))
         remaining = np.delete(remaining, inliers)
     return None
 
 
+def _refine_plane(
+    points: NDArray[np.float64],
+    normal: NDArray[np.float64],
+    offset: float,
+    distance_m: float,
+    rounds: int = 3,
+) -> tuple[NDArray[np.float64], float, NDArray[np.bool_]]:
+    """Least-squares plane of the points within ``distance_m`` of the plane, repeated ``rounds`` times.
+
+    RANSAC's model comes from three points and its inliers from one random draw (multi-threaded, so
+    not repeatable); refitting to every point near the plane makes the result depend on the data only.
+    """
+    inside = np.abs(points @ normal - offset) <= distance_m
+    for _ in range(rounds):
+        centroid = points[inside].mean(axis=0)
+        centred = points[inside] - centroid
+        _, vectors = np.linalg.eigh(np.einsum("ni,nj->ij", centred, centred))  # not SVD: see transform_points
+        normal = vectors[:, 0] if vectors[:, 0] @ normal > 0 else -vectors[:, 0]
+        offset = float(normal @ centroid)
+        inside = np.abs(points @ normal - offset) <= distance_m
+    return normal, offset, inside
+
+
 def _support(
     inliers: Cloud, normal: NDArray[np.float64], offset: float, config: SegmentationConfig
 ) -> SupportPlane:
-    # Refit the plane to its inliers by least squares (RANSAC's model is from three points).
-    centroid = inliers.points.mean(axis=0)
-    centred = inliers.points - centroid
-    _, vectors = np.linalg.eigh(
-        np.einsum("ni,nj->ij", centred, centred)
-    )  # not SVD: see cameras.transform_points
-    refined = vectors[:, 0] if vectors[:, 0] @ normal > 0 else -vectors[:, 0]
-    normal, offset = refined, float(refined @ centroid)
     coarse = inliers.voxel_downsample(config.table_voxel_m)
     labels = dbscan_labels(coarse, 2.5 * config.table_voxel_m, 4)
     if labels.size and labels.max() >= 0:
