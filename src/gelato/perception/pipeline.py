@@ -155,20 +155,25 @@ def _transform(cloud: Cloud, T: np.ndarray) -> Cloud:
 
 
 def _mask_candidates(
-    views: list[View], clouds: list[Cloud], pixels: list[np.ndarray], voxel_m: float
+    views: list[View], clouds: list[Cloud], pixels: list[np.ndarray], voxel_m: float, step: int
 ) -> tuple[list[_Candidate], Cloud]:
-    """Objects from masks (fused by label across cameras, on the ``voxel_m`` grid) and the points outside
-    every mask (full resolution)."""
+    """Objects from masks (fused by label across cameras, on the ``voxel_m`` grid), and every
+    ``step``-th point where the support plane is to be found: of the masks whose label names a support
+    (a table), else of the points outside every mask."""
     parts: dict[str, list[tuple[str, Cloud]]] = {}
-    rest = []
+    supports, rest = [], []
     for view, cloud, pix in zip(views, clouds, pixels, strict=True):
         outside = np.ones(len(cloud), dtype=bool)
         for label, mask in view.masks.items():
             inside = mask.reshape(-1)[pix]
             outside &= ~inside
-            if inside.any():
+            if not inside.any():
+                continue
+            if parse_label(label).support:
+                supports.append(cloud.select(np.flatnonzero(inside)[::step]))
+            else:
                 parts.setdefault(label, []).append((view.camera.name, cloud.select(inside)))
-        rest.append(cloud.select(outside))
+        rest.append(cloud.select(np.flatnonzero(outside)[::step]))
     candidates = [
         _Candidate(
             label,
@@ -177,7 +182,7 @@ def _mask_candidates(
         )
         for label, seen in sorted(parts.items())
     ]
-    return candidates, Cloud.concatenate(rest)
+    return candidates, Cloud.concatenate(supports or rest)
 
 
 def register_views(
@@ -226,11 +231,8 @@ def register_views(
     use_masks = config.use_masks and any(v.masks for v in views)
     seg = config.segmentation
     if use_masks:
-        candidates, rest = _mask_candidates(views, clouds, pixels, config.voxel_m)
-        labelled = [c.cloud for c in candidates if parse_label(c.label).support]
-        support_points = Cloud.concatenate(labelled) if labelled else rest.select(slice(None, None, step))
+        candidates, support_points = _mask_candidates(views, clouds, pixels, config.voxel_m, step)
         support = find_support_plane(support_points.voxel_downsample(seg.table_voxel_m), seg, config.seed)
-        candidates = [c for c in candidates if not parse_label(c.label).support]
     else:
         coarse = Cloud.concatenate([c.select(slice(None, None, step)) for c in clouds])
         support = find_support_plane(coarse.voxel_downsample(seg.table_voxel_m), seg, config.seed)
