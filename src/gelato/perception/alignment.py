@@ -56,8 +56,8 @@ class AlignmentConfig:
 
     enabled: bool = True
     threshold_m: float = 0.02
-    voxel_m: float = 0.01
-    normal_radius_m: float = 0.02
+    voxel_m: float = 0.015
+    normal_radius_m: float = 0.035
     max_iterations: int = 15
     min_fitness: float = 0.3
     max_translation_m: float = 0.05
