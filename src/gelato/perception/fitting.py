@@ -68,7 +68,7 @@ class FittingConfig:
     f_scale_m: float = 0.003
     truncate_m: float = 0.01
     support_gap_m: float = 0.03
-    max_evaluations: int = 300
+    max_evaluations: int = 150
     refine: bool = True
 
 
