@@ -8,7 +8,7 @@ import pytest
 pytest.importorskip("open3d")
 pytestmark = pytest.mark.perception
 
-from gelato.perception.alignment import AlignmentConfig, align_views, restrict_to_constrained  # noqa: E402
+from gelato.perception.alignment import AlignmentConfig, align_views, constrained_step  # noqa: E402
 from gelato.perception.cameras import rigid_correction  # noqa: E402
 from gelato.perception.clouds import Cloud  # noqa: E402
 from gelato.perception.fitting import rotation_from_rotvec  # noqa: E402
@@ -22,17 +22,21 @@ def _T(omega: list[float], t: list[float]) -> np.ndarray:
 
 
 def test_a_plane_constrains_height_and_tilt_but_not_sliding_or_yaw() -> None:
+    """Point-to-plane residuals of a table: the step removes lift and tilt, and moves nothing in-plane."""
     rng = np.random.default_rng(0)
-    points = np.column_stack([rng.uniform(-0.5, 0.5, (2000, 2)), np.zeros(2000)])
+    plane = np.column_stack([rng.uniform(-0.5, 0.5, (2000, 2)), np.zeros(2000)])
     normals = np.tile([0.0, 0.0, 1.0], (2000, 1))
-    slide = _T([0, 0, 0.02], [0.004, -0.003, 0.0])  # in-plane: yaw and x, y
-    lift = _T([0.01, -0.005, 0], [0.0, 0.0, 0.002])  # out of plane: tilt and height
-    kept, n = restrict_to_constrained(slide @ lift, points, normals, 0.05)
+    error = _T([0, 0, 0.02], [0.004, -0.003, 0.0]) @ _T([0.01, -0.005, 0], [0.0, 0.0, 0.002])
+    p = plane @ error[:3, :3].T + error[:3, 3]
+    step, n = constrained_step(p, normals, p[:, 2], 0.05)  # residual: height above the plane
     assert n == 3
-    np.testing.assert_allclose(kept, lift, atol=2e-4)
+    fixed = p @ step[:3, :3].T + step[:3, 3]
+    assert np.max(np.abs(fixed[:, 2])) < 1e-4  # flat again (to second order in the angles)
+    assert np.max(np.abs(fixed[:, :2] - p[:, :2])) < 1e-4  # no sliding, no yaw
+    assert abs(np.arctan2(step[1, 0], step[0, 0])) < 1e-4  # versus the 0.02 rad yaw error
 
 
-def test_well_spread_normals_keep_the_whole_correction() -> None:
+def test_well_spread_normals_constrain_every_direction() -> None:
     rng = np.random.default_rng(1)
     axis = rng.integers(0, 3, 3000)  # points on the six faces of a box: every motion moves some face
     sign = rng.choice([-1.0, 1.0], 3000)
@@ -41,10 +45,12 @@ def test_well_spread_normals_keep_the_whole_correction() -> None:
     half = np.array([0.2, 0.1, 0.05])
     points = rng.uniform(-1, 1, (3000, 3)) * half
     points[np.arange(3000), axis] = sign * half[axis]
-    T = _T([0.01, -0.02, 0.015], [0.003, 0.002, -0.001])
-    kept, n = restrict_to_constrained(T, points, normals, 0.05)
+    T = _T([0.001, -0.002, 0.0015], [0.0003, 0.0002, -0.0001])
+    moved = points @ T[:3, :3].T + T[:3, 3]
+    residuals = np.einsum("ij,ij->i", moved - points, normals)
+    step, n = constrained_step(moved, normals, residuals, 0.05)
     assert n == 6
-    np.testing.assert_allclose(kept, T, atol=1e-9)
+    np.testing.assert_allclose(step @ T, np.eye(4), atol=2e-5)
 
 
 def _cloud(points: np.ndarray) -> Cloud:

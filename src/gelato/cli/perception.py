@@ -128,9 +128,9 @@ def register(
         state = "applied" if a.applied else f"not applied: {a.reason}"
         click.echo(
             f"ICP {a.camera}: {a.translation_m * 1000:.1f} mm, {a.rotation_deg:.2f} deg "
-            f"(ICP alone {a.icp_translation_m * 1000:.1f} mm, {a.icp_rotation_deg:.2f} deg; "
-            f"{a.constrained}/6 directions constrained; fitness {a.fitness:.2f}; {state})"
+            f"({a.constrained}/6 directions constrained; fitness {a.fitness:.2f}; {state})"
         )
+
     click.echo(f"{len(result.scene)} objects ({result.segmentation} segmentation, {result.seconds:.2f} s):")
     for obj, info in zip(result.scene.objects, result.objects, strict=True):
         params = ", ".join(f"{k} {np.round(v, 3).tolist()}" for k, v in obj.primitive.parameters().items())
