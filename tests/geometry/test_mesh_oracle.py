@@ -8,7 +8,7 @@ import pytest
 from gelato.geometry import Primitive
 from gelato.geometry.mesh import tessellate, tessellation_error
 
-from .conftest import query_points
+from .conftest import FACTORIES, POSES, query_points
 
 o3d = pytest.importorskip("open3d")
 
@@ -41,15 +41,17 @@ def test_signed_distance_matches_the_mesh(primitive: Primitive) -> None:
     assert np.abs(primitive.signed_distance(p) - d_mesh).max() <= bound
 
 
-def test_closest_points_match_the_mesh_on_flat_shapes(primitive: Primitive) -> None:
-    if (
-        primitive.shape not in ("cuboid", "plane")
-        or tessellation_error(primitive) > 0
-        or (
-            primitive.shape == "plane" and primitive.size is None  # type: ignore[attr-defined]
-        )
-    ):
-        pytest.skip("only flat shapes have an exact mesh")
+FLAT = (
+    [("cuboid", i) for i in range(len(POSES))]
+    + [("cube", i) for i in range(len(POSES))]
+    + [("plane", i) for i in range(len(POSES))]
+)
+
+
+@pytest.mark.parametrize(("shape", "pose_index"), FLAT, ids=[f"{s}-pose{i}" for s, i in FLAT])
+def test_closest_points_match_the_mesh_on_flat_shapes(shape: str, pose_index: int) -> None:
+    # only flat shapes have an exact mesh, so only they can be compared point for point
+    primitive = FACTORIES[shape](POSES[pose_index])
     rng = np.random.default_rng(21)
     p = query_points(primitive, rng, n=2000)
     scene = _raycasting_scene(primitive)
