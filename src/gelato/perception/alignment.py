@@ -136,7 +136,7 @@ def constrained_step(
     Returns:
         The rigid step and how many of the six directions it may move along (module docstring).
     """
-    from scipy.spatial.transform import Rotation
+    from gelato.perception.fitting import rotation_from_rotvec
 
     if points.shape[0] < 6:
         return np.eye(4), 0
@@ -149,7 +149,7 @@ def constrained_step(
     eigenvalues, V = np.linalg.eigh(H)
     keep = eigenvalues >= min_eigenvalue
     xi = -V[:, keep] @ ((V[:, keep].T @ g) / eigenvalues[keep])
-    R = Rotation.from_rotvec(xi[:3] / L).as_matrix()
+    R = rotation_from_rotvec(xi[:3] / L)
     step = np.eye(4)
     step[:3, :3] = R
     step[:3, 3] = xi[3:] + c - R @ c  # p -> R (p - c) + c + t
