@@ -113,7 +113,9 @@ def repair(P, movable, exempt, geo, margin, spacing, rounds):
                     d = goal - sd
                     a = (1.0 - t) if movable[i] else 0.0
                     b = t if movable[i + 1] else 0.0
-                    scale = d / (a * a + b * b)
+                    # least-norm split; next to a fixed end (a or b = 0) it would move the free end
+                    # by d / t, which diverges near that end: cap the move at 2 d per pass
+                    scale = d / max(a * a + b * b, 0.5)
                     P[i, 0] += a * scale * nx
                     P[i, 1] += a * scale * ny
                     P[i, 2] += a * scale * nz
