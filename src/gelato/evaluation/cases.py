@@ -123,6 +123,7 @@ class SampleCase:
         meta = raw.get("meta") or {}
         in_range = [v for v in meta.get("targets_in_range", []) if v is not None]
         self.in_range = "" if not in_range else "yes" if all(in_range) else "no"
+        self.defects = "+".join(str(d) for d in meta.get("defects", []))  # LaTTe's faithful-mode defects
         self.cache: dict[str, Any] = {}
 
     @property
@@ -185,6 +186,7 @@ class SampleCase:
             "category": self.category,
             "variant": self.variant,
             "in_range": self.in_range,
+            "defects": self.defects,
             "n_constraints": len(self.judged_constraints),
             "method": method,
             "agent": agent,
