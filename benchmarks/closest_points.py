@@ -8,7 +8,7 @@ For each primitive, 10^6 random points around it. Prints ns per query for
 and the ratios open3d / gelato (goal >= 10) and gelato / copyto (goal <= 10), plus gelato's maximum
 self-consistency error (|sd(q)| on the surface, | |p - q| - |sd(p)| |, |closest(q) - q|; goal <= 1e-9).
 
-Run: python benchmarks/closest_points.py [--n 1000000] [--repeats 5]
+Run: python benchmarks/closest_points.py [--n 1000000] [--repeats 7]
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ def _best_time(fn: Callable[[], object], repeats: int) -> float:
         t0 = time.perf_counter()
         fn()
         times.append(time.perf_counter() - t0)
-    return float(np.median(times))
+    return float(np.min(times))  # best of N: the least disturbed run, for every method alike
 
 
 def primitives() -> dict[str, Primitive]:
@@ -57,7 +57,7 @@ def max_error(prim: Primitive, points: np.ndarray) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--n", type=int, default=1_000_000)
-    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--repeats", type=int, default=7)
     args = parser.parse_args()
     import open3d as o3d
 
@@ -89,7 +89,7 @@ def main() -> None:
         rows.append((name, len(tris), t_gelato, t_prealloc, t_o3d, t_copy, err))
 
     ns = 1e9 / args.n
-    print(f"{args.n:,} points per primitive; median of {args.repeats} runs; ns per query")
+    print(f"{args.n:,} points per primitive; best of {args.repeats} runs; ns per query")
     print(
         "| primitive | mesh triangles | gelato | gelato, preallocated out | Open3D | copyto "
         "| Open3D / gelato | gelato / copyto | preallocated / copyto | max error |"
