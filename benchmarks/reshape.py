@@ -104,9 +104,9 @@ def reference_solve(trajectory: Trajectory, fields: FieldSet, cfg: EngineConfig)
     locality = np.zeros((len(rows), n))
     arc = np.concatenate([[0.0], np.cumsum(rest)])
     for f, (kind, m, row) in enumerate(zip(kinds, targets, rows, strict=True)):
-        if kind != K.KIND_CARTESIAN:
+        if kind not in (K.KIND_CARTESIAN, K.KIND_CLOSER):
             continue
-        ramp = row[K.COL_RAMP] * arc[-1]
+        ramp = row[K.COL_RAMP] * arc[-1] if kind == K.KIND_CARTESIAN else 0.0
         for i in range(n):
             if m < 0:
                 weight = 1.0
@@ -164,8 +164,8 @@ def reference_solve(trajectory: Trajectory, fields: FieldSet, cfg: EngineConfig)
                     hit, gap = geo.gap(m, p[i], u, row[K.COL_RANGE])
                     if hit and gap < goal:
                         f_ext += g * (goal - gap) * u
-                elif kind == K.KIND_CLOSER:
-                    f_ext += -g * _falloff(sd, row[K.COL_RANGE], row[K.COL_BLEND]) * (sd - goal) * nrm
+                elif kind == K.KIND_CLOSER:  # weight from the initial path
+                    f_ext += -g * locality[f, i] * (sd - goal) * nrm
                 elif kind == K.KIND_FARTHER:
                     if sd < goal:
                         f_ext += g * (goal - sd) * nrm
@@ -189,6 +189,15 @@ def reference_solve(trajectory: Trajectory, fields: FieldSet, cfg: EngineConfig)
         w[:, 3] += dv
         if max(np.abs(steps).max(), np.abs(dv).max()) < cfg.tolerance:
             break
+    # the speed channel ends at its fixed point on the final path
+    for i in range(n):
+        logv = 0.0
+        normals, sds = geo.query(w[i, :3])
+        for row, kind, m in zip(rows, kinds, targets, strict=True):
+            if kind == K.KIND_SPEED:
+                weight = 1.0 if m < 0 else _falloff(sds[m], row[K.COL_RANGE], row[K.COL_BLEND])
+                logv += row[K.COL_EXPONENT] * weight * row[K.COL_LOG_FACTOR]
+        w[i, 3] = w0[i, 3] * np.exp(logv) if logv != 0.0 else w0[i, 3]
     return w
 
 

@@ -124,7 +124,7 @@ def test_above_pushes_up_over_the_footprint_only() -> None:
     c, g = CFG.default_clearance_m, CFG.above_gain
     pts = [[0.0, 0.2, TABLE_TOP_Z + 0.04], [0.3, 0.0, TABLE_TOP_Z + 0.2], [0.8, 0.2, TABLE_TOP_Z + 0.01]]
     f, _ = _ext(table_scene(), above, pts)
-    np.testing.assert_allclose(f[0], [0, 0, g * (c - 0.04)], atol=1e-9)
+    np.testing.assert_allclose(f[0], [0, 0, g * (c + CFG.metric_slack_m - 0.04)], atol=1e-9)
     np.testing.assert_allclose(f[1:], 0.0, atol=0)
 
 

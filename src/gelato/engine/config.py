@@ -27,6 +27,7 @@ _NON_NEGATIVE = (
     "closer_standoff_m",
     "default_clearance_m",
     "cartesian_ramp_fraction",
+    "metric_slack_m",
 )
 _POSITIVE = (
     "eta",
@@ -82,6 +83,8 @@ class EngineConfig:
             ``k_cos = gain * intensity * importance * gain_scale`` (dimensionless).
         metric_gain: extra factor on ``k_cos`` where a metric target (``min_distance``,
             ``max_distance``, ``amount``, ``clearance``) is given, so the target is reached.
+        metric_slack_m: one-sided fields (``farther`` with ``min_distance``, ``above``/``below``) aim
+            this many metres past their bound, because such a push settles a little short of its goal.
         max_gain: ``k_cos`` is capped here so that ``eta * k_cos`` stays in the stable range.
         closer_standoff_m: ``closer`` without metric fields pulls towards this distance from the
             surface, metres (never below ``margin_m``).
@@ -105,7 +108,7 @@ class EngineConfig:
     k_self: float = 0.2
     eta: float = 0.1
     iterations: int = 300
-    tolerance: float = 1e-6
+    tolerance: float = 1e-5
     max_step_m: float = 0.01
     k_speed: float = 1.0
     k_obstacle: float = 5.0
@@ -121,6 +124,7 @@ class EngineConfig:
     speed_gain: float = 1.0
     above_gain: float = 2.0
     metric_gain: float = 4.0
+    metric_slack_m: float = 0.04
     max_gain: float = 8.0
     closer_standoff_m: float = 0.03
     default_amount_m: float = 0.1

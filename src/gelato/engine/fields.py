@@ -15,14 +15,15 @@ its closest point, ``R`` the range, ``b`` the fall-off width, ``phi`` the fall-o
 =============  ===================================================================================
 closer         ``k_cos phi(d) (d_goal - d) n``; ``d_goal`` = the standoff (>= margin), or
                ``min_distance``, or the middle of ``[lower, max_distance]``
-farther        ``k_cos (d_goal - d) n`` for ``d < d_goal``; ``d_goal`` = ``R``, or ``min_distance``
+farther        ``k_cos (d_goal - d) n`` for ``d < d_goal``; ``d_goal`` = ``R``, or ``min_distance`` plus
+               the slack (at most the middle of ``[min_distance, max_distance]``)
 cartesian      shift by ``A s_i`` along the direction word, ``s_i = phi(d_i)`` near a target (1 without);
                ``A = amount`` or ``default_amount_m * weight``
 speed          speed target ``v_i^0 f^(a phi(d_i))`` over the whole region ``d <= R`` (``R = within``
                when given), global without a target; ``f = factor`` (``a = 1``) or the default
                factor with ``a`` = the weight
 above / below  ``k_cos (c - h) u`` for waypoints over the footprint whose height ``h`` over (under) the
-               surface along ``up`` is below the clearance ``c``
+               surface along ``up`` is below ``c`` = the clearance plus the slack
 =============  ===================================================================================
 """
 
@@ -180,9 +181,15 @@ def _build_distance(rec: Any, index: int, scene: Scene, cfg: EngineConfig, w: fl
             goal = max(lower, 0.5 * (lower + rec.max_distance))
         kind = "closer"
     else:
-        goal = rec.min_distance if rec.min_distance is not None else rng
+        # a one-sided push settles a little short of its goal: aim past a metric bound by the slack
+        goal = rec.min_distance + cfg.metric_slack_m if rec.min_distance is not None else rng
         if rec.max_distance is not None:
-            goal = min(goal, rec.max_distance)
+            lower = rec.min_distance or 0.0
+            goal = (
+                min(goal, 0.5 * (lower + rec.max_distance))
+                if rec.min_distance is not None
+                else min(goal, rec.max_distance)
+            )
         kind = "farther"
     return Field(index, rec, kind, target, gain, rng, cfg.blend_fraction * rng, goal)
 
@@ -221,8 +228,9 @@ def _build_above_below(rec: Any, index: int, scene: Scene, cfg: EngineConfig, w:
     clearance = rec.clearance if rec.clearance is not None else cfg.default_clearance_m
     gain = _capped(w * (cfg.metric_gain if rec.clearance is not None else 1.0), cfg)
     rng = cfg.above_range_m * rs
+    goal = max(float(clearance), cfg.margin_m) + cfg.metric_slack_m  # aim past the clearance (one-sided)
     return Field(
-        index, rec, rec.type, target, gain, rng, 0.0, max(float(clearance), cfg.margin_m),
+        index, rec, rec.type, target, gain, rng, 0.0, goal,
         direction=tuple(float(c) for c in up),  # type: ignore[arg-type]
     )  # fmt: skip
 
@@ -291,7 +299,7 @@ def build_fields(
         ValidationError: a scale list of the wrong length or with a non-positive value.
     """
     cfg = config or EngineConfig()
-    records = parse_constraints(list(constraints), scene.names)
+    records: list[Any] = parse_constraints(list(constraints), scene.names)
     ranges = _per_constraint(range_scale, len(records), "range_scale")
     gains = _per_constraint(gain_scale, len(records), "gain_scale")
     built = []

@@ -57,7 +57,7 @@ __all__ = [
     "KIND_FARTHER",
     "KIND_SPEED",
     "N_COLUMNS",
-    "cartesian_locality",
+    "field_locality",
     "curvature_terms",
     "external_forces",
     "external_pass",
@@ -267,13 +267,13 @@ def object_reach(fields, geo):
             # acts within the clearance of the surface; a point object's footprint is the range wide
             r = fields[f, COL_GOAL] + (fields[f, COL_RANGE] if _is_point(geo, m) else 0.0)
             out[m, 1] = -np.inf
-        else:
+        elif kind == KIND_SPEED:
             r = fields[f, COL_RANGE] + fields[f, COL_BLEND]
-            if kind == KIND_SPEED:
-                has_speed[m] = True
-                out[m, 1] = min(out[m, 1], fields[f, COL_RANGE])
-            else:
-                out[m, 1] = -np.inf
+            has_speed[m] = True
+            out[m, 1] = min(out[m, 1], fields[f, COL_RANGE])
+        else:  # KIND_CLOSER: its waypoints are pinned to the target (see solve_loop)
+            r = 0.0
+            out[m, 1] = -np.inf
         out[m, 0] = max(out[m, 0], r)
     for m in range(n_obj):
         if not has_speed[m]:
@@ -282,12 +282,15 @@ def object_reach(fields, geo):
 
 
 @njit(cache=True)
-def cartesian_locality(P0, fields, geo, fix_goal):
-    """``(F, N)`` weight ``s_i`` of each Cartesian field at each waypoint of the initial path (0 elsewhere).
+def field_locality(P0, fields, geo, fix_goal):
+    """``(F, N)`` weight ``s_i`` of each Cartesian and ``closer`` field per waypoint of the initial path.
 
-    ``s_i = phi(d_i)`` near a target (1 without one), times a smoothstep in the arc length from the
-    fixed start (and from the goal when it is fixed) over ``COL_RAMP`` of the path's length, so that
-    a shift fades in instead of kinking next to a waypoint that cannot move.
+    The region these fields act on is decided on the path given to the solve: ``s_i = phi(d_i^0)``
+    near a target (1 for a Cartesian shift without one). Measured on the moving path instead, the
+    region of ``closer`` grows as the path approaches (a slow creep, 700 iterations instead of 300 on
+    the paper's scenes). A Cartesian weight is also multiplied by a smoothstep in the arc length from
+    the fixed start (and from the goal when it is fixed) over ``COL_RAMP`` of the path's length, so a
+    shift fades in instead of kinking next to a waypoint that cannot move.
     """
     n, n_f = P0.shape[0], fields.shape[0]
     loc = np.zeros((n_f, n))
@@ -296,11 +299,12 @@ def cartesian_locality(P0, fields, geo, fix_goal):
         dx, dy, dz = P0[i, 0] - P0[i - 1, 0], P0[i, 1] - P0[i - 1, 1], P0[i, 2] - P0[i - 1, 2]
         arc[i] = arc[i - 1] + np.sqrt(dx * dx + dy * dy + dz * dz)
     for f in range(n_f):
-        if int(fields[f, COL_KIND]) != KIND_CARTESIAN:
+        kind = int(fields[f, COL_KIND])
+        if kind != KIND_CARTESIAN and kind != KIND_CLOSER:
             continue
         m = int(fields[f, COL_TARGET])
         rng, blend = fields[f, COL_RANGE], fields[f, COL_BLEND]
-        ramp = fields[f, COL_RAMP] * arc[n - 1]
+        ramp = fields[f, COL_RAMP] * arc[n - 1] if kind == KIND_CARTESIAN else 0.0
         for i in range(n):
             if m < 0:
                 w = 1.0
@@ -326,7 +330,8 @@ def external_pass(
     it. A waypoint ``D`` metres beyond ``reach[m, 0]`` cannot come within reach for ``D / max_step``
     iterations (no waypoint moves farther per iteration), and one inside the flat band of ``m`` (only
     full-weight speed fields act) stays in it as long: ``skip (N, M)`` holds the iteration until which
-    the pair needs no query, and ``cache (N, M)`` the distance of a flat pair (``-inf`` otherwise).
+    the pair needs no query (-1: never skip, a ``closer`` field acts on the pair), and
+    ``cache (N, M)`` the distance of a flat pair (``-inf`` otherwise).
     Both shortcuts are exact, not approximations.
     """
     n_obj = geo.shape[0]
@@ -337,6 +342,7 @@ def external_pass(
         logv = 0.0
         for m in range(n_obj):
             near[m] = False
+            pinned = skip[i, m] < 0  # a closer field acts here: query every iteration
             if skip[i, m] > it:
                 if cache[i, m] > -np.inf:
                     near[m] = True
@@ -344,11 +350,11 @@ def external_pass(
                 continue
             cache[i, m] = -np.inf
             lower = _lower_bound(geo, m, x, y, z)
-            if lower > reach[m, 0]:
+            if lower > reach[m, 0] and not pinned:
                 skip[i, m] = it + int((lower - reach[m, 0]) / max_step)
                 continue
             nx, ny, nz, sd = query(geo, m, x, y, z)
-            if sd > reach[m, 0]:
+            if sd > reach[m, 0] and not pinned:
                 skip[i, m] = it + int((sd - reach[m, 0]) / max_step)
                 continue
             near[m] = True
@@ -360,7 +366,7 @@ def external_pass(
                 fx += s * nx
                 fy += s * ny
                 fz += s * nz
-            elif sd <= reach[m, 1]:
+            elif sd <= reach[m, 1] and not pinned:
                 skip[i, m] = it + int(min(sd - r, reach[m, 1] - sd) / max_step)
                 cache[i, m] = sd
         for f in range(fields.shape[0]):
@@ -403,8 +409,8 @@ def external_pass(
             if kind == KIND_SPEED:
                 logv += fields[f, COL_EXPONENT] * falloff(sd, rng, blend) * fields[f, COL_LOG_FACTOR]
                 continue
-            if kind == KIND_CLOSER:  # pull along -n towards the goal distance, full weight within range
-                mag = -g * falloff(sd, rng, blend) * (sd - goal)
+            if kind == KIND_CLOSER:  # pull along -n towards the goal, weight s_i from the initial path
+                mag = -g * locality[f, i] * (sd - goal)
             else:  # KIND_FARTHER: push along n out to the goal distance
                 mag = g * (goal - sd) if sd < goal else 0.0
             fx += mag * nrm[m, 0]
@@ -423,7 +429,12 @@ def external_forces(P, P0, fields, geo, k_self, k_obs):
     reach[:, 1] = -np.inf
     skip = np.zeros((n, n_obj), dtype=np.int64)
     cache = np.full((n, n_obj), -np.inf)
-    locality = cartesian_locality(P0, fields, geo, False)
+    locality = field_locality(P0, fields, geo, False)
+    for f in range(fields.shape[0]):  # closer fields need their target's distance every iteration
+        if int(fields[f, COL_KIND]) == KIND_CLOSER:
+            for i in range(n):
+                if locality[f, i] > 0.0:
+                    skip[i, int(fields[f, COL_TARGET])] = -1
     external_pass(P, P0, fields, locality, geo, reach, skip, cache, k_self, k_obs, 1.0, 0, out, out_logv)
     return out, out_logv
 
@@ -436,7 +447,9 @@ def solve_loop(
 
     Jacobi: every term of iteration ``j`` is computed from ``xi^(j)`` before any waypoint moves.
     ``norms (5,)`` receives the Frobenius norms of ``F_wp, F_ang, F_ext, F_self, F_v`` over the
-    movable waypoints at the last iteration.
+    movable waypoints at the last iteration. The speed channel ends at its fixed point
+    ``v0 exp(logv)`` evaluated on the final path (it is linear and drives nothing else), so a speed
+    ``factor`` is met exactly rather than to the tolerance.
 
     Returns:
         ``(iterations_run, converged)``.
@@ -444,9 +457,14 @@ def solve_loop(
     n, n_obj = W0.shape[0], geo.shape[0]
     W[:, :] = W0
     L0, c0 = rest_shape(W0)
-    locality = cartesian_locality(W0, fields, geo, fix_goal)
+    locality = field_locality(W0, fields, geo, fix_goal)
     reach = object_reach(fields, geo)
     skip = np.zeros((n, n_obj), dtype=np.int64)
+    for f in range(fields.shape[0]):  # closer fields need their target's distance every iteration
+        if int(fields[f, COL_KIND]) == KIND_CLOSER:
+            for i in range(n):
+                if locality[f, i] > 0.0:
+                    skip[i, int(fields[f, COL_TARGET])] = -1
     cache = np.full((n, n_obj), -np.inf)
     f_ext, logvs = np.zeros((n, 3)), np.zeros(n)
     sf = np.zeros((max(n - 1, 0), 3))
@@ -504,4 +522,11 @@ def solve_loop(
         if step_max2 < tol * tol:
             converged = True
             break
+    # the speed channel is linear and coupled to nothing: set it to its fixed point at the final path
+    if done:
+        external_pass(
+            W, W0, fields, locality, geo, reach, skip, cache, k_self, k_obs, max_step, done, f_ext, logvs
+        )
+        for i in range(n):
+            W[i, 3] = W0[i, 3] * np.exp(logvs[i]) if logvs[i] != 0.0 else W0[i, 3]
     return done, converged
