@@ -24,7 +24,13 @@ def test_every_constraint_type_has_a_builder() -> None:
 @pytest.mark.parametrize("intensity", [0.7, 1.0, 1.5])
 @pytest.mark.parametrize("importance", [0.5, 1.0, 2.0])
 def test_weight_is_base_gain_times_intensity_importance_and_scale(intensity, importance) -> None:
-    c = {"type": "distance", "direction": "closer", "target": "bowl", "intensity": intensity, "importance": importance}
+    c = {
+        "type": "distance",
+        "direction": "closer",
+        "target": "bowl",
+        "intensity": intensity,
+        "importance": importance,
+    }
     (field,) = build_fields(dinner_scene(), [c], CFG, gain_scale=[1.5]).fields
     assert field.gain == pytest.approx(CFG.distance_gain * intensity * importance * 1.5)
     flat = EngineConfig(weigh_by_importance=False)
@@ -48,7 +54,10 @@ def test_zero_intensity_makes_no_field() -> None:
 
 
 def test_range_scale_widens_the_region_of_influence() -> None:
-    cs = [{"type": "speed", "direction": "slower", "target": "vase"}, {"type": "cartesian", "direction": "up"}]
+    cs = [
+        {"type": "speed", "direction": "slower", "target": "vase"},
+        {"type": "cartesian", "direction": "up"},
+    ]
     a = build_fields(dinner_scene(), cs, CFG)
     b = build_fields(dinner_scene(), cs, CFG, range_scale=[2.0, 1.0])
     assert b.fields[0].range_m == pytest.approx(2.0 * a.fields[0].range_m)
@@ -114,7 +123,9 @@ def test_speed_factor_and_default_factor() -> None:
 def test_closer_goal_inside_the_repulsion_range_lowers_it_for_that_target_only() -> None:
     c = {"type": "distance", "direction": "closer", "target": "bowl", "min_distance": 0.015}
     fields = build_fields(dinner_scene(), [c], CFG)
-    np.testing.assert_allclose(fields.repulsion_range_m, [CFG.repulsion_range_m, 0.015, CFG.repulsion_range_m])
+    np.testing.assert_allclose(
+        fields.repulsion_range_m, [CFG.repulsion_range_m, 0.015, CFG.repulsion_range_m]
+    )
 
 
 def test_point_based_geometry_collapses_objects_to_their_centres() -> None:
@@ -127,7 +138,10 @@ def test_point_based_geometry_collapses_objects_to_their_centres() -> None:
 
 
 def test_describe_is_json_ready() -> None:
-    cs = [{"type": "distance", "direction": "closer", "target": "bowl"}, {"type": "speed", "direction": "slower"}]
+    cs = [
+        {"type": "distance", "direction": "closer", "target": "bowl"},
+        {"type": "speed", "direction": "slower"},
+    ]
     rows = build_fields(dinner_scene(), cs, CFG).describe()
     assert [r["kind"] for r in rows] == ["closer", "speed"] and rows[0]["target"] == "bowl"
     json.dumps(rows)

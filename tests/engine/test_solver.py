@@ -154,7 +154,9 @@ def test_farther_with_min_distance_keeps_at_least_that() -> None:
 @pytest.mark.parametrize("clearance", [0.1, 0.3])
 def test_above_keeps_the_clearance_over_the_footprint(clearance) -> None:
     traj = straight_pass(height=0.9)
-    result = reshape_once(traj, dinner_scene(), [{"type": "above", "target": "table", "clearance": clearance}])
+    result = reshape_once(
+        traj, dinner_scene(), [{"type": "above", "target": "table", "clearance": clearance}]
+    )
     z = result.trajectory.positions[:, 2]
     over = _over_table(result.trajectory)
     assert over.sum() > 20 and z[over].min() >= TABLE_TOP_Z + clearance
@@ -194,7 +196,13 @@ def test_the_returned_path_never_comes_closer_than_the_margin(seed) -> None:
     scene = _random_scene(rng)
     traj = wavy_pass(60)
     cs = [
-        {"type": "distance", "direction": "closer", "target": scene.names[k], "intensity": 1.5, "max_distance": 0.0}
+        {
+            "type": "distance",
+            "direction": "closer",
+            "target": scene.names[k],
+            "intensity": 1.5,
+            "max_distance": 0.0,
+        }
         for k in rng.choice(len(scene), 2, replace=False)
     ]
     assert scene.signed_distances(traj.positions[:1]).min() >= CFG.margin_m  # but its start is clear
@@ -216,7 +224,9 @@ def test_a_start_inside_an_object_is_reported_unsafe() -> None:
 
 
 def test_an_input_grazing_an_object_is_repaired() -> None:
-    box = SceneObject("box", Cuboid.from_center_size([0.0, 0.32, 0.95], [0.3, 0.28, 0.3]))  # 2 cm into the path
+    box = SceneObject(
+        "box", Cuboid.from_center_size([0.0, 0.32, 0.95], [0.3, 0.28, 0.3])
+    )  # 2 cm into the path
     traj = straight_pass(height=0.95)
     assert Scene((box,)).signed_distances(traj.positions).min() < -0.01
     result = reshape_once(traj, Scene((box,)), [{"type": "speed", "direction": "slower"}])
@@ -228,7 +238,9 @@ def test_an_input_grazing_an_object_is_repaired() -> None:
 def test_an_input_straight_through_an_object_is_reported_not_hidden() -> None:
     """Projection cannot route a path around a box it crosses end to end: the result must say so."""
     box = SceneObject("box", Cuboid.from_center_size([0.0, 0.2, 0.95], [0.1, 0.3, 0.3]))
-    result = reshape_once(straight_pass(height=0.95), Scene((box,)), [{"type": "speed", "direction": "slower"}])
+    result = reshape_once(
+        straight_pass(height=0.95), Scene((box,)), [{"type": "speed", "direction": "slower"}]
+    )
     fine = result.trajectory.resample(2000).positions
     really_safe = Scene((box,)).signed_distances(fine).min() >= CFG.margin_m - 1e-6
     assert result.safe == really_safe
