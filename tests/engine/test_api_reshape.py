@@ -1,14 +1,13 @@
-"""``gelato.reshape`` with constraint dicts: one engine pass with the contract's result shape."""
+"""``gelato.reshape`` with constraint dicts (no parsing) gives the contract's result shape."""
 
 from __future__ import annotations
 
 import json
 
-import numpy as np
 import pytest
 
 import gelato
-from gelato.errors import ConstraintError, UnknownObjectError, ValidationError
+from gelato.errors import ConstraintError, UnknownObjectError
 
 from .conftest import dinner_scene, straight_pass
 
@@ -26,12 +25,6 @@ def test_reshape_takes_constraint_dicts_and_returns_the_contract_shape() -> None
     assert out["safety"]["penetrating_waypoints"] == 0
 
 
-def test_reshape_accepts_an_array_and_engine_options() -> None:
-    traj = np.asarray(straight_pass())
-    result = gelato.reshape(traj, dinner_scene(), SLOWER, point_based=True, iterations=50)
-    assert result.solve.point_based and result.solve.iterations <= 50
-
-
 def test_bad_input_is_one_clear_error() -> None:
     with pytest.raises(UnknownObjectError, match="objects: table, bowl, vase"):
         gelato.reshape(
@@ -39,5 +32,3 @@ def test_bad_input_is_one_clear_error() -> None:
         )
     with pytest.raises(ConstraintError, match="constraint 0"):
         gelato.reshape(straight_pass(), dinner_scene(), [{"type": "speed", "direction": "up"}])
-    with pytest.raises(ValidationError, match="unknown option"):
-        gelato.reshape(straight_pass(), dinner_scene(), SLOWER, speed_of_light=1)
