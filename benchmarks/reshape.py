@@ -257,11 +257,89 @@ def check_agreement(cfg: EngineConfig) -> float:
     return float(np.abs(engine.trajectory.waypoints - reference).max())
 
 
+def _curvature(p: np.ndarray) -> float:
+    """Largest second difference of a path, metres (the quantity F_ang regulates)."""
+    return float(np.linalg.norm(p[2:] - 2 * p[1:-1] + p[:-2], axis=1).max())
+
+
+def measure_defaults() -> None:
+    """The sweeps behind the defaults of ``EngineConfig`` (``docs/engine.md``)."""
+    table = SceneObject("table", Cuboid.from_center_size([0.0, 0.2, 0.72], [1.2, 0.8, 0.04]))
+    bowl = SceneObject("bowl", Cylinder(radius=0.08, height=0.06, pose=Pose(position=[0.1, 0.25, 0.77])))
+    scene = Scene((table, bowl))
+    s = np.linspace(0.0, 1.0, 100)
+    path = Trajectory.from_positions(
+        np.column_stack([-1 + 2 * s, 0 * s, 0.95 + 0.05 * np.sin(6 * s - 3)]), 0.2
+    )
+    base = EngineConfig()
+
+    def run(cfg: EngineConfig, c: dict[str, Any]) -> list[str]:
+        r = solve(path, build_fields(scene, [c], cfg), cfg)
+        k = scene.index(c["target"])
+        near = [
+            np.sort(scene.signed_distances(p)[:, k])[:5].mean()
+            for p in (path.positions, r.trajectory.positions)
+        ]
+        dev = np.linalg.norm(r.trajectory.positions - path.positions, axis=1).max()
+        curv = _curvature(r.trajectory.positions) / _curvature(path.positions)
+        frac = (near[0] - near[1]) / (near[0] - cfg.closer_standoff_m)
+        return [f"{r.iterations}", "yes" if r.converged else "no", f"{frac:.2f}", f"{dev:.3f}", f"{curv:.1f}"]
+
+    head = (
+        "| {} | iterations | converged | fraction of the way (5 nearest) | max deviation (m) | curvature x |"
+    )
+    closer = {"type": "distance", "direction": "closer", "target": "bowl", "intensity": 1.0}
+    strong = {**closer, "intensity": 1.5, "importance": 10.0}  # weight capped at max_gain
+    print("\n" + head.format("eta (strongest weight)") + "\n|---:|---:|---:|---:|---:|---:|")
+    for eta in (0.05, 0.1, 0.2, 0.4):
+        print("| " + " | ".join([f"{eta}", *run(replace(base, eta=eta), strong)]) + " |")
+    print("\n" + head.format("k_self") + "\n|---:|---:|---:|---:|---:|---:|")
+    for k_self in (0.05, 0.1, 0.2, 0.4):
+        print("| " + " | ".join([f"{k_self}", *run(replace(base, k_self=k_self), closer)]) + " |")
+    print("\n" + head.format("k_ang") + "\n|---:|---:|---:|---:|---:|---:|")
+    for k_ang in (1.0, 2.0, 4.0, 8.0):
+        print("| " + " | ".join([f"{k_ang}", *run(replace(base, k_ang=k_ang), closer)]) + " |")
+    print("\n" + head.format("intensity (distance_gain 0.4)") + "\n|---:|---:|---:|---:|---:|---:|")
+    for intensity in (0.7, 1.0, 1.5):
+        print("| " + " | ".join([f"{intensity}", *run(base, {**closer, "intensity": intensity})]) + " |")
+    # ranges: how far from the surface the nearest waypoint of random passes by random objects lies
+    rng = np.random.default_rng(0)
+    gaps = []
+    for _ in range(400):
+        m = bench_scene(6, seed=int(rng.integers(1 << 30)))
+        t = bench_path(100).positions + rng.normal(0.0, 0.05, 3)
+        gaps.extend(m.signed_distances(t).min(axis=0)[1:])
+    q = np.percentile(gaps, [25, 50, 75, 90])
+    print(
+        "\nnearest approach of a bench path to an object (m): "
+        f"quartiles {q[0]:.3f} {q[1]:.3f} {q[2]:.3f}, p90 {q[3]:.3f}"
+    )
+    # obstacle repulsion: how often the final projection has to act, and how far untargeted objects bend
+    for r_rep in (0.0, 0.01, 0.03, 0.06):
+        cfg, repaired, bend = replace(base, repulsion_range_m=max(r_rep, 1e-9)), 0, []
+        for seed in range(40):
+            m = bench_scene(10, seed=seed)
+            c = [
+                {"type": "distance", "direction": "closer", "target": m.names[1 + seed % 9], "intensity": 1.5}
+            ]
+            res = solve(bench_path(100), build_fields(m, c, cfg), cfg)
+            repaired += res.repair_passes > 1
+            bend.append(np.abs(res.trajectory.positions - bench_path(100).positions).max())
+        print(
+            f"repulsion range {r_rep:.2f} m: projection needed in {repaired}/40 runs, "
+            f"median max deviation {np.median(bend):.3f} m"
+        )
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="N in {40, 100}, M in {1, 10}")
     parser.add_argument("--repeats", type=int, default=21)
+    parser.add_argument("--defaults", action="store_true", help="print the sweeps behind the defaults")
     args = parser.parse_args(argv)
+    if args.defaults:
+        measure_defaults()
+        return 0
     cfg = EngineConfig(tolerance=0.0)  # always the full J iterations
     sizes_n = (40, 100) if args.quick else (40, 100, 400, 1600)
     sizes_m = (1, 10) if args.quick else (1, 10, 50)
