@@ -467,6 +467,7 @@ def solve_loop(
                     skip[i, int(fields[f, COL_TARGET])] = -1
     cache = np.full((n, n_obj), -np.inf)
     f_ext, logvs = np.zeros((n, 3)), np.zeros(n)
+    last_logv, target_v = np.zeros(n), W0[:, 3].copy()
     sf = np.zeros((max(n - 1, 0), 3))
     f_ang = np.zeros((n, 3))
     last = n - 1 if fix_goal else n
@@ -482,9 +483,11 @@ def solve_loop(
         s_wp = s_ang = s_ext = s_self = s_v = 0.0
         step_max2 = 0.0
         for i in range(n):
-            # speed channel: F_v = k_speed (v0 exp(logv) - v)
-            target = W0[i, 3] * np.exp(logvs[i]) if logvs[i] != 0.0 else W0[i, 3]
-            fv = k_speed * (target - W[i, 3])
+            # speed channel: F_v = k_speed (v0 exp(logv) - v); exp only when logv changed
+            if logvs[i] != last_logv[i]:
+                last_logv[i] = logvs[i]
+                target_v[i] = W0[i, 3] * np.exp(logvs[i])
+            fv = k_speed * (target_v[i] - W[i, 3])
             dv = eta * fv
             W[i, 3] += dv
             s_v += fv * fv
