@@ -329,9 +329,10 @@ def external_pass(
     Each object is queried once per waypoint and its answer shared by the repulsion and every field on
     it. A waypoint ``D`` metres beyond ``reach[m, 0]`` cannot come within reach for ``D / max_step``
     iterations (no waypoint moves farther per iteration), and one inside the flat band of ``m`` (only
-    full-weight speed fields act) stays in it as long: ``skip (N, M)`` holds the iteration until which
-    the pair needs no query (-1: never skip, a ``closer`` field acts on the pair), and
-    ``cache (N, M)`` the distance of a flat pair (``-inf`` otherwise).
+    full-weight speed fields act) stays in it as long: ``skip (N, M + 1)`` holds the iteration until which
+    the pair needs no query (-1: never skip, a ``closer`` field acts on the pair; its last column:
+    until when the waypoint needs no object at all), and ``cache (N, M)`` the distance of a flat pair
+    (``-inf`` otherwise).
     Both shortcuts are exact, not approximations.
     """
     n_obj = geo.shape[0]
@@ -340,23 +341,32 @@ def external_pass(
         x, y, z = P[i, 0], P[i, 1], P[i, 2]
         fx = fy = fz = 0.0
         logv = 0.0
-        for m in range(n_obj):
-            near[m] = False
+        # column n_obj of skip: until when no object at all needs this waypoint (one test, not M)
+        quiet = skip[i, n_obj] > it
+        until = np.iinfo(np.int64).max
+        for m in range(0 if quiet else n_obj):
             pinned = skip[i, m] < 0  # a closer field acts here: query every iteration
+            near[m] = False
             if skip[i, m] > it:
                 if cache[i, m] > -np.inf:
                     near[m] = True
                     sdm[m] = cache[i, m]
+                    until = it
+                else:
+                    until = min(until, skip[i, m])
                 continue
             cache[i, m] = -np.inf
             lower = _lower_bound(geo, m, x, y, z)
             if lower > reach[m, 0] and not pinned:
                 skip[i, m] = it + int((lower - reach[m, 0]) / max_step)
+                until = min(until, skip[i, m])
                 continue
             nx, ny, nz, sd = query(geo, m, x, y, z)
             if sd > reach[m, 0] and not pinned:
                 skip[i, m] = it + int((sd - reach[m, 0]) / max_step)
+                until = min(until, skip[i, m])
                 continue
+            until = it
             near[m] = True
             sdm[m] = sd
             nrm[m, 0], nrm[m, 1], nrm[m, 2] = nx, ny, nz
@@ -369,6 +379,8 @@ def external_pass(
             elif sd <= reach[m, 1] and not pinned:
                 skip[i, m] = it + int(min(sd - r, reach[m, 1] - sd) / max_step)
                 cache[i, m] = sd
+        if not quiet:
+            skip[i, n_obj] = until
         for f in range(fields.shape[0]):
             kind = int(fields[f, COL_KIND])
             g = fields[f, COL_GAIN]
@@ -390,7 +402,7 @@ def external_pass(
                 if kind == KIND_SPEED:
                     logv += fields[f, COL_EXPONENT] * fields[f, COL_LOG_FACTOR]
                 continue
-            if not near[m]:
+            if quiet or not near[m]:
                 continue
             goal = fields[f, COL_GOAL]
             if kind in (KIND_ABOVE, KIND_BELOW):
@@ -427,7 +439,7 @@ def external_forces(P, P0, fields, geo, k_self, k_obs):
     out, out_logv = np.zeros((n, 3)), np.zeros(n)
     reach = object_reach(fields, geo)
     reach[:, 1] = -np.inf
-    skip = np.zeros((n, n_obj), dtype=np.int64)
+    skip = np.zeros((n, n_obj + 1), dtype=np.int64)
     cache = np.full((n, n_obj), -np.inf)
     locality = field_locality(P0, fields, geo, False)
     for f in range(fields.shape[0]):  # closer fields need their target's distance every iteration
@@ -459,7 +471,7 @@ def solve_loop(
     L0, c0 = rest_shape(W0)
     locality = field_locality(W0, fields, geo, fix_goal)
     reach = object_reach(fields, geo)
-    skip = np.zeros((n, n_obj), dtype=np.int64)
+    skip = np.zeros((n, n_obj + 1), dtype=np.int64)
     for f in range(fields.shape[0]):  # closer fields need their target's distance every iteration
         if int(fields[f, COL_KIND]) == KIND_CLOSER:
             for i in range(n):
