@@ -87,7 +87,8 @@ def _category(raw: Mapping[str, Any], expected: Sequence[Mapping[str, Any]]) -> 
     if "change_type" in meta:
         return str(meta["change_type"]), "global" if meta.get("global") else ""
     categories = meta.get("categories") or [str(c.get("type")) for c in expected]
-    return "+".join(str(c) for c in categories), "+".join(str(v) for v in meta.get("variants", []))
+    # the set of command types (a DS.2 sample of "distance, cartesian, distance" is "cartesian+distance")
+    return "+".join(sorted({str(c) for c in categories})), "+".join(str(v) for v in meta.get("variants", []))
 
 
 def _judgeable(trajectory: ArrayLike) -> NDArray[np.float64]:
@@ -123,6 +124,10 @@ class SampleCase:
         meta = raw.get("meta") or {}
         in_range = [v for v in meta.get("targets_in_range", []) if v is not None]
         self.in_range = "" if not in_range else "yes" if all(in_range) else "no"
+        interactions = meta.get("interactions")
+        self.interaction = (
+            "" if interactions is None else str(interactions[0]["kind"]) if interactions else "none"
+        )
         self.defects = "+".join(str(d) for d in meta.get("defects", []))  # LaTTe's faithful-mode defects
         self.cache: dict[str, Any] = {}
 
@@ -186,6 +191,7 @@ class SampleCase:
             "category": self.category,
             "variant": self.variant,
             "in_range": self.in_range,
+            "interaction": self.interaction,
             "defects": self.defects,
             "n_constraints": len(self.judged_constraints),
             "method": method,

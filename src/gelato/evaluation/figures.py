@@ -48,10 +48,12 @@ def bar_groups(
         bars = ax.bar(x + (k - (n - 1) / 2) * width, heights, width, label=name)
         for rect, h in zip(bars, heights, strict=True):
             if np.isfinite(h):
-                label = f"{h:.0%}" if ylim == (0.0, 1.0) else f"{h:.3g}"
+                percent = ylim == (0.0, 1.0)
                 ax.annotate(
-                    label, (rect.get_x() + rect.get_width() / 2, h), ha="center", va="bottom", fontsize=7
-                )
+                    f"{h:.0%}" if percent else f"{h:.2g}",
+                    (rect.get_x() + rect.get_width() / 2, h),
+                    ha="center", va="bottom", fontsize=6, rotation=0 if percent and n < 4 else 90,
+                )  # fmt: skip
     if hline is not None:
         ax.axhline(hline[0], color="black", linestyle="--", linewidth=1, label=hline[1])
     ax.set_xticks(x, groups, rotation=15 if len(groups) > 4 else 0, fontsize=8)

@@ -57,15 +57,18 @@ Row = dict[str, Any]
 Method = Callable[[SampleCase, EvalSettings], list[Row]]
 
 
+_SELF_JUDGED = ("gelato", "agent", "point-based", "latte-agents")  #: methods with their own observer
+
+
 def _parsed_or_error(case: SampleCase, method: str) -> tuple[list[dict[str, Any]], Row | None]:
     """The parsed constraints, or the error row of a method that cannot run without them."""
     p = case.parsed
     if p.error is None and p.constraints:
         return [dict(c) for c in p.constraints], None
     why = p.error or "the parser found no constraint in the instruction"
-    rounds = {f"success_r{k}": False for k in range(1, case.settings.rounds + 1)}
-    row = case.row(method, case.original, p.elapsed_s, error=why, self_success=False)
-    row.update(rounds)
+    row = case.row(method, case.original, p.elapsed_s, error=why)
+    if method in _SELF_JUDGED:
+        row.update(self_success=False, **{f"success_r{k}": False for k in range(1, case.settings.rounds + 1)})
     return [], row
 
 

@@ -189,7 +189,7 @@ def _groups(rows: Sequence[Row], key: str, title: str, methods: Sequence[str] = 
     present = [m for m in methods if method_rows(rows, m)]
     groups = group_by(method_rows(rows, present[0]) if present else [], key)
     groups.pop("", None)
-    if not present or len(groups) < 1:
+    if not present or len(groups) < 2:
         return []
     body = []
     for g in sorted(groups):
@@ -201,7 +201,7 @@ def _groups(rows: Sequence[Row], key: str, title: str, methods: Sequence[str] = 
                 *[fmt_pct(rate([r for r in method_rows(rows, m) if r["id"] in ids])) for m in present],
             ]
         )
-    return [f"### Success by {title}", "", *table([title, "n", *present], body), ""]
+    return [f"### Success by {title}", "", *table([title, "n", *present], body)]
 
 
 def _parser(rows: Sequence[Row]) -> list[str]:
@@ -396,6 +396,8 @@ def dataset_section(
         lines += part[0]
         paths.update(part[1])
     lines += _groups(rows, "category", "category")
+    lines += _groups(rows, "n_constraints", "number of commands")
+    lines += _groups(rows, "interaction", "deliberate interaction")
     lines += _groups(rows, "in_range", "target within the default 0.3 m range")
     lines += _parser(rows)
     lines += _errors(rows)
