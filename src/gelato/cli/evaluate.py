@@ -10,6 +10,7 @@ from __future__ import annotations
 import logging
 import os
 import shlex
+import subprocess
 import sys
 from pathlib import Path
 from typing import Any
@@ -137,7 +138,7 @@ def evaluate(
                 err=True,
             )
     command = "gelato " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[1:] else None
-    paths = write_report(out_dir, results, command=command, figures=not no_figures)
+    paths = write_report(out_dir, results, command=command, provenance=_commit(), figures=not no_figures)
     if not quiet:
         head = headline_rows(results)
         if head:
@@ -148,6 +149,18 @@ def evaluate(
             click.echo(" | ".join(row))
         click.echo(f"wrote {paths['report']} and {paths['csv']} ({len(paths) - 2} figures)")
     return 0
+
+
+def _commit() -> str | None:
+    """The git commit of the gelato checkout that ran (None outside a git checkout)."""
+    try:
+        out = subprocess.run(
+            ["git", "-C", str(Path(__file__).resolve().parent), "rev-parse", "--short", "HEAD"],
+            capture_output=True, text=True, timeout=5, check=False,
+        )  # fmt: skip
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return f"gelato commit {out.stdout.strip()}" if out.returncode == 0 and out.stdout.strip() else None
 
 
 def _run(name: str, items: list[dict[str, Any]], settings: Any, workers: int | None, show: bool) -> Any:

@@ -16,6 +16,7 @@ __all__ = [
     "AGENT_METHOD",
     "Summary",
     "as_number",
+    "best_agent",
     "group_by",
     "mean_of",
     "median_of",
@@ -101,9 +102,6 @@ class Summary:
     def median(self, key: str) -> float | None:
         return median_of(self.rows, key)
 
-    def on(self, keep: Callable[[Row], bool]) -> Summary:
-        return Summary([r for r in self.rows if keep(r)])
-
     def errors(self) -> int:
         return sum(1 for r in self.rows if as_number(r.get("ok")) == 0.0)
 
@@ -122,7 +120,3 @@ def best_agent(rows: Sequence[Row], rounds: int = 3) -> str | None:
     agents = group_by(method_rows(rows, AGENT_METHOD), "agent")
     scored = [(rate(v, f"success_r{rounds}") or 0.0, -i, k) for i, (k, v) in enumerate(agents.items())]
     return max(scored)[2] if scored else None
-
-
-def fraction_table(groups: Mapping[str, Sequence[Row]], key: str = "success") -> dict[str, float | None]:
-    return {k: rate(v, key) for k, v in groups.items()}

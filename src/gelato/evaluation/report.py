@@ -122,10 +122,12 @@ def latte_headline_rows(results: Sequence[DatasetResult]) -> list[list[str]]:
     return out
 
 
-def _preamble(results: Sequence[DatasetResult], command: str | None) -> list[str]:
+def _preamble(results: Sequence[DatasetResult], command: str | None, provenance: str | None) -> list[str]:
     lines = ["# gelato evaluation report", ""]
     if command:
         lines += ["Produced by:", "", "```", command, "```", ""]
+    if provenance:
+        lines += [f"at {provenance}.", ""]
     workers = sorted({r.run.workers for r in results})
     lines += [
         f"gelato {__version__}, Python {platform.python_version()}, {platform.machine()}; "
@@ -147,13 +149,18 @@ def _preamble(results: Sequence[DatasetResult], command: str | None) -> list[str
 
 
 def write_report(
-    out_dir: str | Path, results: Sequence[DatasetResult], *, command: str | None = None, figures: bool = True
+    out_dir: str | Path,
+    results: Sequence[DatasetResult],
+    *,
+    command: str | None = None,
+    provenance: str | None = None,
+    figures: bool = True,
 ) -> dict[str, Path]:
     """Write ``report.md``, ``results.csv`` and the figures into ``out_dir``; return their paths by name."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths: dict[str, Path] = {"csv": write_csv(out / "results.csv", results)}
-    lines = _preamble(results, command)
+    lines = _preamble(results, command, provenance)
     for res in results:
         body, figs = sections.dataset_section(
             res.name, res.manifest, res.split, res.settings, res.run, out, figures
