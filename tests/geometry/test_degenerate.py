@@ -179,3 +179,15 @@ def test_pose_matrix_round_trip() -> None:
     pose = Pose(position=np.array([0.1, 0.2, 0.3]), quaternion_xyzw=q / np.linalg.norm(q))
     again = Pose.from_matrix(pose.as_matrix())
     np.testing.assert_allclose(again.as_matrix(), pose.as_matrix(), atol=1e-12)
+
+
+def test_cone_kernel_without_the_precomputed_slant_gives_the_same_answers() -> None:
+    from gelato.geometry import kernels
+
+    cone = Cone(radius=0.07, height=0.25)
+    a, b, c = cone.kernel_params
+    rng = np.random.default_rng(5)
+    for x, y, z in rng.uniform(-0.3, 0.3, (200, 3)):
+        with_c = kernels.local_query(kernels.CODE_CONE, a, b, c, x, y, z)
+        without = kernels.local_query(kernels.CODE_CONE, a, b, 0.0, x, y, z)
+        np.testing.assert_allclose(with_c, without, rtol=0, atol=1e-15)

@@ -12,7 +12,7 @@ code   shape             params ``(a, b, c)``                       local geomet
 0      sphere            ``(radius, -, -)``                         centred at the origin
 1      cuboid            half edges ``(hx, hy, hz)``                ``|x|<=hx, |y|<=hy, |z|<=hz``
 2      cylinder          ``(radius, half_height, -)``               axis z, caps at ``z = +-h/2``
-3      cone              ``(radius, half_height, -)``               base at ``z=-h/2``, apex ``+h/2``
+3      cone              ``(radius, half_height, 1/slant)``         base at ``z=-h/2``, apex ``+h/2``
 4      capsule           ``(radius, half_length, -)``               segment ``z in [-h/2, h/2]``
 5      finite plane      half sizes ``(hx, hy, -)``                 rectangle in ``z = 0``, unsigned
 6      infinite plane    ``(-, -, -)``                              ``z = 0``, solid below (``z<0``)
@@ -147,27 +147,27 @@ def _capsule(r, hh, x, y, z):
 
 
 @njit(cache=True, error_model="numpy")
-def _cone(R, hh, x, y, z):
+def _cone(R, hh, inv_L, x, y, z):
     # Work in the (rho, z) half-plane: the surface is the revolution of the base segment
     # (0, -hh)-(R, -hh) and the slant segment (R, -hh)-(0, hh). Squared distances are compared
-    # so that only the winner pays for a square root.
+    # so that only the winner pays for a square root; ``inv_L`` = 1 / |slant| (0: computed here).
     rho, ux, uy = _radial(x, y)
     bq = _clamp(rho, 0.0, R)
     d2_base = (rho - bq) ** 2 + (z + hh) ** 2
     # slant segment A + t*D, A = (R, -hh), D = (-R, 2hh)
     Dr, Dz = -R, 2.0 * hh
-    L2 = Dr * Dr + Dz * Dz
-    t = _clamp(((rho - R) * Dr + (z + hh) * Dz) / L2, 0.0, 1.0)
+    if inv_L <= 0.0:
+        inv_L = 1.0 / np.sqrt(Dr * Dr + Dz * Dz)
+    t = _clamp(((rho - R) * Dr + (z + hh) * Dz) * inv_L * inv_L, 0.0, 1.0)
     sr, sz = R + t * Dr, -hh + t * Dz
     d2_slant = (rho - sr) ** 2 + (z - sz) ** 2
-    # inside the solid: between base and apex and within the radius at that height
-    inside = z >= -hh and z <= hh and rho <= R * (hh - z) / (2.0 * hh)
+    # inside the solid: between base and apex and within the radius R (hh - z) / (2 hh) at that height
+    inside = z >= -hh and z <= hh and Dz * rho <= R * (hh - z)
     if d2_base <= d2_slant:
         qr, qz, d = bq, -hh, np.sqrt(d2_base)
         fr, fz = 0.0, -1.0
     else:
         qr, qz, d = sr, sz, np.sqrt(d2_slant)
-        inv_L = 1.0 / np.sqrt(L2)
         fr, fz = Dz * inv_L, R * inv_L  # outward normal of the slant line in (rho, z)
     qx, qy = qr * ux, qr * uy
     if inside or d == 0.0:
@@ -201,7 +201,7 @@ def local_query(code, a, b, c, x, y, z):
     if code == 2:
         return _cylinder(a, b, x, y, z)
     if code == 3:
-        return _cone(a, b, x, y, z)
+        return _cone(a, b, c, x, y, z)
     if code == 4:
         return _capsule(a, b, x, y, z)
     if code == 5:

@@ -265,6 +265,11 @@ class Cone(_Axial):
     shape: ClassVar[str] = "cone"
     code: ClassVar[int] = kernels.CODE_CONE
 
+    @property
+    def kernel_params(self) -> NDArray[np.float64]:
+        # the third slot carries 1 / slant length, so the kernel does not take a square root for it
+        return np.array([self.radius, 0.5 * self.height, 1.0 / float(np.hypot(self.radius, self.height))])
+
     def bounding_radius(self) -> float:
         return float(np.hypot(self.radius, 0.5 * self.height))
 
