@@ -2,10 +2,20 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 
-from gelato.agents import AGENTS, Adjustments, AgentContext, orchestrate, priority_order, resolve_agents, user_order
+from gelato.agents import (
+    AGENTS,
+    Adjustments,
+    AgentContext,
+    orchestrate,
+    priority_order,
+    resolve_agents,
+    user_order,
+)
 from gelato.agents.strategies import parallel, parallel_importance, sequential, sequential_priority
 from gelato.constraints import parse_constraints
 from gelato.engine import EngineConfig, build_fields, solve
@@ -56,7 +66,7 @@ def test_sequential_is_one_solve_per_constraint_in_user_order() -> None:
         current = solve(current, build_fields(ctx.scene, [ctx.constraints[i]], cfg), cfg).trajectory
     np.testing.assert_array_equal(got.waypoints, current.waypoints)
     # each solve started where the previous one ended
-    for a, b in zip(solves, solves[1:], strict=False):
+    for a, b in itertools.pairwise(solves):
         np.testing.assert_array_equal(a.trajectory.waypoints, b.initial.waypoints)
     _, prio = sequential_priority(ctx, adj)
     # one single-constraint solve each, least important first
@@ -67,7 +77,7 @@ def test_parallel_agents_differ_only_by_importance() -> None:
     ctx = context()
     adj = Adjustments.neutral(3)
     plain, (s1,) = parallel(ctx, adj)
-    weighted, (s2,) = parallel_importance(ctx, adj)
+    weighted, _ = parallel_importance(ctx, adj)
     assert len(s1.fields.fields) == 3
     assert not np.array_equal(plain.waypoints, weighted.waypoints)
     equal = context([{**r, "importance": 1.0} for r in RAW])
