@@ -176,7 +176,7 @@ def _geo(name: str, rows: Sequence[Row], out: Path, draw: bool) -> tuple[list[st
     if draw:
         paths[f"{name}-geo"] = figures.bar_groups(
             out / f"{name}-geo.png",
-            labels,
+            [label.replace(" on ", "\non ").replace(" in ", "\nin ") for label in labels],
             series,
             title=f"{name}: geometry-aware vs point-based",
             ylabel="rate",
