@@ -89,35 +89,42 @@ def parser_method(case: SampleCase, s: EvalSettings) -> list[Row]:
     return [row]
 
 
-def gelato_method(case: SampleCase, s: EvalSettings) -> list[Row]:
-    constraints, failed = _parsed_or_error(case, "gelato")
+def _whole_system(case: SampleCase, s: EvalSettings, method: str, point_based: bool) -> tuple[Any, list[Row]]:
+    """The whole system (agents, observer, refinement) on one sample, as the row of ``method``."""
+    constraints, failed = _parsed_or_error(case, method)
     if failed is not None:
-        return [failed]
+        return None, [failed]
     result = reshape(
         case.original,
         case.sample.scene,
         constraints,
         rounds=s.rounds,
-        engine=s.engine,
+        engine=replace(s.engine, point_based=True) if point_based else s.engine,
         observer=s.observer,
         concurrent=False,
     )
-    case.cache["gelato"] = result
     verdict = case.verdict(result.trajectory, result.verdict, result.constraints)
     success = verdict is not None and verdict.success
-    return [
-        case.row(
-            "gelato",
-            result.trajectory,
-            case.parsed.elapsed_s + result.elapsed_s,
-            agent=result.agent or "",
-            verdict=verdict,
-            self_success=bool(result.success),
-            rounds=result.rounds,
-            n_unsupported=len(case.parsed.unsupported),
-            **_rounds_columns(success, result.rounds, s.rounds),
-        )
-    ]
+    extra: dict[str, Any] = {} if point_based else {"n_unsupported": len(case.parsed.unsupported)}
+    row = case.row(
+        method,
+        result.trajectory,
+        case.parsed.elapsed_s + result.elapsed_s,
+        agent=result.agent or "",
+        verdict=verdict,
+        self_success=bool(result.success),
+        rounds=result.rounds,
+        **extra,
+        **_rounds_columns(success, result.rounds, s.rounds),
+    )
+    return result, [row]
+
+
+def gelato_method(case: SampleCase, s: EvalSettings) -> list[Row]:
+    result, rows = _whole_system(case, s, "gelato", point_based=False)
+    if result is not None:
+        case.cache["gelato"] = result
+    return rows
 
 
 def _continue_alone(ctx: AgentContext, name: str, first: Attempt, max_rounds: int) -> list[Attempt]:
@@ -168,32 +175,7 @@ def agents_method(case: SampleCase, s: EvalSettings) -> list[Row]:
 
 
 def point_based_method(case: SampleCase, s: EvalSettings) -> list[Row]:
-    constraints, failed = _parsed_or_error(case, "point-based")
-    if failed is not None:
-        return [failed]
-    result = reshape(
-        case.original,
-        case.sample.scene,
-        constraints,
-        rounds=s.rounds,
-        engine=replace(s.engine, point_based=True),
-        observer=s.observer,
-        concurrent=False,
-    )
-    verdict = case.verdict(result.trajectory, result.verdict, result.constraints)
-    success = verdict is not None and verdict.success
-    return [
-        case.row(
-            "point-based",
-            result.trajectory,
-            case.parsed.elapsed_s + result.elapsed_s,
-            agent=result.agent or "",
-            verdict=verdict,
-            self_success=bool(result.success),
-            rounds=result.rounds,
-            **_rounds_columns(success, result.rounds, s.rounds),
-        )
-    ]
+    return _whole_system(case, s, "point-based", point_based=True)[1]
 
 
 def once_method(case: SampleCase, s: EvalSettings) -> list[Row]:
