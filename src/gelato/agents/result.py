@@ -27,6 +27,9 @@ class ReshapeResult:
         verdict: the observer's verdict on ``trajectory``.
         outcome: the multi-agent run (None when there was nothing to solve).
         elapsed_s: wall time of parsing and reshaping, seconds.
+        conflicts: the constraints shown not to hold together, each ``{"constraints": [i, ...],
+            "reason": "..."}`` (indices into ``constraints``; ``OUT.json``'s ``conflicts``); empty when
+            none was found.
     """
 
     trajectory: NDArray[np.float64]
@@ -36,6 +39,7 @@ class ReshapeResult:
     verdict: Verdict
     outcome: Outcome | None = field(default=None, repr=False)
     elapsed_s: float = 0.0
+    conflicts: tuple[dict[str, Any], ...] = ()
 
     @property
     def success(self) -> bool:
@@ -81,6 +85,8 @@ class ReshapeResult:
             "rounds": self.rounds,
             "agents": self.outcome.agent_summary() if self.outcome else [],
         }
+        if not self.success or self.conflicts:
+            out["conflicts"] = [dict(c) for c in self.conflicts]
         if self.outcome is not None:
             chosen = self.outcome.chosen
             out["refinements"] = [s.to_dict() for s in self.outcome.refinements]
