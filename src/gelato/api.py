@@ -60,6 +60,7 @@ def reshape(
     engine: Any = None,
     observer: Any = None,
     concurrent: bool = True,
+    certified: Any = None,
     **language_options: Any,
 ) -> Any:
     """Reshape ``trajectory`` in ``scene`` from text, a list of texts, or a list of constraint dicts.
@@ -74,6 +75,8 @@ def reshape(
         engine: :class:`gelato.engine.EngineConfig` (defaults when None).
         observer: :class:`gelato.agents.ObserverConfig` (defaults when None).
         concurrent: run the agents of a round in threads.
+        certified: :class:`gelato.agents.CertifyConfig` of the certified final stage (defaults when
+            None; ``CertifyConfig(enabled=False)`` turns it off).
         **language_options: passed to the parser (``backend="llm"``, ``llm_config=...``, ``fallback``).
 
     Returns:
@@ -101,7 +104,9 @@ def reshape(
     unsupported = tuple(dict(u) for u in parsed.get("unsupported", []))
     ctx = AgentContext(original, scene, records, engine or EngineConfig(), observer or ObserverConfig())
     if records:
-        outcome = orchestrate(ctx, agents, RefinementConfig(max_rounds=rounds), concurrent=concurrent)
+        outcome = orchestrate(
+            ctx, agents, RefinementConfig(max_rounds=rounds), concurrent=concurrent, certified=certified
+        )
         chosen, verdict = outcome.chosen.trajectory, outcome.chosen.verdict
     else:
         outcome, chosen = None, original
@@ -114,4 +119,5 @@ def reshape(
         verdict=verdict,
         outcome=outcome,
         elapsed_s=time.perf_counter() - t0,
+        conflicts=outcome.conflicts if outcome is not None else (),
     )

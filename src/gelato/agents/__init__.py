@@ -1,5 +1,6 @@
 """Agents: the four strategies, the observer, the refinement planner and their orchestration."""
 
+from gelato.agents.certified import CertifyConfig, CertifyOutcome, certify, prove_linear_conflicts
 from gelato.agents.checks import CHECKS, CheckKind, Observation
 from gelato.agents.footprint import LineInterval, line_interval
 from gelato.agents.observer import Observer, observe
@@ -21,6 +22,10 @@ from gelato.agents.strategies import (
 from gelato.agents.verdict import Check, ObserverConfig, Safety, Verdict
 
 __all__ = [
+    "CertifyConfig",
+    "CertifyOutcome",
+    "certify",
+    "prove_linear_conflicts",
     "AGENTS",
     "CHECKS",
     "Adjustments",

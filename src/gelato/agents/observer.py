@@ -20,7 +20,7 @@ from collections.abc import Iterable, Mapping
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from gelato.agents.checks import CHECKS, Observation
 from gelato.agents.safety import bending_energy, compute_safety, object_clearances, sanity_checks
@@ -84,9 +84,9 @@ class Observer:
         )
         self._energy = bending_energy(positions)
 
-    def observe(self, modified: ArrayLike) -> Verdict:
-        """The :class:`Verdict` of one modified trajectory (``(N, 4)``, the same N as the original)."""
-        cfg, w0 = self.config, self.original
+    def observation(self, modified: ArrayLike) -> Observation:
+        """What every check reads for one modified trajectory (``(N, 4)``, the same N as the original)."""
+        w0 = self.original
         w1 = validate_waypoints(modified, "modified trajectory")
         if w0.shape != w1.shape:
             raise ValidationError(
@@ -95,7 +95,18 @@ class Observer:
             )
         scene = self.scene
         sd1 = scene.signed_distances(w1[:, :3]) if len(scene) else np.zeros((len(w1), 0))
-        obs = Observation(w0, w1, scene, cfg, self.constraints, self._sd_original, sd1)
+        return Observation(w0, w1, scene, self.config, self.constraints, self._sd_original, sd1)
+
+    @property
+    def original_clearance(self) -> NDArray[np.float64] | None:
+        """``(M,)`` smallest clearance of the original path (waypoints and segments) to each object."""
+        return self._clearance
+
+    def observe(self, modified: ArrayLike) -> Verdict:
+        """The :class:`Verdict` of one modified trajectory (``(N, 4)``, the same N as the original)."""
+        cfg, w0 = self.config, self.original
+        obs = self.observation(modified)
+        w1, scene = obs.modified, self.scene
         checks: list[Check] = []
         for i, rec in enumerate(self.constraints):
             checks.extend(CHECKS[rec.type].check(rec, i, obs))

@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
+from gelato.agents.certified import CertifyConfig, certify
 from gelato.agents.refinement import RefinementConfig, RefinementStep, plan_refinement
 from gelato.agents.strategies import (
     AGENTS,
@@ -38,13 +39,16 @@ class Outcome:
         attempts: every attempt of every round, in round order.
         rounds: rounds run.
         refinements: the planner's decisions between rounds.
-        success: the chosen attempt passed every check.
+        conflicts: the constraints proved not to hold together (``OUT.json``'s ``conflicts``).
+        certified_s: wall time of the certified stage, seconds (0 when it did not run).
     """
 
     chosen: Attempt
     attempts: tuple[Attempt, ...]
     rounds: int
     refinements: tuple[RefinementStep, ...]
+    conflicts: tuple[dict[str, object], ...] = ()
+    certified_s: float = 0.0
 
     @property
     def success(self) -> bool:
@@ -101,8 +105,13 @@ def orchestrate(
     refinement: RefinementConfig | None = None,
     *,
     concurrent: bool = True,
+    certified: CertifyConfig | None = None,
 ) -> Outcome:
-    """Run the agents, refine up to ``refinement.max_rounds`` rounds, and choose the result."""
+    """Run the agents, refine up to ``refinement.max_rounds`` rounds, and choose the result.
+
+    When no round succeeds, the certified stage (:func:`~gelato.agents.certified.certify`) changes the
+    best attempt as little as possible until the observer accepts it, or proves a conflict.
+    """
     strategies = resolve_agents(agents)
     cfg = refinement or RefinementConfig()
     adj = Adjustments.neutral(len(ctx.constraints))
@@ -131,4 +140,12 @@ def orchestrate(
     chosen = _choose(
         ctx, [a for a in attempts if a.round == last_round] if any(a.success for a in attempts) else attempts
     )
-    return Outcome(chosen, tuple(attempts), last_round, tuple(steps))
+    stage = certified or CertifyConfig()
+    if chosen.success or not ctx.constraints or not stage.enabled:
+        return Outcome(chosen, tuple(attempts), last_round, tuple(steps))
+    done = certify(ctx, chosen, stage, last_round)  # the last level of the last round's refinement
+    if done.attempt is not None:
+        attempts.append(done.attempt)
+        if done.attempt.success or done.attempt.passed_checks > chosen.passed_checks:
+            chosen = done.attempt
+    return Outcome(chosen, tuple(attempts), last_round, tuple(steps), done.conflicts, done.elapsed_s)

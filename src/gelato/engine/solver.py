@@ -151,6 +151,12 @@ def solve(
     norms = np.zeros(len(FORCE_TERMS))
     if not fields.fields:
         w, done, converged = w0.copy(), 0, True
+    elif all(f.kind == "speed" for f in fields.fields):
+        # a speed command changes speeds only: the speed channel's fixed point on the unmoved path
+        # (positions move only in the safety repair below, where the given path breaks the margin)
+        w, done, converged = w0.copy(), 1, True
+        _, logv = kernels.external_forces(w0, w0, fields.table(), fields.geometry, cfg.k_self, 0.0)
+        w[:, 3] = np.where(logv != 0.0, w0[:, 3] * np.exp(logv), w0[:, 3])
     else:
         w = np.empty_like(w0)
         done, converged = kernels.solve_loop(

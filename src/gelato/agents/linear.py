@@ -1,0 +1,430 @@
+"""The observer's checks as linear conditions on a step of the path (for :mod:`gelato.agents.certified`).
+
+A step ``delta`` changes every waypoint ``i`` of the current path ``P`` by ``delta[4i : 4i + 3]``
+(metres) and its speed by ``delta[4i + 3]`` (m/s). Each check becomes rows ``l <= c . delta <= u``:
+
+==================  =====================================================================================
+check               rows (``d`` signed distance, ``n`` outward normal at the closest point, both at ``P``)
+==================  =====================================================================================
+closer              ``mean_S (d_i + n_i . delta_i) <= before - threshold`` over the nearest waypoints S
+farther             ``d_i + n_i . delta_i >= before + threshold`` at every movable waypoint near enough
+min_distance        ``d_i + n_i . delta_i >= min_distance`` at every movable waypoint near enough
+max_distance        ``d_i + n_i . delta_i <= max_distance`` over S
+cartesian           ``mean_idx (P_i + delta_i - O_i) . u >= threshold`` (exact)
+amount              ``(P_i + delta_i - O_i) . u <= amount + tol`` (exact), and ``>= amount - tol`` at
+                    the waypoint of the largest shift
+speed               ``sum_idx v_i <= (1 - t) sum_idx v0_i`` (``>= (1 + t)`` faster)
+factor / within     ``v0_i (f - tol) <= v_i <= v0_i (f + tol)``; ``|v_i - v0_i| <= allowed`` outside
+above / below       ``gap_i + u . delta_i >= clearance`` over the footprint; with no waypoint over it,
+                    the waypoint nearest it is brought over its centre (a square inside the footprint)
+safety              ``d + n . delta >= margin`` at waypoints and segment samples near an object
+fixed start         ``delta_0 = 0``; unchanged positions / speeds pinned to the original
+==================  =====================================================================================
+
+A row is *exact* when it states its check exactly (not a local linearisation): only exact rows may
+prove a conflict. The table :data:`LINEARIZERS` maps constraint type to its function.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import NDArray
+
+from gelato.agents.checks import CHECKS, Observation, _cartesian_affected, _speed_waypoints
+from gelato.agents.footprint import line_interval
+from gelato.agents.safety import sample_segments
+from gelato.agents.verdict import Check, Verdict
+from gelato.constraints import SpeedConstraint
+
+if TYPE_CHECKING:
+    from gelato.agents.certified import CertifyConfig
+    from gelato.agents.strategies import AgentContext
+
+__all__ = ["LINEARIZERS", "LinearSystem", "RowGroup", "build_system"]
+
+Array = NDArray[np.float64]
+_INF = np.inf
+
+
+@dataclass(frozen=True)
+class RowGroup:
+    """What a block of rows states: its key (``"constraint 2"``, ``"fixed_start"``), words, exactness."""
+
+    key: str
+    constraint: int | None
+    text: str
+    exact: bool
+
+
+@dataclass
+class LinearSystem:
+    """Rows ``lower <= C delta <= upper`` over ``4N`` unknowns, each with its :class:`RowGroup`."""
+
+    n_waypoints: int
+    rows: list[int] = field(default_factory=list)
+    cols: list[int] = field(default_factory=list)
+    vals: list[float] = field(default_factory=list)
+    lo: list[float] = field(default_factory=list)
+    hi: list[float] = field(default_factory=list)
+    groups: list[RowGroup] = field(default_factory=list)
+
+    @property
+    def n_rows(self) -> int:
+        return len(self.lo)
+
+    @property
+    def lower(self) -> Array:
+        return np.asarray(self.lo, dtype=np.float64)
+
+    @property
+    def upper(self) -> Array:
+        return np.asarray(self.hi, dtype=np.float64)
+
+    def add(self, cols: Any, vals: Any, lo: float, hi: float, group: RowGroup) -> None:
+        """One row ``lo <= sum vals * delta[cols] <= hi``."""
+        r = self.n_rows
+        cols_a, vals_a = np.asarray(cols, dtype=np.int64).ravel(), np.asarray(vals, dtype=np.float64).ravel()
+        self.rows.extend([r] * len(cols_a))
+        self.cols.extend(cols_a.tolist())
+        self.vals.extend(vals_a.tolist())
+        self.lo.append(float(lo))
+        self.hi.append(float(hi))
+        self.groups.append(group)
+
+    def matrix(self) -> sp.csc_matrix:
+        return sp.csc_matrix(
+            (self.vals, (self.rows, self.cols)), shape=(self.n_rows, 4 * self.n_waypoints), dtype=np.float64
+        )
+
+
+def pos_cols(i: int | NDArray[np.int64]) -> NDArray[np.int64]:
+    """Columns of waypoint ``i``'s position change ``(..., 3)``."""
+    return 4 * np.asarray(i, dtype=np.int64)[..., None] + np.arange(3)
+
+
+@dataclass(frozen=True)
+class Linearization:
+    """Everything a linearizer reads: the observation at the current path and its geometry."""
+
+    ctx: AgentContext
+    obs: Observation
+    verdict: Verdict
+    cfg: CertifyConfig
+    normals: Array  #: ``(N, M, 3)`` outward normals at the closest points of the current waypoints
+    movable: NDArray[np.bool_]  #: ``(N,)`` waypoints the step may move
+    moves_positions: bool  #: some constraint changes positions
+
+    def check(self, index: int, kind: str) -> Check | None:
+        return next((c for c in self.verdict.checks_for(index) if c.kind == kind), None)
+
+
+def _group(index: int, lin: Linearization, text: str, exact: bool) -> RowGroup:
+    rec = lin.obs.constraints[index]
+    words = getattr(rec, "text", None) or f"{rec.type} {getattr(rec, 'direction', '') or ''}".strip()
+    return RowGroup(f"constraint {index}", index, f"constraint {index} ({words}): {text}", exact)
+
+
+# -- distance ---------------------------------------------------------------------------------------
+def linearize_distance(c: Any, index: int, lin: Linearization, system: LinearSystem) -> None:
+    obs, cfg = lin.obs, lin.cfg
+    m = obs.scene.index(c.target)
+    d = obs.sd_modified[:, m]
+    near = obs.nearest(d)
+    reach = cfg.trust_m * 2 + cfg.activation_m
+    main = lin.check(index, "distance")
+    if main is not None:
+        if c.direction == "closer":
+            goal = main.before - main.threshold - cfg.buffer_m
+            k = len(near)
+            system.add(
+                pos_cols(near), lin.normals[near, m] / k, -_INF, goal - float(d[near].mean()) ,
+                _group(index, lin, f"mean distance of the {k} nearest waypoints to {c.target!r} "
+                       f"<= {goal:.4g} m", False),
+            )  # fmt: skip
+        else:
+            goal = main.before + main.threshold + cfg.buffer_m
+            fixed = np.flatnonzero(~lin.movable & (d < goal))
+            k = len(near)
+            # fixed waypoints among the nearest count at their distance: the others make up for them
+            need = (k * goal - float(d[fixed].sum())) / max(k - len(fixed), 1) if len(fixed) < k else goal
+            for i in np.flatnonzero(lin.movable & (d < need + reach)):
+                system.add(
+                    pos_cols(i), lin.normals[i, m], need - d[i], _INF,
+                    _group(index, lin, f"every waypoint at least {need:.4g} m from {c.target!r}", False),
+                )  # fmt: skip
+    if c.min_distance is not None:
+        bound = c.min_distance + cfg.buffer_m
+        for i in np.flatnonzero(lin.movable & (d < bound + reach)):
+            system.add(
+                pos_cols(i), lin.normals[i, m], bound - d[i], _INF,
+                _group(index, lin, f"every waypoint at least {c.min_distance:g} m from {c.target!r}", False),
+            )  # fmt: skip
+    if c.max_distance is not None:
+        bound = c.max_distance - cfg.buffer_m
+        for i in near:
+            system.add(
+                pos_cols(i), lin.normals[i, m], -_INF, bound - d[i],
+                _group(index, lin, f"the nearest waypoints within {c.max_distance:g} m of {c.target!r}", False),
+            )  # fmt: skip
+
+
+# -- cartesian --------------------------------------------------------------------------------------
+def linearize_cartesian(c: Any, index: int, lin: Linearization, system: LinearSystem) -> None:
+    obs, cfg = lin.obs, lin.cfg
+    u = obs.scene.axes.direction(c.direction)
+    idx, which = _cartesian_affected(c, obs)
+    if len(idx) == 0:
+        return
+    shift = (obs.modified[idx, :3] - obs.original[idx, :3]) @ u
+    main = lin.check(index, "cartesian")
+    if main is not None:
+        need = main.threshold + cfg.buffer_m
+        system.add(
+            pos_cols(idx), np.tile(u / len(idx), (len(idx), 1)), need - float(shift.mean()), _INF,
+            _group(index, lin, f"mean shift along {c.direction!r} of {which} >= {main.threshold:.4g} m", True),
+        )  # fmt: skip
+    amount = lin.check(index, "amount")
+    if c.amount is not None and amount is not None:
+        tol = max(obs.config.amount_tolerance_m, obs.config.amount_tolerance_fraction * c.amount)
+        top = c.amount + tol - cfg.buffer_m
+        for j, i in enumerate(idx):
+            if not lin.movable[i]:
+                continue
+            system.add(
+                pos_cols(i), u, -_INF, top - shift[j],
+                _group(index, lin, f"no waypoint shifted more than {c.amount + tol:.4g} m along "
+                       f"{c.direction!r}", True),
+            )  # fmt: skip
+        j = int(np.argmax(np.where(lin.movable[idx], shift, -_INF)))
+        if np.isfinite(shift[j]):
+            system.add(
+                pos_cols(idx[j]), u, c.amount - tol + cfg.buffer_m - shift[j], _INF,
+                _group(index, lin, f"some waypoint shifted {c.amount:g} m along {c.direction!r}", False),
+            )  # fmt: skip
+
+
+# -- speed ------------------------------------------------------------------------------------------
+def linearize_speed(c: Any, index: int, lin: Linearization, system: LinearSystem) -> None:
+    obs, cfg = lin.obs, lin.cfg
+    ocfg = obs.config
+    v0, v1 = obs.original[:, 3], obs.modified[:, 3]
+    idx, which, stand_in = _speed_waypoints(c, obs)
+    exact = not c.target or not lin.moves_positions  # the zone moves with the path otherwise
+    main = lin.check(index, "speed")
+    if main is not None and len(idx):
+        base = max(float(v0[idx].mean()), ocfg.speed_floor_mps) * len(idx)
+        now = float(v1[idx].sum())
+        if c.direction == "slower":
+            lo, hi = -_INF, (1.0 - main.threshold - cfg.buffer_fraction) * base - now
+            words = f"mean speed over {which} at most {1.0 - main.threshold:.3g} of the original"
+        else:
+            lo, hi = (1.0 + main.threshold + cfg.buffer_fraction) * base - now, _INF
+            words = f"mean speed over {which} at least {1.0 + main.threshold:.3g} of the original"
+        system.add(4 * idx + 3, np.ones(len(idx)), lo, hi, _group(index, lin, words, exact))
+    if c.factor is not None and not stand_in:
+        tol = ocfg.factor_tolerance_fraction * c.factor
+        slack = min(cfg.buffer_fraction * c.factor, 0.5 * tol)
+        for i in idx[v0[idx] >= ocfg.speed_floor_mps]:
+            system.add(
+                [4 * i + 3], [1.0], v0[i] * (c.factor - tol + slack) - v1[i],
+                v0[i] * (c.factor + tol - slack) - v1[i],
+                _group(index, lin, f"speed ratio {c.factor:g} +- {tol:.3g} over {which}", exact),
+            )  # fmt: skip
+    if c.target and c.within is not None:
+        outside = obs.distance_to(c.target, "modified") > c.within + ocfg.within_transition_m
+        outside[idx] = False
+        for other in obs.constraints:
+            if isinstance(other, SpeedConstraint) and other is not c:
+                outside &= ~obs.speed_zone(other)
+        allowed = 0.9 * np.maximum(ocfg.speed_tolerance_mps, ocfg.speed_tolerance_fraction * v0)
+        for i in np.flatnonzero(outside):
+            system.add(
+                [4 * i + 3], [1.0], v0[i] - allowed[i] - v1[i], v0[i] + allowed[i] - v1[i],
+                _group(index, lin, f"speeds unchanged beyond {c.within:g} m of {c.target!r}", exact),
+            )  # fmt: skip
+
+
+# -- above / below ----------------------------------------------------------------------------------
+def _inscribed_half_size(prim: Any, centre: Array, up: Array, e1: Array, e2: Array) -> float:
+    """Half the side of a square about ``centre`` that lies over ``prim``'s footprint (metres)."""
+    radius = prim.bounding_radius()
+    if not np.isfinite(radius):
+        return 0.5
+    dirs = [np.cos(a) * e1 + np.sin(a) * e2 for a in np.linspace(0.0, 2.0 * np.pi, 8, endpoint=False)]
+    lo = np.zeros(len(dirs))
+    hi = np.full(len(dirs), radius)
+    for _ in range(12):  # bisection on each ray: the largest r still over the footprint
+        mid = 0.5 * (lo + hi)
+        pts = np.array([centre + r * dvec for r, dvec in zip(mid, dirs, strict=True)])
+        hit = line_interval(prim, pts, up).hit
+        lo = np.where(hit, mid, lo)
+        hi = np.where(hit, hi, mid)
+    return float(0.6 * lo.min() / np.sqrt(2.0))
+
+
+def linearize_above_below(c: Any, index: int, lin: Linearization, system: LinearSystem) -> None:
+    obs, cfg = lin.obs, lin.cfg
+    required = c.clearance if c.clearance is not None else c.intensity * obs.config.above_clearance_m
+    want = required + cfg.buffer_m
+    up = obs.scene.axes.up
+    u = up if c.type == "above" else -up
+    prim = obs.scene.object(c.target).primitive
+    pts = obs.modified[:, :3]
+    interval = line_interval(prim, pts, up)
+    over = np.flatnonzero(interval.hit & lin.movable)
+    gap = -interval.t_exit if c.type == "above" else interval.t_enter
+    word = "over" if c.type == "above" else "under"
+    for i in over:
+        system.add(
+            pos_cols(i), u, want - gap[i], _INF,
+            _group(index, lin, f"waypoints {word} {c.target!r} at least {required:g} m clear", False),
+        )  # fmt: skip
+    if len(np.flatnonzero(interval.hit)):
+        return
+    # nothing passes over: bring the waypoint nearest the footprint's centre over it
+    centre = prim.pose.position
+    e1 = np.cross(up, [1.0, 0.0, 0.0])
+    if np.linalg.norm(e1) < 1e-6:
+        e1 = np.cross(up, [0.0, 1.0, 0.0])
+    e1 = e1 / np.linalg.norm(e1)
+    e2 = np.cross(up, e1)
+    rel = pts - centre
+    lateral = rel - np.outer(rel @ up, up)
+    candidates = np.flatnonzero(lin.movable)
+    if len(candidates) == 0:
+        return
+    i = int(candidates[np.argmin(np.linalg.norm(lateral[candidates], axis=1))])
+    half = _inscribed_half_size(prim, centre, up, e1, e2)
+    reach = 0.95 * cfg.trust_m  # a square out of reach is approached by one trust step
+    for e in (e1, e2):
+        lo, hi = _within_reach(-half - float(rel[i] @ e), half - float(rel[i] @ e), reach)
+        system.add(pos_cols(i), e, lo, hi, _group(index, lin, f"some waypoint passes {word} {c.target!r}", False))
+    through = line_interval(prim, centre[None, :], up)
+    t_face = float(through.t_exit[0]) if c.type == "above" else -float(through.t_enter[0])
+    lift, _ = _within_reach(t_face + want - float(rel[i] @ u), _INF, reach)
+    system.add(
+        pos_cols(i), u, lift, _INF,
+        _group(index, lin, f"waypoints {word} {c.target!r} at least {required:g} m clear", False),
+    )  # fmt: skip
+
+
+def _within_reach(lo: float, hi: float, reach: float) -> tuple[float, float]:
+    """``[lo, hi]`` cut to ``[-reach, reach]``; the nearest point of that range when they do not meet."""
+    if lo > reach:
+        return reach, reach
+    if hi < -reach:
+        return -reach, -reach
+    return max(lo, -reach), min(hi, reach)
+
+
+#: constraint ``type`` -> its linear conditions: the one table of that dispatch.
+LINEARIZERS: dict[str, Callable[[Any, int, Linearization, LinearSystem], None]] = {
+    "distance": linearize_distance,
+    "cartesian": linearize_cartesian,
+    "speed": linearize_speed,
+    "above": linearize_above_below,
+    "below": linearize_above_below,
+}
+
+
+# -- what every path must keep ------------------------------------------------------------------------
+def _safety_rows(lin: Linearization, system: LinearSystem) -> None:
+    ctx, obs, cfg = lin.ctx, lin.obs, lin.cfg
+    scene = obs.scene
+    if not len(scene):
+        return
+    margin = obs.config.margin_m
+    required = np.full(len(scene), margin)
+    original = ctx.judge.original_clearance
+    if original is not None and obs.config.inherit_original_violations:
+        required = np.minimum(required, original - 1e-9)
+    reach = required + cfg.activation_m + cfg.trust_m
+    group = RowGroup("safety", None, f"every point at least {margin:g} m from every object", False)
+    sd = obs.sd_modified
+    for i, m in zip(*np.nonzero((sd < reach[None, :]) & lin.movable[:, None]), strict=True):
+        system.add(pos_cols(i), lin.normals[i, m], required[m] + cfg.buffer_m - sd[i, m], _INF, group)
+    pts = obs.modified[:, :3]
+    samples, segment = sample_segments(pts, obs.config.segment_spacing_m)
+    if not len(samples):
+        return
+    q = scene.query(samples)
+    seg = pts[segment + 1] - pts[segment]
+    frac = np.einsum("ij,ij->i", samples - pts[segment], seg) / np.maximum(np.einsum("ij,ij->i", seg, seg), 1e-18)
+    for s, m in zip(*np.nonzero(q.signed_distances < reach[None, :]), strict=True):
+        a, b = int(segment[s]), int(segment[s]) + 1
+        n = q.normals[s, m]
+        w_a, w_b = (1.0 - frac[s]) * lin.movable[a], frac[s] * lin.movable[b]
+        if w_a == 0.0 and w_b == 0.0:
+            continue
+        cols = np.concatenate([pos_cols(a), pos_cols(b)])
+        system.add(cols, np.concatenate([w_a * n, w_b * n]), required[m] + cfg.buffer_m - q.signed_distances[s, m], _INF, group)
+
+
+def _fixed_rows(lin: Linearization, system: LinearSystem) -> None:
+    obs = lin.obs
+    n = len(obs.original)
+    changes = {CHECKS[rec.type].changes for rec in obs.constraints}
+    for i in np.flatnonzero(~lin.movable):
+        key = "fixed_start" if i == 0 else "fixed_goal"
+        group = RowGroup(key, None, f"waypoint {i} stays where it is ({key.replace('_', ' ')})", True)
+        target = obs.original[i, :3] - obs.modified[i, :3] if i == 0 else np.zeros(3)
+        for a in range(3):
+            system.add([4 * i + a], [1.0], target[a], target[a], group)
+    if "positions" not in changes:
+        group = RowGroup("positions_unchanged", None, "positions stay (no geometric constraint)", True)
+        for i in np.flatnonzero(lin.movable):
+            back = obs.original[i, :3] - obs.modified[i, :3]
+            for a in range(3):
+                system.add([4 * i + a], [1.0], back[a], back[a], group)
+    if "speeds" not in changes:
+        v0, v1 = obs.original[:, 3], obs.modified[:, 3]
+        allowed = 0.9 * np.maximum(obs.config.speed_tolerance_mps, obs.config.speed_tolerance_fraction * v0)
+        group = RowGroup("speeds_unchanged", None, "speeds stay (no speed constraint)", True)
+        for i in range(n):
+            system.add([4 * i + 3], [1.0], v0[i] - allowed[i] - v1[i], v0[i] + allowed[i] - v1[i], group)
+
+
+def build_system(
+    ctx: AgentContext, obs: Observation, verdict: Verdict, cfg: CertifyConfig, *, exact_only: bool = False
+) -> LinearSystem:
+    """Every check of ``verdict`` at the path ``obs.modified`` as rows on the step (see the module).
+
+    With ``exact_only`` only the rows that state their check exactly are kept (for proving conflicts).
+    """
+    n = len(obs.modified)
+    movable = np.ones(n, dtype=bool)
+    if obs.config.fixed_start:
+        movable[0] = False
+    if ctx.engine.goal == "fixed":
+        movable[-1] = False
+    changes = {CHECKS[rec.type].changes for rec in obs.constraints}
+    normals = obs.scene.query(obs.modified[:, :3]).normals if len(obs.scene) else np.zeros((n, 0, 3))
+    lin = Linearization(ctx, obs, verdict, cfg, normals, movable, "positions" in changes)
+    system = LinearSystem(n)
+    for i, rec in enumerate(obs.constraints):
+        LINEARIZERS[rec.type](rec, i, lin, system)
+    if not exact_only:
+        _safety_rows(lin, system)
+    _fixed_rows(lin, system)
+    if exact_only:
+        keep = [r for r, g in enumerate(system.groups) if g.exact]
+        return _subset(system, keep)
+    return system
+
+
+def _subset(system: LinearSystem, keep: list[int]) -> LinearSystem:
+    out = LinearSystem(system.n_waypoints)
+    if not keep:
+        return out
+    mat = system.matrix().tocsr()[keep]
+    coo = mat.tocoo()
+    out.rows, out.cols, out.vals = coo.row.tolist(), coo.col.tolist(), coo.data.tolist()
+    out.lo = [system.lo[r] for r in keep]
+    out.hi = [system.hi[r] for r in keep]
+    out.groups = [system.groups[r] for r in keep]
+    return out
