@@ -63,6 +63,8 @@ class CertifyConfig:
         buffer_fraction: ratio bounds (speed change, factor) are aimed at from this far inside.
         activation_m: safety rows are written for waypoints and segment samples closer than
             ``margin + activation_m + trust_m`` to an object.
+        penalty: cost per unit of violation of a constraint's row (the l1 penalty; metres or m/s),
+            against the squared change of the objective.
         enabled: run the stage at all.
     """
 
@@ -74,12 +76,13 @@ class CertifyConfig:
     buffer_m: float = 0.002
     buffer_fraction: float = 0.01
     activation_m: float = 0.01
+    penalty: float = 100.0
     enabled: bool = True
 
     def __post_init__(self) -> None:
         if not isinstance(self.iterations, int) or self.iterations < 0:
             raise ValidationError(f"CertifyConfig.iterations must be a whole number >= 0, got {self.iterations!r}")
-        for name in ("smoothness_weight", "speed_weight", "speed_smoothness_weight", "trust_m"):
+        for name in ("smoothness_weight", "speed_weight", "speed_smoothness_weight", "trust_m", "penalty"):
             value = getattr(self, name)
             if not (np.isfinite(value) and value > 0.0):
                 raise ValidationError(f"CertifyConfig.{name} must be a positive number, got {value!r}")
@@ -124,28 +127,71 @@ def _objective(n: int, cfg: CertifyConfig) -> sp.csc_matrix:
     return sp.csc_matrix(blocks[perm][:, perm])
 
 
-def _solve_qp(
-    q_matrix: sp.csc_matrix, q: Array, system: LinearSystem, bounds: tuple[Array, Array] | None
-) -> tuple[str, Array | None, Array | None]:
-    """Solve the QP; returns the status, the solution (or None) and the infeasibility certificate."""
-    a, lo, hi = system.matrix(), system.lower, system.upper
-    if bounds is not None:
-        a = sp.vstack([a, sp.identity(q_matrix.shape[0], format="csc")], format="csc")
-        lo, hi = np.concatenate([lo, bounds[0]]), np.concatenate([hi, bounds[1]])
+def _osqp(p_matrix: sp.spmatrix, q: Array, a: sp.spmatrix, lo: Array, hi: Array) -> Any:
     solver = osqp.OSQP()
     solver.setup(
-        q_matrix, q, sp.csc_matrix(a), lo, hi,
+        sp.csc_matrix(p_matrix), q, sp.csc_matrix(a), lo, hi,
         verbose=False, eps_abs=1e-7, eps_rel=1e-7, max_iter=20000, polishing=True,
         eps_prim_inf=1e-6, eps_dual_inf=1e-6,
     )  # fmt: skip
-    res = solver.solve(raise_error=False)
-    status = str(res.info.status)
-    if status in ("solved", "solved inaccurate") and res.x is not None and np.all(np.isfinite(res.x)):
-        return status, np.asarray(res.x, dtype=np.float64), None
-    cert = res.prim_inf_cert
-    if "primal infeasible" in status and cert is not None:
-        return status, None, np.asarray(cert, dtype=np.float64)[: system.n_rows]
-    return status, None, None
+    return solver.solve(raise_error=False)
+
+
+def _solved(res: Any) -> bool:
+    return str(res.info.status) in ("solved", "solved inaccurate") and res.x is not None and bool(
+        np.all(np.isfinite(res.x))
+    )
+
+
+def _feasibility(system: LinearSystem) -> Array | None:
+    """OSQP's certificate of infeasibility ``(rows,)`` of ``system`` alone, None when it is feasible."""
+    n = 4 * system.n_waypoints
+    res = _osqp(sp.identity(n) * 1e-3, np.zeros(n), system.matrix(), system.lower, system.upper)
+    if _solved(res) or "primal infeasible" not in str(res.info.status) or res.prim_inf_cert is None:
+        return None
+    return np.asarray(res.prim_inf_cert, dtype=np.float64)
+
+
+def _elastic_step(
+    q_matrix: sp.csc_matrix, q: Array, system: LinearSystem, trust: Array, penalty: float
+) -> Array | None:
+    """One step: the constraints' rows get slacks ``s >= 0`` costing ``penalty * s`` (the l1 penalty of
+    TrajOpt), so a step always exists and goes as far as the trust region allows; safety, the fixed
+    start and the unchanged channels stay hard. Returns the step ``(4N,)`` or None (hard rows infeasible).
+    """
+    n = q_matrix.shape[0]
+    a = system.matrix().tocsr()
+    lo, hi = system.lower, system.upper
+    soft = np.array([g.constraint is not None for g in system.groups], dtype=bool)
+    hard_idx, soft_idx = np.flatnonzero(~soft), np.flatnonzero(soft)
+    k = len(soft_idx)
+    blocks, lows, highs = [], [], []
+    if len(hard_idx):
+        blocks.append(sp.hstack([a[hard_idx], sp.csr_matrix((len(hard_idx), k))]))
+        lows.append(lo[hard_idx])
+        highs.append(hi[hard_idx])
+    if k:
+        slack = sp.identity(k, format="csr")
+        has_lo, has_hi = np.isfinite(lo[soft_idx]), np.isfinite(hi[soft_idx])
+        a_soft = a[soft_idx]
+        blocks.append(sp.hstack([a_soft[has_lo], slack[has_lo]]))  # a.d + s >= lo
+        lows.append(lo[soft_idx][has_lo])
+        highs.append(np.full(int(has_lo.sum()), np.inf))
+        blocks.append(sp.hstack([a_soft[has_hi], -slack[has_hi]]))  # a.d - s <= hi
+        lows.append(np.full(int(has_hi.sum()), -np.inf))
+        highs.append(hi[soft_idx][has_hi])
+        blocks.append(sp.hstack([sp.csr_matrix((k, n)), slack]))  # s >= 0
+        lows.append(np.zeros(k))
+        highs.append(np.full(k, np.inf))
+    blocks.append(sp.hstack([sp.identity(n, format="csr"), sp.csr_matrix((n, k))]))  # trust region
+    lows.append(-trust)
+    highs.append(trust)
+    p_matrix = sp.block_diag([q_matrix, sp.csc_matrix((k, k))], format="csc")
+    cost = np.concatenate([q, np.full(k, penalty)])
+    res = _osqp(p_matrix, cost, sp.vstack(blocks, format="csc"), np.concatenate(lows), np.concatenate(highs))
+    if not _solved(res):
+        return None
+    return np.asarray(res.x[:n], dtype=np.float64)
 
 
 def prove_linear_conflicts(ctx: AgentContext, path: Array) -> tuple[dict[str, Any], ...]:
@@ -163,9 +209,7 @@ def prove_linear_conflicts(ctx: AgentContext, path: Array) -> tuple[dict[str, An
     system = build_system(ctx, judge.observation(path), judge.observe(path), CertifyConfig(), exact_only=True)
     if system.n_rows == 0:
         return ()
-    n = len(path)
-    q_matrix = sp.identity(4 * n, format="csc") * 1e-3
-    status, _, cert = _solve_qp(q_matrix, np.zeros(4 * n), system, None)
+    cert = _feasibility(system)
     if cert is None:
         return ()
     support = np.flatnonzero(np.abs(cert) > 1e-6 * max(float(np.abs(cert).max()), 1e-30))
@@ -209,14 +253,15 @@ def certify(
     current, verdict = start.copy(), attempt.verdict
     best: tuple[int, Array, Verdict] | None = None
     steps = 0
+    memory: dict[Any, Any] = {}
     for _ in range(cfg.iterations):
-        system = build_system(ctx, judge.observation(current), verdict, cfg)
+        system = build_system(ctx, judge.observation(current), verdict, cfg, memory=memory)
         q = q_matrix @ (current - start).reshape(-1)
         trust = np.tile([cfg.trust_m] * 3 + [np.inf], n)
-        status, delta, _ = _solve_qp(q_matrix, q, system, (-trust, trust))
+        delta = _elastic_step(q_matrix, q, system, trust, cfg.penalty)
         steps += 1
         if delta is None:
-            logger.debug("certified stage: step %d not solvable (%s)", steps, status)
+            logger.debug("certified stage: step %d has no safe step", steps)
             break
         current = current + delta.reshape(n, 4)
         current[:, 3] = np.maximum(current[:, 3], 0.0)

@@ -118,6 +118,7 @@ class Linearization:
     normals: Array  #: ``(N, M, 3)`` outward normals at the closest points of the current waypoints
     movable: NDArray[np.bool_]  #: ``(N,)`` waypoints the step may move
     moves_positions: bool  #: some constraint changes positions
+    memory: dict[Any, Any]  #: choices kept from step to step (which waypoints a condition is put on)
 
     def check(self, index: int, kind: str) -> Check | None:
         return next((c for c in self.verdict.checks_for(index) if c.kind == kind), None)
@@ -134,7 +135,9 @@ def linearize_distance(c: Any, index: int, lin: Linearization, system: LinearSys
     obs, cfg = lin.obs, lin.cfg
     m = obs.scene.index(c.target)
     d = obs.sd_modified[:, m]
-    near = obs.nearest(d)
+    # the waypoints first nearest stay the ones the condition is put on: the nearest set of a moving
+    # path changes from step to step, and chasing it never settles
+    near = lin.memory.setdefault((index, "nearest"), obs.nearest(d))
     reach = cfg.trust_m * 2 + cfg.activation_m
     main = lin.check(index, "distance")
     if main is not None:
@@ -298,7 +301,9 @@ def linearize_above_below(c: Any, index: int, lin: Linearization, system: Linear
     candidates = np.flatnonzero(lin.movable)
     if len(candidates) == 0:
         return
-    i = int(candidates[np.argmin(np.linalg.norm(lateral[candidates], axis=1))])
+    i = lin.memory.setdefault(
+        (index, "over"), int(candidates[np.argmin(np.linalg.norm(lateral[candidates], axis=1))])
+    )
     half = _inscribed_half_size(prim, centre, up, e1, e2)
     reach = 0.95 * cfg.trust_m  # a square out of reach is approached by one trust step
     for e in (e1, e2):
@@ -390,11 +395,18 @@ def _fixed_rows(lin: Linearization, system: LinearSystem) -> None:
 
 
 def build_system(
-    ctx: AgentContext, obs: Observation, verdict: Verdict, cfg: CertifyConfig, *, exact_only: bool = False
+    ctx: AgentContext,
+    obs: Observation,
+    verdict: Verdict,
+    cfg: CertifyConfig,
+    *,
+    exact_only: bool = False,
+    memory: dict[Any, Any] | None = None,
 ) -> LinearSystem:
     """Every check of ``verdict`` at the path ``obs.modified`` as rows on the step (see the module).
 
     With ``exact_only`` only the rows that state their check exactly are kept (for proving conflicts).
+    ``memory`` carries the waypoints chosen for a condition from one step to the next.
     """
     n = len(obs.modified)
     movable = np.ones(n, dtype=bool)
@@ -404,7 +416,9 @@ def build_system(
         movable[-1] = False
     changes = {CHECKS[rec.type].changes for rec in obs.constraints}
     normals = obs.scene.query(obs.modified[:, :3]).normals if len(obs.scene) else np.zeros((n, 0, 3))
-    lin = Linearization(ctx, obs, verdict, cfg, normals, movable, "positions" in changes)
+    lin = Linearization(
+        ctx, obs, verdict, cfg, normals, movable, "positions" in changes, {} if memory is None else memory
+    )
     system = LinearSystem(n)
     for i, rec in enumerate(obs.constraints):
         LINEARIZERS[rec.type](rec, i, lin, system)
