@@ -56,6 +56,10 @@ def test_every_line_follows_the_schema(generated, kind):
             assert s["expected"]["locality_radius"] == s["locality_radius"]
         if kind == "ds1":
             assert len(records) == 1 and records[0]["text"] == s["instruction"]
+            assert set(s["expected"]) == {"constraints"}
+        if kind in ("ds2", "ds3"):
+            assert isinstance(s["expected"]["feasible"], bool)
+            assert ("conflicts" in s["expected"]) == (not s["expected"]["feasible"])
     if kind == "latte":
         assert manifest["speed_shift"] == 0.3 and manifest["mode"] == "faithful"
         assert manifest["draws"] == N[kind] + manifest["dropped"]
@@ -66,6 +70,8 @@ def test_ds2_and_ds3_hold_the_same_contents(generated):
         assert a["objects"] == b["objects"] and a["trajectory"] == b["trajectory"]
         strip = [{k: v for k, v in r.items() if k != "text"} for r in a["expected"]["constraints"]]
         assert strip == [{k: v for k, v in r.items() if k != "text"} for r in b["expected"]["constraints"]]
+        for key in ("feasible", "conflicts"):
+            assert a["expected"].get(key) == b["expected"].get(key)
         sentence = b["instruction"].lower()
         position = 0
         for record in b["expected"]["constraints"]:  # every clause, in order, inside the one sentence
@@ -76,7 +82,7 @@ def test_ds2_and_ds3_hold_the_same_contents(generated):
             assert record["text"] == text
 
 
-@pytest.mark.parametrize("kind", ["ds1", "latte"])
+@pytest.mark.parametrize("kind", ["ds1", "ds2", "latte"])
 def test_same_seed_same_bytes_whatever_the_workers(generated, tmp_path, kind):
     again = _generate(kind, tmp_path / "again", workers=2)
     for name in ("manifest.json", "samples.jsonl"):

@@ -8,15 +8,9 @@ import numpy as np
 import pytest
 
 from gelato.constraints import parse_constraints
-from gelato.datasets.commands import (
-    INTERACTIONS,
-    CommandConfig,
-    SceneContext,
-    _clash,
-    draw_command_set,
-    draw_record,
-)
+from gelato.datasets.commands import CommandConfig, SceneContext, draw_record
 from gelato.datasets.household import HouseholdConfig, household_scene
+from gelato.datasets.household_sets import INFEASIBLE, INTERACTIONS, _clash, draw_command_set
 from gelato.datasets.paths import PathConfig, initial_path, object_clearances
 from gelato.datasets.phrasing import TEMPLATES, dress, format_length, render, variant_of
 
@@ -30,7 +24,7 @@ def contexts():
         rng = np.random.default_rng([4, i])
         hs = household_scene(rng, HouseholdConfig())
         wp = initial_path(rng, hs, PathConfig())
-        out.append(SceneContext(hs, object_clearances(hs, wp[:, :3])))
+        out.append(SceneContext(hs, object_clearances(hs, wp[:, :3]), wp))
     return out
 
 
@@ -107,7 +101,7 @@ def test_command_sets(contexts):
     kinds = set()
     for ctx in contexts:
         for _ in range(10):
-            records, interactions = draw_command_set(rng, ctx, CommandConfig())
+            records, interactions, conflicts = draw_command_set(rng, ctx, CommandConfig())
             assert 2 <= len(records) <= 4
             assert [r["order"] for r in records] == list(range(len(records)))
             parse_constraints(records, target_names=ctx.household.scene.names)
@@ -116,11 +110,17 @@ def test_command_sets(contexts):
                 for b in range(a + 1, len(records)):
                     if (a, b) not in planned:
                         assert not _clash(records[a], records[b]), (records[a], records[b])
+            assert len(interactions) <= 1
             for item in interactions:
                 kinds.add(item["kind"])
-                assert item["conflict"] == INTERACTIONS[item["kind"]][1]
-                if item["kind"] == "closer_farther_neighbours":
+                table = INTERACTIONS if item["feasible"] else INFEASIBLE
+                assert item["tension"] == table[item["kind"]].tension
+                if item["kind"] in ("closer_farther_neighbours", "within_and_beyond_neighbours"):
                     a, b = (records[i]["target"] for i in item["constraints"])
                     gap = ctx.household.scene.object(a).position - ctx.household.scene.object(b).position
                     assert np.linalg.norm(gap) < 0.35
-    assert kinds == set(INTERACTIONS)
+            feasible = all(item["feasible"] for item in interactions)
+            assert feasible == (not conflicts)
+            for item in interactions:  # a family's own records are one of the proved groups
+                assert item["feasible"] or item["constraints"] in [c["constraints"] for c in conflicts]
+    assert kinds == set(INTERACTIONS) | set(INFEASIBLE)

@@ -1,26 +1,27 @@
-"""Which constraints a household sample asks for: single commands (DS.1) and interacting sets (DS.2/3).
+"""Which constraints a household sample asks for: the options, the scene context and single commands.
 
-:func:`draw_record` draws one constraint record for a scene — one of the paper's three categories
+:func:`draw_record` draws one constraint record for a scene (DS.1's command, and the commands that fill
+a DS.2/3 set, :mod:`gelato.datasets.household_sets`) — one of the paper's three categories
 (cartesian, speed, object-relative distance) or ``above`` / ``below`` — with an intensity or, in about
 a third of the cases, a metric target (``amount``, ``factor``, ``within``, ``min_distance``,
 ``max_distance``, ``clearance``). Targets are mostly objects the initial path passes within the usual
 influence range, and sometimes objects beyond it, so that the refinement loop matters.
-
-:func:`draw_command_set` draws 2–4 records, often built around a deliberate interaction from
-:data:`INTERACTIONS` (e.g. closer to A but farther from B where A and B stand next to each other).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
+from gelato.agents.verdict import ObserverConfig
 from gelato.datasets.household import HouseholdScene
 
-__all__ = ["INTERACTIONS", "CommandConfig", "SceneContext", "draw_command_set", "draw_record", "refer"]
+__all__ = ["CommandConfig", "SceneContext", "draw_record", "refer"]
 
 _INTENSITIES = (0.7, 1.0, 1.5)
 _MAX_DISTANCES_M = (0.02, 0.03, 0.05, 0.08, 0.1)
@@ -51,16 +52,27 @@ class CommandConfig:
     cartesian_target_probability: float = 0.2  #: "go higher when passing the bowl"
     global_speed_probability: float = 0.2  #: "slow down" with no object
     below_probability: float = 0.35  #: of above/below commands, when something hangs above the table
-    interaction_probability: float = 0.6  #: DS.2/3: build the set around a deliberate interaction
+    interaction_probability: float = 0.6  #: DS.2/3, feasible sets: built around a deliberate interaction
+    infeasible_probability: float = 0.15  #: DS.2/3: a set built so that its constraints cannot all hold
+    proof_slack_m: float = 0.01  #: metric infeasible sets miss the observer's bound by at least this
+    neighbours_m: float = 0.35  #: "next to each other": centres closer than this
     commands: tuple[int, int] = (2, 5)  #: DS.2/3: U{2..4} commands
+    #: the thresholds the proofs and witnesses are stated in (the observer's defaults)
+    observer: ObserverConfig = field(default_factory=ObserverConfig)
 
 
 @dataclass(frozen=True)
 class SceneContext:
-    """A scene with its initial path's clearance to each object (metres)."""
+    """A scene with its initial path ``(N, 4)`` and the path's clearance to each object (metres)."""
 
     household: HouseholdScene
     clearance_m: dict[str, float] = field(default_factory=dict)
+    path: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 4)), repr=False, compare=False)
+
+    @cached_property
+    def distances(self) -> NDArray[np.float64]:
+        """``(N, M)`` signed distance (m) of each waypoint of ``path`` to each object's surface."""
+        return self.household.scene.signed_distances(np.asarray(self.path, dtype=np.float64)[:, :3])
 
     def split_by_range(self, names: list[str], range_m: float) -> tuple[list[str], list[str]]:
         near = [n for n in names if self.clearance_m[n] < range_m]
@@ -155,144 +167,3 @@ def draw_record(
     if metric:
         record["clearance"] = float(_choice(rng, _CLEARANCES_M))
     return record
-
-
-# -- DS.2 / DS.3: sets of commands ------------------------------------------------------------------
-def _closer_farther_neighbours(
-    rng: np.random.Generator, ctx: SceneContext, cfg: CommandConfig
-) -> list[dict[str, Any]]:
-    hs = ctx.household
-    names = list(hs.tabletop)
-    pairs = [
-        (float(np.linalg.norm(hs.scene.object(a).position - hs.scene.object(b).position)), a, b)
-        for i, a in enumerate(names)
-        for b in names[i + 1 :]
-    ]
-    close = [p for p in pairs if p[0] < 0.35]
-    if not close:
-        return []
-    _, a, b = close[int(rng.integers(len(close)))]
-    if rng.random() < 0.5:
-        a, b = b, a
-    return [
-        {"type": "distance", "direction": "closer", "target": a, "intensity": _intensity(rng, cfg)},
-        {"type": "distance", "direction": "farther", "target": b, "intensity": _intensity(rng, cfg)},
-    ]
-
-
-def _local_and_global_speed(
-    rng: np.random.Generator, ctx: SceneContext, cfg: CommandConfig
-) -> list[dict[str, Any]]:
-    slower_near = bool(rng.random() < 0.5)
-    target = _target(rng, ctx, list(ctx.household.tabletop), cfg)
-    return [
-        {
-            "type": "speed",
-            "direction": "slower" if slower_near else "faster",
-            "target": target,
-            "intensity": _intensity(rng, cfg),
-        },
-        {
-            "type": "speed",
-            "direction": "faster" if slower_near else "slower",
-            "intensity": _intensity(rng, cfg),
-        },
-    ]
-
-
-def _above_and_down(rng: np.random.Generator, ctx: SceneContext, cfg: CommandConfig) -> list[dict[str, Any]]:
-    target = _target(rng, ctx, list(ctx.household.tabletop), cfg)
-    return [
-        {"type": "above", "direction": "up", "target": target, "intensity": 1.0},
-        {"type": "cartesian", "direction": "down", "intensity": _intensity(rng, cfg)},
-    ]
-
-
-def _closer_and_slower(
-    rng: np.random.Generator, ctx: SceneContext, cfg: CommandConfig
-) -> list[dict[str, Any]]:
-    target = _target(rng, ctx, list(ctx.household.tabletop), cfg)
-    return [
-        {"type": "distance", "direction": "closer", "target": target, "intensity": _intensity(rng, cfg)},
-        {"type": "speed", "direction": "slower", "target": target, "intensity": _intensity(rng, cfg)},
-    ]
-
-
-def _farther_and_sideways(
-    rng: np.random.Generator, ctx: SceneContext, cfg: CommandConfig
-) -> list[dict[str, Any]]:
-    target = _target(rng, ctx, list(ctx.household.tabletop), cfg)
-    return [
-        {"type": "distance", "direction": "farther", "target": target, "intensity": _intensity(rng, cfg)},
-        {
-            "type": "cartesian",
-            "direction": str(_choice(rng, ("left", "right", "front", "back"))),
-            "intensity": _intensity(rng, cfg),
-        },
-    ]
-
-
-#: interaction name -> (builder, whether its two commands pull against each other)
-INTERACTIONS: dict[str, tuple[Callable[..., list[dict[str, Any]]], bool]] = {
-    "closer_farther_neighbours": (_closer_farther_neighbours, True),
-    "local_and_global_speed": (_local_and_global_speed, True),
-    "above_and_down": (_above_and_down, True),
-    "closer_and_slower": (_closer_and_slower, False),
-    "farther_and_sideways": (_farther_and_sideways, False),
-}
-
-
-_AXIS = {"left": "x", "right": "x", "front": "y", "back": "y", "up": "z", "down": "z"}
-
-
-def _clash(a: dict[str, Any], b: dict[str, Any]) -> bool:
-    """Whether two records repeat or pull against each other (only deliberate interactions may)."""
-    ta, tb = a["type"], b["type"]
-    same_target = a.get("target") == b.get("target")
-    if ta == tb and a["direction"] == b["direction"] and same_target:
-        return True
-    if ta == tb == "distance":
-        return same_target
-    if ta == tb == "speed":
-        # opposite changes at one place, or a global change beside a local one in the other sense
-        return a["direction"] != b["direction"] and (
-            same_target or not a.get("target") or not b.get("target")
-        )
-    if ta == tb == "cartesian":
-        return _AXIS[a["direction"]] == _AXIS[b["direction"]]
-    vertical = {ta, tb} & {"above", "below"}
-    if vertical and "cartesian" in (ta, tb):
-        box, cart = (a, b) if ta != "cartesian" else (b, a)
-        against = "down" if box["type"] == "above" else "up"
-        return cart["direction"] == against and cart.get("target") in (None, box["target"])
-    return False
-
-
-def draw_command_set(
-    rng: np.random.Generator, ctx: SceneContext, cfg: CommandConfig
-) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
-    """2–4 records in the user's order (``order`` set) and the deliberate interactions among them."""
-    k = int(rng.integers(*cfg.commands))
-    records: list[dict[str, Any]] = []
-    interactions: list[dict[str, Any]] = []
-    if rng.random() < cfg.interaction_probability:
-        names = list(INTERACTIONS)
-        for name in rng.permutation(names):
-            builder, conflict = INTERACTIONS[str(name)]
-            pair = builder(rng, ctx, cfg)
-            if pair:
-                records.extend(pair)
-                interactions.append({"kind": str(name), "constraints": [0, 1], "conflict": conflict})
-                break
-    for _ in range(40):
-        if len(records) >= k:
-            break
-        record = draw_record(rng, ctx, cfg)
-        if not any(_clash(record, other) for other in records):
-            records.append(record)
-    order = [int(i) for i in rng.permutation(len(records))]
-    position = {old: new for new, old in enumerate(order)}
-    ordered = [dict(records[old], order=new) for new, old in enumerate(order)]
-    for item in interactions:
-        item["constraints"] = sorted(position[i] for i in item["constraints"])
-    return ordered, interactions

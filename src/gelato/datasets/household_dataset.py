@@ -7,8 +7,10 @@ varied connectives ("and", "but", ", then", "; ", ...).
 
 A sample: ``objects`` (contract scene objects), ``trajectory`` (``[x, y, z, v]``, metres and m/s),
 ``instruction`` (DS.1, DS.3) or ``instructions`` (DS.2), ``expected.constraints`` (each with the
-``text`` it came from; ``order`` in DS.2/3), and ``meta``: the path's clearance to each object, the
-command categories and, for DS.2/3, the deliberate interactions.
+``text`` it came from; ``order`` in DS.2/3) — for DS.2/3 also ``expected.feasible`` and, for a set
+built so that its constraints cannot all hold, ``expected.conflicts`` (each with its proof as a
+sentence) — and ``meta``: the path's clearance to each object, the command categories and, for
+DS.2/3, the deliberate interactions.
 """
 
 from __future__ import annotations
@@ -19,8 +21,9 @@ from typing import Any
 import numpy as np
 
 from gelato.constraints import parse_constraints
-from gelato.datasets.commands import CommandConfig, SceneContext, draw_command_set, draw_record, refer
+from gelato.datasets.commands import CommandConfig, SceneContext, draw_record, refer
 from gelato.datasets.household import HouseholdConfig, household_scene
+from gelato.datasets.household_sets import draw_command_set
 from gelato.datasets.paths import PathConfig, initial_path, object_clearances
 from gelato.datasets.phrasing import dress, render, variant_of
 
@@ -49,13 +52,14 @@ class HouseholdDatasetConfig:
     clearance_decimals: int = 4
 
 
-def join_clauses(rng: np.random.Generator, clauses: list[str], conflicts: set[tuple[int, int]]) -> str:
-    """One sentence of the clauses; a conflicting pair (indices ``i, i+1``) is joined by "but" more often."""
+def join_clauses(rng: np.random.Generator, clauses: list[str], tense: set[tuple[int, int]]) -> str:
+    """One sentence of the clauses; a pair that pulls apart (``(i, i+1)`` in ``tense``) is more often
+    joined by "but"."""
     words, weights = zip(*CONNECTIVES, strict=True)
     p = np.asarray(weights) / sum(weights)
     text = clauses[0]
     for i in range(1, len(clauses)):
-        if (i - 1, i) in conflicts and rng.random() < 0.6:
+        if (i - 1, i) in tense and rng.random() < 0.6:
             connective = " but "
         else:
             connective = words[int(rng.choice(len(words), p=p))]
@@ -88,12 +92,13 @@ class HouseholdGenerator:
         clearance = {
             k: round(v, cfg.clearance_decimals) for k, v in object_clearances(hs, waypoints[:, :3]).items()
         }
-        ctx = SceneContext(hs, clearance)
+        ctx = SceneContext(hs, clearance, waypoints)
         interactions: list[dict[str, Any]] = []
+        conflicts: list[dict[str, Any]] = []
         if self.kind == "ds1":
             records = [draw_record(rng, ctx, cfg.commands)]
         else:
-            records, interactions = draw_command_set(rng, ctx, cfg.commands)
+            records, interactions, conflicts = draw_command_set(rng, ctx, cfg.commands)
         clauses = [
             render(rng, r, refer(rng, ctx, r["target"], cfg.commands) if r.get("target") else None)
             for r in records
@@ -103,10 +108,14 @@ class HouseholdGenerator:
             texts = [dress(wording, c) for c in clauses]
             sample["instructions"] = texts
         else:
-            conflicts = {
-                (a, b) for item in interactions if item["conflict"] for a, b in [item["constraints"]]
+            tense = {
+                (c[0], c[1])
+                for item in interactions
+                if item["tension"]
+                for c in [item["constraints"]]
+                if len(c) == 2
             }
-            sentence = join_clauses(wording, clauses, conflicts) if len(clauses) > 1 else clauses[0]
+            sentence = join_clauses(wording, clauses, tense) if len(clauses) > 1 else clauses[0]
             sample["instruction"] = dress(wording, sentence)
             texts = [sample["instruction"]] if self.kind == "ds1" else clauses
         for record, text in zip(records, texts, strict=True):
@@ -126,5 +135,9 @@ class HouseholdGenerator:
         if self.kind != "ds1":
             meta["interactions"] = interactions
         sample["expected"] = {"constraints": records}
+        if self.kind != "ds1":
+            sample["expected"]["feasible"] = not conflicts
+            if conflicts:
+                sample["expected"]["conflicts"] = conflicts
         sample["meta"] = meta
         return sample
