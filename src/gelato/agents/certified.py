@@ -5,11 +5,12 @@ When no agent's attempt passes the observer, this stage solves for a change ``x`
 at the current path ``P_k`` each check of the observer is written as linear conditions on the step
 ``delta`` (:mod:`gelato.agents.linear`), and the quadratic programme
 
-    minimise   sum_i |y_i|^2 + lambda |D2 y|^2 + mu |v change|^2 + nu |D1 v change|^2,  y = P_k + delta - A
+    minimise   sum_i |y_i|^2 + lambda |D2 b|^2 + mu |v change|^2 + nu |D1 v change|^2
+               y = P_k + delta - A (the change of the attempt), b = P_k + delta - O (of the original)
     subject to l <= C delta <= u,  |delta| <= trust
 
 is solved with OSQP. ``D2`` and ``D1`` are the second and first differences along the path, so the
-change is the smallest *smooth* one. Signed distances and normals of the exact primitives give the
+change is the smallest *smooth* one (and bends the agents added to the original are smoothed away). Signed distances and normals of the exact primitives give the
 safety rows (``sd + n . delta >= margin``), which are conservative because a convex solid's signed
 distance lies above its tangent planes. The new path ``P_k + delta`` is judged by the observer, which
 keeps the final word; the loop stops at the first path it accepts, or after ``iterations`` steps.
@@ -114,17 +115,23 @@ class CertifyOutcome:
         return self.attempt is not None and self.attempt.success
 
 
-def _objective(n: int, cfg: CertifyConfig) -> sp.csc_matrix:
-    """``Q (4N, 4N)`` of the cost ``1/2 y^T Q y`` over ``y = [x0 y0 z0 v0 x1 ...]`` (see the module)."""
+def _objective(n: int, cfg: CertifyConfig) -> tuple[sp.csc_matrix, sp.csc_matrix]:
+    """``(Q_change, Q_bend)``, each ``(4N, 4N)`` over ``[x0 y0 z0 v0 x1 ...]``: the cost is
+    ``1/2 y^T Q_change y + 1/2 b^T Q_bend b`` with ``y`` the change of the attempt and ``b`` the change of
+    the original (so the bending the agents added is smoothed away too; see the module)."""
     eye = sp.identity(n, format="csr")
     d2 = sp.diags([1.0, -2.0, 1.0], [0, 1, 2], shape=(max(n - 2, 0), n), format="csr")
     d1 = sp.diags([-1.0, 1.0], [0, 1], shape=(max(n - 1, 0), n), format="csr")
-    pos = 2.0 * (eye + cfg.smoothness_weight * (d2.T @ d2))
+    zero = sp.csr_matrix((n, n))
+    perm = np.arange(4 * n).reshape(4, n).T.reshape(-1)  # [x.., y.., z.., v..] -> interleaved
+
+    def interleaved(blocks: list[sp.spmatrix]) -> sp.csc_matrix:
+        return sp.csc_matrix(sp.block_diag(blocks, format="csr")[perm][:, perm])
+
+    pos = 2.0 * eye
     spd = 2.0 * (cfg.speed_weight * eye + cfg.speed_smoothness_weight * (d1.T @ d1))
-    blocks = sp.block_diag([pos, pos, pos, spd], format="csr")
-    # reorder from [x.., y.., z.., v..] to interleaved [x0 y0 z0 v0 x1 ...]
-    perm = np.arange(4 * n).reshape(4, n).T.reshape(-1)
-    return sp.csc_matrix(blocks[perm][:, perm])
+    bend = 2.0 * cfg.smoothness_weight * (d2.T @ d2)
+    return interleaved([pos, pos, pos, spd]), interleaved([bend, bend, bend, zero])
 
 
 def _osqp(p_matrix: sp.spmatrix, q: Array, a: sp.spmatrix, lo: Array, hi: Array) -> Any:
@@ -247,17 +254,45 @@ def certify(
     conflicts = prove_linear_conflicts(ctx, attempt.trajectory.waypoints)
     if conflicts or not cfg.enabled or cfg.iterations == 0:
         return CertifyOutcome(None, conflicts, 0, time.perf_counter() - t0)
-    start = attempt.trajectory.waypoints.copy()
+    original = judge.original
+    n = len(original)
+    q_change, q_bend = _objective(n, cfg)
+    found = _descend(ctx, attempt.trajectory.waypoints, attempt.verdict, cfg, q_change, q_bend)
+    steps = found[3]
+    if not found[2].success:  # the attempt may be a poor start (kinked, or pushed the wrong way):
+        again = _descend(ctx, original, judge.observe(original), cfg, q_change, q_bend)  # from the original
+        steps += again[3]
+        if again[0] > found[0]:
+            found = again
+    elapsed = time.perf_counter() - t0
+    score, path, verdict, _ = found
+    if path is None:
+        return CertifyOutcome(None, (), steps, elapsed)
+    result = Attempt(AGENT_NAME, Trajectory(path), verdict, (), attempt.adjustments, round_no, elapsed)
+    return CertifyOutcome(result, (), steps, elapsed)
+
+
+def _descend(
+    ctx: AgentContext,
+    start: Array,
+    verdict: Verdict,
+    cfg: CertifyConfig,
+    q_change: sp.csc_matrix,
+    q_bend: sp.csc_matrix,
+) -> tuple[int, Array | None, Verdict, int]:
+    """Convex steps from ``start`` until the observer accepts; ``(score, best path, its verdict, steps)``."""
+    judge = ctx.judge
+    original = judge.original
     n = len(start)
-    q_matrix = _objective(n, cfg)
-    current, verdict = start.copy(), attempt.verdict
-    best: tuple[int, Array, Verdict] | None = None
-    steps = 0
+    q_matrix = sp.csc_matrix(q_change + q_bend)
+    trust = np.tile([cfg.trust_m] * 3 + [np.inf], n)
+    current = start.copy()
+    best: tuple[int, Array | None, Verdict] = (-1, None, verdict)
     memory: dict[Any, Any] = {}
+    steps = 0
     for _ in range(cfg.iterations):
         system = build_system(ctx, judge.observation(current), verdict, cfg, memory=memory)
-        q = q_matrix @ (current - start).reshape(-1)
-        trust = np.tile([cfg.trust_m] * 3 + [np.inf], n)
+        q = q_change @ (current - start).reshape(-1) + q_bend @ (current - original).reshape(-1)
         delta = _elastic_step(q_matrix, q, system, trust, cfg.penalty)
         steps += 1
         if delta is None:
@@ -267,16 +302,11 @@ def certify(
         current[:, 3] = np.maximum(current[:, 3], 0.0)
         verdict = judge.observe(current)
         score = _passed(verdict)
-        if best is None or score > best[0]:
+        if score > best[0]:
             best = (score, current.copy(), verdict)
         if verdict.success:
             break
-    elapsed = time.perf_counter() - t0
-    if best is None:
-        return CertifyOutcome(None, (), steps, elapsed)
-    _, path, verdict = best
-    result = Attempt(AGENT_NAME, Trajectory(path), verdict, (), attempt.adjustments, round_no, elapsed)
-    return CertifyOutcome(result, (), steps, elapsed)
+    return (*best, steps)
 
 
 def _passed(verdict: Verdict) -> int:
