@@ -33,7 +33,7 @@ import osqp
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from gelato.agents.linear import LinearSystem, build_system
+from gelato.agents.linear import LinearSystem, build_system, subset
 from gelato.agents.strategies import AgentContext, Attempt
 from gelato.agents.verdict import Verdict
 from gelato.errors import ValidationError
@@ -138,7 +138,7 @@ def _osqp(p_matrix: sp.spmatrix, q: Array, a: sp.spmatrix, lo: Array, hi: Array)
     solver = osqp.OSQP()
     solver.setup(
         sp.csc_matrix(p_matrix), q, sp.csc_matrix(a), lo, hi,
-        verbose=False, eps_abs=1e-7, eps_rel=1e-7, max_iter=20000, polishing=True,
+        verbose=False, eps_abs=1e-7, eps_rel=1e-7, max_iter=20000, polishing=False,
         eps_prim_inf=1e-6, eps_dual_inf=1e-6,
     )  # fmt: skip
     return solver.solve(raise_error=False)
@@ -216,21 +216,41 @@ def prove_linear_conflicts(ctx: AgentContext, path: Array) -> tuple[dict[str, An
     system = build_system(ctx, judge.observation(path), judge.observe(path), CertifyConfig(), exact_only=True)
     if system.n_rows == 0:
         return ()
-    cert = _feasibility(system)
-    if cert is None:
-        return ()
-    support = np.flatnonzero(np.abs(cert) > 1e-6 * max(float(np.abs(cert).max()), 1e-30))
-    groups = sorted({system.groups[int(r)] for r in support}, key=lambda g: (g.constraint is None, g.key))
-    constraints = sorted({g.constraint for g in groups if g.constraint is not None})
-    others = [g.key for g in groups if g.constraint is None]
-    if not constraints:
-        return ()
-    texts = "; ".join(g.text for g in groups)
-    reason = f"these conditions cannot hold together (the solver's certificate of infeasibility): {texts}"
-    out: dict[str, Any] = {"constraints": constraints, "reason": reason}
-    if others:
-        out["with"] = others
-    return (out,)
+    keys = list(dict.fromkeys(g.key for g in system.groups))
+    alive = set(keys)
+    found: list[dict[str, Any]] = []
+    for _ in range(len(keys)):
+        cert = _feasibility(_rows_of(system, alive))
+        if cert is None:
+            break
+        sub = _rows_of(system, alive)
+        support = np.flatnonzero(np.abs(cert) > 1e-6 * max(float(np.abs(cert).max()), 1e-30))
+        core = {sub.groups[int(r)].key for r in support}
+        for key in sorted(core):  # deletion filter: keep only the groups the infeasibility needs
+            if key.startswith("constraint") and _feasibility(_rows_of(system, core - {key})) is not None:
+                core.discard(key)
+        groups = sorted(
+            {g for g in system.groups if g.key in core}, key=lambda g: (g.constraint is None, g.constraint or 0)
+        )
+        constraints = sorted({g.constraint for g in groups if g.constraint is not None})
+        if not constraints:
+            break
+        texts = "; ".join(g.text for g in groups)
+        out: dict[str, Any] = {
+            "constraints": constraints,
+            "rule": "linear_infeasibility",
+            "reason": f"these conditions cannot hold together (the solver's certificate of infeasibility): {texts}",
+        }
+        others = [g.key for g in groups if g.constraint is None]
+        if others:
+            out["with"] = others
+        found.append(out)
+        alive -= {g.key for g in groups if g.constraint is not None}
+    return tuple(found)
+
+
+def _rows_of(system: LinearSystem, keys: set[str]) -> LinearSystem:
+    return subset(system, [r for r, g in enumerate(system.groups) if g.key in keys])
 
 
 def certify(

@@ -45,7 +45,7 @@ if TYPE_CHECKING:
     from gelato.agents.certified import CertifyConfig
     from gelato.agents.strategies import AgentContext
 
-__all__ = ["LINEARIZERS", "LinearSystem", "RowGroup", "build_system"]
+__all__ = ["LINEARIZERS", "LinearSystem", "RowGroup", "build_system", "subset"]
 
 Array = NDArray[np.float64]
 _INF = np.inf
@@ -427,11 +427,12 @@ def build_system(
     _fixed_rows(lin, system)
     if exact_only:
         keep = [r for r, g in enumerate(system.groups) if g.exact]
-        return _subset(system, keep)
+        return subset(system, keep)
     return system
 
 
-def _subset(system: LinearSystem, keep: list[int]) -> LinearSystem:
+def subset(system: LinearSystem, keep: list[int]) -> LinearSystem:
+    """The rows ``keep`` of ``system`` (in that order) as a system of their own."""
     out = LinearSystem(system.n_waypoints)
     if not keep:
         return out

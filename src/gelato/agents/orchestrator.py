@@ -13,6 +13,7 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 from gelato.agents.certified import CertifyConfig, certify
+from gelato.agents.conflicts import find_conflicts
 from gelato.agents.refinement import RefinementConfig, RefinementStep, plan_refinement
 from gelato.agents.strategies import (
     AGENTS,
@@ -141,8 +142,11 @@ def orchestrate(
         ctx, [a for a in attempts if a.round == last_round] if any(a.success for a in attempts) else attempts
     )
     stage = certified or CertifyConfig()
-    if chosen.success or not ctx.constraints or not stage.enabled:
+    if chosen.success or not ctx.constraints:
         return Outcome(chosen, tuple(attempts), last_round, tuple(steps))
+    proved = find_conflicts(ctx)
+    if proved or not stage.enabled:  # no path can pass: the certified stage has nothing to find
+        return Outcome(chosen, tuple(attempts), last_round, tuple(steps), proved)
     done = certify(ctx, chosen, stage, last_round)  # the last level of the last round's refinement
     if done.attempt is not None:
         attempts.append(done.attempt)

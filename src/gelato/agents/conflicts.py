@@ -1,0 +1,166 @@
+"""Conflicts that hold by construction, proved from the geometry before any solve.
+
+Each rule reads the constraints, the scene and the original path and returns the conflicts it can
+prove, each ``{"constraints": [i, ...], "reason": "...", "rule": name}`` (plus ``"with"`` naming a
+fixed part such as ``"fixed_start"``). A rule only speaks when the observer's own checks cannot all
+pass, whatever the path; :data:`RULES` is the one table of them. The conflicts among linear conditions
+(opposite shifts, contradicting speed factors) are proved by the certified stage's solver instead
+(:func:`gelato.agents.certified.prove_linear_conflicts`).
+
+Numbers: ``tol`` is the observer's ``metric_tolerance_m``; distances are signed distances to surfaces.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from itertools import combinations
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from gelato.agents.strategies import AgentContext
+from gelato.constraints import AboveBelowConstraint, CartesianConstraint, DistanceConstraint
+from gelato.geometry.mesh import tessellate, tessellation_error
+
+__all__ = ["RULES", "find_conflicts", "farthest_surface_distance"]
+
+Array = NDArray[np.float64]
+Conflict = dict[str, Any]
+
+
+def _words(rec: Any) -> str:
+    return f"'{rec.text}'" if getattr(rec, "text", None) else f"{rec.type} {getattr(rec, 'target', '') or ''}"
+
+
+def farthest_surface_distance(ctx: AgentContext, source: str, target: str) -> float:
+    """An upper bound (m) of ``max_{q in source} sd(q, target)``: how far the solid ``source`` reaches
+    from ``target``'s surface.
+
+    ``sd(., target)`` is convex, so over the convex hull of an inscribed mesh of ``source`` its maximum
+    is at a vertex; every point of the solid lies within the tessellation error of that hull, and ``sd``
+    is 1-Lipschitz, so the vertices' maximum plus that error bounds it. Infinite for an infinite plane.
+    """
+    scene = ctx.scene
+    prim = scene.object(source).primitive
+    if not np.isfinite(prim.bounding_radius()):
+        return float("inf")
+    vertices, _ = tessellate(prim, 64)
+    sd = scene.signed_distances(vertices)[:, scene.index(target)]
+    return float(sd.max()) + tessellation_error(prim, 64)
+
+
+def fixed_start_min_distance(ctx: AgentContext) -> list[Conflict]:
+    """``min_distance`` from X holds at every waypoint, but the first one cannot move."""
+    obs = ctx.observer
+    if not obs.fixed_start:
+        return []
+    start = ctx.trajectory.waypoints[:1, :3]
+    out = []
+    for i, rec in enumerate(ctx.constraints):
+        if isinstance(rec, DistanceConstraint) and rec.min_distance is not None:
+            d = float(ctx.scene.signed_distances(start)[0, ctx.scene.index(rec.target)])
+            if d < rec.min_distance - obs.metric_tolerance_m:
+                out.append(
+                    {
+                        "constraints": [i],
+                        "with": ["fixed_start"],
+                        "rule": "fixed_start_min_distance",
+                        "reason": f"the path starts {d:.3f} m from {rec.target!r} and its first waypoint "
+                        f"cannot move, so {_words(rec)} (at least {rec.min_distance:g} m at every "
+                        "waypoint) cannot hold",
+                    }
+                )
+    return out
+
+
+def above_and_below(ctx: AgentContext) -> list[Conflict]:
+    """Above X and below X: the waypoints over X's footprint would be over its top and under its bottom."""
+    out = []
+    recs = list(enumerate(ctx.constraints))
+    for (i, a), (j, b) in combinations(recs, 2):
+        if (
+            isinstance(a, AboveBelowConstraint)
+            and isinstance(b, AboveBelowConstraint)
+            and a.target == b.target
+            and a.type != b.type
+        ):
+            out.append(
+                {
+                    "constraints": [i, j],
+                    "rule": "above_and_below",
+                    "reason": f"{_words(a)} and {_words(b)} ask the waypoints over the footprint of "
+                    f"{a.target!r} to pass both over its top and under its bottom, and at least one "
+                    "waypoint must pass over it",
+                }
+            )
+    return out
+
+
+def near_and_far(ctx: AgentContext) -> list[Conflict]:
+    """Within ``a`` of A (the nearest waypoints) but at least ``b`` from B (every waypoint), where no
+    point within ``a`` of A is ``b`` from B: ``a + max_{q in A} sd(q, B) < b`` (triangle inequality)."""
+    tol = ctx.observer.metric_tolerance_m
+    out = []
+    for (i, a), (j, b) in _pairs(ctx, DistanceConstraint):
+        for near_i, near, far_i, far in ((i, a, j, b), (j, b, i, a)):
+            if near.max_distance is None or far.min_distance is None or near.target == far.target:
+                continue
+            reach = farthest_surface_distance(ctx, near.target, far.target)
+            bound = near.max_distance + tol + reach
+            if bound < far.min_distance - tol:
+                out.append(
+                    {
+                        "constraints": sorted([near_i, far_i]),
+                        "rule": "near_and_far",
+                        "reason": f"every point of {near.target!r} lies within {reach:.3f} m of "
+                        f"{far.target!r}, so a waypoint within {near.max_distance:g} m of {near.target!r} "
+                        f"is at most {bound:.3f} m from {far.target!r}: {_words(near)} and {_words(far)} "
+                        f"(at least {far.min_distance:g} m) cannot both hold",
+                    }
+                )
+    return out
+
+
+def two_amounts(ctx: AgentContext) -> list[Conflict]:
+    """Two shifts of the whole path along one direction by amounts further apart than their tolerances."""
+    cfg = ctx.observer
+    out = []
+    for (i, a), (j, b) in _pairs(ctx, CartesianConstraint):
+        if a.target or b.target or a.amount is None or b.amount is None or a.direction != b.direction:
+            continue
+        ta = max(cfg.amount_tolerance_m, cfg.amount_tolerance_fraction * a.amount)
+        tb = max(cfg.amount_tolerance_m, cfg.amount_tolerance_fraction * b.amount)
+        lo, hi = sorted([(a.amount, ta), (b.amount, tb)])
+        if hi[0] - hi[1] > lo[0] + lo[1]:
+            out.append(
+                {
+                    "constraints": [i, j],
+                    "rule": "two_amounts",
+                    "reason": f"{_words(a)} and {_words(b)} ask the largest shift along {a.direction!r} "
+                    f"to be {a.amount:g} m (+- {ta:.3g}) and {b.amount:g} m (+- {tb:.3g})",
+                }
+            )
+    return out
+
+
+def _pairs(ctx: AgentContext, kind: type) -> list[tuple[tuple[int, Any], tuple[int, Any]]]:
+    recs = [(i, r) for i, r in enumerate(ctx.constraints) if isinstance(r, kind)]
+    return list(combinations(recs, 2))
+
+
+#: rule name -> rule: the one table of the conflicts proved by construction.
+RULES: dict[str, Callable[[AgentContext], list[Conflict]]] = {
+    "fixed_start_min_distance": fixed_start_min_distance,
+    "above_and_below": above_and_below,
+    "near_and_far": near_and_far,
+    "two_amounts": two_amounts,
+}
+
+
+def find_conflicts(ctx: AgentContext) -> tuple[Conflict, ...]:
+    """Every conflict the rules of :data:`RULES` prove for ``ctx``'s constraints."""
+    found: list[Conflict] = []
+    for rule in RULES.values():
+        found.extend(rule(ctx))
+    return tuple(found)
