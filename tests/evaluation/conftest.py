@@ -24,6 +24,15 @@ def ds2_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 @pytest.fixture(scope="session")
+def ds2_mixed_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """Four DS.2 samples: ``ds2-000003`` is built to be infeasible ("above" and "below" the same object),
+    ``ds2-000000`` is feasible; both have two commands."""
+    out = tmp_path_factory.mktemp("ds2mixed") / "ds2"
+    generate_dataset("ds2", n=4, seed=6, out_dir=out, workers=1)
+    return out
+
+
+@pytest.fixture(scope="session")
 def latte_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("latte") / "latte"
     generate_dataset("latte", n=40, seed=5, out_dir=out, workers=1)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import itertools
 
-from gelato.evaluation.parser_match import MATCH_FIELDS, match_constraints
+from gelato.evaluation.parser_match import MATCH_FIELDS, match_constraints, pair_constraints
 
 A = {"type": "distance", "direction": "closer", "target": "red bowl", "intensity": 1.5, "text": "x"}
 B = {"type": "speed", "direction": "slower", "target": "vase", "intensity": 1.0, "factor": 0.5}
@@ -43,3 +43,9 @@ def test_pairing_does_not_depend_on_the_order() -> None:
     for perm in itertools.permutations([A, B, wrong]):
         m = match_constraints(list(perm), expected)
         assert m["type"] == 3 and m["target"] == 2 and not m["exact"]
+
+
+def test_pair_constraints_names_each_partner() -> None:
+    assert pair_constraints([C, dict(A, intensity=0.7), B], [A, B, C]) == {0: 2, 1: 0, 2: 1}
+    assert pair_constraints([A, C, B], [B]) == {2: 0}  # the rest have no partner
+    assert pair_constraints([], [A]) == {}

@@ -11,8 +11,8 @@
 
 Metrics (:mod:`.metrics`, with the dynamic programmes in :mod:`.kernels`), the methods and baselines
 (:mod:`.methods`, :mod:`.extract`, :mod:`.latte_preset`), the parser's field match
-(:mod:`.parser_match`), the runner (:mod:`.runner`) and the report (:mod:`.report`). See
-``docs/evaluation.md``.
+(:mod:`.parser_match`), the diagnosis of infeasible samples (:mod:`.diagnosis`), the runner
+(:mod:`.runner`) and the report (:mod:`.report`). See ``docs/evaluation.md``.
 """
 
 from gelato.evaluation.cases import EvalSettings, SampleCase

@@ -17,7 +17,10 @@ __all__ = [
     "Summary",
     "as_number",
     "best_agent",
+    "false_alarm_rate",
+    "feasible_rows",
     "group_by",
+    "infeasible_rows",
     "mean_of",
     "median_of",
     "method_rows",
@@ -79,6 +82,22 @@ def group_by(rows: Iterable[Row], key: str | Callable[[Row], str]) -> dict[str, 
         k = key(r) if callable(key) else str(r.get(key, ""))
         out.setdefault(k, []).append(r)
     return out
+
+
+def feasible_rows(rows: Iterable[Row]) -> list[Row]:
+    """Rows of samples whose constraints can all hold (``feasible`` true; unknown is left out)."""
+    return [r for r in rows if as_number(r.get("feasible")) == 1.0]
+
+
+def infeasible_rows(rows: Iterable[Row]) -> list[Row]:
+    """Rows of samples built so that their constraints cannot all hold (``feasible`` false)."""
+    return [r for r in rows if as_number(r.get("feasible")) == 0.0]
+
+
+def false_alarm_rate(rows: Sequence[Row]) -> float | None:
+    """Share of rows (of feasible samples) where the method reported a conflict; None when it cannot."""
+    counts = _values(rows, "n_conflicts")
+    return float(np.mean([c > 0 for c in counts])) if counts else None
 
 
 def round_curve(rows: Sequence[Row], rounds: int = 3) -> list[float | None]:

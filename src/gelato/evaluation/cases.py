@@ -5,6 +5,8 @@ constraints (the dataset's ground truth of what the instruction asks), not again
 own parser understood — so a parser error costs success. A folder without expected constraints
 (OVITA files) is judged against the embedded parser's constraints instead (``judged_on`` says which).
 When a method's own verdict was made against constraints equal to the expected ones, it is reused.
+A DS.2/3 sample says whether its constraints can all hold (``feasible``); on one that cannot, a
+method that reports conflicts is asked whether it named them (:mod:`.diagnosis`).
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ from gelato.agents import Observer, ObserverConfig, Verdict, bending_energy, saf
 from gelato.constraints import parse_constraints
 from gelato.engine import EngineConfig
 from gelato.errors import GelatoError
+from gelato.evaluation.diagnosis import conflict_string, diagnosis_columns, expected_groups
 from gelato.evaluation.extract import ExtractConfig
 from gelato.evaluation.latte_preset import LattePreset
 from gelato.evaluation.metrics import deviation, latte_metrics, speed_zone_share
@@ -129,6 +132,9 @@ class SampleCase:
             "" if interactions is None else str(interactions[0]["kind"]) if interactions else "none"
         )
         self.defects = "+".join(str(d) for d in meta.get("defects", []))  # LaTTe's faithful-mode defects
+        feasible = expected.get("feasible")
+        self.feasible: bool | None = None if feasible is None else bool(feasible)
+        self.conflict_groups = expected_groups(expected)  #: the proved groups (expected indices)
         self.cache: dict[str, Any] = {}
 
     @property
@@ -194,9 +200,23 @@ class SampleCase:
             "interaction": self.interaction,
             "defects": self.defects,
             "n_constraints": len(self.judged_constraints),
+            "feasible": "" if self.feasible is None else self.feasible,
+            "expected_conflicts": conflict_string(self.conflict_groups),
             "method": method,
             "agent": agent,
         }
+
+    def diagnosis(self, success: bool, reported: Any = (), constraints: Any = ()) -> dict[str, Any]:
+        """``conflicts``, ``n_conflicts``, ``diagnosed`` of a method that reports conflicts.
+
+        Args:
+            success: the method's own verdict.
+            reported: its conflicts, ``{"constraints": [indices into constraints], "reason"}`` each.
+            constraints: the constraints those indices refer to (its parser's output).
+        """
+        return diagnosis_columns(
+            self.feasible, self.conflict_groups, success, list(reported), list(constraints), self.expected
+        )
 
     def row(
         self,

@@ -3,6 +3,8 @@
 Each method takes a :class:`~gelato.evaluation.cases.SampleCase` and returns its result rows (one, or
 one per agent). Methods that need the instruction use the **embedded parser** (no LLM); a parse that
 fails gives a row with ``ok = false`` and the input path as the result (the robot keeps its path).
+The methods of :data:`REPORTS_CONFLICTS` return a :class:`~gelato.agents.ReshapeResult`, whose
+``conflicts`` give their rows the diagnosis columns (:mod:`.diagnosis`); the others have none.
 
 =====================  ============================================================================
 method                 what runs
@@ -51,13 +53,15 @@ from gelato.evaluation.latte_preset import (
 from gelato.evaluation.parser_match import field_agreement, match_constraints
 from gelato.trajectory import Trajectory
 
-__all__ = ["DEFAULT_METHODS", "METHODS", "Method", "default_methods"]
+__all__ = ["DEFAULT_METHODS", "METHODS", "REPORTS_CONFLICTS", "Method", "default_methods"]
 
 Row = dict[str, Any]
 Method = Callable[[SampleCase, EvalSettings], list[Row]]
 
 
 _SELF_JUDGED = ("gelato", "agent", "point-based", "latte-agents")  #: methods with their own observer
+#: methods whose result reports the constraints it found to conflict (``ReshapeResult.conflicts``)
+REPORTS_CONFLICTS = ("gelato", "point-based", "latte-agents")
 
 
 def _parsed_or_error(case: SampleCase, method: str) -> tuple[list[dict[str, Any]], Row | None]:
@@ -69,6 +73,8 @@ def _parsed_or_error(case: SampleCase, method: str) -> tuple[list[dict[str, Any]
     row = case.row(method, case.original, p.elapsed_s, error=why)
     if method in _SELF_JUDGED:
         row.update(self_success=False, **{f"success_r{k}": False for k in range(1, case.settings.rounds + 1)})
+    if method in REPORTS_CONFLICTS:  # a parse that failed names no conflict
+        row.update(case.diagnosis(False))
     return [], row
 
 
@@ -116,8 +122,14 @@ def _whole_system(case: SampleCase, s: EvalSettings, method: str, point_based: b
         rounds=result.rounds,
         **extra,
         **_rounds_columns(success, result.rounds, s.rounds),
+        **_diagnosis(case, result),
     )
     return result, [row]
+
+
+def _diagnosis(case: SampleCase, result: Any) -> Row:
+    """The diagnosis columns of a :class:`~gelato.agents.ReshapeResult` (its ``conflicts``)."""
+    return case.diagnosis(bool(result.success), getattr(result, "conflicts", ()), result.constraints)
 
 
 def gelato_method(case: SampleCase, s: EvalSettings) -> list[Row]:
@@ -250,6 +262,7 @@ def latte_agents_method(case: SampleCase, s: EvalSettings) -> list[Row]:
             agent=result.agent or "",
             self_success=bool(result.success),
             rounds=result.rounds,
+            **_diagnosis(case, result),
         )
     ]
 

@@ -14,7 +14,8 @@ metric     every metric field (``min_distance`` ... ``clearance``) absent on bot
 
 An expected constraint with no partner fails every field. ``count`` says whether the parser found as
 many constraints as expected; ``exact`` whether the sample matched on every field of every constraint
-and the count.
+and the count. :func:`pair_constraints` gives the pairing itself (which parsed constraint stands for
+which expected one), e.g. to read a method's conflicts in the expected constraints' indices.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-__all__ = ["MATCH_FIELDS", "METRIC_FIELDS", "match_constraints"]
+__all__ = ["MATCH_FIELDS", "METRIC_FIELDS", "field_agreement", "match_constraints", "pair_constraints"]
 
 MATCH_FIELDS: tuple[str, ...] = ("type", "direction", "target", "intensity", "metric")
 METRIC_FIELDS: tuple[str, ...] = ("min_distance", "max_distance", "amount", "factor", "within", "clearance")
@@ -50,6 +51,40 @@ def field_agreement(expected: Mapping[str, Any], parsed: Mapping[str, Any]) -> d
     }
 
 
+def _pairs(
+    parsed: Sequence[Mapping[str, Any]], expected: Sequence[Mapping[str, Any]]
+) -> list[tuple[int, int, dict[str, bool]]]:
+    """``(expected index, parsed index, field agreement)`` of the greedy pairing, best pairs first."""
+    scores = [
+        (sum(agree.values()) + 4 * agree["type"], i, j, agree)
+        for i, e in enumerate(expected)
+        for j, p in enumerate(parsed)
+        for agree in [field_agreement(e, p)]
+    ]
+    scores.sort(key=lambda s: (-s[0], s[1], s[2]))
+    used_e: set[int] = set()
+    used_p: set[int] = set()
+    out = []
+    for _, i, j, agree in scores:
+        if i in used_e or j in used_p:
+            continue
+        used_e.add(i)
+        used_p.add(j)
+        out.append((i, j, agree))
+    return out
+
+
+def pair_constraints(
+    parsed: Sequence[Mapping[str, Any]], expected: Sequence[Mapping[str, Any]]
+) -> dict[int, int]:
+    """The expected constraint each parsed one is paired with: ``{parsed index: expected index}``.
+
+    The pairing of :func:`match_constraints` (greedy, most agreeing fields first, the type weighing
+    most); a parsed constraint without a partner is absent.
+    """
+    return {j: i for i, j, _ in _pairs(parsed, expected)}
+
+
 def match_constraints(
     parsed: Sequence[Mapping[str, Any]], expected: Sequence[Mapping[str, Any]]
 ) -> dict[str, Any]:
@@ -60,21 +95,8 @@ def match_constraints(
         :data:`MATCH_FIELDS`, ``"<field>": k`` — the number of expected constraints whose partner
         agrees on that field (``0 .. n_expected``).
     """
-    scores = [
-        (sum(agree.values()) + 4 * agree["type"], i, j, agree)
-        for i, e in enumerate(expected)
-        for j, p in enumerate(parsed)
-        for agree in [field_agreement(e, p)]
-    ]
-    scores.sort(key=lambda s: (-s[0], s[1], s[2]))
-    used_e: set[int] = set()
-    used_p: set[int] = set()
     hits = dict.fromkeys(MATCH_FIELDS, 0)
-    for _, i, j, agree in scores:
-        if i in used_e or j in used_p:
-            continue
-        used_e.add(i)
-        used_p.add(j)
+    for _, _, agree in _pairs(parsed, expected):
         for name, ok in agree.items():
             hits[name] += int(ok)
     n_e, n_p = len(expected), len(parsed)

@@ -1,9 +1,11 @@
 """``report.md``, ``results.csv`` and the figures of an evaluation run over one or more datasets.
 
 The report opens with the headline tables (across datasets), then one section per dataset: success
-by method, the agents (Fig. "agent1"/"agent2"), geometry-aware vs point-based (Fig. "geo"), success
-by category and by target range, the parser's field-by-field match, LaTTe's metrics where the
-dataset has ground-truth trajectories, the errors, and the time per sample.
+by method, success on the feasible samples and diagnosis of the infeasible ones (DS.2/3), the agents
+(Fig. "agent1"/"agent2"), geometry-aware vs point-based (Fig. "geo"), success by category and by
+target range (and, for DS.2/3, feasible success and diagnosis by category, number of commands and
+deliberate interaction), the parser's field-by-field match, LaTTe's metrics where the dataset has
+ground-truth trajectories, the errors, and the time per sample.
 """
 
 from __future__ import annotations
@@ -17,10 +19,18 @@ from typing import Any
 
 from gelato._version import __version__
 from gelato.evaluation import sections
-from gelato.evaluation.aggregate import Summary, best_agent, method_rows, rate, round_curve
+from gelato.evaluation.aggregate import (
+    Summary,
+    best_agent,
+    feasible_rows,
+    infeasible_rows,
+    method_rows,
+    rate,
+    round_curve,
+)
 from gelato.evaluation.cases import EvalSettings
 from gelato.evaluation.runner import EvalRun
-from gelato.evaluation.sections import fmt_num, fmt_pct, table
+from gelato.evaluation.sections import fmt_diagnosis, fmt_num, fmt_pct, table
 
 __all__ = ["DatasetResult", "headline_rows", "latte_headline_rows", "write_report"]
 
@@ -92,6 +102,8 @@ def headline_rows(results: Sequence[DatasetResult]) -> list[list[str]]:
                 fmt_pct(rate(parser, "parse_exact")),
                 fmt_num(Summary(gel).median("elapsed_s"), scale=1e3, digits=3),
                 fmt_num(res.run.samples_per_s, digits=3),
+                fmt_pct(rate(feasible_rows(gel))),
+                fmt_diagnosis(infeasible_rows(gel)),
             ]
         )
     return out
@@ -100,6 +112,7 @@ def headline_rows(results: Sequence[DatasetResult]) -> list[list[str]]:
 HEADLINE_HEADER = [
     "dataset", "samples", "gelato (1 → 3 rounds)", "best single agent", "point-based", "one pass",
     "ExTraCT-style", "copy input", "parser exact", "ms/sample (median)", "samples/s (all methods)",
+    "gelato on feasible samples", "gelato diagnosed (infeasible samples)",
 ]  # fmt: skip
 
 

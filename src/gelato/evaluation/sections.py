@@ -12,7 +12,10 @@ from gelato.evaluation.aggregate import (
     Summary,
     as_number,
     best_agent,
+    false_alarm_rate,
+    feasible_rows,
     group_by,
+    infeasible_rows,
     method_rows,
     rate,
     round_curve,
@@ -21,7 +24,15 @@ from gelato.evaluation.cases import EvalSettings
 from gelato.evaluation.parser_match import MATCH_FIELDS
 from gelato.evaluation.runner import EvalRun
 
-__all__ = ["LATTE_PUBLISHED_ROWS", "dataset_section", "fmt_num", "fmt_pct", "table"]
+__all__ = [
+    "LATTE_PUBLISHED_ROWS",
+    "NOT_APPLICABLE",
+    "dataset_section",
+    "fmt_diagnosis",
+    "fmt_num",
+    "fmt_pct",
+    "table",
+]
 
 Row = dict[str, Any]
 
@@ -42,6 +53,15 @@ _BASELINES = ("gelato", "point-based", "once", "extract", "copy")
 
 def fmt_pct(value: float | None) -> str:
     return "–" if value is None else f"{100.0 * value:.1f} %"
+
+
+NOT_APPLICABLE = "—"  #: a method that cannot report conflicts has no diagnosis rate
+
+
+def fmt_diagnosis(rows: Sequence[Mapping[str, Any]]) -> str:
+    """The diagnosis rate of rows of infeasible samples; :data:`NOT_APPLICABLE` when none has one."""
+    value = rate(rows, "diagnosed")
+    return NOT_APPLICABLE if value is None and rows else fmt_pct(value)
 
 
 def fmt_num(value: float | None, *, digits: int = 3, scale: float = 1.0) -> str:
@@ -202,6 +222,116 @@ def _groups(rows: Sequence[Row], key: str, title: str, methods: Sequence[str] = 
             ]
         )
     return [f"### Success by {title}", "", *table([title, "n", *present], body)]
+
+
+def _diagnosing(rows: Sequence[Row]) -> list[str]:
+    """The methods of ``rows`` that report conflicts (their rows carry ``n_conflicts``)."""
+    return [
+        m
+        for m in _BASELINES
+        if any(as_number(r.get("n_conflicts")) is not None for r in method_rows(rows, m))
+    ]
+
+
+def _feasibility(rows: Sequence[Row]) -> list[str]:
+    """Success on the feasible samples and diagnosis of the infeasible ones, per method."""
+    keys = _method_keys(rows)
+    first = method_rows(rows, *keys[0]) if keys else []
+    n_ok, n_bad = len(feasible_rows(first)), len(infeasible_rows(first))
+    if not n_bad:
+        return []
+    body = []
+    for method, agent in keys:
+        mine = method_rows(rows, method, agent)
+        ok, bad = feasible_rows(mine), infeasible_rows(mine)
+        alarm = false_alarm_rate(ok)
+        body.append(
+            [
+                f"agent {agent} (alone)" if agent is not None else method,
+                fmt_pct(rate(ok)),
+                fmt_diagnosis(bad),
+                NOT_APPLICABLE if alarm is None else fmt_pct(alarm),
+                fmt_pct(rate(mine)),
+            ]
+        )
+    header = [
+        "method",
+        f"success, feasible (n={n_ok})",
+        f"diagnosed, infeasible (n={n_bad})",
+        "conflict reported on a feasible sample",
+        f"success, all (n={n_ok + n_bad})",
+    ]
+    return [
+        "### Feasible and infeasible samples",
+        "",
+        f"{n_ok} samples are feasible by construction and {n_bad} "
+        f"({fmt_pct(n_bad / max(n_ok + n_bad, 1))}) were built so that their constraints cannot all hold "
+        "(`expected.feasible = false`, the proof in `expected.conflicts`). A method *diagnoses* such a "
+        "sample when it reports failure and one of its conflicts names exactly one proved group "
+        f"(its parser's constraints mapped onto the expected ones); {NOT_APPLICABLE}: the method cannot "
+        "report conflicts.",
+        "",
+        *table(header, body),
+    ]
+
+
+def _feasibility_groups(rows: Sequence[Row], key: str, title: str) -> list[str]:
+    """Success on feasible samples and diagnosis of infeasible ones, per group of ``key``."""
+    present = [m for m in _BASELINES if method_rows(rows, m)]
+    if not present or not infeasible_rows(method_rows(rows, present[0])):
+        return []
+    groups = group_by(method_rows(rows, present[0]), key)
+    groups.pop("", None)
+    diagnosing = _diagnosing(rows)
+    body = []
+    for g in sorted(groups):
+        ids = {r["id"] for r in groups[g]}
+        ok = {m: feasible_rows(r for r in method_rows(rows, m) if r["id"] in ids) for m in present}
+        bad = {m: infeasible_rows(r for r in method_rows(rows, m) if r["id"] in ids) for m in present}
+        first = present[0]
+        body.append(
+            [
+                g,
+                str(len(ok[first])),
+                *[fmt_pct(rate(ok[m])) for m in present],
+                str(len(bad[first])),
+                *[fmt_diagnosis(bad[m]) if bad[m] else "–" for m in diagnosing],
+            ]
+        )
+    header = [title, "feasible n", *present, "infeasible n", *[f"{m} diagnosed" for m in diagnosing]]
+    return [
+        f"### Success on feasible samples and diagnosis of infeasible ones, by {title}",
+        "",
+        *table(header, body),
+    ]
+
+
+def _diagnosis_by_family(rows: Sequence[Row]) -> list[str]:
+    """The diagnosis rate per infeasible family (the sample's deliberate interaction)."""
+    diagnosing = _diagnosing(rows)
+    present = [m for m in _BASELINES if method_rows(rows, m)]
+    bad = infeasible_rows(method_rows(rows, present[0])) if present else []
+    if not diagnosing or not bad:
+        return []
+    families = group_by(bad, "interaction")
+    body = []
+    for family in sorted(families):
+        ids = {r["id"] for r in families[family]}
+        body.append(
+            [
+                family,
+                str(len(ids)),
+                *[
+                    fmt_diagnosis([r for r in infeasible_rows(method_rows(rows, m)) if r["id"] in ids])
+                    for m in diagnosing
+                ],
+            ]
+        )
+    return [
+        "### Diagnosis of infeasible samples, by family",
+        "",
+        *table(["family", "n", *[f"{m} diagnosed" for m in diagnosing]], body),
+    ]
 
 
 def _parser(rows: Sequence[Row]) -> list[str]:
@@ -386,6 +516,7 @@ def dataset_section(
         "",
         *_methods_table(rows),
         "",
+        *_feasibility(rows),
     ]
     paths: dict[str, Path] = {}
     for part in (
@@ -398,6 +529,9 @@ def dataset_section(
     lines += _groups(rows, "category", "category")
     lines += _groups(rows, "n_constraints", "number of commands")
     lines += _groups(rows, "interaction", "deliberate interaction")
+    lines += _feasibility_groups(rows, "category", "category")
+    lines += _feasibility_groups(rows, "n_constraints", "number of commands")
+    lines += _diagnosis_by_family(rows)
     lines += _groups(rows, "in_range", "target within the default 0.3 m range")
     lines += _parser(rows)
     lines += _errors(rows)
