@@ -110,9 +110,11 @@ def test_when_nothing_succeeds_the_best_attempt_is_returned_with_reasons() -> No
     )
     out = orchestrate(ctx, refinement=RefinementConfig(max_rounds=3), concurrent=False)
     assert not out.success and out.rounds == 3
-    assert len(out.attempts) == 3 * len(AGENTS)
+    assert len(out.attempts) == 3 * len(AGENTS)  # a proved conflict leaves the certified stage out
     assert out.chosen.passed_checks == max(a.passed_checks for a in out.attempts)
     assert out.chosen.verdict.failures()
+    assert [c["constraints"] for c in out.conflicts] == [[0, 1]]
+    assert out.conflicts[0]["rule"] == "closer_and_farther"
 
 
 def test_concurrent_and_serial_runs_agree() -> None:

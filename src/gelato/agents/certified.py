@@ -9,16 +9,18 @@ at the current path ``P_k`` each check of the observer is written as linear cond
                y = P_k + delta - A (the change of the attempt), b = P_k + delta - O (of the original)
     subject to l <= C delta <= u,  |delta| <= trust
 
-is solved with OSQP. ``D2`` and ``D1`` are the second and first differences along the path, so the
-change is the smallest *smooth* one (and bends the agents added to the original are smoothed away). Signed distances and normals of the exact primitives give the
-safety rows (``sd + n . delta >= margin``), which are conservative because a convex solid's signed
-distance lies above its tangent planes. The new path ``P_k + delta`` is judged by the observer, which
+is solved with Clarabel (an interior-point solver; the rows of each constraint carry l1-penalised
+slacks, so a step always exists). ``D2`` and ``D1`` are the second and first differences along the
+path, so the change is the smallest *smooth* one (and bends the agents added to the original are
+smoothed away). Signed distances and normals of the exact primitives give the safety rows
+(``sd + n . delta >= margin``), which are conservative because a convex solid's signed distance lies
+above its tangent planes. The new path ``P_k + delta`` is judged by the observer, which
 keeps the final word; the loop stops at the first path it accepts, or after ``iterations`` steps.
 
 Before any step the conditions whose linearisation is exact (Cartesian shifts, speeds on a path that
 cannot move, the fixed start, unchanged positions or speeds) are solved alone: when OSQP finds them
-infeasible, its certificate ``y`` (``A^T y = 0`` with ``u^T y_+ - l^T y_- < 0``) names the rows that
-contradict each other, and so the constraints that cannot hold together — a proof, not a guess.
+infeasible, its certificate ``y`` (``A^T y = 0`` with ``u^T y_+ - l^T y_- < 0``) names the rows
+that contradict each other, and so the constraints that cannot hold together — a proof, not a guess.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
+import clarabel
 import numpy as np
 import osqp
 import scipy.sparse as sp
@@ -77,12 +80,14 @@ class CertifyConfig:
     buffer_m: float = 0.002
     buffer_fraction: float = 0.01
     activation_m: float = 0.01
-    penalty: float = 100.0
+    penalty: float = 10000.0
     enabled: bool = True
 
     def __post_init__(self) -> None:
         if not isinstance(self.iterations, int) or self.iterations < 0:
-            raise ValidationError(f"CertifyConfig.iterations must be a whole number >= 0, got {self.iterations!r}")
+            raise ValidationError(
+                f"CertifyConfig.iterations must be a whole number >= 0, got {self.iterations!r}"
+            )
         for name in ("smoothness_weight", "speed_weight", "speed_smoothness_weight", "trust_m", "penalty"):
             value = getattr(self, name)
             if not (np.isfinite(value) and value > 0.0):
@@ -134,19 +139,45 @@ def _objective(n: int, cfg: CertifyConfig) -> tuple[sp.csc_matrix, sp.csc_matrix
     return interleaved([pos, pos, pos, spd]), interleaved([bend, bend, bend, zero])
 
 
+def _clarabel(p_matrix: sp.spmatrix, q: Array, a: sp.spmatrix, lo: Array, hi: Array) -> Array | None:
+    """``min 1/2 x^T P x + q^T x`` s.t. ``lo <= A x <= hi`` with Clarabel's interior point method
+    (robust where the penalty and smoothness weights make the problem ill-conditioned for ADMM)."""
+    a = sp.csr_matrix(a)
+    eq = np.isfinite(lo) & np.isfinite(hi) & (np.abs(hi - lo) <= 1e-12)
+    up = np.isfinite(hi) & ~eq
+    down = np.isfinite(lo) & ~eq
+    rows = sp.vstack([a[eq], a[up], -a[down]], format="csc")
+    rhs = np.concatenate([hi[eq], hi[up], -lo[down]])
+    cones = []
+    if eq.any():
+        cones.append(clarabel.ZeroConeT(int(eq.sum())))
+    if up.any() or down.any():
+        cones.append(clarabel.NonnegativeConeT(int(up.sum() + down.sum())))
+    settings = clarabel.DefaultSettings()
+    settings.verbose = False
+    settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = 1e-7
+    solver = clarabel.DefaultSolver(sp.triu(p_matrix, format="csc"), q, rows, rhs, cones, settings)
+    sol = solver.solve()
+    if str(sol.status) not in ("Solved", "AlmostSolved") or not np.all(np.isfinite(sol.x)):
+        return None
+    return np.asarray(sol.x, dtype=np.float64)
+
+
 def _osqp(p_matrix: sp.spmatrix, q: Array, a: sp.spmatrix, lo: Array, hi: Array) -> Any:
     solver = osqp.OSQP()
     solver.setup(
         sp.csc_matrix(p_matrix), q, sp.csc_matrix(a), lo, hi,
-        verbose=False, eps_abs=1e-7, eps_rel=1e-7, max_iter=20000, polishing=False,
+        verbose=False, eps_abs=1e-5, eps_rel=1e-5, max_iter=4000, polishing=False,
         eps_prim_inf=1e-6, eps_dual_inf=1e-6,
     )  # fmt: skip
     return solver.solve(raise_error=False)
 
 
 def _solved(res: Any) -> bool:
-    return str(res.info.status) in ("solved", "solved inaccurate") and res.x is not None and bool(
-        np.all(np.isfinite(res.x))
+    return (
+        str(res.info.status) in ("solved", "solved inaccurate")
+        and res.x is not None
+        and bool(np.all(np.isfinite(res.x)))
     )
 
 
@@ -195,10 +226,10 @@ def _elastic_step(
     highs.append(trust)
     p_matrix = sp.block_diag([q_matrix, sp.csc_matrix((k, k))], format="csc")
     cost = np.concatenate([q, np.full(k, penalty)])
-    res = _osqp(p_matrix, cost, sp.vstack(blocks, format="csc"), np.concatenate(lows), np.concatenate(highs))
-    if not _solved(res):
-        return None
-    return np.asarray(res.x[:n], dtype=np.float64)
+    x = _clarabel(
+        p_matrix, cost, sp.vstack(blocks, format="csc"), np.concatenate(lows), np.concatenate(highs)
+    )
+    return None if x is None else x[:n]
 
 
 def prove_linear_conflicts(ctx: AgentContext, path: Array) -> tuple[dict[str, Any], ...]:
@@ -230,7 +261,8 @@ def prove_linear_conflicts(ctx: AgentContext, path: Array) -> tuple[dict[str, An
             if key.startswith("constraint") and _feasibility(_rows_of(system, core - {key})) is not None:
                 core.discard(key)
         groups = sorted(
-            {g for g in system.groups if g.key in core}, key=lambda g: (g.constraint is None, g.constraint or 0)
+            {g for g in system.groups if g.key in core},
+            key=lambda g: (g.constraint is None, g.constraint or 0),
         )
         constraints = sorted({g.constraint for g in groups if g.constraint is not None})
         if not constraints:
@@ -239,7 +271,8 @@ def prove_linear_conflicts(ctx: AgentContext, path: Array) -> tuple[dict[str, An
         out: dict[str, Any] = {
             "constraints": constraints,
             "rule": "linear_infeasibility",
-            "reason": f"these conditions cannot hold together (the solver's certificate of infeasibility): {texts}",
+            "reason": "these conditions cannot hold together (the solver's certificate of infeasibility): "
+            + texts,
         }
         others = [g.key for g in groups if g.constraint is None]
         if others:
@@ -285,7 +318,7 @@ def certify(
         if again[0] > found[0]:
             found = again
     elapsed = time.perf_counter() - t0
-    score, path, verdict, _ = found
+    _, path, verdict, _ = found
     if path is None:
         return CertifyOutcome(None, (), steps, elapsed)
     result = Attempt(AGENT_NAME, Trajectory(path), verdict, (), attempt.adjustments, round_no, elapsed)
@@ -320,6 +353,8 @@ def _descend(
             break
         current = current + delta.reshape(n, 4)
         current[:, 3] = np.maximum(current[:, 3], 0.0)
+        if ctx.observer.fixed_start:  # exactly where the robot is, not to the solver's 1e-20
+            current[0, :3] = original[0, :3]
         verdict = judge.observe(current)
         score = _passed(verdict)
         if score > best[0]:
@@ -330,6 +365,8 @@ def _descend(
 
 
 def _passed(verdict: Verdict) -> int:
-    return sum(c.passed for c in verdict.checks) + sum(c.passed for c in verdict.sanity) + int(
-        verdict.safety.passed
+    return (
+        sum(c.passed for c in verdict.checks)
+        + sum(c.passed for c in verdict.sanity)
+        + int(verdict.safety.passed)
     )

@@ -23,7 +23,7 @@ from gelato.agents.strategies import AgentContext
 from gelato.constraints import AboveBelowConstraint, CartesianConstraint, DistanceConstraint
 from gelato.geometry.mesh import tessellate, tessellation_error
 
-__all__ = ["RULES", "find_conflicts", "farthest_surface_distance"]
+__all__ = ["RULES", "farthest_surface_distance", "find_conflicts"]
 
 Array = NDArray[np.float64]
 Conflict = dict[str, Any]
@@ -122,6 +122,28 @@ def near_and_far(ctx: AgentContext) -> list[Conflict]:
     return out
 
 
+def closer_and_farther(ctx: AgentContext) -> list[Conflict]:
+    """Closer to X and farther from X: one mean distance would have to fall and rise at once."""
+    verdict = ctx.judge.observe(ctx.trajectory)  # the thresholds, as the observer sets them
+    out = []
+    for (i, a), (j, b) in _pairs(ctx, DistanceConstraint):
+        if a.target != b.target or a.direction == b.direction:
+            continue
+        ta = next(c.threshold for c in verdict.checks_for(i) if c.kind == "distance")
+        tb = next(c.threshold for c in verdict.checks_for(j) if c.kind == "distance")
+        if ta > 1e-9 and tb > 1e-9:
+            out.append(
+                {
+                    "constraints": [i, j],
+                    "rule": "closer_and_farther",
+                    "reason": f"{_words(a)} and {_words(b)} ask the mean distance of the waypoints nearest "
+                    f"{a.target!r} to fall by {ta if a.direction == 'closer' else tb:.3g} m and to rise by "
+                    f"{tb if a.direction == 'closer' else ta:.3g} m at once",
+                }
+            )
+    return out
+
+
 def two_amounts(ctx: AgentContext) -> list[Conflict]:
     """Two shifts of the whole path along one direction by amounts further apart than their tolerances."""
     cfg = ctx.observer
@@ -154,6 +176,7 @@ RULES: dict[str, Callable[[AgentContext], list[Conflict]]] = {
     "fixed_start_min_distance": fixed_start_min_distance,
     "above_and_below": above_and_below,
     "near_and_far": near_and_far,
+    "closer_and_farther": closer_and_farther,
     "two_amounts": two_amounts,
 }
 

@@ -66,9 +66,9 @@ class LinearSystem:
     """Rows ``lower <= C delta <= upper`` over ``4N`` unknowns, each with its :class:`RowGroup`."""
 
     n_waypoints: int
-    rows: list[int] = field(default_factory=list)
-    cols: list[int] = field(default_factory=list)
-    vals: list[float] = field(default_factory=list)
+    rows: list[NDArray[np.int64]] = field(default_factory=list)
+    cols: list[NDArray[np.int64]] = field(default_factory=list)
+    vals: list[Array] = field(default_factory=list)
     lo: list[float] = field(default_factory=list)
     hi: list[float] = field(default_factory=list)
     groups: list[RowGroup] = field(default_factory=list)
@@ -87,19 +87,30 @@ class LinearSystem:
 
     def add(self, cols: Any, vals: Any, lo: float, hi: float, group: RowGroup) -> None:
         """One row ``lo <= sum vals * delta[cols] <= hi``."""
-        r = self.n_rows
-        cols_a, vals_a = np.asarray(cols, dtype=np.int64).ravel(), np.asarray(vals, dtype=np.float64).ravel()
-        self.rows.extend([r] * len(cols_a))
-        self.cols.extend(cols_a.tolist())
-        self.vals.extend(vals_a.tolist())
-        self.lo.append(float(lo))
-        self.hi.append(float(hi))
-        self.groups.append(group)
+        self.add_rows(np.reshape(cols, (1, -1)), np.reshape(vals, (1, -1)), [lo], [hi], group)
 
-    def matrix(self) -> sp.csc_matrix:
-        return sp.csc_matrix(
-            (self.vals, (self.rows, self.cols)), shape=(self.n_rows, 4 * self.n_waypoints), dtype=np.float64
-        )
+    def add_rows(self, cols: Any, vals: Any, lo: Any, hi: Any, group: RowGroup) -> None:
+        """``K`` rows at once: ``cols``, ``vals`` ``(K, C)`` (C terms a row), ``lo``, ``hi`` ``(K,)``."""
+        cols_a = np.asarray(cols, dtype=np.int64)
+        k = len(cols_a)
+        if k == 0:
+            return
+        cols_a = cols_a.reshape(k, -1)
+        vals_a = np.asarray(vals, dtype=np.float64)
+        vals_a = np.broadcast_to(vals_a if vals_a.ndim == 0 else vals_a.reshape(k, -1), cols_a.shape)
+        r0 = self.n_rows
+        self.rows.append(np.repeat(np.arange(r0, r0 + k), cols_a.shape[1]))
+        self.cols.append(cols_a.ravel())
+        self.vals.append(np.ascontiguousarray(vals_a).ravel())
+        self.lo.extend(np.broadcast_to(np.asarray(lo, dtype=np.float64), (k,)).tolist())
+        self.hi.extend(np.broadcast_to(np.asarray(hi, dtype=np.float64), (k,)).tolist())
+        self.groups.extend([group] * k)
+
+    def matrix(self) -> sp.csr_matrix:
+        if not self.rows:
+            return sp.csr_matrix((self.n_rows, 4 * self.n_waypoints))
+        data = (np.concatenate(self.vals), (np.concatenate(self.rows), np.concatenate(self.cols)))
+        return sp.csr_matrix(data, shape=(self.n_rows, 4 * self.n_waypoints), dtype=np.float64)
 
 
 def pos_cols(i: int | NDArray[np.int64]) -> NDArray[np.int64]:
@@ -155,24 +166,25 @@ def linearize_distance(c: Any, index: int, lin: Linearization, system: LinearSys
             k = len(near)
             # fixed waypoints among the nearest count at their distance: the others make up for them
             need = (k * goal - float(d[fixed].sum())) / max(k - len(fixed), 1) if len(fixed) < k else goal
-            for i in np.flatnonzero(lin.movable & (d < need + reach)):
-                system.add(
-                    pos_cols(i), lin.normals[i, m], need - d[i], _INF,
-                    _group(index, lin, f"every waypoint at least {need:.4g} m from {c.target!r}", False),
-                )  # fmt: skip
+            idx = np.flatnonzero(lin.movable & (d < need + reach))
+            system.add_rows(
+                pos_cols(idx), lin.normals[idx, m], need - d[idx], _INF,
+                _group(index, lin, f"every waypoint at least {need:.4g} m from {c.target!r}", False),
+            )  # fmt: skip
     if c.min_distance is not None:
         bound = c.min_distance + cfg.buffer_m
-        for i in np.flatnonzero(lin.movable & (d < bound + reach)):
-            system.add(
-                pos_cols(i), lin.normals[i, m], bound - d[i], _INF,
-                _group(index, lin, f"every waypoint at least {c.min_distance:g} m from {c.target!r}", False),
-            )  # fmt: skip
+        idx = np.flatnonzero(lin.movable & (d < bound + reach))
+        system.add_rows(
+            pos_cols(idx), lin.normals[idx, m], bound - d[idx], _INF,
+            _group(index, lin, f"every waypoint at least {c.min_distance:g} m from {c.target!r}", False),
+        )  # fmt: skip
     if c.max_distance is not None:
         bound = c.max_distance - cfg.buffer_m
         for i in near:
             system.add(
                 pos_cols(i), lin.normals[i, m], -_INF, bound - d[i],
-                _group(index, lin, f"the nearest waypoints within {c.max_distance:g} m of {c.target!r}", False),
+                _group(index, lin, f"the nearest waypoints within {c.max_distance:g} m of {c.target!r}",
+                       False),
             )  # fmt: skip
 
 
@@ -189,7 +201,8 @@ def linearize_cartesian(c: Any, index: int, lin: Linearization, system: LinearSy
         need = main.threshold + cfg.buffer_m
         system.add(
             pos_cols(idx), np.tile(u / len(idx), (len(idx), 1)), need - float(shift.mean()), _INF,
-            _group(index, lin, f"mean shift along {c.direction!r} of {which} >= {main.threshold:.4g} m", True),
+            _group(index, lin, f"mean shift along {c.direction!r} of {which} >= {main.threshold:.4g} m",
+                   True),
         )  # fmt: skip
     amount = lin.check(index, "amount")
     if c.amount is not None and amount is not None:
@@ -282,11 +295,10 @@ def linearize_above_below(c: Any, index: int, lin: Linearization, system: Linear
     over = np.flatnonzero(interval.hit & lin.movable)
     gap = -interval.t_exit if c.type == "above" else interval.t_enter
     word = "over" if c.type == "above" else "under"
-    for i in over:
-        system.add(
-            pos_cols(i), u, want - gap[i], _INF,
-            _group(index, lin, f"waypoints {word} {c.target!r} at least {required:g} m clear", False),
-        )  # fmt: skip
+    system.add_rows(
+        pos_cols(over), np.tile(u, (len(over), 1)), want - gap[over], _INF,
+        _group(index, lin, f"waypoints {word} {c.target!r} at least {required:g} m clear", False),
+    )  # fmt: skip
     if len(np.flatnonzero(interval.hit)):
         return
     # nothing passes over: bring the waypoint nearest the footprint's centre over it
@@ -304,11 +316,15 @@ def linearize_above_below(c: Any, index: int, lin: Linearization, system: Linear
     i = lin.memory.setdefault(
         (index, "over"), int(candidates[np.argmin(np.linalg.norm(lateral[candidates], axis=1))])
     )
-    half = _inscribed_half_size(prim, centre, up, e1, e2)
+    half = lin.memory.get((index, "half"))
+    if half is None:
+        half = lin.memory[(index, "half")] = _inscribed_half_size(prim, centre, up, e1, e2)
     reach = 0.95 * cfg.trust_m  # a square out of reach is approached by one trust step
     for e in (e1, e2):
         lo, hi = _within_reach(-half - float(rel[i] @ e), half - float(rel[i] @ e), reach)
-        system.add(pos_cols(i), e, lo, hi, _group(index, lin, f"some waypoint passes {word} {c.target!r}", False))
+        system.add(
+            pos_cols(i), e, lo, hi, _group(index, lin, f"some waypoint passes {word} {c.target!r}", False)
+        )
     through = line_interval(prim, centre[None, :], up)
     t_face = float(through.t_exit[0]) if c.type == "above" else -float(through.t_enter[0])
     lift, _ = _within_reach(t_face + want - float(rel[i] @ u), _INF, reach)
@@ -351,23 +367,31 @@ def _safety_rows(lin: Linearization, system: LinearSystem) -> None:
     reach = required + cfg.activation_m + cfg.trust_m
     group = RowGroup("safety", None, f"every point at least {margin:g} m from every object", False)
     sd = obs.sd_modified
-    for i, m in zip(*np.nonzero((sd < reach[None, :]) & lin.movable[:, None]), strict=True):
-        system.add(pos_cols(i), lin.normals[i, m], required[m] + cfg.buffer_m - sd[i, m], _INF, group)
+    wi, wm = np.nonzero((sd < reach[None, :]) & lin.movable[:, None])
+    system.add_rows(pos_cols(wi), lin.normals[wi, wm], required[wm] + cfg.buffer_m - sd[wi, wm], _INF, group)
     pts = obs.modified[:, :3]
     samples, segment = sample_segments(pts, obs.config.segment_spacing_m)
     if not len(samples):
         return
-    q = scene.query(samples)
+    lower = scene.signed_distances(samples)
+    si, sm = np.nonzero(lower < reach[None, :])
+    if not len(si):
+        return
+    q = scene.query(samples[np.unique(si)])
+    where = {int(s_): k for k, s_ in enumerate(np.unique(si))}
+    rows_at = np.array([where[int(s_)] for s_ in si], dtype=np.int64)
+    normal = q.normals[rows_at, sm]
     seg = pts[segment + 1] - pts[segment]
-    frac = np.einsum("ij,ij->i", samples - pts[segment], seg) / np.maximum(np.einsum("ij,ij->i", seg, seg), 1e-18)
-    for s, m in zip(*np.nonzero(q.signed_distances < reach[None, :]), strict=True):
-        a, b = int(segment[s]), int(segment[s]) + 1
-        n = q.normals[s, m]
-        w_a, w_b = (1.0 - frac[s]) * lin.movable[a], frac[s] * lin.movable[b]
-        if w_a == 0.0 and w_b == 0.0:
-            continue
-        cols = np.concatenate([pos_cols(a), pos_cols(b)])
-        system.add(cols, np.concatenate([w_a * n, w_b * n]), required[m] + cfg.buffer_m - q.signed_distances[s, m], _INF, group)
+    frac = np.einsum("ij,ij->i", samples - pts[segment], seg) / np.maximum(
+        np.einsum("ij,ij->i", seg, seg), 1e-18
+    )
+    a, b = segment[si], segment[si] + 1
+    w_a = ((1.0 - frac[si]) * lin.movable[a])[:, None]
+    w_b = (frac[si] * lin.movable[b])[:, None]
+    keep = (w_a[:, 0] > 0.0) | (w_b[:, 0] > 0.0)
+    cols = np.concatenate([pos_cols(a), pos_cols(b)], axis=1)[keep]
+    vals = np.concatenate([w_a * normal, w_b * normal], axis=1)[keep]
+    system.add_rows(cols, vals, (required[sm] + cfg.buffer_m - lower[si, sm])[keep], _INF, group)
 
 
 def _fixed_rows(lin: Linearization, system: LinearSystem) -> None:
@@ -382,16 +406,14 @@ def _fixed_rows(lin: Linearization, system: LinearSystem) -> None:
             system.add([4 * i + a], [1.0], target[a], target[a], group)
     if "positions" not in changes:
         group = RowGroup("positions_unchanged", None, "positions stay (no geometric constraint)", True)
-        for i in np.flatnonzero(lin.movable):
-            back = obs.original[i, :3] - obs.modified[i, :3]
-            for a in range(3):
-                system.add([4 * i + a], [1.0], back[a], back[a], group)
+        idx = np.flatnonzero(lin.movable)
+        back = (obs.original[idx, :3] - obs.modified[idx, :3]).ravel()
+        system.add_rows(pos_cols(idx).reshape(-1, 1), 1.0, back, back, group)
     if "speeds" not in changes:
         v0, v1 = obs.original[:, 3], obs.modified[:, 3]
         allowed = 0.9 * np.maximum(obs.config.speed_tolerance_mps, obs.config.speed_tolerance_fraction * v0)
         group = RowGroup("speeds_unchanged", None, "speeds stay (no speed constraint)", True)
-        for i in range(n):
-            system.add([4 * i + 3], [1.0], v0[i] - allowed[i] - v1[i], v0[i] + allowed[i] - v1[i], group)
+        system.add_rows((4 * np.arange(n) + 3)[:, None], 1.0, v0 - allowed - v1, v0 + allowed - v1, group)
 
 
 def build_system(
@@ -436,9 +458,8 @@ def subset(system: LinearSystem, keep: list[int]) -> LinearSystem:
     out = LinearSystem(system.n_waypoints)
     if not keep:
         return out
-    mat = system.matrix().tocsr()[keep]
-    coo = mat.tocoo()
-    out.rows, out.cols, out.vals = coo.row.tolist(), coo.col.tolist(), coo.data.tolist()
+    coo = system.matrix()[keep].tocoo()
+    out.rows, out.cols, out.vals = [coo.row.astype(np.int64)], [coo.col.astype(np.int64)], [coo.data]
     out.lo = [system.lo[r] for r in keep]
     out.hi = [system.hi[r] for r in keep]
     out.groups = [system.groups[r] for r in keep]
