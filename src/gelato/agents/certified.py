@@ -25,6 +25,7 @@ that contradict each other, and so the constraints that cannot hold together —
 
 from __future__ import annotations
 
+import functools
 import logging
 import time
 from dataclasses import dataclass
@@ -104,7 +105,7 @@ class CertifyOutcome:
 
     Attributes:
         attempt: its best path as an :class:`Attempt` of the agent ``"certified"`` (None when it did
-            not run a step, e.g. because a conflict was proved).
+            not take a step).
         conflicts: the conflicts it proved, ``{"constraints": [...], "reason": ..., "with": [...]}``.
         steps: convex steps taken.
         elapsed_s: wall time, seconds.
@@ -120,6 +121,7 @@ class CertifyOutcome:
         return self.attempt is not None and self.attempt.success
 
 
+@functools.lru_cache(maxsize=32)
 def _objective(n: int, cfg: CertifyConfig) -> tuple[sp.csc_matrix, sp.csc_matrix]:
     """``(Q_change, Q_bend)``, each ``(4N, 4N)`` over ``[x0 y0 z0 v0 x1 ...]``: the cost is
     ``1/2 y^T Q_change y + 1/2 b^T Q_bend b`` with ``y`` the change of the attempt and ``b`` the change of
@@ -137,30 +139,6 @@ def _objective(n: int, cfg: CertifyConfig) -> tuple[sp.csc_matrix, sp.csc_matrix
     spd = 2.0 * (cfg.speed_weight * eye + cfg.speed_smoothness_weight * (d1.T @ d1))
     bend = 2.0 * cfg.smoothness_weight * (d2.T @ d2)
     return interleaved([pos, pos, pos, spd]), interleaved([bend, bend, bend, zero])
-
-
-def _clarabel(p_matrix: sp.spmatrix, q: Array, a: sp.spmatrix, lo: Array, hi: Array) -> Array | None:
-    """``min 1/2 x^T P x + q^T x`` s.t. ``lo <= A x <= hi`` with Clarabel's interior point method
-    (robust where the penalty and smoothness weights make the problem ill-conditioned for ADMM)."""
-    a = sp.csr_matrix(a)
-    eq = np.isfinite(lo) & np.isfinite(hi) & (np.abs(hi - lo) <= 1e-12)
-    up = np.isfinite(hi) & ~eq
-    down = np.isfinite(lo) & ~eq
-    rows = sp.vstack([a[eq], a[up], -a[down]], format="csc")
-    rhs = np.concatenate([hi[eq], hi[up], -lo[down]])
-    cones = []
-    if eq.any():
-        cones.append(clarabel.ZeroConeT(int(eq.sum())))
-    if up.any() or down.any():
-        cones.append(clarabel.NonnegativeConeT(int(up.sum() + down.sum())))
-    settings = clarabel.DefaultSettings()
-    settings.verbose = False
-    settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = 1e-7
-    solver = clarabel.DefaultSolver(sp.triu(p_matrix, format="csc"), q, rows, rhs, cones, settings)
-    sol = solver.solve()
-    if str(sol.status) not in ("Solved", "AlmostSolved") or not np.all(np.isfinite(sol.x)):
-        return None
-    return np.asarray(sol.x, dtype=np.float64)
 
 
 def _osqp(p_matrix: sp.spmatrix, q: Array, a: sp.spmatrix, lo: Array, hi: Array) -> Any:
@@ -196,40 +174,70 @@ def _elastic_step(
     """One step: the constraints' rows get slacks ``s >= 0`` costing ``penalty * s`` (the l1 penalty of
     TrajOpt), so a step always exists and goes as far as the trust region allows; safety, the fixed
     start and the unchanged channels stay hard. Returns the step ``(4N,)`` or None (hard rows infeasible).
+
+    Solved with Clarabel's interior-point method (ADMM stalls on the ill-conditioned penalised
+    problem), in its form ``A z + s_c = b``, ``s_c`` in a zero cone (equalities) then a nonnegative
+    cone (``a . z <= b``); the matrix is assembled directly from the system's triplets.
     """
     n = q_matrix.shape[0]
-    a = system.matrix().tocsr()
+    r, c, v = system.triplets()
     lo, hi = system.lower, system.upper
     soft = np.array([g.constraint is not None for g in system.groups], dtype=bool)
-    hard_idx, soft_idx = np.flatnonzero(~soft), np.flatnonzero(soft)
-    k = len(soft_idx)
-    blocks, lows, highs = [], [], []
-    if len(hard_idx):
-        blocks.append(sp.hstack([a[hard_idx], sp.csr_matrix((len(hard_idx), k))]))
-        lows.append(lo[hard_idx])
-        highs.append(hi[hard_idx])
-    if k:
-        slack = sp.identity(k, format="csr")
-        has_lo, has_hi = np.isfinite(lo[soft_idx]), np.isfinite(hi[soft_idx])
-        a_soft = a[soft_idx]
-        blocks.append(sp.hstack([a_soft[has_lo], slack[has_lo]]))  # a.d + s >= lo
-        lows.append(lo[soft_idx][has_lo])
-        highs.append(np.full(int(has_lo.sum()), np.inf))
-        blocks.append(sp.hstack([a_soft[has_hi], -slack[has_hi]]))  # a.d - s <= hi
-        lows.append(np.full(int(has_hi.sum()), -np.inf))
-        highs.append(hi[soft_idx][has_hi])
-        blocks.append(sp.hstack([sp.csr_matrix((k, n)), slack]))  # s >= 0
-        lows.append(np.zeros(k))
-        highs.append(np.full(k, np.inf))
-    blocks.append(sp.hstack([sp.identity(n, format="csr"), sp.csr_matrix((n, k))]))  # trust region
-    lows.append(-trust)
-    highs.append(trust)
-    p_matrix = sp.block_diag([q_matrix, sp.csc_matrix((k, k))], format="csc")
-    cost = np.concatenate([q, np.full(k, penalty)])
-    x = _clarabel(
-        p_matrix, cost, sp.vstack(blocks, format="csc"), np.concatenate(lows), np.concatenate(highs)
+    m = len(lo)
+    slack_of = np.full(m, -1, dtype=np.int64)
+    slack_of[soft] = n + np.arange(int(soft.sum()))
+    k = int(soft.sum())
+    eq = ~soft & np.isfinite(lo) & (hi - lo <= 1e-12)
+    up = np.isfinite(hi) & ~eq  # a.z (- s) <= hi
+    down = np.isfinite(lo) & ~eq  # -(a.z (+ s)) <= -lo
+    # every kind of derived row: (mask over system rows, sign of a, sign of its slack, right-hand side)
+    kinds = ((eq, 1.0, 0.0, lo), (up, 1.0, -1.0, hi), (down, -1.0, -1.0, -lo))
+    rows_out, cols_out, vals_out, rhs = [], [], [], []
+    base = 0
+    for mask, sign, slack_sign, bound in kinds:
+        index = np.full(m, -1, dtype=np.int64)
+        index[mask] = base + np.arange(int(mask.sum()))
+        keep = index[r] >= 0
+        rows_out.append(index[r[keep]])
+        cols_out.append(c[keep])
+        vals_out.append(sign * v[keep])
+        with_slack = mask & soft
+        if slack_sign and with_slack.any():
+            rows_out.append(index[with_slack])
+            cols_out.append(slack_of[with_slack])
+            vals_out.append(np.full(int(with_slack.sum()), slack_sign))
+        rhs.append(bound[mask])
+        base += int(mask.sum())
+    n_eq = int(eq.sum())
+    # s >= 0 and the trust region |delta_j| <= trust_j (where finite)
+    rows_out.append(base + np.arange(k))
+    cols_out.append(n + np.arange(k))
+    vals_out.append(-np.ones(k))
+    rhs.append(np.zeros(k))
+    base += k
+    bounded = np.flatnonzero(np.isfinite(trust))
+    t = len(bounded)
+    rows_out += [base + np.arange(t), base + t + np.arange(t)]
+    cols_out += [bounded, bounded]
+    vals_out += [np.ones(t), -np.ones(t)]
+    rhs += [trust[bounded], trust[bounded]]
+    base += 2 * t
+    a_matrix = sp.csc_matrix(
+        (np.concatenate(vals_out), (np.concatenate(rows_out), np.concatenate(cols_out))), shape=(base, n + k)
     )
-    return None if x is None else x[:n]
+    upper = sp.triu(q_matrix, format="coo")  # Clarabel reads the upper triangle
+    p_matrix = sp.csc_matrix((upper.data, (upper.row, upper.col)), shape=(n + k, n + k))
+    cost = np.concatenate([q, np.full(k, penalty)])
+    cones = [clarabel.ZeroConeT(n_eq)] if n_eq else []
+    cones.append(clarabel.NonnegativeConeT(base - n_eq))
+    settings = clarabel.DefaultSettings()
+    settings.verbose = False
+    solver = clarabel.DefaultSolver(p_matrix, cost, a_matrix, np.concatenate(rhs), cones, settings)
+    sol = solver.solve()
+    x = np.asarray(sol.x, dtype=np.float64)
+    if str(sol.status) not in ("Solved", "AlmostSolved") or not np.all(np.isfinite(x)):
+        return None
+    return x[:n]
 
 
 def prove_linear_conflicts(ctx: AgentContext, path: Array) -> tuple[dict[str, Any], ...]:
@@ -298,31 +306,36 @@ def certify(
         round_no: the round number its attempt is reported under.
 
     Returns:
-        The best path found (the first the observer accepts, else the one passing most checks) and any
-        conflict proved among the exact conditions.
+        The best path found (the first the observer accepts, else the one passing most checks) and,
+        when none passes, any conflict proved among the exact conditions (looked for only then: an
+        accepted path proves there is none).
     """
     cfg = config or CertifyConfig()
     t0 = time.perf_counter()
     judge = ctx.judge
-    conflicts = prove_linear_conflicts(ctx, attempt.trajectory.waypoints)
-    if conflicts or not cfg.enabled or cfg.iterations == 0:
-        return CertifyOutcome(None, conflicts, 0, time.perf_counter() - t0)
+    if not cfg.enabled or cfg.iterations == 0:
+        return CertifyOutcome(None, prove_linear_conflicts(ctx, attempt.trajectory.waypoints), 0, 0.0)
     original = judge.original
     n = len(original)
     q_change, q_bend = _objective(n, cfg)
     found = _descend(ctx, attempt.trajectory.waypoints, attempt.verdict, cfg, q_change, q_bend)
     steps = found[3]
-    if not found[2].success:  # the attempt may be a poor start (kinked, or pushed the wrong way):
-        again = _descend(ctx, original, judge.observe(original), cfg, q_change, q_bend)  # from the original
+    conflicts: tuple[dict[str, Any], ...] = ()
+    if not found[2].success:
+        # a path the observer accepts proves there is no conflict; without one, look for a proof first
+        conflicts = prove_linear_conflicts(ctx, attempt.trajectory.waypoints)
+    if not found[2].success and not conflicts:
+        # the attempt may be a poor start (kinked, or pushed the wrong way): descend from the original
+        again = _descend(ctx, original, judge.observe(original), cfg, q_change, q_bend)
         steps += again[3]
         if again[0] > found[0]:
             found = again
     elapsed = time.perf_counter() - t0
     _, path, verdict, _ = found
     if path is None:
-        return CertifyOutcome(None, (), steps, elapsed)
+        return CertifyOutcome(None, conflicts, steps, elapsed)
     result = Attempt(AGENT_NAME, Trajectory(path), verdict, (), attempt.adjustments, round_no, elapsed)
-    return CertifyOutcome(result, (), steps, elapsed)
+    return CertifyOutcome(result, conflicts, steps, elapsed)
 
 
 def _descend(

@@ -106,6 +106,12 @@ class LinearSystem:
         self.hi.extend(np.broadcast_to(np.asarray(hi, dtype=np.float64), (k,)).tolist())
         self.groups.extend([group] * k)
 
+    def triplets(self) -> tuple[NDArray[np.int64], NDArray[np.int64], Array]:
+        """``(row, column, value)`` of every nonzero coefficient."""
+        if not self.rows:
+            return np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0)
+        return np.concatenate(self.rows), np.concatenate(self.cols), np.concatenate(self.vals)
+
     def matrix(self) -> sp.csr_matrix:
         if not self.rows:
             return sp.csr_matrix((self.n_rows, 4 * self.n_waypoints))
