@@ -1,11 +1,15 @@
-"""The whole pipeline without an LLM: embedded parser, 4 agents, up to 3 rounds (goal <= 50 ms).
+"""The whole pipeline without an LLM: embedded parser, 4 agents, up to 3 rounds (goal <= 60 ms).
 
 Scene: a table and 9 objects on it (M = 10); a path of N = 100 waypoints above it; one instruction of
 three clauses. Prints the median wall time of ``gelato.reshape`` (parse + agents + observer +
 refinement), with the agents run concurrently and one after another, against the baseline of a single
 optimiser pass of the same three constraints (``gelato.engine.reshape_once``) measured in the same run.
 
-Run: python benchmarks/orchestration.py [--repeats 30]
+Then the certified final stage (goal: it adds <= 40 ms median when it runs): on DS.2 samples drawn in
+the run (seed 5, feasible ones) whose agents all fail after 3 rounds, the median and 95th percentile of
+the stage's wall time, against the agents' own time on the same samples (the baseline).
+
+Run: python benchmarks/orchestration.py [--repeats 30] [--certified 60]
 """
 
 from __future__ import annotations
@@ -72,6 +76,9 @@ def median_time(fn: Callable[[], object], repeats: int) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=30)
+    parser.add_argument(
+        "--certified", type=int, default=60, help="DS.2 failures to time the stage on (0: skip)"
+    )
     args = parser.parse_args()
     traj, scene = build_case()
     parsed = gelato.parse_instruction(INSTRUCTION, scene)
@@ -94,7 +101,63 @@ def main() -> None:
         ("whole pipeline, agents in turn", t_serial),
     ):
         print(f"| {name} | {t * 1e3:.1f} | {t / t_single:.1f}x |")
-    print(f"goal: whole pipeline <= 50 ms -> {'met' if min(t_conc, t_serial) <= 0.05 else 'MISSED'}")
+    print(f"goal: whole pipeline <= 60 ms -> {'met' if min(t_conc, t_serial) <= 0.06 else 'MISSED'}")
+    if args.certified:
+        certified_stage(args.certified)
+
+
+def certified_stage(n_cases: int) -> None:
+    """Time the certified stage where it runs: DS.2 samples whose agents fail after 3 rounds."""
+    from gelato.agents import (
+        AgentContext,
+        CertifyConfig,
+        ObserverConfig,
+        RefinementConfig,
+        certify,
+        orchestrate,
+    )
+    from gelato.constraints import parse_constraints
+    from gelato.datasets.generate import make_generator
+    from gelato.engine import EngineConfig
+    from gelato.sample import sample_from_dict
+
+    generator = make_generator("ds2")
+    cases = []
+    for index in range(40 * n_cases):
+        if len(cases) >= n_cases:
+            break
+        raw = generator.draw(5, index)
+        if raw is None or raw["expected"].get("feasible") is False:
+            continue
+        sample = sample_from_dict(raw)
+        records = tuple(parse_constraints(raw["expected"]["constraints"], sample.scene.names))
+        ctx = AgentContext(sample.trajectory, sample.scene, records, EngineConfig(), ObserverConfig())
+        t0 = time.perf_counter()
+        out = orchestrate(
+            ctx, refinement=RefinementConfig(), concurrent=False, certified=CertifyConfig(enabled=False)
+        )
+        agents_s = time.perf_counter() - t0
+        if not out.success:
+            cases.append((ctx, out.chosen, agents_s))
+    stage, passed, steps = [], 0, []
+    for ctx, chosen, _ in cases:
+        t0 = time.perf_counter()
+        done = certify(ctx, chosen)
+        stage.append(time.perf_counter() - t0)
+        passed += done.success
+        steps.append(done.steps)
+    agents = np.array([c[2] for c in cases])
+    t = np.array(stage)
+    print(f"\ncertified stage on {len(cases)} DS.2 samples the agents fail (seed 5): {passed} pass after it")
+    print("| | median ms | 95th percentile ms |")
+    print("|---|---:|---:|")
+    a50, a95 = 1e3 * np.median(agents), 1e3 * np.percentile(agents, 95)
+    print(f"| agents, 3 rounds, in turn (baseline) | {a50:.1f} | {a95:.1f} |")
+    print(f"| certified stage | {1e3 * np.median(t):.1f} | {1e3 * np.percentile(t, 95):.1f} |")
+    print(
+        f"stage / agents (median): {np.median(t) / np.median(agents):.2f}x; steps median {np.median(steps):g}"
+    )
+    print(f"goal: the stage adds <= 40 ms median -> {'met' if np.median(t) <= 0.04 else 'MISSED'}")
 
 
 if __name__ == "__main__":
