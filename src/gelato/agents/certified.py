@@ -62,8 +62,10 @@ class CertifyConfig:
             (dimensionless; 1 weighs a 1 mm kink like a 1 mm displacement).
         speed_weight: ``mu``, weight of the squared speed change, per (m/s)^2 against m^2.
         speed_smoothness_weight: ``nu``, weight of the squared first differences of the speed change.
-        trust_m: no coordinate of a waypoint moves more than this in one step, metres (the region where
-            the linear conditions are trusted).
+        trust_m: no coordinate of a waypoint moves more than this in the first step, metres (the region
+            where the linear conditions are trusted); it doubles after a step that kept every check
+            it had passed (up to ``max_trust_m``) and halves after one that lost some.
+        max_trust_m: the largest trust region, metres.
         buffer_m: metric bounds are aimed at from this far inside, metres.
         buffer_fraction: ratio bounds (speed change, factor) are aimed at from this far inside.
         activation_m: safety rows are written for waypoints and segment samples closer than
@@ -78,6 +80,7 @@ class CertifyConfig:
     speed_weight: float = 1.0
     speed_smoothness_weight: float = 4.0
     trust_m: float = 0.08
+    max_trust_m: float = 0.32
     buffer_m: float = 0.002
     buffer_fraction: float = 0.01
     activation_m: float = 0.01
@@ -89,7 +92,14 @@ class CertifyConfig:
             raise ValidationError(
                 f"CertifyConfig.iterations must be a whole number >= 0, got {self.iterations!r}"
             )
-        for name in ("smoothness_weight", "speed_weight", "speed_smoothness_weight", "trust_m", "penalty"):
+        for name in (
+            "smoothness_weight",
+            "speed_weight",
+            "speed_smoothness_weight",
+            "trust_m",
+            "max_trust_m",
+            "penalty",
+        ):
             value = getattr(self, name)
             if not (np.isfinite(value) and value > 0.0):
                 raise ValidationError(f"CertifyConfig.{name} must be a positive number, got {value!r}")
@@ -345,20 +355,25 @@ def _descend(
     cfg: CertifyConfig,
     q_change: sp.csc_matrix,
     q_bend: sp.csc_matrix,
-) -> tuple[int, Array | None, Verdict, int]:
-    """Convex steps from ``start`` until the observer accepts; ``(score, best path, its verdict, steps)``."""
+) -> tuple[tuple[int, float], Array | None, Verdict, int]:
+    """Convex steps from ``start`` until the observer accepts; ``(merit, best path, its verdict, steps)``.
+
+    A step that makes the path no worse by :func:`_merit` is taken and the trust region doubles; one
+    that makes it worse is undone and the region halves.
+    """
     judge = ctx.judge
     original = judge.original
     n = len(start)
     q_matrix = sp.csc_matrix(q_change + q_bend)
-    trust = np.tile([cfg.trust_m] * 3 + [np.inf], n)
+    radius = cfg.trust_m
     current = start.copy()
-    best: tuple[int, Array | None, Verdict] = (-1, None, verdict)
+    best: tuple[tuple[int, float], Array | None, Verdict] = ((-1, 0.0), None, verdict)
     memory: dict[Any, Any] = {}
     steps = 0
     for _ in range(cfg.iterations):
-        system = build_system(ctx, judge.observation(current), verdict, cfg, memory=memory)
+        system = build_system(ctx, judge.observation(current), verdict, cfg, memory=memory, radius_m=radius)
         q = q_change @ (current - start).reshape(-1) + q_bend @ (current - original).reshape(-1)
+        trust = np.tile([radius] * 3 + [np.inf], n)
         delta = _elastic_step(q_matrix, q, system, trust, cfg.penalty)
         steps += 1
         if delta is None:
@@ -369,12 +384,24 @@ def _descend(
         if ctx.observer.fixed_start:  # exactly where the robot is, not to the solver's 1e-20
             current[0, :3] = original[0, :3]
         verdict = judge.observe(current)
-        score = _passed(verdict)
-        if score > best[0]:
-            best = (score, current.copy(), verdict)
+        score = _merit(verdict)
         if verdict.success:
+            best = (score, current.copy(), verdict)
             break
+        if score >= best[0]:  # no worse: take it, and trust the model further
+            best = (score, current.copy(), verdict)
+            radius = min(2.0 * radius, cfg.max_trust_m)
+        elif best[1] is not None:  # lost some: back to the best path, with a smaller region
+            current, verdict = best[1].copy(), best[2]
+            radius = max(0.5 * radius, 0.01)
     return (*best, steps)
+
+
+def _merit(verdict: Verdict) -> tuple[int, float]:
+    """Steps are compared by checks passed, then by the smaller total violation of the rest."""
+    checks = (*verdict.checks, *verdict.sanity)
+    safety = 0.0 if verdict.safety.passed else max(verdict.safety.margin - verdict.safety.min_clearance, 0.0)
+    return _passed(verdict), -(sum(c.violation for c in checks) + 10.0 * safety)
 
 
 def _passed(verdict: Verdict) -> int:

@@ -49,6 +49,7 @@ __all__ = ["LINEARIZERS", "LinearSystem", "RowGroup", "build_system", "subset"]
 
 Array = NDArray[np.float64]
 _INF = np.inf
+_CLAIM_GAP = 3  #: waypoints brought over two different objects stand more than this many apart
 
 
 @dataclass(frozen=True)
@@ -136,6 +137,12 @@ class Linearization:
     movable: NDArray[np.bool_]  #: ``(N,)`` waypoints the step may move
     moves_positions: bool  #: some constraint changes positions
     memory: dict[Any, Any]  #: choices kept from step to step (which waypoints a condition is put on)
+    radius_m: float  #: the trust region of this step: no coordinate moves more, metres
+
+    @property
+    def step_m(self) -> float:
+        """The farthest a waypoint can move in this step (the diagonal of the trust box), metres."""
+        return float(np.sqrt(3.0) * self.radius_m)
 
     def check(self, index: int, kind: str) -> Check | None:
         return next((c for c in self.verdict.checks_for(index) if c.kind == kind), None)
@@ -155,7 +162,7 @@ def linearize_distance(c: Any, index: int, lin: Linearization, system: LinearSys
     # the waypoints first nearest stay the ones the condition is put on: the nearest set of a moving
     # path changes from step to step, and chasing it never settles
     near = lin.memory.setdefault((index, "nearest"), obs.nearest(d))
-    reach = cfg.trust_m * 2 + cfg.activation_m
+    reach = 2.0 * lin.step_m + cfg.activation_m
     main = lin.check(index, "distance")
     if main is not None:
         if c.direction == "closer":
@@ -305,9 +312,9 @@ def linearize_above_below(c: Any, index: int, lin: Linearization, system: Linear
         pos_cols(over), np.tile(u, (len(over), 1)), want - gap[over], _INF,
         _group(index, lin, f"waypoints {word} {c.target!r} at least {required:g} m clear", False),
     )  # fmt: skip
-    if len(np.flatnonzero(interval.hit)):
-        return
-    # nothing passes over: bring the waypoint nearest the footprint's centre over it
+    # one waypoint is claimed to pass over X and kept there from step to step: the one nearest the
+    # footprint's centre (among those over it, when some are), else a later step that serves another
+    # constraint moves the path off again
     centre = prim.pose.position
     e1 = np.cross(up, [1.0, 0.0, 0.0])
     if np.linalg.norm(e1) < 1e-6:
@@ -317,17 +324,25 @@ def linearize_above_below(c: Any, index: int, lin: Linearization, system: Linear
     rel = pts - centre
     lateral = rel - np.outer(rel @ up, up)
     candidates = np.flatnonzero(lin.movable)
+    if len(over):
+        candidates = over
     if len(candidates) == 0:
         return
-    i = lin.memory.setdefault(
-        (index, "over"), int(candidates[np.argmin(np.linalg.norm(lateral[candidates], axis=1))])
-    )
+    i = lin.memory.get((index, "over"))
+    if i is None:  # nearest the centre, and not next to a waypoint another object already claimed
+        claimed = lin.memory.setdefault("claimed", set())
+        free = [j for j in candidates if all(abs(int(j) - k) > _CLAIM_GAP for k in claimed)]
+        pool = np.asarray(free if free else candidates, dtype=np.int64)
+        i = lin.memory[(index, "over")] = int(pool[np.argmin(np.linalg.norm(lateral[pool], axis=1))])
+        claimed.add(i)
     half = lin.memory.get((index, "half"))
     if half is None:
         half = lin.memory[(index, "half")] = _inscribed_half_size(prim, centre, up, e1, e2)
-    reach = 0.95 * cfg.trust_m  # a square out of reach is approached by one trust step
+    reach = 0.95 * lin.radius_m  # a square out of reach is approached by one trust step
     for e in (e1, e2):
-        lo, hi = _within_reach(-half - float(rel[i] @ e), half - float(rel[i] @ e), reach)
+        # the square about the centre, widened to the waypoint where it already stands over X
+        side = half if not interval.hit[i] else max(half, abs(float(rel[i] @ e)))
+        lo, hi = _within_reach(-side - float(rel[i] @ e), side - float(rel[i] @ e), reach)
         system.add(
             pos_cols(i), e, lo, hi, _group(index, lin, f"some waypoint passes {word} {c.target!r}", False)
         )
@@ -370,7 +385,7 @@ def _safety_rows(lin: Linearization, system: LinearSystem) -> None:
     original = ctx.judge.original_clearance
     if original is not None and obs.config.inherit_original_violations:
         required = np.minimum(required, original - 1e-9)
-    reach = required + cfg.activation_m + cfg.trust_m
+    reach = required + cfg.activation_m + lin.step_m
     group = RowGroup("safety", None, f"every point at least {margin:g} m from every object", False)
     sd = obs.sd_modified
     wi, wm = np.nonzero((sd < reach[None, :]) & lin.movable[:, None])
@@ -430,11 +445,13 @@ def build_system(
     *,
     exact_only: bool = False,
     memory: dict[Any, Any] | None = None,
+    radius_m: float | None = None,
 ) -> LinearSystem:
     """Every check of ``verdict`` at the path ``obs.modified`` as rows on the step (see the module).
 
     With ``exact_only`` only the rows that state their check exactly are kept (for proving conflicts).
-    ``memory`` carries the waypoints chosen for a condition from one step to the next.
+    ``memory`` carries the waypoints chosen for a condition from one step to the next; ``radius_m`` is
+    the step's trust region (``cfg.trust_m`` when None).
     """
     n = len(obs.modified)
     movable = np.ones(n, dtype=bool)
@@ -445,7 +462,15 @@ def build_system(
     changes = {CHECKS[rec.type].changes for rec in obs.constraints}
     normals = obs.scene.query(obs.modified[:, :3]).normals if len(obs.scene) else np.zeros((n, 0, 3))
     lin = Linearization(
-        ctx, obs, verdict, cfg, normals, movable, "positions" in changes, {} if memory is None else memory
+        ctx,
+        obs,
+        verdict,
+        cfg,
+        normals,
+        movable,
+        "positions" in changes,
+        {} if memory is None else memory,
+        cfg.trust_m if radius_m is None else radius_m,
     )
     system = LinearSystem(n)
     for i, rec in enumerate(obs.constraints):

@@ -128,6 +128,36 @@ class Check:
     rule: str
     detail: str = ""
 
+    @property
+    def violation(self) -> float:
+        """How far the check is from passing, in the units of its rule (0 when it passes).
+
+        Read off the rule: ``after >= threshold`` misses by ``threshold - after``, ``before - after >=
+        threshold`` by ``threshold - (before - after)``, a ratio rule by the ratio's shortfall, an
+        ``|after - threshold| <= tol`` rule by the excess over ``tol``. An unmeasurable ``after`` (NaN:
+        nothing to measure, e.g. no waypoint over a footprint) counts as 1.
+        """
+        if self.passed:
+            return 0.0
+        b, a, t = self.before, self.after, self.threshold
+        if not math.isfinite(a):
+            return 1.0
+        rule = self.rule
+        if rule.startswith("|after - threshold| <= "):
+            return max(abs(a - t) - float(rule.rsplit(" ", 1)[1]), 0.0)
+        if rule.startswith("before - after >= "):
+            return max(t - (b - a), 0.0)
+        if rule.startswith("after - before >= "):
+            return max(t - (a - b), 0.0)
+        if rule.startswith("after / before"):
+            ratio = a / b if b else a
+            return max(ratio - (1.0 - t), 0.0) if "<=" in rule else max(1.0 + t - ratio, 0.0)
+        if rule.startswith("after >= "):
+            return max(t - a, 0.0)
+        if rule.startswith("after <= "):
+            return max(a - t, 0.0)
+        return 1.0
+
     def to_dict(self) -> dict[str, Any]:
         """The contract's check record (``shared/contracts.md``) plus ``kind``, ``rule`` and ``detail``."""
         out: dict[str, Any] = {} if self.constraint is None else {"constraint": self.constraint}
