@@ -9,7 +9,7 @@ import pytest
 
 from gelato.engine import FORCE_TERMS, EngineConfig, build_fields, reshape_once, solve
 from gelato.geometry import Capsule, Cuboid, Cylinder, Pose, Sphere
-from gelato.scene import Scene, SceneObject
+from gelato.scene import Scene, SceneObject, scene_from_dict
 from gelato.trajectory import Trajectory
 
 from .conftest import TABLE_TOP_Z, dinner_scene, straight_pass, wavy_pass
@@ -255,3 +255,24 @@ def test_point_based_mode_reports_its_penetrations_against_the_real_primitives()
     geometric = reshape_once(traj, Scene((box,)), c)
     assert point.penetrating_waypoints > 0 and not point.safe and point.repair_passes == 0
     assert geometric.safe and geometric.penetrating_waypoints == 0
+
+
+def test_speed_only_commands_leave_positions_even_beside_an_object() -> None:
+    # the path runs 2 cm from a box, inside the 3 cm repulsion range: a speed command still moves
+    # no waypoint (the contract: speed constraints change speeds only)
+    scene = scene_from_dict(
+        {
+            "objects": [
+                {"name": "box", "shape": "cuboid", "position": [0.0, 0.07, 0.9], "size": [0.1, 0.1, 0.1]}
+            ]
+        }
+    )
+    s = np.linspace(0.0, 1.0, 40)
+    traj = Trajectory(np.column_stack([-0.5 + s, np.zeros(40), np.full(40, 0.9), np.full(40, 0.2)]))
+    for c in (
+        {"type": "speed", "direction": "slower", "target": "box"},
+        {"type": "speed", "direction": "faster", "factor": 1.5},
+    ):
+        result = reshape_once(traj, scene, [c])
+        np.testing.assert_array_equal(result.trajectory.positions, traj.positions)
+        assert not np.array_equal(result.trajectory.speeds_mps, traj.speeds_mps)
