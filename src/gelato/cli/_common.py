@@ -132,5 +132,11 @@ def print_result(result: Any, describe: list[str]) -> None:
         console.print(
             f"  refinement after round {step['round']}: constraint {step['constraint']}: {step['reason']}"
         )
+    for conflict in data.get("conflicts", []):
+        names = ", ".join(str(i) for i in conflict["constraints"])
+        fixed = f" (with {', '.join(conflict['with'])})" if conflict.get("with") else ""
+        console.print(f"[red]conflict[/] between constraints {names}{fixed}: {conflict['reason']}")
+    if not data["success"] and data.get("agents") and not data.get("conflicts"):
+        console.print("no conflict was proved: the solver fell short of a path that may exist")
     verdict = "[green]success[/]" if data["success"] else "[red]not satisfied[/]"
     console.print(f"result: {verdict} in {data['elapsed_s'] * 1000:.0f} ms")
