@@ -60,14 +60,15 @@ def fixed_start_min_distance(ctx: AgentContext) -> list[Conflict]:
     for i, rec in enumerate(ctx.constraints):
         if isinstance(rec, DistanceConstraint) and rec.min_distance is not None:
             d = float(ctx.scene.signed_distances(start)[0, ctx.scene.index(rec.target)])
-            if d < rec.min_distance - obs.metric_tolerance_m:
+            # the start may move by the observer's position tolerance, the bound has its own slack
+            if d + obs.position_tolerance_m < rec.min_distance - obs.metric_tolerance_m:
                 out.append(
                     {
                         "constraints": [i],
                         "with": ["fixed_start"],
                         "rule": "fixed_start_min_distance",
                         "reason": f"the path starts {d:.3f} m from {rec.target!r} and its first waypoint "
-                        f"cannot move, so {_words(rec)} (at least {rec.min_distance:g} m at every "
+                        f"may move {obs.position_tolerance_m:g} m at most, so {_words(rec)} (at least {rec.min_distance:g} m at every "
                         "waypoint) cannot hold",
                     }
                 )

@@ -415,7 +415,8 @@ def _safety_rows(lin: Linearization, system: LinearSystem) -> None:
     system.add_rows(cols, vals, (required[sm] + cfg.buffer_m - lower[si, sm])[keep], _INF, group)
 
 
-def _fixed_rows(lin: Linearization, system: LinearSystem) -> None:
+def _fixed_rows(lin: Linearization, system: LinearSystem, slack_m: float = 0.0) -> None:
+    """The fixed ends (each coordinate within ``slack_m`` of where it was) and the unchanged channels."""
     obs = lin.obs
     n = len(obs.original)
     changes = {CHECKS[rec.type].changes for rec in obs.constraints}
@@ -424,7 +425,7 @@ def _fixed_rows(lin: Linearization, system: LinearSystem) -> None:
         group = RowGroup(key, None, f"waypoint {i} stays where it is ({key.replace('_', ' ')})", True)
         target = obs.original[i, :3] - obs.modified[i, :3] if i == 0 else np.zeros(3)
         for a in range(3):
-            system.add([4 * i + a], [1.0], target[a], target[a], group)
+            system.add([4 * i + a], [1.0], target[a] - slack_m, target[a] + slack_m, group)
     if "positions" not in changes:
         group = RowGroup("positions_unchanged", None, "positions stay (no geometric constraint)", True)
         idx = np.flatnonzero(lin.movable)
@@ -477,7 +478,9 @@ def build_system(
         LINEARIZERS[rec.type](rec, i, lin, system)
     if not exact_only:
         _safety_rows(lin, system)
-    _fixed_rows(lin, system)
+    # a proof may not lean on pinning the start harder than the observer does: it allows a move of
+    # position_tolerance_m, and the box of that half-width holds every such move
+    _fixed_rows(lin, system, obs.config.position_tolerance_m if exact_only else 0.0)
     if exact_only:
         keep = [r for r, g in enumerate(system.groups) if g.exact]
         return subset(system, keep)

@@ -22,6 +22,7 @@ import numpy as np
 
 from gelato.constraints import parse_constraints
 from gelato.datasets.commands import CommandConfig, SceneContext, draw_record, refer
+from gelato.datasets import household_proofs as proofs
 from gelato.datasets.household import HouseholdConfig, household_scene
 from gelato.datasets.household_sets import draw_command_set
 from gelato.datasets.paths import PathConfig, initial_path, object_clearances
@@ -41,6 +42,7 @@ CONNECTIVES: tuple[tuple[str, float], ...] = (
     (" and also ", 0.05),
 )
 _CONTENT_STREAM = {"ds1": 1, "ds2": 2, "ds3": 2}
+_REDRAWS = 20  #: DS.1: draws of a command at most until one is not provably impossible
 _WORDING_STREAM = {"ds1": 11, "ds2": 12, "ds3": 13}
 
 
@@ -96,7 +98,13 @@ class HouseholdGenerator:
         interactions: list[dict[str, Any]] = []
         conflicts: list[dict[str, Any]] = []
         if self.kind == "ds1":
+            # single commands are all feasible: one that no path can meet (at least 30 cm from an object
+            # the fixed start stands 20 cm from) is drawn again
             records = [draw_record(rng, ctx, cfg.commands)]
+            for _ in range(_REDRAWS):
+                if not proofs.start_conflict(records[0], ctx, cfg.commands.observer):
+                    break
+                records = [draw_record(rng, ctx, cfg.commands)]
         else:
             records, interactions, conflicts = draw_command_set(rng, ctx, cfg.commands)
         clauses = [
