@@ -68,8 +68,8 @@ def fixed_start_min_distance(ctx: AgentContext) -> list[Conflict]:
                         "with": ["fixed_start"],
                         "rule": "fixed_start_min_distance",
                         "reason": f"the path starts {d:.3f} m from {rec.target!r} and its first waypoint "
-                        f"may move {obs.position_tolerance_m:g} m at most, so {_words(rec)} (at least {rec.min_distance:g} m at every "
-                        "waypoint) cannot hold",
+                        f"may move {obs.position_tolerance_m:g} m at most, so {_words(rec)} "
+                        f"(at least {rec.min_distance:g} m at every waypoint) cannot hold",
                     }
                 )
     return out

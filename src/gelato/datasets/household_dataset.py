@@ -21,8 +21,8 @@ from typing import Any
 import numpy as np
 
 from gelato.constraints import parse_constraints
-from gelato.datasets.commands import CommandConfig, SceneContext, draw_record, refer
 from gelato.datasets import household_proofs as proofs
+from gelato.datasets.commands import CommandConfig, SceneContext, draw_record, refer
 from gelato.datasets.household import HouseholdConfig, household_scene
 from gelato.datasets.household_sets import draw_command_set
 from gelato.datasets.paths import PathConfig, initial_path, object_clearances
