@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
 
+from gelato._pool import WorkerError
 from gelato.agents import AGENTS
 from gelato.datasets import load_dataset
 from gelato.errors import ValidationError
@@ -40,6 +42,24 @@ def test_a_pool_gives_the_same_results(ds1_dir: Path) -> None:
     assert two.workers == 2
     pick = [[r.get(k) for k in _RESULT_KEYS] for r in one.rows]
     assert pick == [[r.get(k) for k in _RESULT_KEYS] for r in two.rows]
+
+
+class _DiesWhenUnpickled:
+    """A sample field that ends the worker process receiving it (``os._exit(3)`` as it is unpickled)."""
+
+    def __reduce__(self) -> tuple[object, tuple[int]]:
+        return os._exit, (3,)
+
+
+@pytest.mark.timeout(120)
+def test_a_dead_worker_is_an_error_not_a_hang(ds1_dir: Path) -> None:
+    _, samples = load_dataset(ds1_dir)
+    items = list(samples)
+    items[-1] = dict(items[-1], trajectory=_DiesWhenUnpickled())  # the parent's warm-up runs items[0]
+    settings = EvalSettings(methods=("copy",), kind="ds1")
+    died = r"^a worker process died \(exit status 3\) while evaluating samples"
+    with pytest.raises(WorkerError, match=died):
+        evaluate_samples(items, settings, workers=2, chunk_size=2)
 
 
 def test_bad_samples_become_error_rows(ds1_dir: Path) -> None:

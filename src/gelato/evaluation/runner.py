@@ -5,21 +5,24 @@ target the scene does not have) becomes an error row for every method, and any o
 bug) too, logged with its type, so one bad line does not lose a 10,000-sample run. The report counts
 both.
 
-Workers are forked from a process that has already run one sample, so every compiled kernel is
-loaded once and inherited; with ``workers = 1`` everything runs in the calling process.
+With ``workers > 1`` the samples go in chunks to a :class:`~gelato._pool.WorkerPool` (fresh worker
+processes from a fork server, never a fork of this process, which may run numba's OpenMP threads).
+While the workers start, this process evaluates one sample, so the kernels are compiled and cached on
+disk once and every worker only loads them. A worker that dies is a
+:class:`~gelato._pool.WorkerError`, not a hang. With ``workers = 1`` everything runs in the calling
+process.
 """
 
 from __future__ import annotations
 
-import contextlib
 import logging
-import multiprocessing
 import os
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from gelato._pool import WorkerPool
 from gelato.errors import GelatoError, ValidationError
 from gelato.evaluation.cases import EvalSettings, SampleCase
 from gelato.evaluation.methods import METHODS
@@ -101,13 +104,6 @@ def _evaluate_chunk(args: tuple[list[Row], EvalSettings]) -> list[list[Row]]:
     return [evaluate_one(raw, settings) for raw in samples]
 
 
-def _pool(workers: int) -> Any:
-    if workers <= 1:
-        return contextlib.nullcontext(None)
-    methods = multiprocessing.get_all_start_methods()
-    return multiprocessing.get_context("fork" if "fork" in methods else "spawn").Pool(workers)
-
-
 def _chunks(samples: Sequence[Row], size: int) -> Iterator[list[Row]]:
     for a in range(0, len(samples), size):
         yield list(samples[a : a + size])
@@ -129,17 +125,19 @@ def evaluate_samples(
         workers: processes (default: every core); 1 runs in this process.
         chunk_size: samples per task handed to a worker.
         progress: called with the number of samples finished after each task.
+
+    Raises:
+        WorkerError: a worker process died (killed, crashed); no rows are returned.
     """
     workers = max(1, int(workers if workers is not None else (os.cpu_count() or 1)))
     workers = min(workers, max(1, len(samples)))
-    if samples:
-        evaluate_one(samples[0], settings)  # warm-up: load the compiled kernels before forking
     rows: list[Row] = []
-    t0 = time.perf_counter()
     tasks = [(chunk, settings) for chunk in _chunks(samples, chunk_size)]
-    with _pool(workers) as pool:
-        results = pool.imap(_evaluate_chunk, tasks) if pool is not None else map(_evaluate_chunk, tasks)
-        for (chunk, _), per_sample in zip(tasks, results, strict=True):
+    with WorkerPool(workers, what="evaluating samples", preload=(__name__,)) as pool:  # workers start
+        if samples:
+            evaluate_one(samples[0], settings)  # warm-up: compile and cache the kernels the workers load
+        t0 = time.perf_counter()
+        for (chunk, _), per_sample in zip(tasks, pool.imap(_evaluate_chunk, tasks), strict=True):
             for sample_rows in per_sample:
                 rows.extend(sample_rows)
             if progress is not None:
