@@ -3,14 +3,20 @@
 from __future__ import annotations
 
 import json
+import multiprocessing
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from gelato._pool import WorkerError
 from gelato.cli.main import main
 from gelato.constraints import parse_constraints
-from gelato.datasets import generate_dataset, load_dataset, split_counts
+from gelato.datasets import GENERATORS, generate_dataset, load_dataset, split_counts
+from gelato.datasets.household_dataset import HouseholdGenerator
 from gelato.errors import InputError
 from gelato.scene import scene_from_dict
 from gelato.trajectory import trajectory_from_data
@@ -89,6 +95,38 @@ def test_same_seed_same_bytes_whatever_the_workers(generated, tmp_path, kind):
         assert (again / name).read_bytes() == (generated[kind] / name).read_bytes()
     other = _generate(kind, tmp_path / "other", seed=4)
     assert (other / "samples.jsonl").read_bytes() != (generated[kind] / "samples.jsonl").read_bytes()
+
+
+@pytest.mark.timeout(360)
+def test_cli_two_workers_finish_with_the_bytes_of_one(tmp_path):
+    # issue #10: the pool once hung; here four blocks of 64 indices, in a subprocess with a time limit
+    one = _generate("ds1", tmp_path / "one", n=200, seed=11, workers=1)
+    command = ["dataset", "generate", "ds1", "--n", "200", "--seed", "11", "--out", str(tmp_path / "two")]
+    done = subprocess.run(
+        [sys.executable, "-m", "gelato.cli.main", *command, "--workers", "2"],
+        capture_output=True, text=True, timeout=300, check=False,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    for name in ("manifest.json", "samples.jsonl"):
+        assert (tmp_path / "two" / name).read_bytes() == (one / name).read_bytes()
+
+
+class _DiesInWorker(HouseholdGenerator):
+    """DS.1, except that drawing index 100 (the second block) ends the worker process drawing it."""
+
+    def draw(self, seed, index):
+        if index == 100 and multiprocessing.parent_process() is not None:
+            os._exit(3)
+        return super().draw(seed, index)
+
+
+@pytest.mark.timeout(120)
+def test_a_dead_worker_is_an_error_and_nothing_is_written(tmp_path, monkeypatch):
+    monkeypatch.setitem(GENERATORS, "doomed", lambda fixed: _DiesInWorker("ds1"))
+    died = r"^a worker process died \(exit status 3\) while drawing samples"
+    with pytest.raises(WorkerError, match=died):
+        generate_dataset("doomed", 200, 11, tmp_path / "d", workers=2)
+    assert list((tmp_path / "d").iterdir()) == []
 
 
 def test_fixed_mode_is_recorded(tmp_path):

@@ -6,14 +6,13 @@ holds no time stamp or path).
 
 from __future__ import annotations
 
-import contextlib
 import logging
-import multiprocessing
 import os
 import time
 from collections.abc import Callable, Iterator
 from typing import Any, Protocol
 
+from gelato._pool import WorkerPool
 from gelato._version import __version__
 from gelato.datasets.household_dataset import HouseholdGenerator
 from gelato.datasets.io import encode_sample, prepare_output_dir, write_lines, write_manifest
@@ -89,30 +88,24 @@ def _draw_block(args: tuple[Generator, int, int, int]) -> list[tuple[str, list[s
     return out
 
 
-def _pool(workers: int) -> Any:
-    if workers <= 1:
-        return contextlib.nullcontext(None)
-    methods = multiprocessing.get_all_start_methods()
-    return multiprocessing.get_context("fork" if "fork" in methods else "spawn").Pool(workers)
-
-
 def _kept(
     generator: Generator, n: int, seed: int, workers: int, block: int = 64
 ) -> Iterator[tuple[int, str, list[str]]]:
     """``(index, encoded body, tags)`` of the first ``n`` kept samples, in index order.
 
-    Blocks of indices are drawn in parallel when ``workers > 1``; the result does not depend on it.
+    Blocks of indices are drawn in parallel when ``workers > 1`` (a :class:`~gelato._pool.WorkerPool`);
+    the result does not depend on it. Blocks are handed out a few at a time, so the blocks drawn beyond
+    the ``n``-th kept sample are at most a few per worker.
     """
     kept = index = 0
-    with _pool(workers) as pool:
+    with WorkerPool(workers, what="drawing samples", preload=(__name__,)) as pool:
         while kept < n:
             count = n - kept if not generator.may_drop else int((n - kept) * 1.06) + block
             chunks = [
                 (generator, seed, a, min(a + block, index + count))
                 for a in range(index, index + count, block)
             ]
-            results = pool.imap(_draw_block, chunks) if pool is not None else map(_draw_block, chunks)
-            for chunk, bodies in zip(chunks, results, strict=True):
+            for chunk, bodies in zip(chunks, pool.imap(_draw_block, chunks), strict=True):
                 for offset, item in enumerate(bodies):
                     if kept < n and item is not None:
                         kept += 1
