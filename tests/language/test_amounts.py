@@ -31,3 +31,22 @@ def test_amount_forms(text, kind, value):
 
 def test_number_words_alone_are_not_amounts():
     assert find_amounts(words_of("the two bowls and the red one")) == []
+
+
+@pytest.mark.parametrize(
+    ("text", "value", "bound"),
+    [("30 cm or more", 0.3, "min"), ("25cm or more", 0.25, "min"), ("0.3 m or further", 0.3, "min"),
+     ("20 cm minimum", 0.2, "min"), ("20 cm at least", 0.2, "min"), ("10 cm or less", 0.1, "max"),
+     ("10 cm at most", 0.1, "max"), ("5 cm max", 0.05, "max"), ("0.3 or less", 0.3, "max"),
+     ("10 cm or so", 0.1, None), ("10 cm", 0.1, None)],
+)  # fmt: skip
+def test_a_bound_after_a_length_belongs_to_it(text, value, bound):
+    words = words_of(f"keep {text} from the vase")
+    (a,) = find_amounts(words)
+    assert (a.value, a.bound) == (pytest.approx(value), bound)
+    assert words[a.end - 1] == words_of(text)[-1]  # the span covers the bound, so "or" never splits
+
+
+def test_only_lengths_take_a_trailing_bound():
+    (a,) = find_amounts(words_of("go twice or more"))
+    assert (a.kind, a.bound, a.end) == ("factor", None, 2)

@@ -10,9 +10,10 @@ The methods of :data:`REPORTS_CONFLICTS` return a :class:`~gelato.agents.Reshape
 method                 what runs
 =====================  ============================================================================
 ``parser``             the embedded parser alone: field-by-field match with the expected constraints
-``gelato``             the whole system: 4 agents, observer, refinement (<= 3 rounds)
+``gelato``             the whole system: 4 agents, observer, refinement (<= 3 rounds), certified stage
 ``agents``             each agent alone: its round 1 (shared with ``gelato``), then its own refinement
-``point-based``        the whole system with every object collapsed to its centre (the paper's baseline)
+``point-based``        agents, observer, refinement with every object collapsed to its centre (the
+                       paper's baseline; no certified stage, which needs the exact primitives)
 ``once``               one optimiser pass with every field at once (no agents, no observer)
 ``extract``            the ExTraCT-style template match + fixed deformation (:mod:`.extract`)
 ``copy``               the input path unchanged
@@ -35,6 +36,7 @@ from gelato.agents import (
     Adjustments,
     AgentContext,
     Attempt,
+    CertifyConfig,
     RefinementConfig,
     plan_refinement,
     run_agent,
@@ -108,6 +110,9 @@ def _whole_system(case: SampleCase, s: EvalSettings, method: str, point_based: b
         engine=replace(s.engine, point_based=True) if point_based else s.engine,
         observer=s.observer,
         concurrent=False,
+        # the point-based baseline is the paper's: its agents and refinement on centre points, without
+        # the certified stage, which works on the exact primitives
+        certified=CertifyConfig(enabled=False) if point_based else None,
     )
     verdict = case.verdict(result.trajectory, result.verdict, result.constraints)
     success = verdict is not None and verdict.success

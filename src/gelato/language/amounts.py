@@ -3,6 +3,10 @@
 "by 10 cm" -> 0.10 m, "5 centimetres" -> 0.05 m, "half a meter" -> 0.5 m, "2 inches" -> 0.0508 m,
 "30%" -> 0.30, "twice" / "3 times" -> factor 2 / 3, "by half" -> a relative 0.5. A bare number ("within
 0.3 of the bowl") is kept as such; the clause grammar reads it in metres where a length is meant.
+
+A bound written after a length belongs to it: "30 cm or more" and "30 cm minimum" are lower bounds,
+"10 cm or less" and "10 cm at most" upper ones, and "10 cm or so" is just 10 cm. The amount's span
+covers those words, so the "or" in them never splits the clause.
 """
 
 from __future__ import annotations
@@ -10,7 +14,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-__all__ = ["LENGTH_UNITS_M", "NUMBER_WORDS", "Amount", "find_amounts"]
+__all__ = ["LENGTH_UNITS_M", "NUMBER_WORDS", "TRAILING_BOUNDS", "Amount", "find_amounts"]
 
 #: unit word -> metres per unit.
 LENGTH_UNITS_M: dict[str, float] = {
@@ -25,6 +29,25 @@ _PERCENT = {("%",), ("percent",), ("per", "cent"), ("pct",)}
 _TIMES = {"times", "x", "fold"}
 _ANGLE = {"degrees", "degree", "deg", "rad", "radians"}
 _FACTOR_WORDS = {"twice": 2.0, "double": 2.0, "triple": 3.0, "thrice": 3.0, "quadruple": 4.0}
+
+#: words after a length that bound it: "30 cm or more" -> "min", "10 cm at most" -> "max"; "" (an
+#: approximation, "10 cm or so") is no bound.
+TRAILING_BOUNDS: dict[tuple[str, ...], str] = {
+    **{
+        tuple(p.split()): "min"
+        for p in ("or more", "or greater", "or further", "or farther", "or above", "or over", "or longer",
+                  "or bigger", "or larger", "or higher", "or wider", "minimum", "min", "at least",
+                  "at minimum", "at a minimum", "at the least", "or more than that")
+    },
+    **{
+        tuple(p.split()): "max"
+        for p in ("or less", "or fewer", "or closer", "or nearer", "or under", "or below", "or shorter",
+                  "or smaller", "or lower", "maximum", "max", "at most", "at the most", "at maximum",
+                  "at a maximum", "tops", "or less than that")
+    },
+    **{tuple(p.split()): "" for p in ("or so", "or thereabouts", "or thereabout", "give or take")},
+}  # fmt: skip
+_MAX_TRAILING = max(len(k) for k in TRAILING_BOUNDS)
 
 #: number words -> value (tens combine with units: "twenty five" -> 25).
 NUMBER_WORDS: dict[str, float] = {
@@ -70,12 +93,25 @@ class Amount:
             ``factor`` (a multiplier), ``half`` ("by half": 0.5 of the change), ``angle``, or ``bare``
             (a number without unit).
         value: the quantity in the unit the kind says.
+        bound: ``min`` / ``max`` when words after a length bound it ("30 cm or more"), else None.
     """
 
     start: int
     end: int
     kind: str
     value: float
+    bound: str | None = None
+
+
+def _with_trailing_bound(words: Sequence[str], amount: Amount) -> Amount:
+    """``amount`` extended over a bound written after it ("30 cm or more", "10 cm at most")."""
+    if amount.kind not in ("length", "bare"):
+        return amount
+    for length in range(_MAX_TRAILING, 0, -1):
+        bound = TRAILING_BOUNDS.get(tuple(words[amount.end : amount.end + length]))
+        if bound is not None:
+            return Amount(amount.start, amount.end + length, amount.kind, amount.value, bound or None)
+    return amount
 
 
 def _number(words: Sequence[str], i: int) -> tuple[float, int] | None:
@@ -154,6 +190,7 @@ def find_amounts(words: Sequence[str]) -> list[Amount]:
         if amount is None:
             i += 1
             continue
+        amount = _with_trailing_bound(words, amount)
         found.append(amount)
         i = amount.end
     return found

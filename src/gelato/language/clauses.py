@@ -351,7 +351,11 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
             assert isinstance(item.value, Amount)
             before = items[k - 1] if k > 0 else None
             after = items[k + 1] if k + 1 < len(items) else None
-            bound = str(before.value) if before is not None and before.category == "bound" else None
+            b = k - 1
+            while b > 0 and items[b].text in ("a", "an"):  # "within a 10 cm radius"
+                b -= 1
+            bound = str(items[b].value) if b >= 0 and items[b].category == "bound" else None
+            bound = bound or item.value.bound  # "30 cm or more"
             clause.amounts.append(
                 (item.value, bound, before.text if before else "", after.text if after else "")
             )

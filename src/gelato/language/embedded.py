@@ -22,6 +22,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from gelato.errors import GelatoError, InputError
+from gelato.language.amounts import find_amounts
 from gelato.language.clauses import Clause, Mention, analyse_segment, find_names
 from gelato.language.grounding import Grounder
 from gelato.language.lexicon import phrase_table
@@ -113,6 +114,7 @@ class _Discourse:
         words = [t.text for t in tokens]
         protected = [(s, e - 1) for s, e, _ in find_names(words, self.grounder)]
         protected += _lexicon_spans(words)
+        protected += [(a.start, a.end - 1) for a in find_amounts(words)]  # "30 cm or more"
         for segment in split_clauses(tokens, protected):
             self._take(analyse_segment(segment, self.grounder))
         self._flush_pending()
