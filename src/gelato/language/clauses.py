@@ -147,8 +147,9 @@ def find_names(words: Sequence[str], grounder: Grounder) -> list[tuple[int, int,
 
 #: nouns that measure the amount before them ("15 cm of clearance", "5 cm to spare"), never objects
 _MEASURE_NOUNS = frozenset(
-    ["clearance", "room", "space", "margin", "gap", "headroom", "distance", "leeway", "buffer", "spare"]
-)
+    ["clearance", "room", "space", "margin", "gap", "headroom", "distance", "leeway", "buffer", "spare",
+     "radius", "safety margin"]
+)  # fmt: skip
 
 
 def _measure_tail(words: Sequence[str], i: int) -> int:
@@ -158,6 +159,13 @@ def _measure_tail(words: Sequence[str], i: int) -> int:
     if i < len(words) and words[i] in _MEASURE_NOUNS:
         return i + 1
     return i
+
+
+def _direction_noun(words: Sequence[str], i: int, entry: Entry) -> bool:
+    """Is ``words[i]`` "right" after "the", where a longer phrase would read it as an intensifier?"""
+    if words[i] != "right" or i == 0 or words[i - 1] != "the":
+        return False
+    return not (isinstance(entry.value, Action) and entry.value.type == "cartesian")
 
 
 def tag(words: Sequence[str], grounder: Grounder) -> list[Item]:
@@ -187,6 +195,8 @@ def tag(words: Sequence[str], grounder: Grounder) -> list[Item]:
                 break
         for j in range(limit, i, -1):
             entry = table.get(tuple(words[i:j]))
+            if entry is not None and j - i > 1 and _direction_noun(words, i, entry):
+                continue  # "to the right next to the cup": "right" is the direction, not "right next to"
             if entry is not None:
                 items.append(Item(entry.category, i, j, " ".join(words[i:j]), entry.value))
                 i = j
@@ -194,7 +204,18 @@ def tag(words: Sequence[str], grounder: Grounder) -> list[Item]:
         else:
             items.append(Item("word", i, i + 1, words[i]))
             i += 1
-    return items
+    followed = [k + 1 < len(items) and items[k + 1].category == "amount" for k in range(len(items))]
+    return [_as_bound(item, before_amount) for item, before_amount in zip(items, followed, strict=True)]
+
+
+#: locatives that bound the amount right after them: "stay under 10 cm from the vase"
+_BOUND_LOCATIVES = {"over": "min", "under": "max"}
+
+
+def _as_bound(item: Item, before_amount: bool) -> Item:
+    if before_amount and item.category == "action" and item.text in _BOUND_LOCATIVES:
+        return Item("bound", item.start, item.end, item.text, _BOUND_LOCATIVES[item.text])
+    return item
 
 
 def _noun_phrase(items: Sequence[Item], k: int, anchored: bool) -> tuple[Mention | None, int]:
@@ -252,13 +273,16 @@ def _resolve_actions(
     # a locative acts only with its own object: "it might fall over" is no "above"
     weak = [f for f in found if f[0].kind == "weak" and (f[3] or f[0].type == "distance")]
     adverbs = [f for f in found if f[0].kind == "adverb"]
+    nouns = [f for f in found if f[0].kind == "noun"]
     if clause.subordinate:
         weak = []  # "when passing near the X": a place, not a change
     # "slowly near the vase": a manner, then a place; but "towards the door slowly": a way to go
     # vertical locatives are constraints of their own: "pass over the bowl slowly" -> above + slower
     directional = [f for f in weak if f[3] and (f[1] in _DIRECTIONAL or f[0].type in ("above", "below"))]
-    primary = strong or directional[:1] or adverbs[:1] or weak[:1]
-    clause.locative_only = bool(primary) and not (strong or adverbs or clause.has_verb or clause.inverted)
+    primary = strong or directional[:1] or nouns[:1] or adverbs[:1] or weak[:1]
+    clause.locative_only = bool(primary) and not (
+        strong or nouns or adverbs or clause.has_verb or clause.inverted
+    )
     clause.locative_only &= not any(f[1] in _DIRECTIONAL for f in directional)
     chosen = primary + [f for f in adverbs if f not in primary]
     factored = [f for f in chosen if f[0].type == "speed" and f[0].factor is not None]
@@ -317,6 +341,7 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
         cat = item.category
         if cat == "action":
             assert isinstance(item.value, Action)
+            clause.has_verb |= item.text.split()[0] in _VERBS  # "come to within 5 cm of": not a place
             if item.value.kind in ("direct", "weak") or item.text.split()[-1] in _PREPOSITIONS:
                 mention, nxt = _noun_phrase(items, k + 1, anchored=True)
                 found.append((item.value, item.text, k, mention is not None))

@@ -15,6 +15,9 @@ Kinds of action (the grammar's verbs and direction words):
   near the vase"), and inside a "when/while" clause it is always a place.
 - ``adverb``: a manner word ("slowly", "quickly") that adds a speed change to the clause's main
   action ("slowly approach the mug" -> closer + slower near the mug).
+- ``noun``: a room-to-keep noun ("give the vase more *room*", "keep a *gap* of 10 cm from the cup"):
+  the change when the clause states no other one; next to one it only qualifies it ("pass under the
+  shelf with room to spare" is just "below").
 """
 
 from __future__ import annotations
@@ -51,9 +54,10 @@ class Action:
 
     type: str
     direction: str | None
-    kind: str = "strong"  #: strong | direct | weak | adverb (see the module docstring)
+    kind: str = "strong"  #: strong | direct | weak | adverb | noun (see the module docstring)
     factor: float | None = None  #: speed multiplier the phrase itself states ("half speed")
     negator: bool = False  #: "avoid": negates another action of its clause instead of adding one
+    manner: bool = False  #: "be careful": next to a change of the same kind, only that change's manner
 
 
 def _actions(ctype: str, table: Mapping[str, tuple[str | None, str]]) -> dict[str, Action]:
@@ -102,6 +106,11 @@ _DISTANCE = {
     "shorten the distance": ("closer", "strong"), "close the distance": ("closer", "strong"),
     "back off": ("farther", "strong"), "back away": ("farther", "strong"),
     "distance yourself": ("farther", "strong"), "out of the way of": ("farther", "strong"),
+    "room": ("farther", "noun"), "space": ("farther", "noun"), "gap": ("farther", "noun"),
+    "margin": ("farther", "noun"), "safety margin": ("farther", "noun"), "safe margin": ("farther", "noun"),
+    "buffer": ("farther", "noun"), "leeway": ("farther", "noun"), "clearance": ("farther", "noun"),
+    "berth": ("farther", "noun"), "a wider berth": ("farther", "noun"), "a bigger berth": ("farther", "noun"),
+    "a larger berth": ("farther", "noun"), "wider berth": ("farther", "noun"),
     "avoid": ("farther", "direct"), "avoiding": ("farther", "direct"), "dodge": ("farther", "direct"),
     "evade": ("farther", "direct"), "stay off": ("farther", "direct"), "keep off": ("farther", "direct"),
 }
@@ -244,7 +253,7 @@ BOUNDS: dict[str, str] = {
     **dict.fromkeys(
         ["at least", "no less than", "not less than", "minimum", "a minimum of", "more than",
          "no closer than", "not closer than", "never closer than", "further than", "farther than",
-         "no nearer than", "at minimum"],
+         "no nearer than", "at minimum", "upwards of", "in excess of"],
         "min",
     ),
     **dict.fromkeys(
@@ -254,17 +263,23 @@ BOUNDS: dict[str, str] = {
     ),
 }
 
+#: what moves along the trajectory, as instructions call it ("the path", "the gripper", "you").
+_MOVERS = ("you", "yourself", "the path", "the trajectory", "the route", "the motion", "the robot",
+           "the arm", "the gripper", "the end effector", "the effector", "the tool", "the hand", "the tcp",
+           "the tool tip", "the tip", "your path", "your trajectory", "your arm", "your gripper", "your hand",
+           "the robot arm", "the robotic arm", "the manipulator")  # fmt: skip
 #: prepositions and verbs after which a noun phrase names an object (the place of the change).
 CUES = frozenset(
     ["to", "from", "of", "at", "by", "around", "past", "pass", "passing", "passes", "by the side of",
      "in the proximity of", "in the surrounding of", "in the surroundings of", "in the vicinity of",
      "in the area of", "in the neighbourhood of", "in the neighborhood of", "with", "into", "onto", "on",
      "than", "about", "along", "across", "through", "for", "give", "giving", "round", "go past",
-     "going past", "go by", "going by", "pass by", "passing by", "get past", "between you and",
-     "between yourself and", "between the path and", "between the robot and", "between the arm and"]
+     "going past", "go by", "going by", "pass by", "passing by", "get past"]
+    # "keep 20 cm between the gripper and the vase": the distance from the robot (or its path) to X
+    + [f"between {mover} and" for mover in _MOVERS]
 )
 DETERMINERS = frozenset(
-    ["the", "a", "an", "this", "that", "these", "those", "my", "your", "our", "its", "their", "any",
+    ["the", "a", "an", "this", "that", "these", "those", "my", "your", "our", "its", "their", "any", "some",
      "both", "all", "each", "every", "the two", "both of the", "all the", "all of the", "each of the"]
 )
 #: determiners that make the noun phrase plural (every matching object).
@@ -295,7 +310,7 @@ FILLERS = frozenset(
      "right now", "right away", "somewhat more", "instead", "wherever", "mostly", "generally", "ensure",
      "remember to", "do", "does", "doing", "in", "there is", "here", "whoa", "woah", "hey", "oh", "oops",
      "wow", "hmm", "uh", "um", "ah", "alright", "all right", "yes", "yeah", "sorry", "actually", "hi",
-     "hello", "sir"]
+     "hello", "sir", "to spare", "plenty of", "enough"]
 )
 
 #: clause connectives at which an instruction splits into clauses (punctuation splits too).
