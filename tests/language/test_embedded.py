@@ -115,3 +115,94 @@ def test_the_latte_quirks(kitchen):
 def test_measure_nouns_after_an_amount_are_not_objects(kitchen, text, ctype, field, value):
     (constraint,) = parse_instruction(text, kitchen)["constraints"]
     assert constraint["type"] == ctype and constraint[field] == pytest.approx(value)
+
+
+@pytest.mark.parametrize(
+    "first",
+    [
+        "slow down a bit",
+        "go much faster when passing the red bowl",
+        "stay at least 25 cm from the red bowl",
+        "get within 8 cm of the red bowl",
+        "shift the path a lot down",
+    ],
+)
+@pytest.mark.parametrize("connective", [" but ", " and ", ", then ", "; ", ", and also "])
+def test_come_to_within_after_another_change_is_a_change_of_its_own(kitchen, first, connective):
+    out = _short(parse_instruction(first + connective + "come to within 10 cm of the vase", kitchen))
+    assert len(out) == 2
+    assert out[1] == {"type": "distance", "direction": "closer", "target": "vase", "intensity": 1.0,
+                      "max_distance": 0.1}  # fmt: skip
+    assert out[0].get("target") in (None, "red bowl")
+
+
+def test_or_inside_an_amount_does_not_split_the_clause(kitchen):
+    out = parse_instruction("keep 30 cm or more between the path and the vase, and go left", kitchen)
+    assert _short(out) == [
+        {"type": "distance", "direction": "farther", "target": "vase", "intensity": 1.0, "min_distance": 0.3},
+        {"type": "cartesian", "direction": "left", "intensity": 1.0}]  # fmt: skip
+    assert out["constraints"][0]["text"] == "keep 30 cm or more between the path and the vase"
+    assert not out["unsupported"]
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "be careful and slow down by the vase",
+        "Please be careful and slow down near the vase.",
+        "slow down near the vase and be careful",
+        "be gentle and go slower past the vase",
+        "could you be careful and slow down by the vase?",
+    ],
+)
+def test_a_manner_next_to_a_change_of_its_kind_is_that_change(kitchen, text):
+    out = parse_instruction(text, kitchen)
+    assert _short(out) == [{"type": "speed", "direction": "slower", "target": "vase", "intensity": 1.0}]
+    assert "careful" in out["constraints"][0]["text"] or "gentle" in out["constraints"][0]["text"]
+
+
+def test_a_manner_alone_or_next_to_another_change_stays(kitchen):
+    assert _short(parse_instruction("be careful", kitchen)) == [
+        {"type": "speed", "direction": "slower", "intensity": 1.0}]  # fmt: skip
+    out = _short(parse_instruction("be careful and avoid the vase", kitchen))
+    assert [(c["type"], c["direction"]) for c in out] == [("speed", "slower"), ("distance", "farther")]
+    # a change, not a manner: "hurry up" and "speed up near the vase" are two requests
+    assert len(parse_instruction("speed up near the vase, then hurry up", kitchen)["constraints"]) == 2
+    # separate commands (DS.2 style) are never merged
+    assert len(parse_instructions(["be careful", "slow down near the vase"], kitchen)["constraints"]) == 2
+
+
+def test_objects_coordinated_before_a_shared_change_share_it(kitchen):
+    out = parse_instruction("give the vase and the white mug more room", kitchen)
+    assert [(c["type"], c["direction"], c["target"]) for c in out["constraints"]] == [
+        ("distance", "farther", "vase"), ("distance", "farther", "white mug")]  # fmt: skip
+    out = parse_instruction("give both the vase and the table some space", kitchen)
+    assert [c["target"] for c in out["constraints"]] == ["vase", "table"]
+
+
+def test_a_place_with_no_change_of_its_own_is_reported_not_dropped(kitchen):
+    out = parse_instruction("Near the vase, slow down near the table", kitchen)
+    assert _short(out) == [{"type": "speed", "direction": "slower", "target": "table", "intensity": 1.0}]
+    assert [u["text"] for u in out["unsupported"]] == ["Near the vase"]
+
+
+@pytest.mark.parametrize(
+    ("text", "within"),
+    [("slow down when within 10 cm of the vase", 0.1),
+     ("go faster while you are within 0.2 m of the vase", 0.2),
+     ("slow down when you are no more than 5 cm from the vase", 0.05)],
+)  # fmt: skip
+def test_a_when_place_with_a_radius_is_the_speed_change_within(kitchen, text, within):
+    out = parse_instruction(text, kitchen)
+    (c,) = _short(out)
+    assert (c["type"], c["target"], c["within"]) == ("speed", "vase", pytest.approx(within))
+    assert not out["unsupported"]
+
+
+def test_a_when_place_beyond_a_radius_or_for_another_change_is_reported(kitchen):
+    out = parse_instruction("slow down when you are more than 10 cm from the vase", kitchen)
+    assert _short(out) == [{"type": "speed", "direction": "slower", "target": "vase", "intensity": 1.0}]
+    assert len(out["unsupported"]) == 1
+    out = parse_instruction("go up when within 10 cm of the vase", kitchen)
+    assert _short(out) == [{"type": "cartesian", "direction": "up", "target": "vase", "intensity": 1.0}]
+    assert "speed" in out["unsupported"][0]["reason"]

@@ -414,8 +414,9 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
     _resolve_actions(clause, found, intensities)
     _drop_repeated_anaphors(clause)
     lengths = [(a, bound) for a, bound, _, _ in clause.amounts if a.kind in ("length", "bare")]
-    if not clause.actions and clause.mentions and lengths:
+    if not clause.actions and clause.mentions and lengths and not clause.subordinate:
         # "keep 20 cm from the drill", "stay within 0.3 of the mug": a distance with a limit
+        # (but "slow down when within 10 cm of the vase" says where the slow-down applies)
         direction = "closer" if lengths[0][1] == "max" else "farther"
         clause.actions.append(Action("distance", direction, "strong"))
         clause.action_phrases.append("")

@@ -52,8 +52,13 @@ OPPOSITE: dict[tuple[str, str | None], tuple[str, str | None]] = {
 _NEEDS_TARGET = frozenset(["distance", "above", "below"])
 _ATTACHING = frozenset(["when", "while", "whenever", "where"])
 _EXCEPTING = frozenset(["except", "except for", "apart from", "other than"])
+_COORDINATING = frozenset(["and", "as well as", "plus"])  #: "the vase and the cup": one noun phrase
+_NO_CHANGE_THERE = "says where, but not what to change there"
 _SPLITTING_WORDS = frozenset(["and", "then", "when", "where", "first", "or", "but", "while"])
-_CONNECTIVE_PHRASES = [p for p in phrase_table() if len(p) > 1 and set(p) & _SPLITTING_WORDS]
+_CONNECTIVE_PHRASES: dict[str, list[tuple[str, ...]]] = {}  #: by first word
+for _phrase in phrase_table():
+    if len(_phrase) > 1 and set(_phrase) & _SPLITTING_WORDS:
+        _CONNECTIVE_PHRASES.setdefault(_phrase[0], []).append(_phrase)
 
 
 @dataclass
@@ -70,6 +75,7 @@ class Draft:
     emphasis: bool = False
     hedge: bool = False
     text: str = ""  #: the instruction's words this constraint came from
+    manner: bool = False  #: from a manner phrase alone ("be careful"), global and without fields
 
 
 @dataclass
@@ -217,6 +223,7 @@ class _Discourse:
                     d.target = targets[0]
                     d.end = seg.end
                     d.emphasis |= clause.emphasis
+                    self._place_radius(d, clause)
                 self._copy_for_more_targets(open_frames, targets[1:])
                 self.last_targets = targets
                 return
@@ -242,6 +249,21 @@ class _Discourse:
             self.last_targets = targets
             return
         self.pending.append(_Pending(seg.start, targets, clause.emphasis, clause.hedge, fallback=fallback))
+
+    def _place_radius(self, d: Draft, clause: Clause) -> None:
+        """ "slow down when within 10 cm of the vase": a place's length is the speed change's ``within``."""
+        lengths = [(a.value, bound) for a, bound, _, _ in clause.amounts if a.kind in ("length", "bare")]
+        if not lengths:
+            return
+        value, bound = lengths[0]
+        if clause.inverted and bound:
+            bound = "min" if bound == "max" else "max"
+        if d.type == "speed" and bound != "min" and "within" not in d.fields:
+            d.fields["within"] = value
+        elif d.type != "speed":
+            self._skip(clause.segment, f"a place within {value:g} m only limits a speed change")
+        elif bound == "min":
+            self._skip(clause.segment, f"a speed change beyond {value:g} m of an object has no metric field")
 
     def _remember(self, clause: Clause) -> None:
         """Note the objects a clause names definitely, even when the clause itself is unsupported."""
@@ -271,6 +293,14 @@ class _Discourse:
             if targets is None and p.targets:
                 targets = p.targets
                 start = min(start, p.start)
+            elif p.targets and set(p.targets) != set(targets or ()):
+                if clause.connective in _COORDINATING and p.fallback is None and not p.excepting:
+                    # "give the vase and the cup more room": the objects share the change
+                    targets = list(dict.fromkeys([*p.targets, *(targets or ())]))
+                    start = min(start, p.start)
+                else:
+                    text = self._span_text(p.start, seg.start).rstrip(",;: ")
+                    self.unsupported.append((p.start, p.start + len(text), text, _NO_CHANGE_THERE))
         self.pending = []
         if targets is None and clause.connective == "where" and self.last_targets:
             targets = self.last_targets[-1:]
@@ -300,13 +330,35 @@ class _Discourse:
                     hedge=hedge,
                 )
                 self._metrics(d, clause, phrase, action.factor)
+                d.manner = action.manner and name is None and not d.fields
                 drafts.append(d)
+        if self._merge_manner(drafts):
+            return
         self.drafts.extend(drafts)
         self.frames = drafts
         self.last_unsupported = False
         named = [d.target for d in drafts if d.target]
         if named:
             self.last_targets = list(dict.fromkeys(named))
+
+    def _merge_manner(self, drafts: list[Draft]) -> bool:
+        """ "be careful and slow down near the vase": a manner phrase next to a change of the same kind
+        is that change's manner, not a second (global) one. Returns True when ``drafts`` were merged
+        into the previous clause's (the manner came second: "slow down near it and be careful")."""
+
+        def covered(some: list[Draft], by: list[Draft]) -> bool:
+            return all(any((a.type, a.direction) == (b.type, b.direction) for b in by) for a in some)
+
+        if drafts and self.frames and all(d.manner for d in drafts) and covered(drafts, self.frames):
+            for f in self.frames:
+                f.end = max(f.end, *(d.end for d in drafts))
+            return True
+        if self.frames and all(f.manner for f in self.frames) and covered(self.frames, drafts):
+            manners = self.frames
+            self.drafts = [d for d in self.drafts if all(d is not f for f in manners)]
+            for d in drafts:
+                d.start = min(d.start, *(f.start for f in manners))
+        return False
 
     def _metrics(self, d: Draft, clause: Clause, phrase: str, phrase_factor: float | None) -> None:
         """Fill the metric fields of ``d`` (:func:`~gelato.language.metrics.fill_metrics`)."""
@@ -340,9 +392,7 @@ class _Discourse:
                         )
             elif p.targets:
                 end = len(self.text.rstrip())
-                self.unsupported.append(
-                    (p.start, end, self._span_text(p.start, end), "says where, but not what to change there")
-                )
+                self.unsupported.append((p.start, end, self._span_text(p.start, end), _NO_CHANGE_THERE))
             elif (p.emphasis or p.hedge) and self.frames:
                 for d in self.frames:
                     d.emphasis |= p.emphasis
@@ -352,8 +402,8 @@ class _Discourse:
 def _lexicon_spans(words: Sequence[str]) -> list[tuple[int, int]]:
     """Token ranges of lexicon phrases that contain a connective ("back and forth", "when possible")."""
     spans = []
-    for i in range(len(words)):
-        for phrase in _CONNECTIVE_PHRASES:
+    for i, word in enumerate(words):
+        for phrase in _CONNECTIVE_PHRASES.get(word, ()):
             if tuple(words[i : i + len(phrase)]) == phrase:
                 spans.append((i, i + len(phrase) - 1))
     return spans

@@ -37,6 +37,7 @@ __all__ = [
     "FILLERS",
     "HEDGES",
     "INTENSITY",
+    "MANNERS",
     "NEGATIONS",
     "PLURAL_DETERMINERS",
     "SUBORDINATORS",
@@ -205,6 +206,11 @@ ACTIONS: dict[str, Action] = {
 }
 for _word in ("avoid", "avoiding"):
     ACTIONS[_word] = Action("distance", "farther", "direct", negator=True)
+#: a way to move rather than a change of its own: "be careful and slow down near the vase" is one
+#: slow-down, "be careful." alone a global one ("hurry up", "take it easy" do ask for a change).
+MANNERS = frozenset(["be careful", "careful", "be gentle", "take care", "be cautious"])
+for _word in MANNERS:
+    ACTIONS[_word] = Action("speed", "slower", manner=True)
 
 # -- modifiers -----------------------------------------------------------------------------------
 #: intensity phrases -> weight (LaTTe: 0.7 a bit / a little, 1.5 much / a lot / very).
