@@ -1,13 +1,15 @@
 """Worker processes for the dataset and evaluation stages: results in task order, a dead worker an error.
 
-Workers are started by ``forkserver`` (``spawn`` where the platform has none), never by a bare
-``fork`` of the calling process: that process may already run numba's OpenMP threading layer (a
-``prange`` kernel on a large batch starts it), and GNU OpenMP kills a forked child ("fork() called
-from a process already using GNU OpenMP, this is unsafe") as soon as the child enters a parallel
-region. ``multiprocessing.Pool`` then replaced the dead workers with new dying ones and waited for
-ever. The fork server is a fresh interpreter that imports the ``preload`` modules once and forks each
-worker from itself; a worker then loads the compiled kernels from numba's on-disk cache
-(``cache=True``), which takes well under a second, not a compile.
+Workers are started by ``forkserver`` (``spawn`` where the platform has none), never by a bare ``fork``
+of the calling process: that process may already run numba's OpenMP threading layer (a ``prange`` kernel
+on a large batch starts it), GNU OpenMP is not fork-safe, and numba terminates a forked child ("fork()
+called from a process already using GNU OpenMP, this is unsafe") as soon as the child enters a parallel
+region. ``multiprocessing.Pool`` then replaced the dead workers with new dying ones and waited for ever.
+The fork server is a fresh interpreter that imports the ``preload`` modules once and forks each worker
+from itself; a worker then loads the compiled kernels from numba's on-disk cache (``cache=True``), which
+takes well under a second, not a compile. Entering the pool starts the workers in a background thread,
+so the caller's own warm-up (the evaluation's first sample, which compiles and caches the kernels on a
+first run) overlaps their start.
 
 :class:`concurrent.futures.ProcessPoolExecutor` notices a worker that dies (killed, a segfault,
 ``os._exit``) and fails every pending task; :class:`WorkerPool` turns that into a
@@ -162,8 +164,8 @@ class WorkerPool:
         """The error for a pool whose worker died, once every worker has been stopped and reaped."""
         executor = self._executor
         assert executor is not None
-        # ProcessPoolExecutor keeps its processes in a private dict; read it only for the message
         self._started()
+        # ProcessPoolExecutor keeps its processes in a private dict; read it only for the message
         processes = dict(getattr(executor, "_processes", None) or {})
         executor.shutdown(wait=True, cancel_futures=True)
         self._executor = None
