@@ -243,3 +243,15 @@ def test_every_interaction_has_a_witness_the_observer_accepts(samples):
         assert verdict.constraint_passed(0) and verdict.constraint_passed(1), (_kind(s), verdict.failures())
         seen[_kind(s)] += 1
     assert set(seen) == set(INTERACTIONS)
+
+
+def test_the_manifest_counts_feasible_and_infeasible_samples(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    import json
+
+    from gelato.datasets.generate import generate_dataset
+
+    manifest = generate_dataset("ds2", 60, 4, tmp_path / "d", workers=1)
+    rows = [json.loads(line) for line in (tmp_path / "d" / "samples.jsonl").read_text().splitlines()]
+    infeasible = sum(r["expected"]["feasible"] is False for r in rows)
+    assert manifest["tags"]["infeasible"] == infeasible
+    assert manifest["tags"]["feasible"] == len(rows) - infeasible

@@ -74,8 +74,13 @@ def _check_int(value: Any, what: str, low: int) -> int:
 
 
 def _tags(sample: dict[str, Any]) -> list[str]:
+    """What the manifest's ``tags`` counts: the categories, and for DS.2/3 ``feasible`` / ``infeasible``."""
     meta = sample.get("meta", {})
-    return [meta["change_type"]] if "change_type" in meta else list(meta.get("categories", []))
+    tags = [meta["change_type"]] if "change_type" in meta else list(meta.get("categories", []))
+    feasible = sample.get("expected", {}).get("feasible")
+    if feasible is not None:
+        tags.append("feasible" if feasible else "infeasible")
+    return tags
 
 
 def _draw_block(args: tuple[Generator, int, int, int]) -> list[tuple[str, list[str]] | None]:
