@@ -8,7 +8,6 @@ errors; 2 for bad input (no such folder, an unknown method or split).
 from __future__ import annotations
 
 import logging
-import os
 import shlex
 import subprocess
 import sys
@@ -48,7 +47,7 @@ def _methods(text: str | None) -> list[str] | None:
     "--workers",
     type=click.IntRange(min=1),
     default=None,
-    help="Processes evaluating samples [default: every core].",
+    help="Processes evaluating samples [default: every core; one for fewer than 32 samples].",
 )
 @click.option(
     "--limit",
@@ -166,7 +165,7 @@ def _commit() -> str | None:
 def _run(name: str, items: list[dict[str, Any]], settings: Any, workers: int | None, show: bool) -> Any:
     from gelato.evaluation import evaluate_samples
 
-    n_workers = workers or os.cpu_count() or 1
+    n_workers = workers  # None: the runner's default (every core, one for a small run)
     if not show:
         return evaluate_samples(items, settings, workers=n_workers)
     from rich.console import Console

@@ -109,6 +109,10 @@ def _chunks(samples: Sequence[Row], size: int) -> Iterator[list[Row]]:
         yield list(samples[a : a + size])
 
 
+#: below this many samples the default is one worker: a fork-server worker takes about 2.5 s to start
+SMALL_RUN = 32
+
+
 def evaluate_samples(
     samples: Sequence[Row],
     settings: EvalSettings,
@@ -122,14 +126,17 @@ def evaluate_samples(
     Args:
         samples: sample dicts (``samples.jsonl`` lines or OVITA files).
         settings: the methods and their options.
-        workers: processes (default: every core); 1 runs in this process.
+        workers: processes (default: every core, or 1 for fewer than ``SMALL_RUN`` samples, where
+            starting worker processes would cost more than they save); 1 runs in this process.
         chunk_size: samples per task handed to a worker.
         progress: called with the number of samples finished after each task.
 
     Raises:
         WorkerError: a worker process died (killed, crashed); no rows are returned.
     """
-    workers = max(1, int(workers if workers is not None else (os.cpu_count() or 1)))
+    if workers is None:
+        workers = 1 if len(samples) < SMALL_RUN else (os.cpu_count() or 1)
+    workers = max(1, int(workers))
     workers = min(workers, max(1, len(samples)))
     rows: list[Row] = []
     tasks = [(chunk, settings) for chunk in _chunks(samples, chunk_size)]
