@@ -9,7 +9,9 @@ processes. In the same run, on the same samples, two baselines set the scale:
 
 Prints samples/s, the projected time for 10,000 samples and the ratios; ``--full N`` also times every
 default method on the first N samples. Numbers measured while other jobs share the cores are slower:
-the load average is printed before and after.
+the load average is printed before and after. "work" is this process's CPU time plus, with workers,
+the sum of the samples' in-worker wall time (the fork-server workers are not this process's children,
+so their CPU time cannot be read from here).
 
 Run: python benchmarks/eval_throughput.py [--n 10000] [--workers 2] [--data DIR] [--full 500]
 """
@@ -36,9 +38,14 @@ def _load() -> str:
 
 
 def _cpu_s() -> float:
-    """CPU seconds of this process and its finished children (the pool's workers)."""
+    """CPU seconds of this process (the pool's workers are fork-server children, not counted here)."""
     t = os.times()
-    return t.user + t.system + t.children_user + t.children_system
+    return t.user + t.system
+
+
+def _work_s(rows: list[dict[str, object]], method: str) -> float:
+    """Seconds the workers spent on ``method``: the sum of its rows' ``elapsed_s`` (one thread each)."""
+    return sum(float(r.get("elapsed_s") or 0.0) for r in rows if r.get("method") == method)  # type: ignore[arg-type]
 
 
 def main() -> None:
@@ -66,13 +73,13 @@ def main() -> None:
             settings = EvalSettings(methods=(method,), kind=str(manifest["kind"]))
             c0 = _cpu_s()
             run = evaluate_samples(items, settings, workers=args.workers, chunk_size=16)
-            cpu[method] = _cpu_s() - c0
+            cpu[method] = _cpu_s() - c0 + (_work_s(run.rows, method) if args.workers > 1 else 0.0)
             timings[method] = run.wall_s
             success = rate(method_rows(run.rows, method))
             print(
                 f"  {method:7s} {run.wall_s:7.1f} s wall  {run.samples_per_s:7.1f} samples/s  "
                 f"{1e4 / run.samples_per_s:6.1f} s per 10,000  "
-                f"CPU {1e3 * cpu[method] / len(items):5.1f} ms/sample  success {100 * (success or 0):.1f} %"
+                f"work {1e3 * cpu[method] / len(items):5.1f} ms/sample  success {100 * (success or 0):.1f} %"
             )
         base = timings["gelato"]
         per_10k = base * 1e4 / len(items)
@@ -81,7 +88,7 @@ def main() -> None:
             f"gelato vs copy (runner only): x{base / timings['copy']:.1f}; vs one optimiser pass: "
             f"x{base / timings['once']:.2f}; goal <= 120 s per 10,000: "
             f"{'met' if per_10k <= 120 else 'NOT met'} ({per_10k:.0f} s wall; {idle:.0f} s if the "
-            f"{args.workers} workers had their cores to themselves: CPU time / workers)"
+            f"{args.workers} workers had their cores to themselves: work time / workers)"
         )
         if args.full:
             methods = default_methods("ds1")
