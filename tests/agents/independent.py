@@ -71,6 +71,7 @@ POSITION_TYPES = {"distance", "cartesian", "above", "below"}
 SPEED_TYPES = {"speed"}
 KNOWN_TYPES = POSITION_TYPES | SPEED_TYPES
 
+# the schema's direction spellings, written out again on purpose: this module imports nothing of gelato
 _ALIASES = {
     "further": "farther",
     "away": "farther",
