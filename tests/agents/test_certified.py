@@ -139,6 +139,22 @@ def test_certify_from_the_original_meets_a_max_distance() -> None:
             "fixed_start_min_distance",
             [0],
         ),
+        (
+            [
+                {"type": "endpoint", "end": "goal", "target": "cup"},
+                {"type": "distance", "direction": "farther", "target": "cup", "min_distance": 0.2},
+            ],
+            "end_at_and_away",
+            [0, 1],
+        ),
+        (
+            [
+                {"type": "profile", "kind": "accelerate"},
+                {"type": "profile", "kind": "decelerate"},
+            ],
+            "linear_infeasibility",
+            [0, 1],
+        ),
     ],
 )
 def test_impossible_sets_come_back_with_the_right_conflict(

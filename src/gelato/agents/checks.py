@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 
 from gelato.agents.footprint import line_interval
 from gelato.agents.verdict import Check, ObserverConfig
+from gelato.agents.whole_path import check_endpoint, check_profile
 from gelato.constraints import (
     AboveBelowConstraint,
     CartesianConstraint,
@@ -375,4 +376,6 @@ CHECKS: dict[str, CheckKind] = {
     "speed": CheckKind(check_speed, "speeds"),
     "above": CheckKind(check_above_below, "positions"),
     "below": CheckKind(check_above_below, "positions"),
+    "endpoint": CheckKind(check_endpoint, "positions"),
+    "profile": CheckKind(check_profile, "speeds"),
 }

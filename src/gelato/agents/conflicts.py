@@ -145,6 +145,34 @@ def closer_and_farther(ctx: AgentContext) -> list[Conflict]:
     return out
 
 
+def end_at_and_away(ctx: AgentContext) -> list[Conflict]:
+    """An end moved at / next to X (at most ``bound`` from it) and at least ``b > bound`` from X at every
+    waypoint."""
+    cfg = ctx.observer
+    out = []
+    recs = list(enumerate(ctx.constraints))
+    for i, a in recs:
+        if getattr(a, "type", None) != "endpoint" or a.target is None:
+            continue
+        bound = cfg.endpoint_next_to_m if a.relation == "next_to" else cfg.endpoint_at_m
+        for j, b in recs:
+            if (
+                isinstance(b, DistanceConstraint)
+                and b.target == a.target
+                and b.min_distance is not None
+                and bound < b.min_distance - cfg.metric_tolerance_m
+            ):
+                out.append(
+                    {
+                        "constraints": sorted([i, j]),
+                        "rule": "end_at_and_away",
+                        "reason": f"{_words(a)} puts the {a.end} within {bound:g} m of {a.target!r}, "
+                        f"and {_words(b)} keeps every waypoint at least {b.min_distance:g} m from it",
+                    }
+                )
+    return out
+
+
 def two_amounts(ctx: AgentContext) -> list[Conflict]:
     """Two shifts of the whole path along one direction by amounts further apart than their tolerances."""
     cfg = ctx.observer
@@ -179,6 +207,7 @@ RULES: dict[str, Callable[[AgentContext], list[Conflict]]] = {
     "near_and_far": near_and_far,
     "closer_and_farther": closer_and_farther,
     "two_amounts": two_amounts,
+    "end_at_and_away": end_at_and_away,
 }
 
 

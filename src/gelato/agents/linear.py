@@ -27,6 +27,7 @@ prove a conflict. The table :data:`LINEARIZERS` maps constraint type to its func
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -39,7 +40,9 @@ from gelato.agents.checks import CHECKS, Observation, _cartesian_affected, _spee
 from gelato.agents.footprint import line_interval
 from gelato.agents.safety import sample_segments
 from gelato.agents.verdict import Check, Verdict
+from gelato.agents.whole_path import end_index, moves_start
 from gelato.constraints import SpeedConstraint
+from gelato.engine.whole_path import arc_fraction
 
 if TYPE_CHECKING:
     from gelato.agents.certified import CertifyConfig
@@ -364,6 +367,81 @@ def _within_reach(lo: float, hi: float, reach: float) -> tuple[float, float]:
     return max(lo, -reach), min(hi, reach)
 
 
+# -- edits of the path as a whole ------------------------------------------------------------------
+def linearize_endpoint(c: Any, index: int, lin: Linearization, system: LinearSystem) -> None:
+    obs, cfg = lin.obs, lin.cfg
+    e, other = end_index(c, len(obs.original))
+    moved = obs.modified[e, :3] - obs.original[e, :3]
+    if c.target is None:
+        u = obs.scene.axes.direction(c.direction)
+        main = lin.check(index, "endpoint")
+        if main is not None:
+            need = main.threshold + cfg.buffer_m
+            words = f"the {c.end} moved at least {main.threshold:.3g} m {c.direction}"
+            system.add(pos_cols(e), u, need - float(moved @ u), _INF, _group(index, lin, words, True))
+        if c.amount is not None:
+            tol = (
+                max(obs.config.amount_tolerance_m, obs.config.amount_tolerance_fraction * c.amount)
+                - cfg.buffer_m
+            )
+            words = f"the {c.end} moved {c.amount:g} m {c.direction}"
+            lo, hi = c.amount - tol - float(moved @ u), c.amount + tol - float(moved @ u)
+            system.add(pos_cols(e), u, lo, hi, _group(index, lin, words, True))
+    else:
+        m = obs.scene.index(c.target)
+        bound = obs.config.endpoint_next_to_m if c.relation == "next_to" else obs.config.endpoint_at_m
+        d = float(obs.sd_modified[e, m])
+        system.add(
+            pos_cols(e), lin.normals[e, m], -_INF, bound - cfg.buffer_m - d,
+            _group(index, lin, f"the {c.end} within {bound:g} m of {c.target!r}", False),
+        )  # fmt: skip
+    keep = 0.9 * obs.config.position_tolerance_m / np.sqrt(3.0)
+    back = obs.original[other, :3] - obs.modified[other, :3]
+    words = f"the {'goal' if other else 'start'} stays"
+    system.add_rows(
+        pos_cols(other).reshape(-1, 1), 1.0, back - keep, back + keep, _group(index, lin, words, False)
+    )
+
+
+def linearize_profile(c: Any, index: int, lin: Linearization, system: LinearSystem) -> None:
+    obs, cfg = lin.obs, lin.cfg
+    ocfg = obs.config
+    v0, v1 = obs.original[:, 3], obs.modified[:, 3]
+    exact = not lin.moves_positions  # the judged stretch follows the path's arc length otherwise
+    main = lin.check(index, "profile")
+    if main is None:
+        return
+    n = len(v0)
+    if c.kind == "constant":
+        target = main.threshold
+        tol = 0.9 * max(ocfg.speed_tolerance_mps, ocfg.factor_tolerance_fraction * target)
+        cols = (4 * np.arange(n) + 3)[:, None]
+        words = f"every speed {target:.3g} m/s"
+        system.add_rows(cols, 1.0, target - tol - v1, target + tol - v1, _group(index, lin, words, True))
+        return
+    s = arc_fraction(obs.modified[:, :3])
+    f = ocfg.profile_fraction
+    idx = np.flatnonzero(s <= f) if c.kind == "start_slow" else np.flatnonzero(s >= 1.0 - f)
+    if not len(idx):
+        return
+    base = max(float(v0[idx].mean()), ocfg.speed_floor_mps) * len(idx)
+    now = float(v1[idx].sum())
+    if c.kind == "accelerate":
+        lo, hi = (1.0 + main.threshold + cfg.buffer_fraction) * base - now, _INF
+    else:
+        lo, hi = -_INF, (1.0 - main.threshold - cfg.buffer_fraction) * base - now
+    words = f"mean speed over the {c.kind} stretch"
+    system.add(4 * idx + 3, np.ones(len(idx)), lo, hi, _group(index, lin, words, exact))
+    if c.kind == "decelerate" and c.stop:
+        cap = 0.9 * ocfg.speed_tolerance_mps
+        system.add(
+            [4 * (n - 1) + 3], [1.0], -_INF, cap - v1[-1], _group(index, lin, "stop at the goal", True)
+        )
+        for a, b in itertools.pairwise(idx):  # no speed rises on the way down
+            system.add([4 * b + 3, 4 * a + 3], [1.0, -1.0], -_INF, cap - (v1[b] - v1[a]),
+                       _group(index, lin, "no speed rises towards the stop", exact))  # fmt: skip
+
+
 #: constraint ``type`` -> its linear conditions: the one table of that dispatch.
 LINEARIZERS: dict[str, Callable[[Any, int, Linearization, LinearSystem], None]] = {
     "distance": linearize_distance,
@@ -371,6 +449,8 @@ LINEARIZERS: dict[str, Callable[[Any, int, Linearization, LinearSystem], None]] 
     "speed": linearize_speed,
     "above": linearize_above_below,
     "below": linearize_above_below,
+    "endpoint": linearize_endpoint,
+    "profile": linearize_profile,
 }
 
 
@@ -456,7 +536,7 @@ def build_system(
     """
     n = len(obs.modified)
     movable = np.ones(n, dtype=bool)
-    if obs.config.fixed_start:
+    if obs.config.fixed_start and not moves_start(obs.constraints):
         movable[0] = False
     if ctx.engine.goal == "fixed":
         movable[-1] = False

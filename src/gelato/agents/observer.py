@@ -25,6 +25,7 @@ from numpy.typing import ArrayLike, NDArray
 from gelato.agents.checks import CHECKS, Observation
 from gelato.agents.safety import bending_energy, compute_safety, object_clearances, sanity_checks
 from gelato.agents.verdict import Check, ObserverConfig, Verdict
+from gelato.agents.whole_path import moves_start
 from gelato.constraints import ConstraintRecord, parse_constraints
 from gelato.errors import ConstraintError, ValidationError
 from gelato.scene import Scene
@@ -111,7 +112,9 @@ class Observer:
         for i, rec in enumerate(self.constraints):
             checks.extend(CHECKS[rec.type].check(rec, i, obs))
         safety = compute_safety(w1[:, :3], scene, cfg.margin_m, cfg, self._clearance)
-        sanity = sanity_checks(w0, w1, self.changes, cfg, self._energy)
+        sanity = sanity_checks(
+            w0, w1, self.changes, cfg, self._energy, hold_start=not moves_start(self.constraints)
+        )
         verdict = Verdict.from_checks(tuple(checks), safety, sanity)
         if not verdict.success:
             logger.debug("observer rejects the trajectory: %s", "; ".join(verdict.failures()))

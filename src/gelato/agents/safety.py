@@ -157,6 +157,8 @@ def sanity_checks(
     changes: set[str],
     config: ObserverConfig,
     original_energy: float | None = None,
+    *,
+    hold_start: bool = True,
 ) -> tuple[Check, ...]:
     """Smoothness, the fixed start and the unasked changes (``changes``: "positions" and/or "speeds")."""
     cfg = config
@@ -175,7 +177,7 @@ def sanity_checks(
             f"after <= {cfg.smoothness_ratio:g} * before + {cfg.smoothness_allowance_per_m:g}",
         )
     ]
-    if cfg.fixed_start:
+    if cfg.fixed_start and hold_start:  # an endpoint edit of the start checks the start itself
         moved = float(np.linalg.norm(modified[0, :3] - original[0, :3]))
         checks.append(
             Check(

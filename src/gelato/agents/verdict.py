@@ -51,7 +51,13 @@ class ObserverConfig:
             path) any reshaping may add: a Gaussian bump 10 cm high with a 10 cm standard deviation
             adds about 11, one 20 cm high with 5 cm about 115; a 2 cm one-waypoint spike at 1 cm
             spacing about 370.
-        position_tolerance_m: a speed-only command may move no waypoint farther than this.
+        position_tolerance_m: a speed-only command may move no waypoint farther than this (nor the
+            first waypoint, nor the end an endpoint edit keeps).
+        endpoint_change_m: how far a moved end must move along its direction word at intensity 1.
+        endpoint_at_m: an end moved "at" an object is at most this far from its surface.
+        endpoint_next_to_m: an end moved "next to" an object is at most this far from its surface.
+        profile_fraction: the stretch of the path (by arc length) a speed profile is judged on: the
+            last part for accelerate / decelerate, the first for start_slow.
         speed_tolerance_mps: a command without speed constraints may change no waypoint's speed by more
             than ``max(speed_tolerance_mps, speed_tolerance_fraction * v)``.
         speed_tolerance_fraction: see ``speed_tolerance_mps``.
@@ -78,6 +84,10 @@ class ObserverConfig:
     smoothness_ratio: float = 3.0
     smoothness_allowance_per_m: float = 200.0
     position_tolerance_m: float = 0.005
+    endpoint_change_m: float = 0.02
+    endpoint_at_m: float = 0.04
+    endpoint_next_to_m: float = 0.1
+    profile_fraction: float = 1.0 / 3.0
     speed_tolerance_mps: float = 0.005
     speed_tolerance_fraction: float = 0.05
     fixed_start: bool = True

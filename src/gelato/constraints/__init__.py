@@ -8,13 +8,22 @@ from gelato.constraints.model import (
     CartesianConstraint,
     Constraint,
     DistanceConstraint,
+    EndpointConstraint,
+    ProfileConstraint,
     SpeedConstraint,
     constraint_json_schema,
     constraints_to_dicts,
     parse_constraints,
 )
 
-ConstraintRecord = DistanceConstraint | CartesianConstraint | SpeedConstraint | AboveBelowConstraint
+ConstraintRecord = (
+    DistanceConstraint
+    | CartesianConstraint
+    | SpeedConstraint
+    | AboveBelowConstraint
+    | EndpointConstraint
+    | ProfileConstraint
+)
 
 __all__ = [
     "CONSTRAINT_TYPES",
@@ -25,6 +34,8 @@ __all__ = [
     "Constraint",
     "ConstraintRecord",
     "DistanceConstraint",
+    "EndpointConstraint",
+    "ProfileConstraint",
     "SpeedConstraint",
     "constraint_json_schema",
     "constraints_to_dicts",

@@ -23,6 +23,8 @@ __all__ = [
     "CartesianConstraint",
     "Constraint",
     "DistanceConstraint",
+    "EndpointConstraint",
+    "ProfileConstraint",
     "SpeedConstraint",
     "constraint_json_schema",
     "constraints_to_dicts",
@@ -39,6 +41,8 @@ DIRECTIONS: dict[str, tuple[str | None, ...]] = {
     "speed": ("faster", "slower"),
     "above": ("up", None),
     "below": ("down", None),
+    "endpoint": ("left", "right", "front", "back", "up", "down", None),
+    "profile": ("faster", "slower", None),
 }
 
 # spellings accepted on input and normalised to the canonical word
@@ -188,8 +192,89 @@ class AboveBelowConstraint(_Base):
         return s + self._suffix()
 
 
+_DIRECTION_WORDS = Literal["left", "right", "front", "back", "up", "down"]
+
+
+class EndpointConstraint(_Base):
+    """Move one end of the path: by an amount along a direction word, or onto / next to an object.
+
+    The named end moves (outside the object), the other end stays, and the path in between follows
+    smoothly ("move the goal 10 cm to the left", "end higher", "start further right", "end at the mug").
+    """
+
+    type: Literal["endpoint"] = "endpoint"
+    end: Literal["start", "goal"]
+    direction: _DIRECTION_WORDS | None = Field(None, description="direction word the end moves along")
+    amount: float | None = Field(None, gt=0.0, description="metres the end moves")
+    target: str | None = Field(None, description="the object the end moves onto / next to")
+    relation: Literal["at", "next_to"] | None = Field(
+        None, description="with a target: 'at' as close as is safe, 'next_to' beside it"
+    )
+
+    @model_validator(mode="after")
+    def _what_moves(self) -> EndpointConstraint:
+        if self.target is None and self.direction is None:
+            raise ValueError("an endpoint edit needs a direction or a target")
+        if self.target is not None and (self.direction is not None or self.amount is not None):
+            raise ValueError(
+                "an endpoint edit takes either a target or a direction (with an amount), not both"
+            )
+        if self.relation is not None and self.target is None:
+            raise ValueError("'relation' needs a target")
+        return self
+
+    def describe(self) -> str:
+        if self.target is not None:
+            where = "next to" if self.relation == "next_to" else "at"
+            s = f"{'start' if self.end == 'start' else 'end'} {where} {self.target!r}"
+        else:
+            s = f"move the {self.end} {self.direction}"
+            if self.amount is not None:
+                s += f" by {self.amount:g} m"
+        return s + self._suffix()
+
+
+class ProfileConstraint(_Base):
+    """A speed profile over the whole path: constant, faster towards the end, slower at the end, slow
+    at the start. Speeds only; positions stay."""
+
+    type: Literal["profile"] = "profile"
+    kind: Literal["constant", "accelerate", "decelerate", "start_slow"]
+    direction: Literal["faster", "slower"] | None = None
+    speed: float | None = Field(None, gt=0.0, description="m/s: the constant speed")
+    stop: bool = Field(False, description="decelerate: come to a stop at the end")
+
+    @model_validator(mode="after")
+    def _consistent(self) -> ProfileConstraint:
+        if self.speed is not None and self.kind != "constant":
+            raise ValueError("'speed' belongs to a constant profile")
+        if self.stop and self.kind != "decelerate":
+            raise ValueError("'stop' belongs to a decelerate profile")
+        implied = {"accelerate": "faster", "decelerate": "slower", "start_slow": "slower"}.get(self.kind)
+        if self.direction is not None and self.direction != implied:
+            raise ValueError(f"a {self.kind!r} profile takes direction {implied!r} or none")
+        return self
+
+    def describe(self) -> str:
+        words = {
+            "constant": "keep the speed constant",
+            "accelerate": "speed up towards the end",
+            "decelerate": "slow down to a stop at the end" if self.stop else "slow down towards the end",
+            "start_slow": "start slowly",
+        }
+        s = words[self.kind]
+        if self.speed is not None:
+            s += f" at {self.speed:g} m/s"
+        return s + self._suffix()
+
+
 Constraint = Annotated[
-    DistanceConstraint | CartesianConstraint | SpeedConstraint | AboveBelowConstraint,
+    DistanceConstraint
+    | CartesianConstraint
+    | SpeedConstraint
+    | AboveBelowConstraint
+    | EndpointConstraint
+    | ProfileConstraint,
     Field(discriminator="type"),
 ]
 
@@ -200,6 +285,8 @@ CONSTRAINT_TYPES: dict[str, type[_Base]] = {
     "speed": SpeedConstraint,
     "above": AboveBelowConstraint,
     "below": AboveBelowConstraint,
+    "endpoint": EndpointConstraint,
+    "profile": ProfileConstraint,
 }
 
 _ADAPTER: TypeAdapter[Any] = TypeAdapter(Constraint)

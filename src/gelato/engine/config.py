@@ -49,6 +49,10 @@ _POSITIVE = (
     "default_slower_factor",
     "default_faster_factor",
     "sample_spacing_m",
+    "default_endpoint_amount_m",
+    "endpoint_at_m",
+    "endpoint_next_to_m",
+    "profile_fraction",
 )
 
 
@@ -94,6 +98,11 @@ class EngineConfig:
         default_slower_factor, default_faster_factor: speed multiplier per unit of weight without
             ``factor`` (raised to the weight).
         default_clearance_m: ``above`` / ``below`` clearance without ``clearance``, metres.
+        default_endpoint_amount_m: how far a named end moves per unit of weight without ``amount``
+            ("end higher"), metres.
+        endpoint_at_m, endpoint_next_to_m: an end moved "at" / "next to" an object stops this far
+            outside its surface, metres.
+        profile_fraction: the stretch of the path (by arc length) a speed profile reshapes.
         goal: ``"free"`` (the last waypoint moves, as in LaTTe) or ``"fixed"``.
         point_based: collapse every object to its centre point (the paper's baseline); only this
             mode may penetrate, and it skips the safety repair.
@@ -132,6 +141,10 @@ class EngineConfig:
     default_slower_factor: float = 0.5
     default_faster_factor: float = 1.5
     default_clearance_m: float = 0.05
+    default_endpoint_amount_m: float = 0.05
+    endpoint_at_m: float = 0.02
+    endpoint_next_to_m: float = 0.06
+    profile_fraction: float = 1.0 / 3.0
     goal: Literal["free", "fixed"] = "free"
     point_based: bool = False
     weigh_by_importance: bool = True
@@ -167,6 +180,8 @@ class EngineConfig:
             "speed": self.speed_range_m,
             "above": self.above_range_m,
             "below": self.above_range_m,
+            "endpoint": self.cartesian_range_m,
+            "profile": self.speed_range_m,
         }
         if constraint_type not in table:
             raise ValidationError(f"unknown constraint type {constraint_type!r}; types: {', '.join(table)}")
@@ -180,6 +195,8 @@ class EngineConfig:
             "speed": self.speed_gain,
             "above": self.above_gain,
             "below": self.above_gain,
+            "endpoint": 1.0,
+            "profile": 1.0,
         }
         if constraint_type not in table:
             raise ValidationError(f"unknown constraint type {constraint_type!r}; types: {', '.join(table)}")

@@ -24,6 +24,9 @@ speed          speed target ``v_i^0 f^(a phi(d_i))`` over the whole region ``d <
                factor with ``a`` = the weight
 above / below  ``k_cos (c - h) u`` for waypoints over the footprint whose height ``h`` over (under) the
                surface along ``up`` is below ``c`` = the clearance plus the slack
+endpoint       not a force: the named end is displaced before the iterations, the rest follows by a
+               smoothstep in the arc length (:mod:`gelato.engine.whole_path`)
+profile        not a force: the speed channel is shaped after the iterations (same module)
 =============  ===================================================================================
 """
 
@@ -90,6 +93,11 @@ class Field:
     ramp_fraction: float = 0.0
 
     @property
+    def compiled(self) -> bool:
+        """Whether the compiled loop runs this field (endpoint edits and speed profiles run around it)."""
+        return self.kind in _KIND_NAMES.values()
+
+    @property
     def kind_code(self) -> int:
         return {name: code for code, name in _KIND_NAMES.items()}[self.kind]
 
@@ -139,7 +147,7 @@ class FieldSet:
 
     def table(self) -> NDArray[np.float64]:
         """The field table ``(F, N_COLUMNS)`` for :func:`kernels.solve_loop`."""
-        rows = [f.row() for f in self.fields]
+        rows = [f.row() for f in self.fields if f.compiled]
         return np.array(rows, dtype=np.float64).reshape(-1, kernels.N_COLUMNS)
 
     def describe(self) -> list[dict[str, Any]]:
@@ -235,6 +243,27 @@ def _build_above_below(rec: Any, index: int, scene: Scene, cfg: EngineConfig, w:
     )  # fmt: skip
 
 
+def _build_endpoint(rec: Any, index: int, scene: Scene, cfg: EngineConfig, w: float, rs: float) -> Field:
+    """An end moved along a direction word (``amount`` or ``default_endpoint_amount_m * weight``), or
+    next to / at a target (``goal_m``: how far outside its surface)."""
+    if rec.target:
+        standoff = cfg.endpoint_next_to_m if rec.relation == "next_to" else cfg.endpoint_at_m
+        return Field(index, rec, "endpoint", scene.index(rec.target), w, goal_m=max(standoff, cfg.margin_m))
+    u = scene.axes.direction(rec.direction)
+    amount = rec.amount if rec.amount is not None else cfg.default_endpoint_amount_m * w
+    return Field(
+        index, rec, "endpoint", -1, w,
+        direction=tuple(float(c) for c in u), amount_m=float(amount),  # type: ignore[arg-type]
+    )  # fmt: skip
+
+
+def _build_profile(rec: Any, index: int, scene: Scene, cfg: EngineConfig, w: float, rs: float) -> Field:
+    """A speed profile: ``speed_factor`` is its end factor (faster ``F^w``, slower ``S^w``)."""
+    faster = rec.kind == "accelerate"
+    base = cfg.default_faster_factor if faster else cfg.default_slower_factor
+    return Field(index, rec, "profile", -1, w, speed_factor=float(base**w), speed_exponent=w)
+
+
 #: constraint ``type`` -> field builder: the one table of that dispatch.
 FIELD_BUILDERS: dict[str, Callable[[Any, int, Scene, EngineConfig, float, float], Field]] = {
     "distance": _build_distance,
@@ -242,6 +271,8 @@ FIELD_BUILDERS: dict[str, Callable[[Any, int, Scene, EngineConfig, float, float]
     "speed": _build_speed,
     "above": _build_above_below,
     "below": _build_above_below,
+    "endpoint": _build_endpoint,
+    "profile": _build_profile,
 }
 
 

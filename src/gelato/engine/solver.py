@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from gelato.engine import kernels, safety
+from gelato.engine import kernels, safety, whole_path
 from gelato.engine.config import EngineConfig
 from gelato.engine.fields import FieldSet, build_fields
 from gelato.scene import Scene
@@ -147,11 +147,19 @@ def solve(
     n = len(w0)
     fixed = np.zeros(n, dtype=np.bool_)
     fixed[0] = True
-    fixed[-1] |= cfg.goal == "fixed"
+    # an endpoint edit places the ends itself: the iterations keep the goal where the edit left it
+    hold_goal = cfg.goal == "fixed" or any(f.kind == "endpoint" for f in fields.fields)
+    fixed[-1] |= hold_goal
     norms = np.zeros(len(FORCE_TERMS))
-    if not fields.fields:
+    # an endpoint edit displaces the path before the iterations, which then start from it
+    for f in fields.fields:
+        if f.kind == "endpoint":
+            w0 = w0.copy()
+            w0[:, :3] = whole_path.apply_endpoint(w0[:, :3], f, fields.scene)
+    compiled = [f for f in fields.fields if f.compiled]
+    if not compiled:
         w, done, converged = w0.copy(), 0, True
-    elif all(f.kind == "speed" for f in fields.fields):
+    elif all(f.kind == "speed" for f in compiled) and not any(f.kind == "endpoint" for f in fields.fields):
         # a speed command changes speeds only: the speed channel's fixed point on the unmoved path
         # (positions move only in the safety repair below, where the given path breaks the margin)
         w, done, converged = w0.copy(), 1, True
@@ -161,9 +169,12 @@ def solve(
         w = np.empty_like(w0)
         done, converged = kernels.solve_loop(
             w0, fields.table(), fields.geometry, cfg.k, cfg.k_ang, cfg.k_self, cfg.k_speed,
-            cfg.k_obstacle, cfg.eta, cfg.iterations, cfg.tolerance, cfg.max_step_m, cfg.goal == "fixed",
+            cfg.k_obstacle, cfg.eta, cfg.iterations, cfg.tolerance, cfg.max_step_m, hold_goal,
             w, norms,
         )  # fmt: skip
+    for f in fields.fields:  # a speed profile shapes the speed channel after the iterations
+        if f.kind == "profile":
+            w[:, 3] = whole_path.apply_profile(w[:, 3], w[:, :3], f, cfg.profile_fraction)
     exempt = _exempt(w0[:, :3], fixed, fields, cfg.margin_m)
     passes = 0
     report = check_safety(w, fields, cfg, exempt)
