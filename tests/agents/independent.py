@@ -67,8 +67,11 @@ MARGIN = 0.01
 POSITION_TOL = 0.005
 SPEED_TOL, SPEED_TOL_FRACTION = 0.005, 0.05
 
-POSITION_TYPES = {"distance", "cartesian", "above", "below"}
-SPEED_TYPES = {"speed"}
+POSITION_TYPES = {"distance", "cartesian", "above", "below", "endpoint"}
+SPEED_TYPES = {"speed", "profile"}
+ENDPOINT_CHANGE = 0.02  # a moved end, along its direction word, at intensity 1
+ENDPOINT_AT, ENDPOINT_NEXT_TO = 0.04, 0.1  # an end at / next to an object: at most this far from it
+PROFILE_FRACTION = 1.0 / 3.0  # a speed profile is judged on the last (first) third by arc length
 KNOWN_TYPES = POSITION_TYPES | SPEED_TYPES
 
 # the schema's direction spellings, written out again on purpose: this module imports nothing of gelato
@@ -762,6 +765,76 @@ class Checker:
         ]
 
     # -- safety and the untouched parts ---------------------------------------------------------------
+    # -- edits of the path as a whole ---------------------------------------------------------------
+    def endpoint(self, i: int, c: dict) -> list[Finding]:
+        n = len(self.o)
+        e, other = (0, n - 1) if c["end"] == "start" else (n - 1, 0)
+        out = []
+        if c.get("target"):
+            d = float(self.dist(c["target"], "modified")[e])
+            bound = ENDPOINT_NEXT_TO if c.get("relation") == "next_to" else ENDPOINT_AT
+            err = float(distance_error(d))
+            out.append(
+                Finding(i, f"endpoint: the {c['end']} by {c['target']!r}", d <= bound + err, d, bound, err)
+            )
+        else:
+            u = self.scene.direction(c["direction"])
+            shift = float((self.m[e, :3] - self.o[e, :3]) @ u)
+            amount = c.get("amount")
+            thr = float(c.get("intensity", 1.0)) * ENDPOINT_CHANGE
+            if amount is not None:
+                thr = min(thr, 0.5 * amount)
+            out.append(
+                Finding(
+                    i, f"endpoint: the {c['end']} moved {c['direction']}", shift >= thr - EPS, shift, thr, 0.0
+                )
+            )
+            if amount is not None:
+                tol = max(AMOUNT_TOL, AMOUNT_FRACTION * amount)
+                out.append(
+                    Finding(i, "endpoint amount", abs(shift - amount) <= tol + EPS, shift, amount, tol)
+                )
+        kept = float(np.linalg.norm(self.m[other, :3] - self.o[other, :3]))
+        out.append(
+            Finding(i, "endpoint: the other end stays", kept <= POSITION_TOL + EPS, kept, POSITION_TOL, 0.0)
+        )
+        return out
+
+    def profile(self, i: int, c: dict) -> list[Finding]:
+        v0, v1 = self.o[:, 3], self.m[:, 3]
+        steps = np.linalg.norm(np.diff(self.m[:, :3], axis=0), axis=1)
+        arc = np.concatenate([[0.0], np.cumsum(steps)])
+        s = arc / arc[-1] if arc[-1] > 0 else np.zeros(len(arc))
+        kind = c["kind"]
+        if kind == "constant":
+            target = c.get("speed") or float(v0.mean())
+            tol = max(SPEED_TOL, FACTOR_FRACTION * target)
+            worst = float(np.abs(v1 - target).max())
+            return [Finding(i, "profile: constant speed", worst <= tol + EPS, worst, 0.0, tol)]
+        idx = (
+            np.flatnonzero(s <= PROFILE_FRACTION)
+            if kind == "start_slow"
+            else np.flatnonzero(s >= 1 - PROFILE_FRACTION)
+        )
+        ratio = float(v1[idx].mean() / max(v0[idx].mean(), SPEED_FLOOR))
+        thr = float(c.get("intensity", 1.0)) * SPEED_CHANGE
+        ok = ratio >= 1 + thr - EPS if kind == "accelerate" else ratio <= 1 - thr + EPS
+        out = [Finding(i, f"profile {kind}: mean speed ratio over the stretch", ok, ratio, thr, 0.0)]
+        if kind == "decelerate" and c.get("stop"):
+            rise = float(np.diff(v1[idx]).max()) if len(idx) > 1 else 0.0
+            out.append(
+                Finding(
+                    i,
+                    "profile: stop at the goal",
+                    v1[-1] <= SPEED_TOL + EPS and rise <= SPEED_TOL + EPS,
+                    float(v1[-1]),
+                    SPEED_TOL,
+                    0.0,
+                    f"largest rise {rise:.3g}",
+                )
+            )
+        return out
+
     def safety(self) -> list[Finding]:
         out = []
         p0, p1 = self.o[:, :3], self.m[:, :3]
@@ -816,9 +889,12 @@ class Checker:
                     )
                 )
         moved = float(np.linalg.norm(p1[0] - p0[0]))
-        out.append(
-            Finding(None, "first waypoint unchanged", moved <= POSITION_TOL + EPS, moved, POSITION_TOL, 0.0)
-        )
+        if not any(c.get("type") == "endpoint" and c.get("end") == "start" for c in self.constraints):
+            out.append(
+                Finding(
+                    None, "first waypoint unchanged", moved <= POSITION_TOL + EPS, moved, POSITION_TOL, 0.0
+                )
+            )
         types = {c.get("type") for c in self.constraints}
         if types and types <= SPEED_TYPES:
             shift = np.linalg.norm(p1 - p0, axis=1)
@@ -865,6 +941,10 @@ class Checker:
                 findings += self.speed(i, c)
             elif kind in ("above", "below"):
                 findings += self.above_below(i, c)
+            elif kind == "endpoint":
+                findings += self.endpoint(i, c)
+            elif kind == "profile":
+                findings += self.profile(i, c)
             else:  # a type added after this checker: not judged here (listed by the caller)
                 self.unchecked.append(str(kind))
         return findings + self.safety()

@@ -332,3 +332,36 @@ def test_checker_is_independent_of_gelato() -> None:
     """The checker's module imports no part of gelato (observer, checks, footprint, geometry kernels)."""
     source = (Path(__file__).parent / "independent.py").read_text(encoding="utf-8")
     assert "import gelato" not in source and "from gelato" not in source
+
+
+WHOLE_PATH_SCENE: dict[str, Any] = {
+    "objects": [
+        {"name": "table", "shape": "cuboid", "position": [0.0, 0.2, 0.7], "size": [1.4, 0.8, 0.04]},
+        {"name": "mug", "shape": "cylinder", "position": [0.3, 0.3, 0.77], "radius": 0.04, "height": 0.1},
+    ]
+}
+
+
+@pytest.mark.parametrize(
+    "constraints",
+    [
+        [{"type": "endpoint", "end": "goal", "direction": "left", "amount": 0.1}],
+        [{"type": "endpoint", "end": "start", "direction": "up", "amount": 0.08}],
+        [{"type": "endpoint", "end": "goal", "target": "mug", "relation": "next_to"}],
+        [{"type": "profile", "kind": "constant", "speed": 0.15}],
+        [{"type": "profile", "kind": "decelerate", "stop": True}],
+        [{"type": "profile", "kind": "start_slow"}, {"type": "cartesian", "direction": "up"}],
+        [{"type": "profile", "kind": "accelerate"}, {"type": "endpoint", "end": "goal", "direction": "front"}],
+    ],
+)
+def test_whole_path_edits_are_confirmed_independently(constraints: list[dict[str, Any]]) -> None:
+    n = 50
+    s = np.linspace(0.0, 1.0, n)
+    original = np.column_stack([-0.5 + s, np.zeros(n), np.full(n, 0.95), 0.05 + 0.2 * np.sin(np.pi * s)])
+    scene = gelato.scene.scene_from_dict(WHOLE_PATH_SCENE)
+    result = gelato.reshape(original, scene, constraints, concurrent=False)
+    assert result.success, result.failures()
+    found = check(WHOLE_PATH_SCENE, original, result.trajectory, constraints)
+    assert not failures(found), "\n".join(str(f) for f in failures(found))
+    # and the checker can fail: the input path does not do what was asked
+    assert failures(check(WHOLE_PATH_SCENE, original, original, constraints))
