@@ -351,7 +351,10 @@ WHOLE_PATH_SCENE: dict[str, Any] = {
         [{"type": "profile", "kind": "constant", "speed": 0.15}],
         [{"type": "profile", "kind": "decelerate", "stop": True}],
         [{"type": "profile", "kind": "start_slow"}, {"type": "cartesian", "direction": "up"}],
-        [{"type": "profile", "kind": "accelerate"}, {"type": "endpoint", "end": "goal", "direction": "front"}],
+        [
+            {"type": "profile", "kind": "accelerate"},
+            {"type": "endpoint", "end": "goal", "direction": "front"},
+        ],
     ],
 )
 def test_whole_path_edits_are_confirmed_independently(constraints: list[dict[str, Any]]) -> None:
