@@ -201,3 +201,20 @@ def test_demo_runs_offline_and_writes_its_files(tmp_path: Path, capsys: pytest.C
         capsys,
     )
     assert code == 0, err
+
+
+def test_out_json_says_a_result_with_unsupported_parts_is_not_complete() -> None:
+    import numpy as np
+
+    import gelato
+    from gelato.scene import scene_from_dict
+
+    scene = scene_from_dict(
+        {"objects": [{"name": "vase", "shape": "sphere", "position": [0, 0.3, 0.9], "radius": 0.05}]}
+    )
+    traj = np.column_stack([np.linspace(-0.5, 0.5, 30), np.zeros(30), np.full(30, 0.9), np.full(30, 0.2)])
+    result = gelato.reshape(traj, scene, "slow down and execute a spiral")
+    out = result.to_dict()
+    assert out["unsupported"] and out["success"] and not out["complete"]
+    done = gelato.reshape(traj, scene, "slow down").to_dict()
+    assert done["success"] and done["complete"]

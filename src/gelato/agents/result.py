@@ -54,6 +54,15 @@ class ReshapeResult:
         return self.verdict.success
 
     @property
+    def complete(self) -> bool:
+        """Everything the instruction asked was done: a success with nothing ``unsupported``.
+
+        ``gelato reshape`` exits 0 only for a complete result; a success beside unsupported parts is
+        exit 3, so a clause that was left out is never passed off as done.
+        """
+        return self.success and not self.unsupported
+
+    @property
     def agent(self) -> str | None:
         return self.outcome.chosen.agent if self.outcome else None
 
@@ -81,6 +90,7 @@ class ReshapeResult:
             "sanity": verdict["sanity"],
             "unsupported": [dict(u) for u in self.unsupported],
             "success": self.success,
+            "complete": self.complete,
             "agent": self.agent,
             "rounds": self.rounds,
             "agents": self.outcome.agent_summary() if self.outcome else [],

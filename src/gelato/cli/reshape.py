@@ -72,7 +72,7 @@ def run_and_report(
         print_result(result, describe)
         if out is not None:
             console.print(f"wrote {out}" + (f" and {plot}" if plot else ""))
-    ok = result.success and not result.unsupported
+    ok = result.complete
     return (0 if ok else 3), result
 
 
