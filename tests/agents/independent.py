@@ -794,6 +794,9 @@ class Checker:
                 out.append(
                     Finding(i, "endpoint amount", abs(shift - amount) <= tol + EPS, shift, amount, tol)
                 )
+        other_end = "goal" if other else "start"
+        if any(k.get("type") == "endpoint" and k.get("end") == other_end for k in self.constraints):
+            return out  # another edit moves the other end
         kept = float(np.linalg.norm(self.m[other, :3] - self.o[other, :3]))
         out.append(
             Finding(i, "endpoint: the other end stays", kept <= POSITION_TOL + EPS, kept, POSITION_TOL, 0.0)

@@ -123,3 +123,15 @@ def test_a_moved_start_with_another_command_keeps_the_goal() -> None:
     result = gelato.reshape(original, SCENE, both, concurrent=False)
     assert result.success, result.failures()
     assert np.linalg.norm(result.trajectory[-1, :3] - original[-1, :3]) <= 0.005
+
+
+def test_both_ends_moved_at_once() -> None:
+    original = path()
+    both = [
+        {"type": "endpoint", "end": "goal", "direction": "down", "amount": 0.03},
+        {"type": "endpoint", "end": "start", "direction": "up", "amount": 0.03},
+    ]
+    result = gelato.reshape(original, SCENE, both, concurrent=False)
+    assert result.success, result.failures()
+    np.testing.assert_allclose(result.trajectory[0, :3] - original[0, :3], [0.0, 0.0, 0.03], atol=1e-9)
+    np.testing.assert_allclose(result.trajectory[-1, :3] - original[-1, :3], [0.0, 0.0, -0.03], atol=0.01)

@@ -40,7 +40,7 @@ from gelato.agents.checks import CHECKS, Observation, _cartesian_affected, _spee
 from gelato.agents.footprint import line_interval
 from gelato.agents.safety import sample_segments
 from gelato.agents.verdict import Check, Verdict
-from gelato.agents.whole_path import end_index, moves_start
+from gelato.agents.whole_path import end_index, ends_moved, moves_start
 from gelato.constraints import SpeedConstraint
 from gelato.engine.whole_path import arc_fraction
 
@@ -395,6 +395,8 @@ def linearize_endpoint(c: Any, index: int, lin: Linearization, system: LinearSys
             pos_cols(e), lin.normals[e, m], -_INF, bound - cfg.buffer_m - d,
             _group(index, lin, f"the {c.end} within {bound:g} m of {c.target!r}", False),
         )  # fmt: skip
+    if ("goal" if other else "start") in ends_moved(obs.constraints):
+        return  # the other end is another edit's to move
     keep = 0.9 * obs.config.position_tolerance_m / np.sqrt(3.0)
     back = obs.original[other, :3] - obs.modified[other, :3]
     words = f"the {'goal' if other else 'start'} stays"

@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 from gelato.agents.verdict import Check
 from gelato.engine.whole_path import arc_fraction
 
-__all__ = ["check_endpoint", "check_profile", "end_index", "moves_start"]
+__all__ = ["check_endpoint", "check_profile", "end_index", "ends_moved", "moves_start"]
 
 Array = NDArray[np.float64]
 
@@ -36,6 +36,11 @@ Array = NDArray[np.float64]
 def end_index(c: Any, n: int) -> tuple[int, int]:
     """``(moved, kept)``: the waypoint index of the named end and of the other end."""
     return (0, n - 1) if c.end == "start" else (n - 1, 0)
+
+
+def ends_moved(constraints: Any) -> set[str]:
+    """Which ends (``"start"``, ``"goal"``) some endpoint edit moves."""
+    return {c.end for c in constraints if getattr(c, "type", None) == "endpoint"}
 
 
 def moves_start(constraints: Any) -> bool:
@@ -84,6 +89,8 @@ def check_endpoint(c: Any, index: int, obs: Any) -> list[Check]:
                 "after <= threshold", f"waypoint {e}",
             )
         )  # fmt: skip
+    if ("goal" if other else "start") in ends_moved(obs.constraints):
+        return checks  # the other end is another edit's to move
     kept = float(np.linalg.norm(p1[other] - p0[other]))
     checks.append(
         Check(
