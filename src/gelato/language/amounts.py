@@ -1,8 +1,10 @@
 """Metric amounts in instructions: lengths with units, percentages and speed factors.
 
 "by 10 cm" -> 0.10 m, "5 centimetres" -> 0.05 m, "half a meter" -> 0.5 m, "2 inches" -> 0.0508 m,
-"30%" -> 0.30, "twice" / "3 times" -> factor 2 / 3, "by half" -> a relative 0.5. A bare number ("within
-0.3 of the bowl") is kept as such; the clause grammar reads it in metres where a length is meant.
+"30%" -> 0.30, "twice" / "3 times" -> factor 2 / 3, "by half" -> a relative 0.5, "0.2 m/s" / "15 cm per
+second" -> a speed of 0.2 / 0.15 m/s, "3 seconds" / "2 min" -> a duration of 3 / 120 s. A bare number
+("within 0.3 of the bowl") is kept as such; the clause grammar reads it in metres where a length is
+meant and in metres per second where a speed is.
 
 A bound written after a length belongs to it: "30 cm or more" and "30 cm minimum" are lower bounds,
 "10 cm or less" and "10 cm at most" upper ones, and "10 cm or so" is just 10 cm. The amount's span
@@ -14,7 +16,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-__all__ = ["LENGTH_UNITS_M", "NUMBER_WORDS", "TRAILING_BOUNDS", "Amount", "find_amounts"]
+__all__ = ["DURATION_UNITS_S", "LENGTH_UNITS_M", "NUMBER_WORDS", "TRAILING_BOUNDS", "Amount", "find_amounts"]
 
 #: unit word -> metres per unit.
 LENGTH_UNITS_M: dict[str, float] = {
@@ -25,6 +27,17 @@ LENGTH_UNITS_M: dict[str, float] = {
     **dict.fromkeys(["inch", "inches"], 0.0254),
     **dict.fromkeys(["ft", "foot", "feet"], 0.3048),
 }
+#: unit word -> seconds per unit ("s" only right after a number: "5 s").
+DURATION_UNITS_S: dict[str, float] = {
+    **dict.fromkeys(["s", "sec", "secs", "second", "seconds"], 1.0),
+    **dict.fromkeys(["ms", "millisecond", "milliseconds"], 0.001),
+    **dict.fromkeys(["min", "mins", "minute", "minutes"], 60.0),
+    **dict.fromkeys(["hour", "hours", "hr", "hrs"], 3600.0),
+}
+#: what turns a length unit into a speed unit: "m/s" (the slash is dropped), "cm per second"
+_PER_SECOND = [("per", "second"), ("per", "sec"), ("per", "s"), ("a", "second"), ("each", "second"),
+               ("every", "second"), ("s",), ("sec",)]  # fmt: skip
+_SPEED_UNITS_MPS = {"mps": 1.0, "cmps": 0.01, "mmps": 0.001}
 _PERCENT = {("%",), ("percent",), ("per", "cent"), ("pct",)}
 _TIMES = {"times", "x", "fold"}
 _ANGLE = {"degrees", "degree", "deg", "rad", "radians"}
@@ -89,9 +102,9 @@ class Amount:
     """A quantity found in words ``[start, end)``.
 
     Attributes:
-        kind: ``length`` (value in metres), ``percent`` (value as a fraction, 30 % -> 0.3),
-            ``factor`` (a multiplier), ``half`` ("by half": 0.5 of the change), ``angle``, or ``bare``
-            (a number without unit).
+        kind: ``length`` (value in metres), ``speed`` (m/s), ``duration`` (seconds), ``percent``
+            (value as a fraction, 30 % -> 0.3), ``factor`` (a multiplier), ``half`` ("by half": 0.5
+            of the change), ``angle``, or ``bare`` (a number without unit).
         value: the quantity in the unit the kind says.
         bound: ``min`` / ``max`` when words after a length bound it ("30 cm or more"), else None.
     """
@@ -107,7 +120,7 @@ def _with_trailing_bound(words: Sequence[str], amount: Amount) -> Amount:
     """``amount`` extended over a bound written after it ("30 cm or more", "10 cm at most")."""
     if amount.kind not in ("length", "bare"):
         return amount
-    for length in range(_MAX_TRAILING, 0, -1):
+    for length in range(min(_MAX_TRAILING, len(words) - amount.end), 0, -1):
         bound = TRAILING_BOUNDS.get(tuple(words[amount.end : amount.end + length]))
         if bound is not None:
             return Amount(amount.start, amount.end + length, amount.kind, amount.value, bound or None)
@@ -139,7 +152,14 @@ def _unit_at(words: Sequence[str], j: int) -> tuple[str, float, int] | None:
         return None
     w = words[j]
     if w in LENGTH_UNITS_M:
+        for per in _PER_SECOND:
+            if tuple(words[j + 1 : j + 1 + len(per)]) == per:
+                return "speed", LENGTH_UNITS_M[w], 1 + len(per)
         return "length", LENGTH_UNITS_M[w], 1
+    if w in _SPEED_UNITS_MPS:
+        return "speed", _SPEED_UNITS_MPS[w], 1
+    if w in DURATION_UNITS_S:
+        return "duration", DURATION_UNITS_S[w], 1
     for pattern in _PERCENT:
         if tuple(words[j : j + len(pattern)]) == pattern:
             return "percent", 0.01, len(pattern)
@@ -161,8 +181,8 @@ def _amount_at(words: Sequence[str], i: int) -> Amount | None:
         elif w in ("half", "quarter") and tuple(words[j : j + 2]) in (("of", "a"), ("of", "an")):
             j += 2
         unit = _unit_at(words, j)
-        if unit and unit[0] == "length":
-            return Amount(i, j + unit[2], "length", value * unit[1])
+        if unit and unit[0] in ("length", "speed", "duration"):
+            return Amount(i, j + unit[2], unit[0], value * unit[1])
         if w == "half" and i > 0 and words[i - 1] == "by":
             return Amount(i, i + 1, "half", 0.5)
         return None
