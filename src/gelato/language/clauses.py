@@ -12,6 +12,13 @@ object), then an amount ("10 cm"), then the longest phrase of the lexicon ("slow
   ("..., and *the glass*") that takes the previous clause's verb.
 - **modifiers**: intensity, negation and "too" (both invert the change), emphasis and hedges
   (importance), and each amount with the bound word before it ("at least 0.2 m").
+- **whole-path words**: the ends of the path ("the goal", "end", "towards the end"), a time on it
+  ("after", "before"), a speed profile ("constant", "gradually"), coming to rest ("to a stop") and
+  durations ("for a few seconds") are collected apart; they are never objects.
+- **no noun is an object by accident**: a region noun before its object ("in close *vicinity* of
+  the mug", "the *area* around the vase") is skipped, a noun before a speed word ("at a *moderate*
+  speed") is content, and a noun after "with", "for" or "about" that names no object is reported
+  instead of stopping the parse.
 """
 
 from __future__ import annotations
@@ -22,7 +29,7 @@ from functools import lru_cache
 
 from gelato.language.amounts import Amount, find_amounts
 from gelato.language.grounding import Grounder
-from gelato.language.lexicon import SUBORDINATORS, Action, Entry, phrase_table
+from gelato.language.lexicon import REGION_NOUNS, SUBORDINATORS, Action, Entry, phrase_table
 from gelato.language.tokens import Segment, Token
 from gelato.language.vocabulary import singular
 
@@ -36,9 +43,10 @@ _PREPOSITIONS = frozenset(["from", "of", "to", "into", "with", "toward", "toward
 _VERBS = frozenset(["go", "going", "stay", "staying", "keep", "keeping", "get", "getting", "come", "coming",
                     "move", "moving", "pass", "walk", "walking", "drive", "driving", "fly", "flying", "head",
                     "heading", "travel", "remain", "be", "is", "are", "am", "you're", "let", "proceed",
+                    "maintain", "maintaining",
                     "continue", "bring", "shift", "push", "steer", "stays", "moves", "goes"])  # fmt: skip
 _DIRECTIONAL = frozenset(["toward", "towards", "go to", "move to", "head to", "head for", "head towards",
-                          "come to"])  # fmt: skip
+                          "come to", "in the direction of", "in the general direction of"])  # fmt: skip
 _PASSING = frozenset(["pass", "passing", "passes", "go past", "going past", "go by", "going by", "pass by",
                       "passing by", "get past"])  # fmt: skip
 #: what may precede a bare noun phrase that opens a clause ("especially the vase")
@@ -79,6 +87,9 @@ class Mention:
     definite: bool = True  #: an exact name, or introduced by a determiner ("the ...")
     start: int = 0
     end: int = 0
+    cue: str = ""  #: the preposition or verb that introduced it ("next to", "at", "approach")
+    soft: bool = False  #: after "with" / "for" / "about": not naming an object is no error
+    span: tuple[int, int] | None = None  #: characters of the cue and the phrase in the instruction
 
     def text(self) -> str:
         return " ".join(self.phrase) if self.phrase else (self.anaphor or "")
@@ -105,6 +116,13 @@ class Clause:
     unsupported: str | None = None
     unsupported_phrase: str = ""
     content: list[str] = field(default_factory=list)
+    action_starts: list[int] = field(default_factory=list)  #: word index of each action
+    ends: list[str] = field(default_factory=list)  #: "start" / "goal" / "both", in order
+    time: str | None = None  #: "after" / "before" (a time on the path: "after reaching the goal")
+    profile: list[str] = field(default_factory=list)  #: constant / gradual / accelerate / decelerate
+    halt: bool = False  #: "to a stop", "come to rest"
+    duration: bool = False  #: "for a few seconds", "3 s"
+    speed_word: bool = False  #: "speed", "velocity" or "pace" is named
 
     @property
     def inverted(self) -> bool:
@@ -117,7 +135,30 @@ class Clause:
 
     @property
     def modifiers_only(self) -> bool:
-        return not (self.actions or self.mentions or self.amounts or self.content or self.unsupported)
+        return not (
+            self.actions
+            or self.mentions
+            or self.amounts
+            or self.content
+            or self.unsupported
+            or self.whole_path
+        )
+
+    @property
+    def whole_path(self) -> bool:
+        """The clause names an end of the path, a speed profile or coming to rest."""
+        return bool(self.ends or self.profile or self.halt)
+
+    def own_mention(self, index: int) -> Mention | None:
+        """The mention right after action ``index`` and before the next action ("closer to *the bow*
+        keeping a greater distance from *the briard*"), or None."""
+        start = self.action_starts[index]
+        later = [s for s in self.action_starts if s > start]
+        stop = min(later) if later else None
+        for m in self.mentions:
+            if m.start > start and (stop is None or m.start < stop):
+                return m
+        return None
 
 
 def find_names(words: Sequence[str], grounder: Grounder) -> list[tuple[int, int, str]]:
@@ -161,6 +202,11 @@ def _measure_tail(words: Sequence[str], i: int) -> int:
     return i
 
 
+def _object_noun(words: Sequence[str], i: int, j: int, grounder: Grounder) -> bool:
+    """Is ``words[i:j]``, after a determiner, a word of a scene object ("the goal" of a "soccer goal")?"""
+    return i > 0 and words[i - 1] in _DETS and all(singular(w) in grounder.vocabulary for w in words[i:j])
+
+
 def _direction_noun(words: Sequence[str], i: int, entry: Entry) -> bool:
     """Is ``words[i]`` "right" after "the", where a longer phrase would read it as an intensifier?"""
     if words[i] != "right" or i == 0 or words[i - 1] != "the":
@@ -197,6 +243,8 @@ def tag(words: Sequence[str], grounder: Grounder) -> list[Item]:
             entry = table.get(tuple(words[i:j]))
             if entry is not None and j - i > 1 and _direction_noun(words, i, entry):
                 continue  # "to the right next to the cup": "right" is the direction, not "right next to"
+            if entry is not None and entry.category == "end" and _object_noun(words, i, j, grounder):
+                entry = None  # "closer to the goal" in a scene with a "soccer goal"
             if entry is not None:
                 items.append(Item(entry.category, i, j, " ".join(words[i:j]), entry.value))
                 i = j
@@ -242,6 +290,12 @@ def _noun_phrase(items: Sequence[Item], k: int, anchored: bool) -> tuple[Mention
             words.append(items[k].text)
         k += 1
     end = items[k - 1].end if k > 0 else start
+    following = items[k] if k < len(items) else None
+    if words and not names and following is not None:
+        if words[-1] in REGION_NOUNS and (following.category in ("cue", "time") or _weak(following)):
+            return None, k  # "the vicinity of the mug": the object follows
+        if following.category == "filler" and following.text in _SPEED_WORDS:
+            return Mention(phrase=tuple(words), anchored=False, definite=False, start=start, end=end), k
     if names:
         return Mention(
             phrase=tuple(words) or (names[0],),
@@ -259,6 +313,10 @@ def _noun_phrase(items: Sequence[Item], k: int, anchored: bool) -> tuple[Mention
     return None, k
 
 
+def _weak(item: Item) -> bool:
+    return item.category == "action" and isinstance(item.value, Action) and item.value.kind == "weak"
+
+
 def _resolve_actions(
     clause: Clause, found: list[tuple[Action, str, int, bool]], intensities: list[tuple[int, float]]
 ) -> None:
@@ -270,8 +328,14 @@ def _resolve_actions(
         clause.negations += 1
         found = others
     strong = [f for f in found if f[0].kind in ("strong", "direct")]
-    # a locative acts only with its own object: "it might fall over" is no "above"
-    weak = [f for f in found if f[0].kind == "weak" and (f[3] or f[0].type == "distance")]
+    # a locative acts only with its own object: "it might fall over" is no "above"; but with an
+    # amount a vertical one is a direction ("go left by 0.2 and above by 0.2": up by 0.2)
+    measured = any(a.kind in ("length", "bare") for a, *_ in clause.amounts)
+    weak = [
+        f
+        for f in found
+        if f[0].kind == "weak" and (f[3] or f[0].type == "distance" or (f[0].type != "speed" and measured))
+    ]
     adverbs = [f for f in found if f[0].kind == "adverb"]
     nouns = [f for f in found if f[0].kind == "noun"]
     if clause.subordinate:
@@ -306,9 +370,43 @@ def _resolve_actions(
             clause.actions.append(action)
             clause.action_phrases.append(phrase)
             clause.action_intensity.append(bound.get(k))
+            clause.action_starts.append(k)  # an item index for now; analyse_segment makes it a word index
 
 
 _SPEED_WORDS = frozenset(["speed", "pace", "velocity", "the speed", "the pace", "your speed"])
+#: prepositions whose noun phrase is often no object at all ("with the gripper open", "for now")
+_SOFT_CUES = frozenset(["with", "for", "about"])
+#: a start verb before "to" or an "-ing" form only says a change begins ("start moving left")
+_ASPECT_VERBS = frozenset(["start", "starts", "begin", "begins", "start off", "starting off"])
+
+
+def _end(clause: Clause, items: Sequence[Item], k: int) -> None:
+    nxt = items[k + 1] if k + 1 < len(items) else None
+    aspect = (
+        items[k].text in _ASPECT_VERBS
+        and nxt is not None
+        and (nxt.text == "to" or nxt.text.split()[0].endswith("ing"))
+    )
+    if aspect:  # "start moving left", "begin to slow down": the change itself, everywhere
+        clause.has_verb = True
+    elif str(items[k].value) not in clause.ends:
+        clause.ends.append(str(items[k].value))
+
+
+def _profile(clause: Clause, items: Sequence[Item], k: int) -> None:
+    clause.profile.append(str(items[k].value))
+
+
+def _halt(clause: Clause, items: Sequence[Item], k: int) -> None:
+    clause.halt = True
+
+
+def _duration(clause: Clause, items: Sequence[Item], k: int) -> None:
+    clause.duration = True
+
+
+#: lexicon category -> what it notes on the clause (whole-path words, never objects)
+_WHOLE_PATH = {"end": _end, "profile": _profile, "halt": _halt, "duration": _duration}
 
 
 def _speed_from_amounts(items: Sequence[Item], found: list[tuple[Action, str, int, bool]]) -> None:
@@ -346,14 +444,21 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
                 mention, nxt = _noun_phrase(items, k + 1, anchored=True)
                 found.append((item.value, item.text, k, mention is not None))
                 if mention:
+                    mention.cue = item.text
                     clause.mentions.append(mention)
                 k = nxt
                 continue
             found.append((item.value, item.text, k, False))
-        elif cat in ("cue", "object"):
+        elif cat in ("cue", "object", "time"):
             clause.has_verb |= item.text in _PASSING
-            mention, nxt = _noun_phrase(items, k + 1 if cat == "cue" else k, anchored=True)
+            if cat == "time" and clause.time is None:
+                clause.time = str(item.value)
+            mention, nxt = _noun_phrase(items, k if cat == "object" else k + 1, anchored=True)
             if mention:
+                mention.cue = item.text if cat != "object" else ""
+                mention.soft = item.text in _SOFT_CUES
+                if mention.end > item.start:
+                    mention.span = (tokens[item.start].start, tokens[mention.end - 1].end)
                 clause.mentions.append(mention)
                 k = max(nxt, k + 1)
                 continue
@@ -372,6 +477,8 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
                 clause.mentions.append(
                     Mention(anaphor=str(item.value), word=item.text, start=item.start, end=item.end)
                 )
+        elif cat == "amount" and isinstance(item.value, Amount) and item.value.kind == "duration":
+            clause.duration = True
         elif cat == "amount":
             assert isinstance(item.value, Amount)
             before = items[k - 1] if k > 0 else None
@@ -401,6 +508,8 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
             clause.emphasis = True
         elif cat == "hedge":
             clause.hedge = True
+        elif cat in _WHOLE_PATH:
+            _WHOLE_PATH[cat](clause, items, k)
         elif cat == "unsupported":
             if clause.unsupported is None:
                 clause.unsupported = str(item.value)
@@ -409,9 +518,12 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
             clause.content.append(item.text)
         elif cat == "filler" and item.text in _VERBS:
             clause.has_verb = True
+        elif cat == "filler" and item.text in _SPEED_WORDS:
+            clause.speed_word = True
         k += 1
     _speed_from_amounts(items, found)
     _resolve_actions(clause, found, intensities)
+    clause.action_starts = [items[k].start for k in clause.action_starts]
     _drop_repeated_anaphors(clause)
     lengths = [(a, bound) for a, bound, _, _ in clause.amounts if a.kind in ("length", "bare")]
     if not clause.actions and clause.mentions and lengths and not clause.subordinate:

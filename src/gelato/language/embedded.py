@@ -11,6 +11,14 @@ An instruction is split into clauses (:func:`~gelato.language.tokens.split_claus
 - pronouns ("it", "them", "there") refer to the latest object(s);
 - negation and "too" invert the change; metric amounts fill the metric fields
   (:mod:`gelato.language.metrics`);
+- a clause about an end of the path or its speed profile becomes an endpoint or profile edit
+  (:mod:`gelato.language.path_edits`); "At the end, ..." says where the next change applies;
+- a clause about what happens after the goal or before the start ("after reaching the goal, continue
+  to the right") is unsupported, and so is the rest of its sentence; so is a duration ("hover for a
+  few seconds");
+- coordination shares what one side leaves out: "move left and up by 10 cm" moves both by 10 cm;
+  two changes in one clause each keep their own object ("closer to the bow keeping a greater
+  distance from the briard");
 - anything no constraint type expresses goes to ``unsupported`` with a reason, and the rest is kept.
 """
 
@@ -25,8 +33,9 @@ from gelato.errors import GelatoError, InputError
 from gelato.language.amounts import find_amounts
 from gelato.language.clauses import Clause, Mention, analyse_segment, find_names
 from gelato.language.grounding import Grounder
-from gelato.language.lexicon import phrase_table
+from gelato.language.lexicon import UNSUPPORTED, phrase_table
 from gelato.language.metrics import fill_metrics
+from gelato.language.path_edits import NeedsChange, NotAPathEdit, edits_at_ends, read_path_edits
 from gelato.language.priority import PriorityConfig, compute_importance, is_fragile
 from gelato.language.tokens import MAX_INSTRUCTION_CHARS, Segment, split_clauses, tokenize
 
@@ -54,6 +63,23 @@ _ATTACHING = frozenset(["when", "while", "whenever", "where"])
 _EXCEPTING = frozenset(["except", "except for", "apart from", "other than"])
 _COORDINATING = frozenset(["and", "as well as", "plus"])  #: "the vase and the cup": one noun phrase
 _NO_CHANGE_THERE = "says where, but not what to change there"
+_NO_CHANGE_AT_END = "says where on the path, but not what to change there"
+_BEYOND = UNSUPPORTED["overshoot"]
+_STOP = UNSUPPORTED["stop"]
+_DURATION = "no constraint type takes a duration (dwelling, hovering, waiting or timing)"
+_SEQUENCE = "no constraint type orders changes in time ('after the X'); say where instead ('near the X')"
+_MANIPULATION = UNSUPPORTED["grab"]
+#: manipulation verbs that, with an end of the path, only move it ("put the goal on the toolbox")
+_PLACING = frozenset(["put", "place", "hold", "set"])
+#: unsupported reasons of clauses that say where ("in the middle of the path, go higher")
+_PLACES = frozenset([UNSUPPORTED["the middle"], UNSUPPORTED["between"]])
+_METRIC_KEYS = ("amount", "min_distance", "max_distance", "clearance", "within", "factor")
+#: words that say the path arrives somewhere: "after reaching the goal", "when you get to the end"
+_ARRIVALS = frozenset(["reach", "reaching", "reached", "reaches", "arrive", "arriving", "arrived", "arrives",
+                       "get", "getting", "got", "hit", "hitting", "at"])  # fmt: skip
+#: connectives after which a clause follows the previous one in time ("after reaching the goal. Then ...")
+_SEQUEL = frozenset(["then", "and then", "after that", "and after that", "afterwards", "thereafter",
+                     "subsequently", "finally", "and finally", "lastly"])  # fmt: skip
 _SPLITTING_WORDS = frozenset(["and", "then", "when", "where", "first", "or", "but", "while"])
 _CONNECTIVE_PHRASES: dict[str, list[tuple[str, ...]]] = {}  #: by first word
 for _phrase in phrase_table():
@@ -71,7 +97,7 @@ class Draft:
     start: int
     end: int
     intensity: float = 1.0
-    fields: dict[str, float] = field(default_factory=dict)
+    fields: dict[str, Any] = field(default_factory=dict)
     emphasis: bool = False
     hedge: bool = False
     text: str = ""  #: the instruction's words this constraint came from
@@ -88,6 +114,7 @@ class _Pending:
     hedge: bool = False
     excepting: bool = False
     fallback: Clause | None = None  #: "Near the vase." with nothing after it: go near the vase
+    ends: list[str] = field(default_factory=list)  #: "At the end, ...": the next change is a path edit
 
 
 class _Skip(Exception):
@@ -110,11 +137,17 @@ class _Discourse:
         self.last_targets: list[str] = []
         self.pending: list[_Pending] = []
         self.last_unsupported = False
+        #: the sentence so far is about what happens after the goal ("after"), before the start ("before"),
+        #: after passing an object ("after"), or at a place no type expresses ("place")
+        self.beyond: str | None = None
+        self.sentence_first = 0  #: index in ``drafts`` of the current sentence's first constraint
+        self.previous_end = 0  #: character offset where the previous clause ended
 
     # -- entry point per instruction ---------------------------------------------------------------
     def read(self, text: str) -> None:
         self.text = text
         self.frames, self.pending, self.last_unsupported = [], [], False
+        self.beyond, self.sentence_first, self.previous_end = None, len(self.drafts), 0
         first_new = len(self.drafts)
         tokens = tokenize(text)
         words = [t.text for t in tokens]
@@ -146,6 +179,11 @@ class _Discourse:
         try:
             return self.grounder.resolve(mention.phrase, plural=mention.plural)
         except GelatoError:
+            if mention.soft and mention.span:  # "with the gripper open": no object, and not one expected
+                start, end = mention.span
+                reason = f"'{' '.join(mention.phrase)}' names no object of the scene; this part was not used"
+                self.unsupported.append((start, end, self._span_text(start, end), reason))
+                return None
             if mention.definite or mention.anchored:
                 raise
             return None
@@ -165,13 +203,32 @@ class _Discourse:
     # -- one clause --------------------------------------------------------------------------------
     def _take(self, clause: Clause) -> None:
         seg = clause.segment
+        self._sentence(clause)
+        self.previous_end = seg.end
+        if clause.unsupported == _STOP and "goal" in clause.ends:  # "stop at the end": come to rest there
+            clause = replace(clause, unsupported=None, halt=True)
+        placing = clause.unsupported == _MANIPULATION and clause.unsupported_phrase in _PLACING
+        if placing and clause.whole_path:  # "put the goal on the toolbox", "hold a constant speed"
+            clause = replace(clause, unsupported=None)
+        if self.beyond or self._is_beyond(clause):
+            self._beyond(clause)
+            return
+        if clause.duration:
+            self._skip(seg, _DURATION)
+            self.frames, self.last_unsupported = [], True
+            return
         if clause.unsupported:  # the whole clause: "pick it up" is no "up"
             if self.last_unsupported and clause.connective and not clause.content and not clause.mentions:
                 return
             self._skip(seg, clause.unsupported)
             self.frames, self.last_unsupported = [], True
+            if clause.unsupported in _PLACES and not (clause.actions or clause.has_verb):
+                self.beyond = "place"  # the change that follows happens there: unsupported as well
             return
         try:
+            clause = self._with_pending_ends(clause)
+            if self._path_edits(clause):
+                return
             if clause.locative_only and clause.mentions and self._is_place(clause):
                 self._verbless(replace(clause, actions=[], action_phrases=[], action_intensity=[]), clause)
             elif clause.modifiers_only:
@@ -184,12 +241,169 @@ class _Discourse:
             self._skip(seg, skip.reason)
             self.frames, self.last_unsupported = [], True
 
+    # -- the whole path ----------------------------------------------------------------------------
+    def _sentence(self, clause: Clause) -> None:
+        """At a new sentence the "after the goal" reading ends, unless the clause follows in time."""
+        gap = self.text[self.previous_end : clause.segment.start]
+        if any(mark in gap for mark in ".!?;"):
+            self.sentence_first = len(self.drafts)
+            if not (self.beyond == "after" and clause.connective in _SEQUEL):
+                self.beyond = None
+        elif self.beyond == "before" and clause.connective in _SEQUEL:
+            self.beyond = None  # "before the start, move left and then slow down near the vase"
+        elif self.beyond == "place" and clause.connective:
+            self.beyond = None  # "in the middle of the path, go higher", but "..., and slow down" is new
+
+    def _is_beyond(self, clause: Clause) -> bool:
+        """ "after reaching the goal", "once you get to the end", "before the start", "overshoot"."""
+        if clause.unsupported == _BEYOND:
+            return True
+        ends = set(clause.ends) | ({"start", "goal"} if "both" in clause.ends else set())
+        words = {t.text for t in clause.segment.tokens}
+        arrives = bool(words & _ARRIVALS) or any(
+            p in ("reach", "go to", "come to") for p in clause.action_phrases
+        )
+        after = clause.time == "after" or (clause.connective in ("when", "whenever") and arrives)
+        if clause.time == "after" and any(not m.soft and (m.anchored or m.definite) for m in clause.mentions):
+            return True  # "after you reach the sofa, walk 1 m to the right": a sequence in time
+        return (after and "goal" in ends) or (clause.time == "before" and "start" in ends)
+
+    def _beyond(self, clause: Clause) -> None:
+        """Report the clause; a clause that only says "after reaching the goal" after a change of its
+        sentence takes that change with it ("continue 20 cm to the right, after you reach the goal")."""
+        own = [
+            a
+            for a, p in zip(clause.actions, clause.action_phrases, strict=True)
+            if not (a.type == "distance" and (p in ("reach", "go to", "come to") or a.kind == "weak"))
+        ]
+        start = clause.segment.start
+        words = {t.text for t in clause.segment.tokens}
+        kind = self.beyond or (
+            "before" if clause.time == "before" or words & {"before", "prior"} else "after"
+        )
+        previous = self.unsupported[-1][3] if self.unsupported else _BEYOND
+        reason = previous if self.beyond else _BEYOND  # a later clause of the sentence: the same reason
+        if not self.beyond and clause.time == "after" and not clause.ends:
+            reason = _SEQUENCE
+        if not self.beyond and not own and not clause.connective and self.frames:
+            sentence = self.drafts[self.sentence_first :]
+            retract = [d for d in sentence if any(d is f for f in self.frames)]
+            if retract:
+                start = min(d.start for d in retract)
+                self.drafts = [d for d in self.drafts if all(d is not r for r in retract)]
+        self._skip(clause.segment, reason, start=start)
+        self.beyond, self.frames, self.last_unsupported, self.pending = kind, [], True, []
+
+    def _with_pending_ends(self, clause: Clause) -> Clause:
+        """ "At the end, speed up": a waiting end of the path makes the next change a path edit."""
+        waiting = [p for p in self.pending if p.ends]
+        if not waiting or not (clause.actions or clause.mentions or clause.ends):
+            return clause
+        if clause.ends and clause.connective not in _COORDINATING:
+            return clause  # "At the start ... . At the end, ...": each end its own
+        self.pending = [p for p in self.pending if not p.ends]
+        return replace(
+            clause, ends=list(dict.fromkeys([*(e for p in waiting for e in p.ends), *clause.ends]))
+        )
+
+    def _path_edits(self, clause: Clause) -> bool:
+        """Read the clause as endpoint / profile edits; True when it was one (or was reported)."""
+        try:
+            edits = read_path_edits(clause)
+        except NeedsChange:
+            if self._ends_for_frames(clause):
+                return True
+            self.pending.append(_Pending(clause.segment.start, emphasis=clause.emphasis, hedge=clause.hedge,
+                                         ends=list(clause.ends)))  # fmt: skip
+            return True
+        except NotAPathEdit as exc:
+            raise _Skip(exc.reason) from None
+        if not edits:
+            return False
+        seg = clause.segment
+        start = min([seg.start, *(p.start for p in self.pending if not p.targets)])
+        emphasis = clause.emphasis or any(p.emphasis for p in self.pending if not p.targets)
+        hedge = clause.hedge or any(p.hedge for p in self.pending if not p.targets)
+        self.pending = [p for p in self.pending if p.targets]
+        drafts = []
+        for edit in edits:
+            target = None
+            if edit.mention is not None:
+                names = self._resolve(edit.mention)
+                if not names or len(names) != 1:
+                    raise _Skip("an end of the path moves onto one object, not several")
+                target = names[0]
+            intensity = edit.intensity if edit.intensity is not None else clause.intensity
+            d = Draft(edit.type, edit.direction, target, start, seg.end, intensity=intensity or 1.0,
+                      fields=dict(edit.fields), emphasis=emphasis, hedge=hedge)  # fmt: skip
+            if not self._merge_profile(d):
+                drafts.append(d)
+        self.drafts.extend(drafts)
+        self.frames, self.last_unsupported = drafts, False
+        if any(d.target for d in drafts):
+            self.last_targets = [d.target for d in drafts if d.target]
+        return True
+
+    def _merge_profile(self, d: Draft) -> bool:
+        """ "ease off towards the end and stop at the goal": one decelerate profile (to a stop)."""
+        if d.type != "profile":
+            return False
+        same = [
+            x for x in self.drafts if x.type == "profile" and x.fields.get("kind") == d.fields.get("kind")
+        ]
+        if not same:
+            return False
+        kept = same[0]
+        kept.fields["stop"] = kept.fields.get("stop", False) or d.fields.get("stop", False)
+        if "speed" in d.fields:
+            kept.fields.setdefault("speed", d.fields["speed"])
+        kept.end = max(kept.end, d.end)
+        return True
+
+    def _ends_for_frames(self, clause: Clause) -> bool:
+        """ "Go faster, especially towards the end": an end of the path right after global changes
+        of the same sentence makes them path edits."""
+        if clause.connective not in ("", *_COORDINATING) or not self.frames or clause.inverted:
+            return False
+        if all(d.type == "endpoint" and d.direction for d in self.frames) and clause.connective:
+            # "lower the start by 3 cm and the goal by 6 cm": the goal moves the same way
+            lengths = [a.value for a, *_ in clause.amounts if a.kind in ("length", "bare") and a.value > 0]
+            copies = []
+            for end in dict.fromkeys(
+                e for x in clause.ends for e in (("start", "goal") if x == "both" else (x,))
+            ):
+                for d in self.frames:
+                    fields = dict(d.fields, end=end) | ({"amount": lengths[0]} if lengths else {})
+                    copies.append(
+                        replace(d, fields=fields, start=clause.segment.start, end=clause.segment.end)
+                    )
+            self.drafts.extend(copies)
+            self.frames = copies
+            return True
+        if any(d.target is not None or d.type not in ("speed", "cartesian") for d in self.frames):
+            return False
+        rebuilt: list[Draft] = []
+        for d in self.frames:
+            try:
+                edits = edits_at_ends(d.type, d.direction, d.fields.get("amount"), clause.ends)
+            except NotAPathEdit:
+                return False
+            for edit in edits:
+                rebuilt.append(Draft(edit.type, edit.direction, None, d.start, clause.segment.end,
+                                     intensity=d.intensity, fields=dict(edit.fields), emphasis=d.emphasis,
+                                     hedge=d.hedge))  # fmt: skip
+        self.drafts = [d for d in self.drafts if all(d is not f for f in self.frames)] + rebuilt
+        self.frames = rebuilt
+        return True
+
     def _is_place(self, clause: Clause) -> bool:
         """Is a verbless locative a place for a change ("Near the vase, slow down", "go left, near the
         pot", "... and near the glass")? Yes for "near"-like words; "above"/"below" are places only when
         the previous change already has one, else their own change ("go up and over the train")."""
         if clause.actions[0].type == "distance" or not self.frames or clause.subordinate:
             return True
+        if all(d.type in ("above", "below") for d in self.frames):
+            return False  # "stay under the lamp and above the keyboard": a vertical change of its own
         return all(d.target is not None for d in self.frames)
 
     def _modifiers(self, clause: Clause) -> None:
@@ -282,9 +496,24 @@ class _Discourse:
             for frame in frames:
                 self.drafts.append(replace(frame, target=name, fields=dict(frame.fields)))
 
+    def _paired(self, clause: Clause) -> list[list[str] | None] | None:
+        """Each action's own object when a clause holds two changes with an object each ("walk closer
+        to the bow keeping a greater distance from the briard"), else None."""
+        if len(clause.actions) < 2 or len(clause.mentions) < 2:
+            return None
+        own = [clause.own_mention(i) for i in range(len(clause.actions))]
+        if sum(m is not None for m in own) < 2:
+            return None
+        names = [self._resolve(m) if m is not None else None for m in own]
+        if len({tuple(n) for n in names if n}) < 2:
+            return None
+        first = next(n for n in names if n)
+        return [n or first for n in names]
+
     def _changes(self, clause: Clause) -> None:
         seg = clause.segment
-        targets = self._targets(clause)
+        paired = self._paired(clause)
+        targets = paired[0] if paired else self._targets(clause)
         start = seg.start
         emphasis, hedge = clause.emphasis, clause.hedge
         for p in self.pending:
@@ -305,13 +534,14 @@ class _Discourse:
         if targets is None and clause.connective == "where" and self.last_targets:
             targets = self.last_targets[-1:]
         drafts: list[Draft] = []
-        for action, phrase, bound in zip(
-            clause.actions, clause.action_phrases, clause.action_intensity, strict=True
+        for i, (action, phrase, bound) in enumerate(
+            zip(clause.actions, clause.action_phrases, clause.action_intensity, strict=True)
         ):
             ctype, direction = action.type, action.direction
             if clause.inverted:
                 ctype, direction = OPPOSITE[(ctype, direction)]
-            names: list[str | None] = list(targets) if targets else [None]
+            own = paired[i] if paired else targets
+            names: list[str | None] = list(own) if own else [None]
             if targets is None and ctype in ("above", "below"):
                 ctype, direction = "cartesian", "up" if ctype == "above" else "down"
             elif targets is None and ctype == "distance":
@@ -332,6 +562,7 @@ class _Discourse:
                 self._metrics(d, clause, phrase, action.factor)
                 d.manner = action.manner and name is None and not d.fields
                 drafts.append(d)
+        self._share_metrics(clause, drafts)
         if self._merge_manner(drafts):
             return
         self.drafts.extend(drafts)
@@ -340,6 +571,27 @@ class _Discourse:
         named = [d.target for d in drafts if d.target]
         if named:
             self.last_targets = list(dict.fromkeys(named))
+
+    def _share_metrics(self, clause: Clause, drafts: Sequence[Draft]) -> None:
+        """ "move left and up by 10 cm", "go 10 cm left and up", "away from the vase and the mug by at
+        least 20 cm": coordinated changes of one kind share the metric only one of them states. Only
+        for an elliptical second part, a bare direction word or object ("and go up", "and increase the
+        speed a lot" state a change of their own)."""
+        elliptical = not (clause.has_verb or clause.inverted or clause.intensity is not None) and all(
+            phrase == "" or action.type in ("cartesian", "above", "below")
+            for action, phrase in zip(clause.actions, clause.action_phrases, strict=True)
+        )
+        if clause.connective not in _COORDINATING or not elliptical or not self.frames:
+            return
+        for d in drafts:
+            for f in self.frames:
+                if f.type != d.type or (f.type != "cartesian" and f.direction != d.direction):
+                    continue
+                for key in _METRIC_KEYS:
+                    if key in f.fields and key not in d.fields and not clause.amounts:
+                        d.fields[key] = f.fields[key]
+                    elif key in d.fields and key not in f.fields:
+                        f.fields[key] = d.fields[key]
 
     def _merge_manner(self, drafts: list[Draft]) -> bool:
         """ "be careful and slow down near the vase": a manner phrase next to a change of the same kind
@@ -390,9 +642,10 @@ class _Discourse:
                                 emphasis=p.emphasis,
                             )
                         )
-            elif p.targets:
+            elif p.targets or p.ends:
                 end = len(self.text.rstrip())
-                self.unsupported.append((p.start, end, self._span_text(p.start, end), _NO_CHANGE_THERE))
+                reason = _NO_CHANGE_THERE if p.targets else _NO_CHANGE_AT_END
+                self.unsupported.append((p.start, end, self._span_text(p.start, end), reason))
             elif (p.emphasis or p.hedge) and self.frames:
                 for d in self.frames:
                     d.emphasis |= p.emphasis

@@ -33,14 +33,20 @@ __all__ = [
     "CONNECTIVES",
     "CUES",
     "DETERMINERS",
+    "DURATIONS",
     "EMPHASIS",
     "FILLERS",
+    "HALTS",
     "HEDGES",
     "INTENSITY",
     "MANNERS",
     "NEGATIONS",
+    "PATH_ENDS",
     "PLURAL_DETERMINERS",
+    "PROFILE_WORDS",
+    "REGION_NOUNS",
     "SUBORDINATORS",
+    "TIME_WORDS",
     "TOO",
     "UNSUPPORTED",
     "Action",
@@ -86,6 +92,7 @@ _DISTANCE = {
     "toward": ("closer", "weak"), "towards": ("closer", "weak"), "go to": ("closer", "weak"),
     "move to": ("closer", "weak"), "head to": ("closer", "weak"), "head for": ("closer", "weak"),
     "head towards": ("closer", "weak"), "come to": ("closer", "weak"),
+    "in the direction of": ("closer", "weak"), "in the general direction of": ("closer", "weak"),
     # farther
     "further": ("farther", "strong"), "farther": ("farther", "strong"), "away": ("farther", "strong"),
     "further away": ("farther", "strong"), "farther away": ("farther", "strong"),
@@ -154,6 +161,12 @@ _SPEED = {
     "slowly": ("slower", "adverb"), "carefully": ("slower", "adverb"), "gently": ("slower", "adverb"),
     "cautiously": ("slower", "adverb"), "gingerly": ("slower", "adverb"), "leisurely": ("slower", "adverb"),
     "with care": ("slower", "adverb"), "with caution": ("slower", "adverb"),
+    "safe speed": ("slower", "strong"), "a safe speed": ("slower", "strong"),
+    "safe pace": ("slower", "strong"),
+    "moderate speed": ("slower", "strong"), "moderate pace": ("slower", "strong"),
+    "leisurely pace": ("slower", "strong"), "gentle pace": ("slower", "strong"),
+    "careful pace": ("slower", "strong"), "brisk pace": ("faster", "strong"), "brisk": ("faster", "strong"),
+    "briskly": ("faster", "adverb"), "in a hurry": ("faster", "strong"), "in a rush": ("faster", "strong"),
 }
 
 #: phrases that state a speed multiplier; the direction follows from the factor.
@@ -316,8 +329,106 @@ FILLERS = frozenset(
      "right now", "right away", "somewhat more", "instead", "wherever", "mostly", "generally", "ensure",
      "remember to", "do", "does", "doing", "in", "there is", "here", "whoa", "woah", "hey", "oh", "oops",
      "wow", "hmm", "uh", "um", "ah", "alright", "all right", "yes", "yeah", "sorry", "actually", "hi",
-     "hello", "sir", "to spare", "plenty of", "enough"]
+     "hello", "sir", "to spare", "plenty of", "enough", "end effector", "your end effector", "in the end",
+     "at all times", "all the time", "the whole time", "the entire time", "all the way", "the entire way",
+     "from start to finish", "from start to end", "from beginning to end", "from the start to the end",
+     "from the beginning to the end", "from start to goal", "from the start to the goal",
+     "until the end", "till the end", "until the very end", "to the very end", "right to the end",
+     "all the way to the end", "all along", "along the way", "the whole path", "the entire path",
+     "the rest of the way", "for the rest of the way", "the rest of the path", "for the rest of the path",
+     "the rest of the trajectory", "for the rest of the trajectory", "the remainder of the path",
+     "for the remainder of the path", "for the remainder", "from now on", "maintain", "maintaining",
+     "have", "having", "has", "along the path", "along the trajectory", "along the route"]
 )
+
+# -- whole-path words ----------------------------------------------------------------------------
+#: the ends of the path, as verbs ("end higher", "start further right") or nouns ("move the goal",
+#: "slow down towards the end") -> "start", "goal" or "both". Never object names.
+PATH_ENDS: dict[str, str] = {
+    **dict.fromkeys(
+        ["start", "starts", "the start", "starting point", "starting position", "starting pose",
+         "starting location", "start point", "start position", "start pose", "start location",
+         "initial point", "initial position", "initial pose", "initial location", "first point",
+         "first waypoint", "first pose", "beginning", "begin", "begins", "start off", "starting off",
+         "very start", "very beginning", "outset", "at first", "initially", "first part", "first half",
+         "first section", "first stretch", "early part", "start of the path", "start of the trajectory",
+         "start of the motion", "beginning of the path", "beginning of the trajectory",
+         "beginning of the motion", "beginning of the movement", "start of the movement"],
+        "start",
+    ),
+    **dict.fromkeys(
+        ["end", "ends", "ending", "end point", "endpoint", "end position", "end pose", "end location",
+         "goal", "goal point", "goal position", "goal pose", "goal location", "target position",
+         "target point", "target pose", "target location", "final point", "final position", "final pose",
+         "final location", "final waypoint", "last point", "last waypoint", "last pose", "finish",
+         "finishes", "finish point", "finish position", "finishing point", "finishing position",
+         "destination", "very end", "last part", "final part", "last section", "final section",
+         "last stretch", "final stretch", "second half", "last bit", "final bit", "end of the path",
+         "end of the trajectory", "end of the motion", "end of the movement", "end of the route",
+         "goal of the path", "end of it", "arrival", "terminus"],
+        "goal",
+    ),
+    **dict.fromkeys(
+        ["both ends", "either end", "both endpoints", "the two ends", "start and end", "start and goal",
+         "start and finish", "beginning and end", "start and end points", "start and goal positions",
+         "ends of the path", "both end points", "both the start and the end", "both the start and the goal"],
+        "both",
+    ),
+}  # fmt: skip
+#: "after" / "before" a time on the path: with the goal (the start) it is beyond the path.
+TIME_WORDS: dict[str, str] = {
+    **dict.fromkeys(["after", "once", "upon", "beyond", "after you", "once you", "as soon as"], "after"),
+    **dict.fromkeys(["before", "prior to", "before you"], "before"),
+}  # fmt: skip
+#: words of a speed profile over the whole path: constant, or changing gradually.
+PROFILE_WORDS: dict[str, str] = {
+    **dict.fromkeys(
+        ["constant", "steady", "uniform", "consistent", "unchanging", "unvarying", "same speed",
+         "the same speed", "fixed speed", "even speed", "even pace", "an even pace", "constantly",
+         "same pace", "the same pace", "evenly", "don't change speed", "don't change the speed",
+         "don't change your speed", "do not change the speed", "do not change speed",
+         "do not change your speed", "never change speed", "never change the speed", "without changing speed",
+         "without changing the speed",
+         "don't vary the speed", "don't vary speed", "do not vary the speed", "never vary the speed",
+         "without varying the speed", "no change in speed", "no speed changes", "no changes in speed",
+         "don't speed up or slow down", "neither speed up nor slow down", "same velocity", "constant rate",
+         "unchanged speed", "at one speed", "a single speed"],
+        "constant",
+    ),
+    **dict.fromkeys(
+        ["gradually", "progressively", "increasingly", "steadily", "little by little", "bit by bit",
+         "more and more", "step by step", "over time", "as you go", "as it goes", "as you go along",
+         "as you move along", "gradual", "progressive", "smoothly ramp", "incrementally"],
+        "gradual",
+    ),
+    **dict.fromkeys(["faster and faster", "quicker and quicker", "ramp up", "ramp up the speed",
+                     "build up speed", "gain speed", "gather speed", "gaining speed"], "accelerate"),
+    **dict.fromkeys(["slower and slower", "ramp down", "ramp down the speed", "wind down", "taper off",
+                     "lose speed", "losing speed", "bleed off speed"], "decelerate"),
+}  # fmt: skip
+#: coming to rest (only ever at the goal: speeds stay positive elsewhere).
+HALTS = frozenset(
+    ["to a stop", "to a halt", "to a standstill", "to a full stop", "to a complete stop", "to a gentle stop",
+     "to a smooth stop", "to a soft stop", "to rest", "come to a stop", "come to rest", "come to a halt",
+     "coming to a stop", "coming to rest", "to zero", "to zero speed", "until stopped", "until it stops",
+     "until you stop", "to a full halt", "to a complete halt", "come to a standstill", "a full stop",
+     "a complete stop", "coast to a stop", "to a dead stop", "zero speed", "zero velocity"]
+)  # fmt: skip
+#: how long something lasts: no constraint type takes a duration.
+DURATIONS = frozenset(
+    ["a few seconds", "a couple of seconds", "a couple seconds", "some seconds", "several seconds",
+     "a second", "a moment", "a few moments", "a while", "a little while", "a short while", "some time",
+     "a short time", "a bit of time", "a brief moment", "briefly", "momentarily", "for a bit",
+     "for a second", "for a moment", "for a while", "for some time", "a short pause", "a brief pause"]
+)  # fmt: skip
+#: nouns for the space around an object ("in close *vicinity* of the mug", "the *area* around the vase"):
+#: never objects themselves; the object follows them.
+REGION_NOUNS = frozenset(
+    ["vicinity", "proximity", "neighbourhood", "neighborhood", "surroundings", "surrounding", "area",
+     "region", "zone", "side", "sides", "perimeter", "periphery", "environment", "presence", "outskirts",
+     "direction", "immediate vicinity", "general area", "general direction", "spot", "location",
+     "position", "place", "circumference", "outline", "boundary", "border"]
+)  # fmt: skip
 
 #: clause connectives at which an instruction splits into clauses (punctuation splits too).
 CONNECTIVES = frozenset(
@@ -336,23 +447,44 @@ _WAYPOINTS = "the number of waypoints is fixed by the input trajectory"
 _SHAPE = "no constraint type changes the path's curvature or smoothness"
 _MANIPULATION = "grasping and manipulation are not trajectory constraints"
 _STOP = "stopping or waiting is not a constraint type (speeds stay positive along the path)"
+_DWELL = "no constraint type for dwelling, hovering or waiting (speeds stay positive along the path)"
+_BEYOND = "the path ends at its goal and begins at its start: nothing can be added beyond them"
 UNSUPPORTED: dict[str, str] = {
-    **dict.fromkeys(["spiral", "spirals", "helix", "corkscrew", "spiralling", "spiraling"],
-                    "no constraint type for a spiral"),
+    **dict.fromkeys(["spiral", "spirals", "helix", "corkscrew", "spiralling", "spiraling", "swirl",
+                     "swirls"], "no constraint type for a spiral"),
     **dict.fromkeys(["zigzag", "zig zag", "zigzags", "zigzagging", "back and forth", "side to side",
-                     "wiggle", "oscillate", "wave", "waves", "waving", "sine wave", "weave"],
+                     "wiggle", "oscillate", "wave", "waves", "waving", "sine wave", "weave", "wavy",
+                     "serpentine", "meander", "meandering", "s curve", "s shape",
+                     "s shaped", "wobble", "sway", "swerve", "slalom"],
                     "no constraint type for a zig-zag or oscillation"),
     **dict.fromkeys(["circle", "circles", "loop", "loops", "figure eight", "figure of eight", "orbit",
-                     "circling", "looping"], "no constraint type for a loop or circle"),
+                     "circling", "looping", "circular", "semicircle", "semi circle", "half circle", "arc",
+                     "arcs", "ellipse", "an oval", "figure 8", "square shape", "square path", "in a square",
+                     "triangular", "rectangular", "star shape", "u turn", "loop the loop"],
+                    "no constraint type for a loop, circle or other shape"),
     **dict.fromkeys(["rotate", "rotation", "rotating", "turn around", "spin", "spinning", "tilt",
-                     "mirror", "flip", "degrees", "degree"],
+                     "mirror", "flip", "degrees", "degree", "rotated", "mirrored", "mirror image",
+                     "flipped", "flipping", "reflect", "reflected", "reflecting", "reflection", "upside down",
+                     "transpose", "inverted", "invert", "swap", "turn the path", "pivot", "yaw",
+                     "orientation"],
                     "no constraint type rotates or mirrors the path"),
-    **dict.fromkeys(["waypoints", "waypoint", "more points", "fewer points", "resample", "points"],
+    **dict.fromkeys(["waypoints", "waypoint", "more points", "fewer points", "resample", "points", "samples",
+                     "sample points", "downsample", "upsample", "subsample", "densify", "resolution",
+                     "interpolate", "discretize", "discretise", "keyframes"],
                     _WAYPOINTS),
     **dict.fromkeys(["smoother", "smooth", "sharper", "sharp", "straighter", "straight",
                      "curvy", "curvier", "corners", "corner", "turns", "curves", "curve", "jerky",
                      "straighten"], _SHAPE),
-    **dict.fromkeys(["stop", "pause", "wait", "halt", "stand still", "freeze", "stop at", "stop by"], _STOP),
+    **dict.fromkeys(["stop", "pause", "wait", "halt", "stand still", "freeze", "stop at", "stop by", "stops",
+                     "stopping", "pausing", "waiting", "pauses"], _STOP),
+    **dict.fromkeys(["linger", "lingering", "dwell", "dwelling", "idle", "hover in place", "hover there",
+                     "hover still", "hovering in place", "stay still", "remain still", "hold still",
+                     "keep still",
+                     "sit still", "stay put", "hold position", "hold your position", "hold the position",
+                     "loiter", "rest there", "stay there for"], _DWELL),
+    **dict.fromkeys(["overshoot", "continue past", "go beyond", "go past the end", "extend the path",
+                     "extend", "extension", "beyond the goal", "past the goal", "past the end",
+                     "before the start", "before starting", "prepend", "append"], _BEYOND),
     **dict.fromkeys(["pick", "pick up", "grab", "grasp", "place", "put", "release", "open the gripper",
                      "close the gripper", "pour", "lift up", "hand over", "hold", "carry",
                      "throw", "press"], _MANIPULATION),
@@ -382,8 +514,8 @@ class Entry:
 def phrase_table() -> dict[tuple[str, ...], Entry]:
     """All phrases as word tuples -> :class:`Entry`. Later categories never override earlier ones.
 
-    Order of precedence for a phrase listed twice: unsupported, action, bound, intensity, too,
-    negation, emphasis, hedge, anaphor, determiner, cue, filler.
+    Order of precedence for a phrase listed twice: unsupported, halt, duration, profile, action, end,
+    time, bound, intensity, too, negation, emphasis, hedge, anaphor, determiner, cue, filler.
     """
     table: dict[tuple[str, ...], Entry] = {}
 
@@ -393,7 +525,12 @@ def phrase_table() -> dict[tuple[str, ...], Entry]:
             table.setdefault(tuple(phrase.split()), Entry(category, payload))
 
     add(UNSUPPORTED, "unsupported")
+    add(HALTS, "halt")
+    add(DURATIONS, "duration")
+    add(PROFILE_WORDS, "profile")
     add(ACTIONS, "action")
+    add(PATH_ENDS, "end")
+    add(TIME_WORDS, "time")
     add(BOUNDS, "bound")
     add(INTENSITY, "intensity")
     add(TOO, "too")
