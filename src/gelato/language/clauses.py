@@ -152,6 +152,8 @@ class Clause:
     def own_mention(self, index: int) -> Mention | None:
         """The mention right after action ``index`` and before the next action ("closer to *the bow*
         keeping a greater distance from *the briard*"), or None."""
+        if index >= len(self.action_starts):
+            return None
         start = self.action_starts[index]
         later = [s for s in self.action_starts if s > start]
         stop = min(later) if later else None
@@ -324,9 +326,10 @@ def _resolve_actions(
     action it stands next to: the next one, else the one before ("approach it very slowly")."""
     negators = [f for f in found if f[0].negator]
     others = [f for f in found if not f[0].negator]
-    if negators and others:  # "avoid coming close to", "avoid going near"
+    if negators and any(f[2] > negators[0][2] for f in others):  # "avoid coming close to", "avoid going near"
         clause.negations += 1
         found = others
+    # else "approach the mug avoiding the vase": "avoid" is a change of its own, with its own object
     strong = [f for f in found if f[0].kind in ("strong", "direct")]
     # a locative acts only with its own object: "it might fall over" is no "above"; but with an
     # amount a vertical one is a direction ("go left by 0.2 and above by 0.2": up by 0.2)
@@ -533,6 +536,7 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
         clause.actions.append(Action("distance", direction, "strong"))
         clause.action_phrases.append("")
         clause.action_intensity.append(clause.intensity)
+        clause.action_starts.append(0)
     return clause
 
 

@@ -35,7 +35,7 @@ from gelato.language.clauses import Clause, Mention, analyse_segment, find_names
 from gelato.language.grounding import Grounder
 from gelato.language.lexicon import UNSUPPORTED, phrase_table
 from gelato.language.metrics import fill_metrics
-from gelato.language.path_edits import NeedsChange, NotAPathEdit, edits_at_ends, read_path_edits
+from gelato.language.path_edits import NeedsChange, NotAPathEdit, PathEdit, edits_at_ends, read_path_edits
 from gelato.language.priority import PriorityConfig, compute_importance, is_fragile
 from gelato.language.tokens import MAX_INSTRUCTION_CHARS, Segment, split_clauses, tokenize
 
@@ -213,6 +213,8 @@ class _Discourse:
         if self.beyond or self._is_beyond(clause):
             self._beyond(clause)
             return
+        if not clause.actions and any(a.kind == "angle" for a, *_ in clause.amounts):
+            clause = replace(clause, unsupported=UNSUPPORTED["rotate"])  # "turn it by 45 degrees"
         if clause.duration:
             self._skip(seg, _DURATION)
             self.frames, self.last_unsupported = [], True
@@ -361,40 +363,55 @@ class _Discourse:
         return True
 
     def _ends_for_frames(self, clause: Clause) -> bool:
-        """ "Go faster, especially towards the end": an end of the path right after global changes
-        of the same sentence makes them path edits."""
-        if clause.connective not in ("", *_COORDINATING) or not self.frames or clause.inverted:
+        """An end of the path with no change of its own, right after changes of the same sentence:
+
+        - after endpoint or profile edits, "and" gives the new end the same edit ("lower the start by
+          3 cm and the goal by 6 cm", "slow down at the start and at the end");
+        - after global speed or cartesian changes, the end says where they apply ("go faster,
+          especially towards the end" is an accelerate profile).
+        """
+        if clause.connective not in ("", *_COORDINATING, *_ATTACHING) or not self.frames or clause.inverted:
             return False
-        if all(d.type == "endpoint" and d.direction for d in self.frames) and clause.connective:
-            # "lower the start by 3 cm and the goal by 6 cm": the goal moves the same way
+        whole_path = all(d.type in ("endpoint", "profile") and d.direction for d in self.frames)
+        if whole_path and clause.connective in _COORDINATING:
             lengths = [a.value for a, *_ in clause.amounts if a.kind in ("length", "bare") and a.value > 0]
-            copies = []
-            for end in dict.fromkeys(
-                e for x in clause.ends for e in (("start", "goal") if x == "both" else (x,))
-            ):
-                for d in self.frames:
-                    fields = dict(d.fields, end=end) | ({"amount": lengths[0]} if lengths else {})
-                    copies.append(
-                        replace(d, fields=fields, start=clause.segment.start, end=clause.segment.end)
+            try:
+                copies = [
+                    self._redraft(d, edit, clause)
+                    for d in self.frames
+                    for edit in edits_at_ends(
+                        "speed" if d.type == "profile" else "cartesian",
+                        d.direction,
+                        lengths[0] if lengths else d.fields.get("amount"),
+                        clause.ends,
                     )
+                ]
+            except NotAPathEdit as exc:
+                raise _Skip(exc.reason) from None
             self.drafts.extend(copies)
             self.frames = copies
             return True
         if any(d.target is not None or d.type not in ("speed", "cartesian") for d in self.frames):
             return False
-        rebuilt: list[Draft] = []
-        for d in self.frames:
-            try:
-                edits = edits_at_ends(d.type, d.direction, d.fields.get("amount"), clause.ends)
-            except NotAPathEdit:
-                return False
-            for edit in edits:
-                rebuilt.append(Draft(edit.type, edit.direction, None, d.start, clause.segment.end,
-                                     intensity=d.intensity, fields=dict(edit.fields), emphasis=d.emphasis,
-                                     hedge=d.hedge))  # fmt: skip
+        try:
+            rebuilt = [
+                self._redraft(d, edit, clause)
+                for d in self.frames
+                for edit in edits_at_ends(d.type, d.direction, d.fields.get("amount"), clause.ends)
+            ]
+        except NotAPathEdit:
+            return False
+        for d in rebuilt:
+            d.start = min(f.start for f in self.frames)
         self.drafts = [d for d in self.drafts if all(d is not f for f in self.frames)] + rebuilt
         self.frames = rebuilt
         return True
+
+    @staticmethod
+    def _redraft(d: Draft, edit: PathEdit, clause: Clause) -> Draft:
+        return Draft(edit.type, edit.direction, None, clause.segment.start, clause.segment.end,
+                     intensity=d.intensity, fields=dict(edit.fields), emphasis=d.emphasis,
+                     hedge=d.hedge)  # fmt: skip
 
     def _is_place(self, clause: Clause) -> bool:
         """Is a verbless locative a place for a change ("Near the vase, slow down", "go left, near the

@@ -338,7 +338,12 @@ FILLERS = frozenset(
      "the rest of the way", "for the rest of the way", "the rest of the path", "for the rest of the path",
      "the rest of the trajectory", "for the rest of the trajectory", "the remainder of the path",
      "for the remainder of the path", "for the remainder", "from now on", "maintain", "maintaining",
-     "have", "having", "has", "along the path", "along the trajectory", "along the route"]
+     "have", "having", "has", "along the path", "along the trajectory", "along the route",
+     "where it currently ends", "where it ends now", "where it now ends", "where it ends",
+     "where it currently starts", "where it starts now", "where it now starts", "where it starts",
+     "than it does now", "than now", "than currently", "than it currently does", "than before",
+     "than it is now", "from its current position", "from where it is", "from where it is now",
+     "its current position", "than the original", "than originally", "than the current one"]
 )
 
 # -- whole-path words ----------------------------------------------------------------------------
@@ -365,7 +370,8 @@ PATH_ENDS: dict[str, str] = {
          "destination", "very end", "last part", "final part", "last section", "final section",
          "last stretch", "final stretch", "second half", "last bit", "final bit", "end of the path",
          "end of the trajectory", "end of the motion", "end of the movement", "end of the route",
-         "goal of the path", "end of it", "arrival", "terminus"],
+         "goal of the path", "end of it", "arrival", "terminus", "terminate", "terminates", "end up",
+         "ends up", "ending up", "finish up", "wind up", "winds up"],
         "goal",
     ),
     **dict.fromkeys(
@@ -407,12 +413,14 @@ PROFILE_WORDS: dict[str, str] = {
                      "lose speed", "losing speed", "bleed off speed"], "decelerate"),
 }  # fmt: skip
 #: coming to rest (only ever at the goal: speeds stay positive elsewhere).
+_HALT_ADJECTIVES = ("", "full ", "complete ", "gentle ", "smooth ", "soft ", "slow ", "gradual ",
+                    "controlled ", "dead ", "clean ", "careful ", "total ")  # fmt: skip
 HALTS = frozenset(
-    ["to a stop", "to a halt", "to a standstill", "to a full stop", "to a complete stop", "to a gentle stop",
-     "to a smooth stop", "to a soft stop", "to rest", "come to a stop", "come to rest", "come to a halt",
-     "coming to a stop", "coming to rest", "to zero", "to zero speed", "until stopped", "until it stops",
-     "until you stop", "to a full halt", "to a complete halt", "come to a standstill", "a full stop",
-     "a complete stop", "coast to a stop", "to a dead stop", "zero speed", "zero velocity"]
+    [f"{verb}to a {adjective}{noun}" for verb in ("", "come ", "coming ", "comes ", "coast ", "slow ")
+     for adjective in _HALT_ADJECTIVES for noun in ("stop", "halt", "standstill")]
+    + ["to rest", "come to rest", "coming to rest", "to zero", "to zero speed", "until stopped",
+       "until it stops", "until you stop", "a full stop", "a complete stop", "zero speed", "zero velocity",
+       "until standstill", "to a stop"]
 )  # fmt: skip
 #: how long something lasts: no constraint type takes a duration.
 DURATIONS = frozenset(
@@ -460,12 +468,14 @@ UNSUPPORTED: dict[str, str] = {
     **dict.fromkeys(["circle", "circles", "loop", "loops", "figure eight", "figure of eight", "orbit",
                      "circling", "looping", "circular", "semicircle", "semi circle", "half circle", "arc",
                      "arcs", "ellipse", "an oval", "figure 8", "square shape", "square path", "in a square",
-                     "triangular", "rectangular", "star shape", "u turn", "loop the loop"],
+                     "triangular", "rectangular", "star shape", "u turn", "loop the loop", "figure"],
                     "no constraint type for a loop, circle or other shape"),
     **dict.fromkeys(["rotate", "rotation", "rotating", "turn around", "spin", "spinning", "tilt",
                      "mirror", "flip", "degrees", "degree", "rotated", "mirrored", "mirror image",
                      "flipped", "flipping", "reflect", "reflected", "reflecting", "reflection", "upside down",
                      "transpose", "inverted", "invert", "swap", "turn the path", "pivot", "yaw",
+                     "turn the whole path", "turn the entire path", "turn the trajectory",
+                     "turn the whole trajectory",
                      "orientation"],
                     "no constraint type rotates or mirrors the path"),
     **dict.fromkeys(["waypoints", "waypoint", "more points", "fewer points", "resample", "points", "samples",

@@ -11,6 +11,8 @@
   0.7, faster by 25 % -> 1.25; after "to"/"at" or before "speed" it is absolute — "to 50 %" -> 0.5.
   "N times" -> N (1/N when slower), "by half" -> 0.5 slower / 1.5 faster. The factor decides the
   direction (below 1 slower, above 1 faster).
+- A speed in m/s near an object ("slow down to 0.1 m/s near the vase") has no field: the change is kept
+  and the speed reported (over the whole path it is a constant profile, :mod:`~gelato.language.path_edits`).
 """
 
 from __future__ import annotations
@@ -73,6 +75,10 @@ def fill_metrics(
         kind, value = amount.kind, amount.value
         if kind == "angle":
             notes.append("no constraint type rotates the path (an angle was given)")
+        elif kind == "speed":  # over the whole path a profile takes it; near an object nothing does
+            notes.append(
+                f"a speed of {value:g} m/s near an object has no metric field; kept as plain '{direction}'"
+            )
         elif kind in ("length", "bare"):
             notes += _length(ctype, direction, target, fields, phrase, bound, value)
         elif ctype == "speed" and not clause.inverted:

@@ -113,6 +113,8 @@ def _profiles(clause: Clause, ends: Sequence[str], objects: Sequence[Mention]) -
     intensity = clause.action_intensity[speed[0][0]] if speed else None
     speeds = [a.value for a, *_ in clause.amounts if a.kind == "speed"]
     bare = [a.value for a, *_ in clause.amounts if a.kind == "bare"]
+    if any(a.kind == "speed" and before == "by" for a, _, before, _ in clause.amounts):
+        raise NotAPathEdit("a speed changed by an amount in m/s has no field (say 'at 0.2 m/s' or 'by 30%')")
     if objects and not clause.halt:
         raise NotAPathEdit(
             "a speed profile runs over the whole path; it cannot be limited to an object "
@@ -121,7 +123,9 @@ def _profiles(clause: Clause, ends: Sequence[str], objects: Sequence[Mention]) -
     if objects:
         raise NotAPathEdit("the path can only come to a stop at its goal (speeds stay positive elsewhere)")
     kinds: list[str] = []
-    if "constant" in clause.profile or (speeds and not ends and not clause.halt):
+    # "speed up to 0.5 m/s": a speed in m/s over the whole path is a constant one
+    constant = speeds or (bare and not speed)
+    if "constant" in clause.profile or (constant and not ends and not clause.halt):
         kinds = ["constant"]
     elif "accelerate" in clause.profile:
         kinds = ["accelerate"]
@@ -200,6 +204,8 @@ def read_path_edits(clause: Clause) -> list[PathEdit]:
     # which the discourse checks; here only phrases in an object slot count
     objects = [m for m in clause.mentions if not m.soft and (m.anchored or m.definite)]
     speeds = any(a.kind == "speed" for a, *_ in clause.amounts)
+    # "the speed should be 0.3", "at a speed of 0.2": a bare number is m/s when only speed is named
+    speeds |= clause.speed_word and not clause.actions and any(a.kind == "bare" for a, *_ in clause.amounts)
     speedish = bool(
         clause.profile or clause.halt or (ends and any(a.type == "speed" for a in clause.actions))
     )
@@ -216,7 +222,10 @@ def read_path_edits(clause: Clause) -> list[PathEdit]:
     if moves:
         edits += moves
     elif ends and not speedish:
-        if not objects and all(a.type == "distance" and a.kind == "weak" for a in clause.actions):
-            raise NeedsChange()  # "the end", "towards the end", "when you reach the goal"
+        if not objects and all(
+            a.type == "distance" and (a.kind == "weak" or clause.own_mention(i) is None)
+            for i, a in enumerate(clause.actions)
+        ):
+            raise NeedsChange()  # "the end", "towards the end", "when approaching the goal"
         edits += _onto(clause, ends, objects)
     return edits
