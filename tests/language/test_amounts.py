@@ -50,3 +50,20 @@ def test_a_bound_after_a_length_belongs_to_it(text, value, bound):
 def test_only_lengths_take_a_trailing_bound():
     (a,) = find_amounts(words_of("go twice or more"))
     assert (a.kind, a.bound, a.end) == ("factor", None, 2)
+
+
+@pytest.mark.parametrize(
+    ("text", "kind", "value"),
+    [("0.2 m/s", "speed", 0.2), ("15 cm/s", "speed", 0.15), ("150 mm/s", "speed", 0.15),
+     ("20 cm per second", "speed", 0.2), ("half a meter per second", "speed", 0.5), ("0.3 mps", "speed", 0.3),
+     ("3 seconds", "duration", 3.0), ("5 s", "duration", 5.0), ("2 min", "duration", 120.0),
+     ("a second", "duration", 1.0), ("250 ms", "duration", 0.25)],
+)  # fmt: skip
+def test_speeds_and_durations(text, kind, value):
+    (a,) = find_amounts(words_of(text))
+    assert (a.kind, a.value, a.end) == (kind, pytest.approx(value), len(words_of(text)))
+
+
+def test_min_after_a_length_is_still_a_bound():
+    (a,) = find_amounts(words_of("30 cm min"))
+    assert (a.kind, a.bound, a.end) == ("length", "min", 3)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 
+from gelato.errors import UnknownObjectError
 from gelato.language import parse_instruction
 from gelato.language.clauses import analyse_segment
 from gelato.language.grounding import Grounder
@@ -106,3 +107,73 @@ def test_the_right_after_the_is_the_direction_not_right_next_to(kitchen, amount)
     c = _one(f"stay {amount}more to the right next to the vase", kitchen)
     assert (c["type"], c["direction"], c["target"]) == ("cartesian", "right", "vase")
     assert _one("stay right next to the vase", kitchen)["direction"] == "closer"
+
+
+# -- issue #11: a noun is an object only where an object is expected --------------------------------
+
+
+@pytest.mark.parametrize(
+    "text",
+    ["walk faster in close vicinity of the vase", "go faster in the immediate vicinity of the vase",
+     "move faster in the region around the vase", "speed up in close proximity to the vase",
+     "go faster in the area around the vase"],
+)  # fmt: skip
+def test_a_region_noun_before_its_object_is_no_object(kitchen, text):
+    assert _one(text, kitchen) == {"type": "speed", "direction": "faster", "target": "vase", "intensity": 1.0}
+
+
+def test_an_object_slot_still_raises_for_an_unknown_noun(kitchen):
+    with pytest.raises(UnknownObjectError):
+        parse_instruction("go closer to the piano", kitchen)
+    with pytest.raises(UnknownObjectError):
+        parse_instruction("slow down in the vicinity of the piano", kitchen)
+
+
+def test_a_noun_after_with_or_for_that_names_nothing_is_reported(kitchen):
+    out = parse_instruction("pass over the vase with the gripper open, and go left", kitchen)
+    assert [(c["type"], c.get("target")) for c in out["constraints"]] == [
+        ("above", "vase"),
+        ("cartesian", None),
+    ]
+    assert out["unsupported"][0]["text"] == "with the gripper open"
+    assert "no object" in out["unsupported"][0]["reason"]
+
+
+@pytest.mark.parametrize(
+    ("text", "direction"),
+    [("move at a safe speed", "slower"), ("walk at a brisk pace", "faster"),
+     ("go at a leisurely pace", "slower")],
+)  # fmt: skip
+def test_a_word_before_a_speed_noun_is_no_object(kitchen, text, direction):
+    assert _one(text, kitchen) == {"type": "speed", "direction": direction, "intensity": 1.0}
+    out = parse_instruction("move at a moderate velocity", kitchen)  # unknown adjective: reported
+    assert out["constraints"] == [] and len(out["unsupported"]) == 1
+
+
+def test_whole_path_words_are_noted_apart(kitchen):
+    grounder = Grounder.from_scene(kitchen)
+    clause = analyse_segment(Segment(tuple(tokenize("decelerate to a stop at the end")), ""), grounder)
+    assert (clause.ends, clause.halt, clause.mentions) == (["goal"], True, [])
+    clause = analyse_segment(Segment(tuple(tokenize("keep a constant velocity of 0.2")), ""), grounder)
+    assert clause.profile == ["constant"] and clause.speed_word and clause.mentions == []
+    clause = analyse_segment(Segment(tuple(tokenize("hover above the vase for a few seconds")), ""), grounder)
+    assert clause.duration
+    clause = analyse_segment(Segment(tuple(tokenize("start to slow down")), ""), grounder)
+    assert clause.ends == []  # "start to": only says the change begins
+
+
+def test_above_with_an_amount_and_no_object_is_a_direction(kitchen):
+    assert _short(parse_instruction("go left by 0.2 and above by 0.2", kitchen)) == [
+        {"type": "cartesian", "direction": "left", "intensity": 1.0, "amount": 0.2},
+        {"type": "cartesian", "direction": "up", "intensity": 1.0, "amount": 0.2},
+    ]
+    assert parse_instruction("it might fall over", kitchen)["constraints"] == []  # no amount: nothing
+
+
+def test_avoid_after_another_change_is_a_change_of_its_own(kitchen):
+    out = parse_instruction("approach the mug avoiding the vase", kitchen)
+    assert _short(out) == [
+        {"type": "distance", "direction": "closer", "target": "white mug", "intensity": 1.0},
+        {"type": "distance", "direction": "farther", "target": "vase", "intensity": 1.0},
+    ]
+    assert _one("avoid getting close to the vase", kitchen)["direction"] == "farther"

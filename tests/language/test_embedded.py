@@ -206,3 +206,101 @@ def test_a_when_place_beyond_a_radius_or_for_another_change_is_reported(kitchen)
     out = parse_instruction("go up when within 10 cm of the vase", kitchen)
     assert _short(out) == [{"type": "cartesian", "direction": "up", "target": "vase", "intensity": 1.0}]
     assert "speed" in out["unsupported"][0]["reason"]
+
+
+# -- issue #11: nothing done silently, coordination distributes -------------------------------------
+
+
+@pytest.mark.parametrize(
+    "text",
+    ["after reaching the goal, continue 20 cm to the right",
+     "continue 20 cm to the right after reaching the goal",
+     "continue 20 cm to the right, after you reach the goal", "once at the goal, move left by 10 cm",
+     "when you reach the end, go 10 cm up", "before starting, go down 5 cm", "overshoot the goal by 5 cm",
+     "continue past the end by 20 cm", "after the goal, go up. Then go left"],
+)  # fmt: skip
+def test_what_happens_beyond_the_ends_is_unsupported_and_changes_nothing(kitchen, text):
+    out = parse_instruction(text, kitchen)
+    assert out["constraints"] == []
+    assert out["unsupported"] and all("beyond" in u["reason"] for u in out["unsupported"])
+
+
+def test_the_beyond_reading_ends_where_the_path_takes_over(kitchen):
+    out = parse_instruction(
+        "before the start, move 5 cm to the left and then slow down near the vase", kitchen
+    )
+    assert _short(out) == [{"type": "speed", "direction": "slower", "target": "vase", "intensity": 1.0}]
+    out = parse_instruction("after reaching the goal, go up. Avoid the vase.", kitchen)
+    assert _short(out) == [{"type": "distance", "direction": "farther", "target": "vase", "intensity": 1.0}]
+
+
+def test_a_change_after_passing_an_object_is_a_sequence_no_type_orders(kitchen):
+    out = parse_instruction("after you reach the mug, walk 1 m to the right", kitchen)
+    assert out["constraints"] == [] and len(out["unsupported"]) == 2
+    assert all("in time" in u["reason"] for u in out["unsupported"])
+
+
+@pytest.mark.parametrize(
+    ("text", "reason"),
+    [("hover above the red bowl for a few seconds", "duration"), ("pause for 2 s near the mug", "duration"),
+     ("hover for some time", "duration"), ("linger around the vase", "dwelling"),
+     ("make a circle around the vase", "circle"), ("move in a zig-zag", "zig-zag"), ("do a spiral", "spiral"),
+     ("use 100 waypoints", "waypoints"), ("mirror the trajectory", "mirrors"),
+     ("rotate the path by 90 degrees", "rotates"), ("reflect the path", "mirrors"),
+     ("in the middle of the path, go higher", "region")],
+)  # fmt: skip
+def test_dwells_shapes_waypoints_and_reflections_are_unsupported(kitchen, text, reason):
+    out = parse_instruction(f"{text}, and avoid the table", kitchen)
+    assert _short(out) == [{"type": "distance", "direction": "farther", "target": "table", "intensity": 1.0}]
+    assert out["unsupported"] and reason in out["unsupported"][0]["reason"]
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [("keep at least 0.2 from the red bowl and the mug",
+      [("distance", "red bowl", "min_distance", 0.2), ("distance", "white mug", "min_distance", 0.2)]),
+     ("move left and up by 10 cm", [("cartesian", None, "amount", 0.1), ("cartesian", None, "amount", 0.1)]),
+     ("go 10 cm left and up", [("cartesian", None, "amount", 0.1), ("cartesian", None, "amount", 0.1)]),
+     ("move 10 cm to the left and to the front",
+      [("cartesian", None, "amount", 0.1), ("cartesian", None, "amount", 0.1)]),
+     ("move away from the vase and the mug by at least 20 cm",
+      [("distance", "vase", "min_distance", 0.2), ("distance", "white mug", "min_distance", 0.2)])],
+)  # fmt: skip
+def test_coordination_shares_metrics(kitchen, text, expected):
+    got = parse_instruction(text, kitchen)["constraints"]
+    assert len(got) == len(expected)
+    for c, (ctype, target, key, value) in zip(got, expected, strict=True):
+        assert (c["type"], c.get("target"), c.get(key)) == (ctype, target, pytest.approx(value))
+
+
+def test_an_elliptical_part_only_shares_what_it_leaves_out(kitchen):
+    out = parse_instruction("move 10 cm left and go up", kitchen)  # "go up" states its own change
+    assert [c.get("amount") for c in out["constraints"]] == [0.1, None]
+    out = parse_instruction("go closer to the vase and away from the mug by at least 20 cm", kitchen)
+    assert [c.get("min_distance") for c in out["constraints"]] == [None, 0.2]  # other direction: not shared
+    out = parse_instruction("move 30% faster and slow down a lot near the vase", kitchen)
+    assert [c.get("factor") for c in out["constraints"]] == [1.3, None]
+
+
+def test_two_changes_in_one_clause_keep_their_own_objects(kitchen):
+    out = parse_instruction("walk closer to the red bowl keeping a greater distance from the vase", kitchen)
+    assert [(c["direction"], c["target"]) for c in out["constraints"]] == [("closer", "red bowl"),
+                                                                          ("farther", "vase")]  # fmt: skip
+    assert out["unsupported"] == []
+
+
+def test_a_speed_in_metres_per_second_near_an_object_is_reported(kitchen):
+    out = parse_instruction("slow down to 0.1 m/s near the vase", kitchen)
+    assert _short(out) == [{"type": "speed", "direction": "slower", "target": "vase", "intensity": 1.0}]
+    assert "0.1 m/s" in out["unsupported"][0]["reason"]
+
+
+@pytest.mark.parametrize(
+    ("text", "types"),
+    [("keep a constant velocity of 0.2", ["profile"]),
+     ("walk faster in close vicinity of the vase", ["speed"]),
+     ("hover above the red bowl for a few seconds", []), ("speed up towards the end", ["profile"]),
+     ("move the goal 10 cm to the left", ["endpoint"])],
+)  # fmt: skip
+def test_the_issue_examples_no_longer_throw_the_instruction_away(kitchen, text, types):
+    assert [c["type"] for c in parse_instruction(text, kitchen)["constraints"]] == types
