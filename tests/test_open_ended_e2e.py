@@ -7,9 +7,7 @@ and every success is judged again by the independent checker (``tests/agents/ind
 
 from __future__ import annotations
 
-import importlib.util
 import json
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -18,20 +16,15 @@ import numpy as np
 import gelato
 
 from .agents.independent import check, failures
+from .benchmark_modules import load_benchmark
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "tests" / "language" / "data"
 SCENES = DATA / "open_ended_scenes"
-_BENCHMARK = ROOT / "benchmarks" / "open_ended.py"
 
 
 def _benchmark() -> Any:
-    spec = importlib.util.spec_from_file_location("open_ended_benchmark", _BENCHMARK)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules.setdefault("open_ended_benchmark", module)
-    spec.loader.exec_module(module)
-    return module
+    return load_benchmark("open_ended")
 
 
 def path_across(scene_data: dict[str, Any], n: int = 60) -> np.ndarray:

@@ -6,9 +6,7 @@ reads them; ``benchmarks/open_ended.py`` scores them and prints the misses.
 
 from __future__ import annotations
 
-import importlib.util
 import json
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -17,6 +15,7 @@ import pytest
 
 import gelato
 from gelato.errors import GelatoError
+from tests.benchmark_modules import load_benchmark
 
 DATA = Path(__file__).parent / "data"
 SCENES = DATA / "open_ended_scenes"
@@ -30,16 +29,10 @@ NEW_WORDS = (
     "dwell", "after reaching the goal", "before the start", "onto", "waypoints", "reflect", "rotate",
     ",", ".", ";", "and", "the", "by", "of", "not", "don't",
 )  # fmt: skip
-_BENCHMARK = Path(__file__).resolve().parents[2] / "benchmarks" / "open_ended.py"
 
 
-def _benchmark():
-    spec = importlib.util.spec_from_file_location("open_ended_benchmark", _BENCHMARK)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules.setdefault("open_ended_benchmark", module)
-    spec.loader.exec_module(module)
-    return module
+def _benchmark() -> Any:
+    return load_benchmark("open_ended")
 
 
 def _items(name: str) -> list[dict[str, Any]]:

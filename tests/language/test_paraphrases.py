@@ -2,25 +2,20 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
-import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
 
+from tests.benchmark_modules import load_benchmark
+
 DATA = Path(__file__).parent / "data"
-_BENCHMARK = Path(__file__).resolve().parents[2] / "benchmarks" / "parser_accuracy.py"
 
 
-def _benchmark():
-    spec = importlib.util.spec_from_file_location("parser_accuracy", _BENCHMARK)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules.setdefault("parser_accuracy", module)
-    spec.loader.exec_module(module)
-    return module
+def _benchmark() -> Any:
+    return load_benchmark("parser_accuracy")
 
 
 @pytest.mark.parametrize(
