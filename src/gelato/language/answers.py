@@ -44,6 +44,10 @@ def answer_schema() -> dict[str, Any]:
             "type": "string",
             "description": "the words of the instruction this constraint comes from",
         }
+        # the discriminator is never optional (strict mode would otherwise let a model answer null)
+        required = definition.setdefault("required", [])
+        if "type" in definition["properties"] and "type" not in required:
+            required.append("type")
     schema["properties"]["unsupported"] = {
         "type": "array",
         "items": {

@@ -16,7 +16,7 @@ from typing import Any
 __all__ = ["PROMPT_VERSION", "load_prompt", "render", "scene_summary"]
 
 #: bumped whenever a prompt's meaning changes.
-PROMPT_VERSION = "1"
+PROMPT_VERSION = "2"
 
 _NAMES = ("system", "user", "retry", "schema_hint")
 
