@@ -215,3 +215,42 @@ def test_mapping_config_is_accepted(llm_server, kitchen, recorded, tmp_path):
     cfg = {"model": "m", "base_url": llm_server.base_url, "cache_dir": str(tmp_path), "retry_delay_s": 0.0}
     out = parse_instruction("go left", kitchen, backend="llm", llm_config=cfg)
     assert json.loads(json.dumps(out))["constraints"][0]["type"] == "cartesian"
+
+
+def test_whole_path_answers_are_validated_and_grounded(llm_server, kitchen, recorded, tmp_path):
+    llm_server.queue(Reply(recorded["whole_path"]))
+    text = ("move the goal 10 cm to the left, start next to the cup, keep a constant velocity of 0.2, "
+            "slow down to a stop at the end, then hover for a few seconds")  # fmt: skip
+    out = parse_instruction(text, kitchen, backend="llm", llm_config=_config(llm_server, tmp_path))
+    endpoint, beside, constant, stop = out["constraints"]
+    assert (endpoint["type"], endpoint["end"], endpoint["direction"], endpoint["amount"]) == (
+        "endpoint", "goal", "left", 0.1)  # fmt: skip
+    assert (beside["end"], beside["target"], beside["relation"]) == ("start", "white mug", "next_to")
+    assert (constant["kind"], constant["speed"]) == ("constant", 0.2)
+    assert (stop["kind"], stop["stop"]) == ("decelerate", True)
+    assert [u["text"] for u in out["unsupported"]] == ["then hover for a few seconds"]
+    system = llm_server.requests[0]["messages"][0]["content"]
+    assert '"endpoint"' in system and '"profile"' in system and "after the goal" in system
+    schema = json.dumps(llm_server.requests[0]["response_format"]["json_schema"]["schema"])
+    assert "EndpointConstraint" in schema and "ProfileConstraint" in schema
+
+
+@pytest.mark.parametrize(
+    ("bad", "hint"),
+    [("endpoint_without_end", "end"), ("endpoint_direction_and_target", "not both"),
+     ("profile_unknown_kind", "kind"), ("profile_speed_not_constant", "constant"), ("type_null", "type")],
+)  # fmt: skip
+def test_a_wrong_whole_path_answer_is_sent_back(llm_server, kitchen, recorded, tmp_path, bad, hint):
+    llm_server.queue(Reply(recorded[bad]), Reply(recorded["whole_path"]))
+    out = parse_instruction("move the goal", kitchen, backend="llm", llm_config=_config(llm_server, tmp_path))
+    assert [c["type"] for c in out["constraints"]] == ["endpoint", "endpoint", "profile", "profile"]
+    retry = llm_server.requests[1]["messages"]
+    assert retry[-2] == {"role": "assistant", "content": recorded[bad]}
+    assert hint in retry[-1]["content"]
+
+
+def test_the_strict_schema_never_lets_the_type_be_null():
+    from gelato.language.answers import strict_schema
+
+    for name, definition in strict_schema()["$defs"].items():
+        assert "null" not in json.dumps(definition["properties"]["type"]), name
