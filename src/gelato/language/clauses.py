@@ -49,6 +49,10 @@ _DIRECTIONAL = frozenset(["toward", "towards", "go to", "move to", "head to", "h
                           "come to", "in the direction of", "in the general direction of"])  # fmt: skip
 _PASSING = frozenset(["pass", "passing", "passes", "go past", "going past", "go by", "going by", "pass by",
                       "passing by", "get past"])  # fmt: skip
+#: the path itself, never an object unless the scene has one by that name
+_PATH_NOUNS = frozenset(
+    ["path", "trajectory", "route", "motion", "movement", "way", "point", "points", "spot"]
+)
 #: what may precede a bare noun phrase that opens a clause ("especially the vase")
 _PREFIX = frozenset(["filler", "emphasis", "hedge", "intensity"])
 _DEICTIC_DETERMINERS = frozenset(["this", "that", "these", "those"])
@@ -90,6 +94,7 @@ class Mention:
     cue: str = ""  #: the preposition or verb that introduced it ("next to", "at", "approach")
     soft: bool = False  #: after "with" / "for" / "about": not naming an object is no error
     span: tuple[int, int] | None = None  #: characters of the cue and the phrase in the instruction
+    vague: bool = False  #: "the trajectory", "a point": names no object unless the scene has one
 
     def text(self) -> str:
         return " ".join(self.phrase) if self.phrase else (self.anaphor or "")
@@ -308,7 +313,11 @@ def _noun_phrase(items: Sequence[Item], k: int, anchored: bool) -> tuple[Mention
             end=end,
         ), k
     if words:
-        return Mention(phrase=tuple(words), plural=plural, anchored=anchored, start=start, end=end), k
+        mention = Mention(phrase=tuple(words), plural=plural, anchored=anchored, start=start, end=end)
+        # "the height of the trajectory", "at a point 10 cm left": the path itself or a place, unless
+        # the scene has such an object
+        mention.vague = words[-1] in _PATH_NOUNS or words[-1] in REGION_NOUNS
+        return mention, k
     if deictic and anchored:  # "avoid that"; at a clause's start "that" is a conjunction ("... that you")
         kind = "all" if deictic in ("these", "those") else "one"
         return Mention(anaphor=kind, word=deictic, start=start, end=end), k

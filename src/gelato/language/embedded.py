@@ -35,7 +35,14 @@ from gelato.language.clauses import Clause, Mention, analyse_segment, find_names
 from gelato.language.grounding import Grounder
 from gelato.language.lexicon import UNSUPPORTED, phrase_table
 from gelato.language.metrics import fill_metrics
-from gelato.language.path_edits import NeedsChange, NotAPathEdit, PathEdit, edits_at_ends, read_path_edits
+from gelato.language.path_edits import (
+    NeedsChange,
+    NotAPathEdit,
+    PathEdit,
+    edits_at_ends,
+    read_path_edits,
+    unused_amounts,
+)
 from gelato.language.priority import PriorityConfig, compute_importance, is_fragile
 from gelato.language.tokens import MAX_INSTRUCTION_CHARS, Segment, split_clauses, tokenize
 
@@ -184,6 +191,8 @@ class _Discourse:
                 reason = f"'{' '.join(mention.phrase)}' names no object of the scene; this part was not used"
                 self.unsupported.append((start, end, self._span_text(start, end), reason))
                 return None
+            if mention.vague:  # "the height of the trajectory": the path itself, no object
+                return None
             if mention.definite or mention.anchored:
                 raise
             return None
@@ -323,6 +332,8 @@ class _Discourse:
         if not edits:
             return False
         seg = clause.segment
+        for note in unused_amounts(clause, edits):
+            self._skip(seg, note)
         start = min([seg.start, *(p.start for p in self.pending if not p.targets)])
         emphasis = clause.emphasis or any(p.emphasis for p in self.pending if not p.targets)
         hedge = clause.hedge or any(p.hedge for p in self.pending if not p.targets)

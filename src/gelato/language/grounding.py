@@ -23,7 +23,7 @@ from rapidfuzz.distance import OSA
 
 from gelato.errors import AmbiguousObjectError, UnknownObjectError
 from gelato.language.tokens import words_of
-from gelato.language.vocabulary import COLORS, GENERIC_HEADS, hypernyms, singular, synonyms
+from gelato.language.vocabulary import COLORS, GENERIC_HEADS, NOT_TYPOS, hypernyms, singular, synonyms
 
 __all__ = ["Grounder", "ObjectTerms", "max_typo_distance"]
 
@@ -108,9 +108,9 @@ class Grounder:
 
     # -- matching ----------------------------------------------------------------------------------
     def correct(self, word: str) -> str:
-        """``word`` itself when it is an object word, else the one nearest object word within
-        :func:`max_typo_distance` edits (no correction when two are equally near)."""
-        if word in self.vocabulary or word in GENERIC_HEADS:
+        """``word`` itself when it is an object word (or a word of instructions, ``NOT_TYPOS``), else the
+        one nearest object word within :func:`max_typo_distance` edits (none when two are equally near)."""
+        if word in self.vocabulary or word in GENERIC_HEADS or word in NOT_TYPOS:
             return word
         limit = max_typo_distance(word)
         if limit == 0:

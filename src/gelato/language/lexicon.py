@@ -191,6 +191,10 @@ _CARTESIAN = {
     "higher": ("up", "strong"), "high": ("up", "strong"), "top": ("up", "strong"),
     "upper part": ("up", "strong"), "top part": ("up", "strong"), "upper side": ("up", "strong"),
     "raise": ("up", "strong"), "lift": ("up", "strong"), "elevate": ("up", "strong"),
+    **{f"{verb} {the}{noun}": (direction, "strong") for verb, direction in
+       (("increase", "up"), ("raise", "up"), ("gain", "up"), ("more", "up"), ("decrease", "down"),
+        ("reduce", "down"), ("lower", "down"), ("lose", "down"), ("less", "down"))
+       for the in ("", "the ", "your ") for noun in ("height", "altitude", "elevation")},
     "ascend": ("up", "strong"), "climb": ("up", "strong"), "rise": ("up", "strong"),
     "down": ("down", "strong"), "downward": ("down", "strong"), "downwards": ("down", "strong"),
     "lower": ("down", "strong"), "low": ("down", "strong"), "bottom": ("down", "strong"),
@@ -343,6 +347,8 @@ FILLERS = frozenset(
      "where it currently starts", "where it starts now", "where it now starts", "where it starts",
      "than it does now", "than now", "than currently", "than it currently does", "than before",
      "than it is now", "from its current position", "from where it is", "from where it is now",
+     "never stop", "don't stop", "do not stop", "without stopping", "no stopping", "keep moving",
+     "don't pause", "without pausing", "never pause",
      "its current position", "than the original", "than originally", "than the current one"]
 )
 

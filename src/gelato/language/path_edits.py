@@ -27,7 +27,7 @@ from typing import Any
 
 from gelato.language.clauses import Clause, Mention
 
-__all__ = ["NeedsChange", "NotAPathEdit", "PathEdit", "edits_at_ends", "read_path_edits"]
+__all__ = ["NeedsChange", "NotAPathEdit", "PathEdit", "edits_at_ends", "read_path_edits", "unused_amounts"]
 
 #: an object phrase's cue -> the endpoint relation ("end at the mug", "finish next to the kettle").
 RELATIONS: dict[str, str] = {
@@ -39,6 +39,8 @@ RELATIONS: dict[str, str] = {
                      "around"], "next_to"),
 }  # fmt: skip
 _DIRECTION_OF = {"above": "up", "below": "down"}
+_BESIDE = ("an end moves along a direction word or onto / next to an object, not to a side of it "
+           "(say 'end next to the X' or 'move the goal 10 cm to the left')")  # fmt: skip
 #: (end, speed direction) -> profile kind
 _PROFILE_AT_END = {
     ("goal", "faster"): "accelerate",
@@ -202,7 +204,7 @@ def read_path_edits(clause: Clause) -> list[PathEdit]:
     ends = _expand(clause.ends)
     # a bare phrase opening a clause ("have the path begin ...") names an object only if it grounds,
     # which the discourse checks; here only phrases in an object slot count
-    objects = [m for m in clause.mentions if not m.soft and (m.anchored or m.definite)]
+    objects = [m for m in clause.mentions if not (m.soft or m.vague) and (m.anchored or m.definite)]
     speeds = any(a.kind == "speed" for a, *_ in clause.amounts)
     # "the speed should be 0.3", "at a speed of 0.2": a bare number is m/s when only speed is named
     speeds |= clause.speed_word and not clause.actions and any(a.kind == "bare" for a, *_ in clause.amounts)
@@ -219,6 +221,8 @@ def read_path_edits(clause: Clause) -> list[PathEdit]:
     if speedish:
         edits += _profiles(clause, ends, objects)
     moves = _moves(clause, ends) if ends else []
+    if moves and objects:
+        raise NotAPathEdit(_BESIDE)
     if moves:
         edits += moves
     elif ends and not speedish:
@@ -229,3 +233,18 @@ def read_path_edits(clause: Clause) -> list[PathEdit]:
             raise NeedsChange()  # "the end", "towards the end", "when approaching the goal"
         edits += _onto(clause, ends, objects)
     return edits
+
+
+def unused_amounts(clause: Clause, edits: Sequence[PathEdit]) -> list[str]:
+    """Reasons for the amounts of a clause that none of its whole-path edits took ("speed up by 20 %
+    towards the end": a profile has no factor), so nothing said is dropped silently."""
+    taken = [v for e in edits for k, v in e.fields.items() if k in ("amount", "speed")]
+    kinds = ", ".join(dict.fromkeys(str(e.fields.get("kind") or e.type) for e in edits))
+    notes = []
+    for amount, *_ in clause.amounts:
+        if any(abs(amount.value - v) < 1e-12 for v in taken):
+            continue
+        unit = {"length": " m", "speed": " m/s", "percent": "", "bare": ""}.get(amount.kind, "")
+        value = f"{100 * amount.value:g} %" if amount.kind == "percent" else f"{amount.value:g}{unit}"
+        notes.append(f"{value} has no field in this whole-path edit; kept as plain '{kinds}'")
+    return notes

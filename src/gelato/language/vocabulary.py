@@ -12,6 +12,7 @@ __all__ = [
     "FRAGILE_WORDS",
     "GENERIC_HEADS",
     "HYPERNYMS",
+    "NOT_TYPOS",
     "SYNONYM_GROUPS",
     "hypernyms",
     "singular",
@@ -95,6 +96,13 @@ COLORS = frozenset([
 ])  # fmt: skip
 
 #: nouns that stand for "the object" itself: "the red one", "the blue thing".
+#: words of instructions that are never typos of an object word ("point" is not "paint", "goal" not
+#: "bowl"): the path, its ends, places and speed.
+NOT_TYPOS = frozenset([
+    "point", "points", "spot", "path", "route", "way", "place", "area", "side", "goal", "end", "start",
+    "speed", "pace", "velocity", "stop", "finish", "motion", "height", "level", "line", "shape", "time",
+])  # fmt: skip
+
 GENERIC_HEADS = frozenset([
     "one", "ones", "object", "objects", "thing", "things", "item", "items", "machine", "machines", "device",
     "devices", "appliance", "unit", "gadget",
