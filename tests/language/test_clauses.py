@@ -177,3 +177,10 @@ def test_avoid_after_another_change_is_a_change_of_its_own(kitchen):
         {"type": "distance", "direction": "farther", "target": "vase", "intensity": 1.0},
     ]
     assert _one("avoid getting close to the vase", kitchen)["direction"] == "farther"
+
+
+def test_the_path_itself_in_an_object_slot_is_no_object(kitchen):
+    assert _one("increase the height of the trajectory by 10 cm", kitchen) == {
+        "type": "cartesian", "direction": "up", "intensity": 1.0, "amount": 0.1}  # fmt: skip
+    with pytest.raises(UnknownObjectError):  # the robot may be an object: still an object slot
+        parse_instruction("go near the robot", kitchen)

@@ -84,3 +84,13 @@ def test_kinds_of_things_match_their_members():
     assert grounder.resolve("fruits") == ["apple", "banana"]
     with pytest.raises(AmbiguousObjectError):
         grounder.resolve("fruit")
+
+
+def test_words_of_instructions_are_never_typos_of_object_words():
+    grounder = Grounder([("paint can", None), ("bowl", None), ("goat", None), ("spoon", None)])
+    assert [grounder.correct(w) for w in ("point", "goal", "spot", "pint")] == [
+        "point",
+        "goal",
+        "spot",
+        "paint",
+    ]

@@ -157,3 +157,21 @@ def test_edits_at_ends():
     assert kinds == ["start_slow", "decelerate"]
     with pytest.raises(NotAPathEdit):
         edits_at_ends("distance", "closer", None, ["goal"])
+
+
+@pytest.mark.parametrize(
+    ("text", "said"),
+    [("speed up by 20% towards the end", "20 %"), ("make the motion twice as fast at the end", "2 has"),
+     ("finish 5 cm above the mug", "0.05 m")],
+)  # fmt: skip
+def test_an_amount_no_whole_path_field_takes_is_reported(kitchen, text, said):
+    out = parse_instruction(text, kitchen)
+    assert len(out["constraints"]) == 1 and out["constraints"][0]["type"] in ("profile", "endpoint")
+    assert len(out["unsupported"]) == 1 and said in out["unsupported"][0]["reason"]
+
+
+def test_an_end_beside_an_object_along_a_direction_is_reported(kitchen):
+    out = parse_instruction("move the goal to the left of the mug", kitchen)
+    assert out["constraints"] == [] and "side" in out["unsupported"][0]["reason"]
+    (c,) = _short(parse_instruction("the path should end at a point 10 cm left of where it is", kitchen))
+    assert (c["end"], c["direction"], c["amount"]) == ("goal", "left", 0.1)  # "a point": no object
