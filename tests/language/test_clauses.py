@@ -184,3 +184,14 @@ def test_the_path_itself_in_an_object_slot_is_no_object(kitchen):
         "type": "cartesian", "direction": "up", "intensity": 1.0, "amount": 0.1}  # fmt: skip
     with pytest.raises(UnknownObjectError):  # the robot may be an object: still an object slot
         parse_instruction("go near the robot", kitchen)
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [("keep the vase at arm's length", ("distance", "farther", "vase")),
+     ("keep your speed under control near the vase", ("speed", "slower", "vase")),
+     ("slow down before the vase", ("speed", "slower", "vase"))],
+)  # fmt: skip
+def test_idioms_whose_nouns_are_no_objects(kitchen, text, expected):
+    c = _one(text, kitchen)
+    assert (c["type"], c["direction"], c["target"]) == expected
