@@ -190,7 +190,8 @@ def test_the_path_itself_in_an_object_slot_is_no_object(kitchen):
     ("text", "expected"),
     [("keep the vase at arm's length", ("distance", "farther", "vase")),
      ("keep your speed under control near the vase", ("speed", "slower", "vase")),
-     ("slow down before the vase", ("speed", "slower", "vase"))],
+     ("slow down before the vase", ("speed", "slower", "vase")),
+     ("get to the vase", ("distance", "closer", "vase"))],
 )  # fmt: skip
 def test_idioms_whose_nouns_are_no_objects(kitchen, text, expected):
     c = _one(text, kitchen)

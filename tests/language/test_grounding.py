@@ -94,3 +94,10 @@ def test_words_of_instructions_are_never_typos_of_object_words():
         "spot",
         "paint",
     ]
+
+
+def test_more_dog_breeds_are_dogs():
+    grounder = Grounder([("St Bernard", None), ("briard", None), ("sofa", None)])
+    assert grounder.resolve("both dogs", plural=True) == ["St Bernard", "briard"]
+    with pytest.raises(AmbiguousObjectError):
+        grounder.resolve("the dog")

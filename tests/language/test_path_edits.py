@@ -175,3 +175,8 @@ def test_an_end_beside_an_object_along_a_direction_is_reported(kitchen):
     assert out["constraints"] == [] and "side" in out["unsupported"][0]["reason"]
     (c,) = _short(parse_instruction("the path should end at a point 10 cm left of where it is", kitchen))
     assert (c["end"], c["direction"], c["amount"]) == ("goal", "left", 0.1)  # "a point": no object
+
+
+def test_a_possessive_path_is_no_object(kitchen):
+    (c,) = _short(parse_instruction("Make the path's end 15 cm lower.", kitchen))
+    assert (c["end"], c["direction"], c["amount"]) == ("goal", "down", 0.15)

@@ -46,7 +46,8 @@ _VERBS = frozenset(["go", "going", "stay", "staying", "keep", "keeping", "get", 
                     "maintain", "maintaining",
                     "continue", "bring", "shift", "push", "steer", "stays", "moves", "goes"])  # fmt: skip
 _DIRECTIONAL = frozenset(["toward", "towards", "go to", "move to", "head to", "head for", "head towards",
-                          "come to", "in the direction of", "in the general direction of"])  # fmt: skip
+                          "come to", "in the direction of", "in the general direction of", "get to",
+                          "getting to", "make your way to"])  # fmt: skip
 _PASSING = frozenset(["pass", "passing", "passes", "go past", "going past", "go by", "going by", "pass by",
                       "passing by", "get past"])  # fmt: skip
 #: the path itself, never an object unless the scene has one by that name
@@ -316,7 +317,8 @@ def _noun_phrase(items: Sequence[Item], k: int, anchored: bool) -> tuple[Mention
         mention = Mention(phrase=tuple(words), plural=plural, anchored=anchored, start=start, end=end)
         # "the height of the trajectory", "at a point 10 cm left": the path itself or a place, unless
         # the scene has such an object
-        mention.vague = words[-1] in _PATH_NOUNS or words[-1] in REGION_NOUNS
+        head = words[-1].removesuffix("'s")  # "the path's end"
+        mention.vague = head in _PATH_NOUNS or head in REGION_NOUNS
         return mention, k
     if deictic and anchored:  # "avoid that"; at a clause's start "that" is a conjunction ("... that you")
         kind = "all" if deictic in ("these", "those") else "one"

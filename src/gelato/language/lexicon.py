@@ -93,6 +93,7 @@ _DISTANCE = {
     "move to": ("closer", "weak"), "head to": ("closer", "weak"), "head for": ("closer", "weak"),
     "head towards": ("closer", "weak"), "come to": ("closer", "weak"),
     "in the direction of": ("closer", "weak"), "in the general direction of": ("closer", "weak"),
+    "get to": ("closer", "weak"), "getting to": ("closer", "weak"), "make your way to": ("closer", "weak"),
     # farther
     "further": ("farther", "strong"), "farther": ("farther", "strong"), "away": ("farther", "strong"),
     "further away": ("farther", "strong"), "farther away": ("farther", "strong"),

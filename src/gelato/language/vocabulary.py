@@ -64,7 +64,9 @@ HYPERNYMS: dict[str, frozenset[str]] = {
         "melon,watermelon,kiwi,apricot,fig,pomegranate,smith",
         "vegetable": "carrot,potato,tomato,cucumber,pepper,onion,broccoli,cabbage,lettuce,zucchini,eggplant",
         "dog": "retriever,poodle,terrier,husky,labrador,corgi,bulldog,chihuahua,beagle,dachshund,shepherd,"
-        "spaniel,collie,pug,boxer,rottweiler,greyhound,dalmatian,malamute,pomeranian,setter,pointer",
+        "spaniel,collie,pug,boxer,rottweiler,greyhound,dalmatian,malamute,pomeranian,setter,pointer,"
+        "bernard,briard,mastiff,newfoundland,doberman,schnauzer,samoyed,akita,whippet,basset,bloodhound,"
+        "sheepdog,maltese,weimaraner,vizsla,hound,puppy",
         "cat": "tabby,siamese,persian,kitten",
         "bird": "parrot,heron,eagle,owl,penguin,flamingo,toucan,peacock,ostrich,pigeon,sparrow,crane,"
         "drake,hen",
