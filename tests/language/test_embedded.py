@@ -304,3 +304,9 @@ def test_a_speed_in_metres_per_second_near_an_object_is_reported(kitchen):
 )  # fmt: skip
 def test_the_issue_examples_no_longer_throw_the_instruction_away(kitchen, text, types):
     assert [c["type"] for c in parse_instruction(text, kitchen)["constraints"]] == types
+
+
+@pytest.mark.parametrize("text", ["go up 5 cm at the halfway point", "move up 10 cm midway"])
+def test_a_change_at_a_part_of_the_path_no_type_names_is_unsupported(kitchen, text):
+    out = parse_instruction(text, kitchen)
+    assert out["constraints"] == [] and "region" in out["unsupported"][0]["reason"]

@@ -180,3 +180,10 @@ def test_an_end_beside_an_object_along_a_direction_is_reported(kitchen):
 def test_a_possessive_path_is_no_object(kitchen):
     (c,) = _short(parse_instruction("Make the path's end 15 cm lower.", kitchen))
     assert (c["end"], c["direction"], c["amount"]) == ("goal", "down", 0.15)
+
+
+@pytest.mark.parametrize("text", ["end the motion in the basket", "put the end point inside the basket"])
+def test_in_and_inside_an_object_is_at_it(text):
+    scene = ["basket", "shelf"]
+    (c,) = parse_instruction(text, scene)["constraints"]
+    assert (c["type"], c["end"], c["target"], c["relation"]) == ("endpoint", "goal", "basket", "at")

@@ -394,6 +394,14 @@ _SOFT_CUES = frozenset(["with", "for", "about"])
 _ASPECT_VERBS = frozenset(["start", "starts", "begin", "begins", "start off", "starting off"])
 
 
+def _word_before(items: Sequence[Item], k: int) -> str:
+    """The preposition before an object name, past its determiners ("in *the* basket" -> "in")."""
+    j = k - 1
+    while j >= 0 and items[j].category == "determiner":
+        j -= 1
+    return items[j].text if j >= 0 and items[j].category in ("filler", "cue") else ""
+
+
 def _end(clause: Clause, items: Sequence[Item], k: int) -> None:
     nxt = items[k + 1] if k + 1 < len(items) else None
     aspect = (
@@ -469,7 +477,7 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
                 clause.time = str(item.value)
             mention, nxt = _noun_phrase(items, k if cat == "object" else k + 1, anchored=True)
             if mention:
-                mention.cue = item.text if cat != "object" else ""
+                mention.cue = item.text if cat != "object" else _word_before(items, k)
                 mention.soft = item.text in _SOFT_CUES
                 if mention.end > item.start:
                     mention.span = (tokens[item.start].start, tokens[mention.end - 1].end)

@@ -300,6 +300,7 @@ CUES = frozenset(
     ["to", "from", "of", "at", "by", "around", "past", "pass", "passing", "passes", "by the side of",
      "in the proximity of", "in the surrounding of", "in the surroundings of", "in the vicinity of",
      "in the area of", "in the neighbourhood of", "in the neighborhood of", "with", "into", "onto", "on",
+     "inside", "inside of",
      "than", "about", "along", "across", "through", "for", "give", "giving", "round", "go past",
      "going past", "go by", "going by", "pass by", "passing by", "get past"]
     # "keep 20 cm between the gripper and the vase": the distance from the robot (or its path) to X
@@ -511,8 +512,11 @@ UNSUPPORTED: dict[str, str] = {
     **dict.fromkeys(["reverse", "in reverse", "return to the start", "go back to the start", "repeat",
                      "retrace"], "no constraint type reverses or repeats the path"),
     **dict.fromkeys(["between", "in between"], "no constraint type for passing between two objects"),
-    **dict.fromkeys(["the middle", "the center", "the centre", "in the middle", "the edge", "the edges"],
-                    "no constraint type for a region of the workspace ('the middle', 'the edge')"),
+    **dict.fromkeys(["the middle", "the center", "the centre", "in the middle", "the edge", "the edges",
+                     "halfway", "half way", "midway", "mid way", "midpoint", "mid point", "half of the way",
+                     "part of the way", "partway", "part way"],
+                    "no constraint type for a region of the workspace or the path ('the middle', 'the edge', "
+                    "'halfway')"),
     **dict.fromkeys(["jump", "dance", "shake", "bounce", "hop", "vibrate"],
                     "no constraint type for that motion"),
     **dict.fromkeys(["diagonal", "diagonally"], "a diagonal is not one direction; say e.g. 'left and up'"),
