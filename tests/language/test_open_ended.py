@@ -151,9 +151,10 @@ def test_fuzz_random_mixes_of_lexicon_words(scenes):
 # -- (c) the target of issue #11 ------------------------------------------------------------------
 
 
-@pytest.mark.xfail(strict=False, reason="issue #11: open-ended parsing not there yet (40.9 % at 0506d1f)")
 def test_development_set_reaches_ninety_percent():
+    # the issue's target (40.9 % at 0506d1f, before the work; the held-out set is scored by hand, once)
     report = _benchmark().score_set(DATA / "open_ended.json")
     assert not report.crashes
     assert not report.silent, [o.item["instruction"] for o in report.silent]
+    assert not report.wrong_complete, [o.item["instruction"] for o in report.wrong_complete]
     assert report.exact_rate >= 0.9, [(o.item["instruction"], o.reason) for o in report.failures[:15]]
