@@ -158,6 +158,23 @@ def _group(index: int, lin: Linearization, text: str, exact: bool) -> RowGroup:
 
 
 # -- distance ---------------------------------------------------------------------------------------
+def _at_least(
+    system: LinearSystem,
+    lin: Linearization,
+    index: int,
+    m: int,
+    d: Array,
+    bound: float,
+    reach: float,
+    words: str,
+) -> None:
+    """``d_i + n_i . delta_i >= bound`` at every movable waypoint that could come nearer than it."""
+    idx = np.flatnonzero(lin.movable & (d < bound + reach))
+    system.add_rows(
+        pos_cols(idx), lin.normals[idx, m], bound - d[idx], _INF, _group(index, lin, words, False)
+    )
+
+
 def linearize_distance(c: Any, index: int, lin: Linearization, system: LinearSystem) -> None:
     obs, cfg = lin.obs, lin.cfg
     m = obs.scene.index(c.target)
@@ -182,18 +199,19 @@ def linearize_distance(c: Any, index: int, lin: Linearization, system: LinearSys
             k = len(near)
             # fixed waypoints among the nearest count at their distance: the others make up for them
             need = (k * goal - float(d[fixed].sum())) / max(k - len(fixed), 1) if len(fixed) < k else goal
-            idx = np.flatnonzero(lin.movable & (d < need + reach))
-            system.add_rows(
-                pos_cols(idx), lin.normals[idx, m], need - d[idx], _INF,
-                _group(index, lin, f"every waypoint at least {need:.4g} m from {c.target!r}", False),
-            )  # fmt: skip
+            _at_least(
+                system,
+                lin,
+                index,
+                m,
+                d,
+                need,
+                reach,
+                f"every waypoint at least {need:.4g} m from {c.target!r}",
+            )
     if c.min_distance is not None:
-        bound = c.min_distance + cfg.buffer_m
-        idx = np.flatnonzero(lin.movable & (d < bound + reach))
-        system.add_rows(
-            pos_cols(idx), lin.normals[idx, m], bound - d[idx], _INF,
-            _group(index, lin, f"every waypoint at least {c.min_distance:g} m from {c.target!r}", False),
-        )  # fmt: skip
+        words = f"every waypoint at least {c.min_distance:g} m from {c.target!r}"
+        _at_least(system, lin, index, m, d, c.min_distance + cfg.buffer_m, reach, words)
     if c.max_distance is not None:
         bound = c.max_distance - cfg.buffer_m
         for i in near:
