@@ -17,7 +17,7 @@ from gelato.errors import ValidationError
 from gelato.scene import Scene, load_scene
 from gelato.trajectory import Trajectory
 
-__all__ = ["parse_instruction", "reshape"]
+__all__ = ["parse_any", "parse_instruction", "reshape"]
 
 
 def parse_instruction(text: str, scene: Scene, **options: Any) -> dict[str, Any]:
@@ -31,7 +31,12 @@ def parse_instruction(text: str, scene: Scene, **options: Any) -> dict[str, Any]
     return _parse(text, scene, **options)
 
 
-def _parse_any(instruction: Any, scene: Scene, options: Mapping[str, Any]) -> dict[str, Any]:
+def parse_any(instruction: Any, scene: Scene, options: Mapping[str, Any]) -> dict[str, Any]:
+    """What ``reshape`` takes as an instruction -> ``{"constraints", "unsupported"}``.
+
+    A string is parsed, a list of strings parsed as separate instructions, a list of constraint dicts
+    passed through unparsed (they are validated when solved).
+    """
     from gelato.language import parse_instruction as parse_one
     from gelato.language import parse_instructions as parse_many
 
@@ -99,7 +104,7 @@ def reshape(
     original = (
         trajectory if isinstance(trajectory, Trajectory) else Trajectory(np.asarray(trajectory, dtype=float))
     )
-    parsed = _parse_any(instruction, scene, language_options)
+    parsed = parse_any(instruction, scene, language_options)
     records = tuple(parse_constraints(parsed["constraints"], scene.names))
     unsupported = tuple(dict(u) for u in parsed.get("unsupported", []))
     ctx = AgentContext(original, scene, records, engine or EngineConfig(), observer or ObserverConfig())

@@ -14,6 +14,7 @@ __all__ = [
     "GelatoError",
     "InputError",
     "LLMError",
+    "SessionError",
     "UnknownObjectError",
     "ValidationError",
 ]
@@ -61,3 +62,7 @@ class AmbiguousObjectError(ConstraintError):
 
 class LLMError(GelatoError):
     """The language-model backend failed: unreachable, timed out, or kept answering invalid output."""
+
+
+class SessionError(GelatoError):
+    """A session cannot do what was asked: nothing to undo or redo, nothing to repeat, nothing to do."""

@@ -1,0 +1,213 @@
+"""The words of a session and what "more", "less" and "keep" do to constraint records.
+
+Three small tables and three pure functions, so that the session itself only sequences turns:
+
+- :data:`COMMANDS` — ``undo``, ``redo``, ``reset``, ``quit``, ``help`` and their spellings;
+- :data:`ADJUSTMENTS` — "more", "a bit more", "less", "too much", ... as ``(kind, fraction)``;
+- :func:`scaled` — one constraint at a higher or lower intensity (and its amounts scaled to match);
+- :func:`hold_from` — what of an earlier turn a later turn must keep, as constraints of the
+  absolute kind (``max_distance``/``min_distance``, above/below, an end at an object), carried into
+  the later solve at intensity 0: they hold a result in place, they do not push it further.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Mapping
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from gelato.scene import Scene
+
+__all__ = [
+    "ADJUSTMENTS",
+    "CARRIED_KEY",
+    "COMMANDS",
+    "adjustment",
+    "command",
+    "hold_from",
+    "normalise",
+    "scaled",
+]
+
+Kind = Literal["more", "less"]
+
+#: a carried constraint names the turn it keeps under this key (constraint records keep extra keys)
+CARRIED_KEY = "carried_from"
+
+#: session commands -> their spellings (normalised: lower case, no punctuation)
+COMMANDS: dict[str, tuple[str, ...]] = {
+    "undo": ("undo", "undo that", "go back", "back", "no undo that", "revert"),
+    "redo": ("redo", "redo that"),
+    "reset": ("reset", "start over", "start again", "from scratch"),
+    "quit": ("quit", "exit", "q", "bye", "done"),
+    "help": ("help", "h", "?"),
+}
+
+#: adjustment phrase -> (kind, fraction). "more" repeats the last instruction on the current result at
+#: ``fraction`` of its intensity; "less" solves the last turn again from where it started at
+#: ``1 - fraction`` of its intensity (it backs off that part of the change).
+ADJUSTMENTS: dict[str, tuple[Kind, float]] = {
+    "more": ("more", 1.0),
+    "again": ("more", 1.0),
+    "even more": ("more", 1.0),
+    "more of that": ("more", 1.0),
+    "keep going": ("more", 1.0),
+    "a bit more": ("more", 0.5),
+    "a little more": ("more", 0.5),
+    "a little bit more": ("more", 0.5),
+    "slightly more": ("more", 0.5),
+    "a tad more": ("more", 0.5),
+    "just a bit more": ("more", 0.5),
+    "much more": ("more", 1.5),
+    "a lot more": ("more", 1.5),
+    "way more": ("more", 1.5),
+    "less": ("less", 0.5),
+    "too much": ("less", 0.5),
+    "thats too much": ("less", 0.5),
+    "that is too much": ("less", 0.5),
+    "not so much": ("less", 0.5),
+    "not that much": ("less", 0.5),
+    "a bit less": ("less", 0.25),
+    "a little less": ("less", 0.25),
+    "slightly less": ("less", 0.25),
+    "a bit too much": ("less", 0.25),
+    "a little too much": ("less", 0.25),
+    "slightly too much": ("less", 0.25),
+    "much less": ("less", 0.75),
+    "a lot less": ("less", 0.75),
+    "way too much": ("less", 0.75),
+    "far too much": ("less", 0.75),
+}
+
+_FILLERS = ("please", "ok", "okay", "hmm", "no", "now", "yes", "go", "do it", "just")
+_PUNCT = re.compile(r"[^a-z0-9? ]+")
+
+
+def normalise(text: str) -> str:
+    """Lower case, punctuation dropped (``that's`` -> ``thats``), spaces collapsed."""
+    return " ".join(_PUNCT.sub(" ", text.lower().replace("'", "")).split())
+
+
+def _strip_fillers(words: str) -> str:
+    changed = True
+    while changed and words:
+        changed = False
+        for filler in _FILLERS:
+            for form in (f"{filler} ", f" {filler}"):
+                if words.startswith(form) if form.endswith(" ") else words.endswith(form):
+                    words = words[len(form) :] if form.endswith(" ") else words[: -len(form)]
+                    changed = True
+    return words.strip()
+
+
+def command(text: str) -> str | None:
+    """The session command ``text`` spells (``"undo"``, ...), or None."""
+    words = normalise(text)
+    for name, spellings in COMMANDS.items():
+        if words in spellings or _strip_fillers(words) in spellings:
+            return name
+    return None
+
+
+def adjustment(text: str) -> tuple[Kind, float] | None:
+    """``(kind, fraction)`` when the whole of ``text`` is an adjustment phrase ("a bit more"), else None.
+
+    Only the whole text counts: "a bit more to the left" is an instruction, not an adjustment.
+    """
+    words = normalise(text)
+    return ADJUSTMENTS.get(words) or ADJUSTMENTS.get(_strip_fillers(words))
+
+
+# -- scaling ----------------------------------------------------------------------------------------
+def scaled(c: Mapping[str, Any], k: float, k_absolute: float) -> dict[str, Any] | None:
+    """Constraint ``c`` at ``k`` times its effect; None when it has nothing to scale.
+
+    Relative parts (``intensity`` of the direction words, a Cartesian or endpoint ``amount``, a speed
+    ``factor`` as ``factor ** k``) are multiplied by ``k``: a relative command is repeated on the
+    current result. Absolute parts (``min_distance`` and above/below ``clearance`` grow, ``max_distance``
+    shrinks) are multiplied by ``k_absolute`` (by its inverse for ``max_distance``): they are targets,
+    so "more" moves the target. An end moved onto an object and a constant speed have nothing to scale.
+    """
+    out = {key: v for key, v in c.items() if key != CARRIED_KEY}
+    ctype = out.get("type")
+    intensity = float(out.get("intensity", 1.0))
+    if ctype in ("above", "below"):
+        out["intensity"] = min(intensity * k_absolute, 10.0)
+        if out.get("clearance") is not None:
+            out["clearance"] = float(out["clearance"]) * k_absolute
+        return out
+    if ctype == "endpoint" and out.get("target") is not None:
+        return None
+    if ctype == "profile" and out.get("kind") == "constant":
+        return None
+    out["intensity"] = min(intensity * k, 10.0)
+    if out.get("amount") is not None:
+        out["amount"] = float(out["amount"]) * k
+    if out.get("factor") is not None:
+        out["factor"] = float(out["factor"]) ** k
+    if out.get("min_distance") is not None:
+        out["min_distance"] = float(out["min_distance"]) * k_absolute
+    if out.get("max_distance") is not None:
+        out["max_distance"] = float(out["max_distance"]) / k_absolute
+    return out
+
+
+# -- holds ------------------------------------------------------------------------------------------
+def _distances(scene: Scene, target: str, positions: NDArray[np.float64]) -> NDArray[np.float64]:
+    return np.asarray(scene.object(target).primitive.signed_distance(positions), dtype=float)
+
+
+def hold_from(
+    c: Mapping[str, Any],
+    turn: int,
+    result: NDArray[np.float64],
+    scene: Scene,
+    *,
+    nearest: int,
+    slack_m: float,
+) -> dict[str, Any] | None:
+    """What a later turn must keep of constraint ``c`` met by ``result`` (turn ``turn``), or None.
+
+    - ``distance`` closer: ``max_distance`` = the largest distance among the ``nearest`` waypoints of
+      ``result`` nearest the target, plus ``slack_m``; farther: ``min_distance`` = the smallest distance
+      of any waypoint, minus ``slack_m`` (never below the constraint's own metric);
+    - ``above``/``below`` and an end ``at``/``next_to`` an object: the constraint itself (they are
+      absolute already);
+    - Cartesian shifts, speeds, profiles and ends moved by an amount: None. They are relative to the
+      path they were applied to and have no absolute form; a later turn keeps them anyway unless it
+      asks otherwise (its springs hold the current path, its speeds and ends are held unless it
+      changes them), and the session's ``kept`` checks tell when it did not.
+
+    A hold has intensity 0 (it pushes nothing) and carries ``carried_from: turn``.
+    """
+    ctype = c.get("type")
+    hold: dict[str, Any] | None = None
+    if ctype == "distance":
+        d = _distances(scene, str(c["target"]), result[:, :3])
+        nearest_d = np.sort(d)[: max(1, min(nearest, len(d)))]
+        hold = {"type": "distance", "direction": c["direction"], "target": c["target"]}
+        if c["direction"] == "closer":
+            bound = float(nearest_d.max()) + slack_m
+            if c.get("max_distance") is not None:
+                bound = min(bound, float(c["max_distance"]))
+            hold["max_distance"] = bound
+            if c.get("min_distance") is not None:
+                hold["min_distance"] = float(c["min_distance"])
+        else:
+            bound = max(float(d.min()) - slack_m, 0.0)
+            if c.get("min_distance") is not None:
+                bound = max(bound, float(c["min_distance"]))
+            hold["min_distance"] = bound
+            if c.get("max_distance") is not None:
+                hold["max_distance"] = max(float(c["max_distance"]), bound)
+        hold["intensity"] = 0.0
+    elif ctype in ("above", "below") or (ctype == "endpoint" and c.get("target") is not None):
+        hold = {k: v for k, v in c.items() if k not in ("order", "importance", CARRIED_KEY)}
+    if hold is None:
+        return None
+    hold[CARRIED_KEY] = turn
+    hold["text"] = f"kept from turn {turn}" + (f": {c['text']}" if c.get("text") else "")
+    return hold
