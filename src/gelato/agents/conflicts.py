@@ -124,7 +124,11 @@ def near_and_far(ctx: AgentContext) -> list[Conflict]:
 
 
 def closer_and_farther(ctx: AgentContext) -> list[Conflict]:
-    """Closer to X and farther from X: one mean distance would have to fall and rise at once."""
+    """Closer to X and farther from X: one mean distance would have to fall and rise at once.
+
+    Impossible as soon as the two thresholds add up to more than nothing: a fall of at least ``ta``
+    and a rise of at least ``tb`` need ``ta + tb <= 0`` (a hold at intensity 0 only forbids the rise).
+    """
     verdict = ctx.judge.observe(ctx.trajectory)  # the thresholds, as the observer sets them
     out = []
     for (i, a), (j, b) in _pairs(ctx, DistanceConstraint):
@@ -132,7 +136,7 @@ def closer_and_farther(ctx: AgentContext) -> list[Conflict]:
             continue
         ta = next(c.threshold for c in verdict.checks_for(i) if c.kind == "distance")
         tb = next(c.threshold for c in verdict.checks_for(j) if c.kind == "distance")
-        if ta > 1e-9 and tb > 1e-9:
+        if ta + tb > 1e-9:
             out.append(
                 {
                     "constraints": [i, j],

@@ -121,22 +121,47 @@ class TurnSolver:
     def solve(
         self, start: Array, own: list[dict[str, Any]], holds: list[dict[str, Any]]
     ) -> tuple[Any, tuple[int, ...]]:
-        """Solve with every hold; if that fails, drop the holds a conflict names (else all) and retry.
+        """Solve with the holds; the newer words win over a hold they contradict.
 
-        Returns the result and the turns whose holds were dropped (the newer words win over them).
+        The holds that a conflict rule proves incompatible with ``own`` (closer after farther, say) are
+        left out before solving; when the solve still fails, the holds a conflict names (else all) are
+        dropped and it is tried again. Returns the result and the turns whose holds were dropped.
         """
-        first = self.reshape(start, own + holds)
-        if first.success or not holds:
-            return first, ()
+        contradicted = self.contradicted(start, own, holds)
+        subset = [h for j, h in enumerate(holds) if j not in contradicted]
+        first = self.reshape(start, own + subset)
+        if first.success or not subset:
+            return first, _turns_of(holds, subset)
         n = len(own)
         named = {i - n for c in first.conflicts for i in c.get("constraints", ()) if i >= n}
-        tries = [[h for j, h in enumerate(holds) if j not in named]] if named else []
+        tries = [[h for j, h in enumerate(subset) if j not in named]] if named else []
         tries.append([])
-        for subset in tries:
-            again = self.reshape(start, own + subset)
+        for fewer in tries:
+            again = self.reshape(start, own + fewer)
             if again.success:
-                return again, tuple(sorted({h[CARRIED_KEY] for h in holds if h not in subset}))
-        return first, ()
+                return again, _turns_of(holds, fewer)
+        return first, _turns_of(holds, subset)
+
+    def contradicted(self, start: Array, own: list[dict[str, Any]], holds: list[dict[str, Any]]) -> set[int]:
+        """Indices of the holds a conflict rule proves incompatible with ``own`` (from geometry alone)."""
+        if not holds:
+            return set()
+        from gelato.agents import AgentContext
+        from gelato.agents.conflicts import find_conflicts
+        from gelato.constraints import parse_constraints
+        from gelato.engine import EngineConfig
+        from gelato.trajectory import Trajectory
+
+        records = tuple(parse_constraints(own + holds, self.scene.names))
+        engine = self.options.get("engine") or EngineConfig()
+        ctx = AgentContext(Trajectory(start), self.scene, records, engine, self.observer)
+        n = len(own)
+        out: set[int] = set()
+        for conflict in find_conflicts(ctx):
+            named = [int(i) for i in conflict.get("constraints", ())]
+            if any(i < n for i in named):  # a contradiction between a hold and the new words
+                out.update(i - n for i in named if i >= n)
+        return out
 
     def blend(
         self,
@@ -215,3 +240,8 @@ def backs_off(start: Array, too_far: Array, now: Array, replaced: int) -> dict[s
         "rule": "after <= threshold",
         "detail": f"backs off turn {replaced}",
     }
+
+
+def _turns_of(holds: list[dict[str, Any]], kept: list[dict[str, Any]]) -> tuple[int, ...]:
+    """The turns whose holds are in ``holds`` but not in ``kept``."""
+    return tuple(sorted({h[CARRIED_KEY] for h in holds if h not in kept}))
