@@ -13,7 +13,15 @@ from rich.table import Table
 
 from gelato.errors import InputError
 
-__all__ = ["console", "guard_outputs", "language_options", "llm_options", "print_result"]
+__all__ = [
+    "console",
+    "err_console",
+    "fmt",
+    "guard_outputs",
+    "language_options",
+    "llm_options",
+    "print_result",
+]
 
 console = Console(highlight=False, soft_wrap=False)
 err_console = Console(stderr=True, highlight=False)
@@ -85,7 +93,7 @@ def guard_outputs(inputs: list[str | os.PathLike[str]], outputs: list[str | os.P
             raise InputError(f"refusing to write over the input file {out}; choose another output path")
 
 
-def _fmt(value: Any) -> str:
+def fmt(value: Any) -> str:
     if value is None:
         return "–"
     if isinstance(value, float):
@@ -102,18 +110,18 @@ def print_result(result: Any, describe: list[str]) -> None:
     for check in data["checks"]:
         i = check.get("constraint")
         table.add_row(
-            _fmt(i),
+            fmt(i),
             describe[i] if i is not None and i < len(describe) else "",
             check["measure"],
-            _fmt(check["before"]),
-            _fmt(check["after"]),
-            _fmt(check["threshold"]),
+            fmt(check["before"]),
+            fmt(check["after"]),
+            fmt(check["threshold"]),
             "[green]pass[/]" if check["passed"] else "[red]FAIL[/]",
         )
     console.print(table)
     s = data["safety"]
     console.print(
-        f"safety: min clearance {_fmt(s['min_clearance'])} m (margin {s['margin']:g} m), "
+        f"safety: min clearance {fmt(s['min_clearance'])} m (margin {s['margin']:g} m), "
         f"{s['penetrating_waypoints']} penetrating waypoints — "
         + ("[green]pass[/]" if s["passed"] else "[red]FAIL[/]")
     )
@@ -121,7 +129,7 @@ def print_result(result: Any, describe: list[str]) -> None:
         if not check["passed"]:
             console.print(
                 f"[red]sanity FAIL[/] {check['kind']}: {check['measure']} "
-                f"{_fmt(check['before'])} -> {_fmt(check['after'])} (threshold {_fmt(check['threshold'])})"
+                f"{fmt(check['before'])} -> {fmt(check['after'])} (threshold {fmt(check['threshold'])})"
             )
     for u in data["unsupported"]:
         console.print(f"[yellow]unsupported[/]: {u.get('text', '')!r} — {u.get('reason', '')}")

@@ -28,6 +28,7 @@ __all__ = [
     "adjustment",
     "command",
     "hold_from",
+    "hold_words",
     "normalise",
     "scaled",
 ]
@@ -211,3 +212,20 @@ def hold_from(
     hold[CARRIED_KEY] = turn
     hold["text"] = f"kept from turn {turn}" + (f": {c['text']}" if c.get("text") else "")
     return hold
+
+
+def hold_words(c: Mapping[str, Any]) -> str:
+    """A carried constraint in plain words: "keep turn 0: within 0.083 m of 'red bowl'"."""
+    parts = []
+    if c.get("type") == "distance":
+        if c.get("max_distance") is not None:
+            parts.append(f"within {float(c['max_distance']):.3g} m of {c['target']!r}")
+        if c.get("min_distance") is not None:
+            parts.append(f"at least {float(c['min_distance']):.3g} m from {c['target']!r}")
+    elif c.get("type") in ("above", "below"):
+        parts.append(f"{c['type']} {c['target']!r}")
+    elif c.get("type") == "endpoint":
+        parts.append(
+            f"the {c.get('end')} {str(c.get('relation', 'at')).replace('_', ' ')} {c.get('target')!r}"
+        )
+    return f"keep turn {c.get(CARRIED_KEY)}: " + (" and ".join(parts) or str(c.get("type")))

@@ -99,7 +99,11 @@ class Session:
         certified: Any = None,
         **language_options: Any,
     ) -> None:
-        from gelato.agents import ObserverConfig
+        from gelato.agents import ObserverConfig, RefinementConfig
+        from gelato.agents.orchestrator import resolve_agents
+
+        resolve_agents(agents)  # unknown names and bad counts fail here, not at the first turn
+        RefinementConfig(max_rounds=rounds)
 
         self.scene = scene if isinstance(scene, Scene) else load_scene(scene)
         raw = trajectory.waypoints if isinstance(trajectory, Trajectory) else trajectory
