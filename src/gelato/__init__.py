@@ -10,6 +10,7 @@ The top-level API (``shared/contracts.md``)::
     scene = gelato.load_scene("sample.json")
     traj = gelato.load_trajectory("sample.json")
     result = gelato.reshape(traj, scene, "slow down near the vase")
+    session = gelato.Session(traj, scene)              # turn by turn: apply, more, less, undo, save
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from gelato.errors import (
     GelatoError,
     InputError,
     LLMError,
+    SessionError,
     UnknownObjectError,
     ValidationError,
 )
@@ -31,6 +33,7 @@ from gelato.trajectory import Trajectory, load_trajectory
 
 if TYPE_CHECKING:
     from gelato.api import parse_instruction, reshape
+    from gelato.session import Session
 
 __all__ = [
     "AmbiguousObjectError",
@@ -40,6 +43,8 @@ __all__ = [
     "LLMError",
     "Scene",
     "SceneObject",
+    "Session",
+    "SessionError",
     "Trajectory",
     "UnknownObjectError",
     "ValidationError",
@@ -59,4 +64,8 @@ def __getattr__(name: str) -> Any:
         from gelato import api
 
         return getattr(api, name)
+    if name == "Session":
+        from gelato.session import Session
+
+        return Session
     raise AttributeError(f"module 'gelato' has no attribute {name!r}")
