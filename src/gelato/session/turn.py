@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from gelato.errors import InputError
+from gelato.errors import InputError, ValidationError
 from gelato.session.adjust import CARRIED_KEY
 from gelato.trajectory import validate_waypoints
 
@@ -162,12 +162,12 @@ class Turn:
         where = f"{source}: turn {index}"
         if not isinstance(raw, Mapping):
             raise InputError(f"{where} must be a JSON object")
+        if "trajectory" not in raw:
+            raise InputError(f"{where} has no 'trajectory'")
         try:
             trajectory = validate_waypoints(raw["trajectory"], f"{where}'s trajectory")
-        except KeyError:
-            raise InputError(f"{where} has no 'trajectory'") from None
-        except Exception as exc:  # a malformed array: say which turn
-            raise InputError(f"{where}: {exc}") from None
+        except ValidationError as exc:  # its message names the turn already
+            raise InputError(str(exc)) from None
         if len(trajectory) != n_waypoints:
             raise InputError(f"{where} has {len(trajectory)} waypoints but the sample has {n_waypoints}")
         kind = raw.get("kind", "instruction")
@@ -191,14 +191,14 @@ class Turn:
             parent=parent,
             base=base,
             trajectory=trajectory,
-            success=bool(raw.get("success", False)),
-            safety=dict(raw.get("safety") or {}),
-            undoes=tuple(int(t) for t in raw.get("undoes", [])),
-            dropped=tuple(int(t) for t in raw.get("dropped", [])),
+            success=_typed(raw.get("success", False), bool, f"{where}: 'success'", "true or false"),
+            safety=dict(_typed(raw.get("safety") or {}, Mapping, f"{where}: 'safety'", "an object")),
+            undoes=_turns(raw.get("undoes", []), index, f"{where}: 'undoes'"),
+            dropped=_turns(raw.get("dropped", []), index, f"{where}: 'dropped'"),
             source=_optional_index(raw.get("source"), index, f"{where}'s source"),
             replaces=_optional_index(raw.get("replaces"), index, f"{where}'s replaces"),
-            agent=raw.get("agent"),
-            elapsed_s=float(raw.get("elapsed_s", 0.0)),
+            agent=_typed(raw.get("agent"), (str, type(None)), f"{where}: 'agent'", "a name or null"),
+            elapsed_s=_seconds(raw.get("elapsed_s", 0.0), f"{where}: 'elapsed_s'"),
             **lists,
         )
 
@@ -210,7 +210,32 @@ def _index(value: Any, below: int, what: str) -> int:
 
 
 def _optional_index(value: Any, below: int, what: str) -> int | None:
-    return None if value is None else _index(value, below, what)
+    """None, or a turn before ``below`` (never -1: a source or a replaced turn is a turn)."""
+    if value is None:
+        return None
+    if not isinstance(value, int) or isinstance(value, bool) or not 0 <= value < below:
+        raise InputError(f"{what} must be a turn before it, got {value!r}")
+    return value
+
+
+def _typed(value: Any, kind: type | tuple[type, ...], what: str, valid: str) -> Any:
+    if not isinstance(value, kind):
+        raise InputError(f"{what} must be {valid}, got {value!r}")
+    return value
+
+
+def _turns(value: Any, below: int, what: str) -> tuple[int, ...]:
+    if not isinstance(value, list) or not all(
+        isinstance(i, int) and not isinstance(i, bool) and 0 <= i < below for i in value
+    ):
+        raise InputError(f"{what} must be a list of earlier turns' indices, got {value!r}")
+    return tuple(value)
+
+
+def _seconds(value: Any, what: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise InputError(f"{what} must be a number of seconds, got {value!r}")
+    return float(value)
 
 
 def _num(x: Any) -> str:
