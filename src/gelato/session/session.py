@@ -439,6 +439,10 @@ class Session:
                     "unsupported": [],
                     "success": False,
                     "complete": False,
+                    "agent": None,  # nothing was solved
+                    "rounds": 0,
+                    "agents": [],
+                    "conflicts": [],
                 }
             else:
                 result = self._results.get(turn.index)
@@ -456,6 +460,8 @@ class Session:
                 )
                 if not turn.success or turn.conflicts:
                     out["conflicts"] = [dict(c) for c in turn.conflicts]
+                if result is None:  # a turn loaded from SESSION.json: its solver's record is gone
+                    out.update(agent=turn.agent, rounds=None, agents=[])
             out["session"] = {
                 "turn": self._current,
                 "lineage": lineage,
