@@ -191,10 +191,13 @@ class Session:
         return chain[::-1]
 
     def _holding(self, index: int) -> list[Turn]:
-        """The successful turns up to ``index`` whose effect still stands (a "less" replaces its turn)."""
+        """The successful turns up to ``index`` whose effect still stands: a "less" replaces its turn,
+        and a turn whose hold a later turn of the lineage dropped (the newer words won) is not carried
+        again — its hold no longer holds on the path, so it would fail every later solve."""
         chain = [self._turns[i] for i in self._chain(index)]
         replaced = {t.replaces for t in chain if t.replaces is not None}
-        return [t for t in chain if t.success and t.index not in replaced]
+        dropped = {d for t in chain for d in t.dropped}
+        return [t for t in chain if t.success and t.index not in replaced and t.index not in dropped]
 
     # -- navigation ---------------------------------------------------------------------------------
     def undo(self) -> int:
