@@ -244,6 +244,20 @@ def test_farther_after_closer_undoes_the_first_turn(closer_then_farther: Session
     assert "undoes turn 0" in farther.summary
 
 
+def test_a_dropped_hold_is_not_carried_again(closer_then_farther: Session) -> None:
+    s = copy_session(closer_then_farther)
+    higher = s.apply("go higher")
+    # turn 1 dropped turn 0's hold ("within 8 cm of the bowl"), which the path no longer meets: carrying
+    # it again made every later solve fail, run the certified stage, and drop turn 1's hold with it
+    assert higher.success and higher.dropped == () and higher.undoes == ()
+    assert {c[CARRIED_KEY] for c in higher.carried} == {1}
+    assert [c["type"] for c in higher.carried] == ["distance"] and higher.carried[0].get("min_distance")
+    assert [k["turn"] for k in higher.kept] == [1] and higher.kept[0]["passed"]
+    slow = s.apply("slow down near the vase")
+    assert slow.success and slow.dropped == () and {c[CARRIED_KEY] for c in slow.carried} == {1}
+    assert np.array_equal(slow.trajectory[:, :3], higher.trajectory[:, :3])
+
+
 def test_every_successful_turn_keeps_the_margin_to_every_object(
     played: Session, closer_then_farther: Session
 ) -> None:
