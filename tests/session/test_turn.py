@@ -86,7 +86,7 @@ def _same(a: Turn, b: Turn) -> None:
 def test_a_turn_is_frozen_and_its_path_read_only() -> None:
     turn = make_turn()
     with pytest.raises(dataclasses.FrozenInstanceError):
-        turn.success = False  # type: ignore[misc]
+        turn.success = False
     with pytest.raises(ValueError):
         turn.trajectory[0, 0] = 9.0
 
