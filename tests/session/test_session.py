@@ -693,8 +693,8 @@ def test_two_threads_applying_at_once_both_make_turns_on_one_lineage() -> None:
 
 @pytest.mark.xfail(
     strict=True,
-    reason="bug: 'more' scales the instruction turn's absolute target, so a second 'more' asks for the "
-    "min_distance the first one already reached; see the report",
+    reason="bug (for the lead to decide): 'more' scales the instruction turn's absolute target, so a "
+    "second 'more' asks again for the min_distance the first one reached and moves ~1 cm, reported done",
 )
 def test_more_twice_moves_an_absolute_target_twice() -> None:
     s = demo_session()
