@@ -1,0 +1,374 @@
+"""Inverse kinematics along a path: one configuration per waypoint, continuous, inside the joint limits.
+
+Each waypoint is a damped least-squares (Levenberg–Marquardt) solve on pinocchio's forward kinematics
+and frame Jacobian, warm-started from the previous waypoint's solution. One iteration, with ``J`` the
+TCP Jacobian in the base frame (``J_v`` linear, ``J_w`` angular rows), reads
+
+    A = [J_v; w_R · B J_w],   e = [p* − p; w_R · B r],   λ = ‖e‖² + λ_min           (Sugihara 2011)
+    Δq = (AᵀA + λI)⁻¹ Aᵀ e + (I − (AᵀA + λI)⁻¹ AᵀA) · (−k (q − q_mid) / h²)
+
+where ``r`` is the rotation vector from the TCP's orientation to the target's, ``w_R`` the orientation
+weight (metres per radian), ``q_mid`` and ``h`` the middle and half-width of each joint's range and ``k``
+the limit-avoidance gain: the second term moves the arm towards the middle of its ranges inside the
+null space of the task, so it never pulls the tool off the path. With the gripper pointing down (no
+orientation given) the task keeps only the TCP's z axis: ``r = angle · (z × z*) / ‖z × z*‖`` and ``B``
+holds the TCP's own x and y axes, so the yaw about z is free — the two redundant directions (the
+elbow's self-motion and that yaw) are left to the limit avoidance, which keeps joint 7 off its stops.
+
+Limits are hard bounds: after each step, a joint that would leave the box
+``[lower + margin, upper − margin] ∩ [q_prev − max_step, q_prev + max_step]`` is clamped there and the
+step is solved again for the others (``q_prev`` is the previous waypoint's solution). The second box is
+what keeps neighbouring waypoints on one branch of the inverse kinematics: no joint moves more than
+``max_joint_step_rad`` between them, so a wrist or elbow flip cannot happen between two waypoints.
+
+The first waypoint is solved from a few seeds (the home pose turned towards it, the home pose, an
+elbow-high and an elbow-low variant); the path is followed from the best, and when a waypoint is not
+reached the next seeds are tried too, keeping the path that reaches the most waypoints.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from gelato.errors import InputError, ValidationError
+from gelato.geometry.transforms import QUATERNION_NORM_TOLERANCE
+from gelato.robot._deps import require
+from gelato.robot.kernels import lm_iteration
+from gelato.robot.model import Robot
+
+__all__ = ["IKConfig", "PathIK", "rotations_from_quaternions_xyzw", "solve_path"]
+
+
+@dataclass(frozen=True)
+class IKConfig:
+    """Options of :func:`solve_path` (units in the names).
+
+    Attributes:
+        position_tolerance_m: a waypoint's iterations stop below this position error.
+        orientation_tolerance_rad: ... and below this orientation error.
+        reach_tolerance_m: a waypoint counts as reached within this position error (contract: 1 mm).
+        reach_orientation_tolerance_rad: ... and within this orientation error.
+        joint_margin_rad: distance kept from every joint position limit (a hard bound).
+        max_joint_step_rad: largest change of any joint between neighbouring waypoints (a hard bound).
+        max_iteration_step_rad: largest change of any joint in one iteration (a trust region).
+        iterations: iterations per waypoint at most.
+        first_iterations: iterations for the first waypoint, from each seed.
+        orientation_weight_m_per_rad: ``w_R``: one radian of orientation error weighs like this many metres.
+        damping: ``λ_min``, the smallest damping of the least-squares step.
+        limit_gain: ``k``, the pull towards the middle of the joint ranges (null space only).
+        restarts: further seeds tried when a path from the best one misses a waypoint.
+    """
+
+    position_tolerance_m: float = 1e-5
+    orientation_tolerance_rad: float = 1e-4
+    reach_tolerance_m: float = 1e-3
+    reach_orientation_tolerance_rad: float = 0.01
+    joint_margin_rad: float = 0.05
+    max_joint_step_rad: float = 0.5
+    max_iteration_step_rad: float = 0.3
+    iterations: int = 40
+    first_iterations: int = 150
+    orientation_weight_m_per_rad: float = 0.5
+    damping: float = 1e-6
+    limit_gain: float = 0.1
+    restarts: int = 3
+
+    def __post_init__(self) -> None:
+        for name in (
+            "position_tolerance_m",
+            "orientation_tolerance_rad",
+            "reach_tolerance_m",
+            "reach_orientation_tolerance_rad",
+            "max_joint_step_rad",
+            "max_iteration_step_rad",
+            "orientation_weight_m_per_rad",
+            "damping",
+        ):
+            if not getattr(self, name) > 0:
+                raise ValidationError(f"IKConfig.{name} must be positive")
+        if self.joint_margin_rad < 0 or self.limit_gain < 0 or self.restarts < 0:
+            raise ValidationError("IKConfig.joint_margin_rad, limit_gain and restarts must not be negative")
+        if self.iterations < 1 or self.first_iterations < 1:
+            raise ValidationError("IKConfig.iterations and first_iterations must be at least 1")
+
+
+@dataclass(frozen=True)
+class PathIK:
+    """One configuration per waypoint and how well it does.
+
+    Attributes:
+        q_rad: ``(N, dof)`` joint positions, radians (the closest found where a waypoint is not reached).
+        position_error_m: ``(N,)`` distance between the TCP and the waypoint, metres.
+        orientation_error_rad: ``(N,)`` angle between the TCP's orientation and the asked one (pointing
+            down: the angle between the TCP's z axis and the base's −z).
+        joint_margin_rad: ``(N,)`` smallest distance of any joint to its position limit, radians.
+        reached: ``(N,)`` within both reach tolerances.
+        pointing_down: no orientations were given; the gripper points down, its yaw free.
+        seed: which seed the path was followed from (0 = the home pose turned towards the start).
+        iterations: iterations over the whole path (all seeds tried).
+        elapsed_s: wall time.
+    """
+
+    q_rad: NDArray[np.float64]
+    position_error_m: NDArray[np.float64]
+    orientation_error_rad: NDArray[np.float64]
+    joint_margin_rad: NDArray[np.float64]
+    reached: NDArray[np.bool_]
+    pointing_down: bool
+    seed: int = 0
+    iterations: int = 0
+    elapsed_s: float = field(default=0.0, compare=False)
+
+    @property
+    def all_reached(self) -> bool:
+        return bool(self.reached.all())
+
+    @property
+    def unreachable_waypoints(self) -> list[int]:
+        return [int(i) for i in np.flatnonzero(~self.reached)]
+
+    @property
+    def max_position_error_m(self) -> float:
+        return float(self.position_error_m.max())
+
+    @property
+    def max_orientation_error_rad(self) -> float:
+        return float(self.orientation_error_rad.max())
+
+    @property
+    def min_joint_margin_rad(self) -> float:
+        return float(self.joint_margin_rad.min())
+
+    @property
+    def joint_steps_rad(self) -> NDArray[np.float64]:
+        """``(N-1,)`` the largest change of any joint between neighbouring waypoints, radians."""
+        return np.abs(np.diff(self.q_rad, axis=0)).max(axis=1) if len(self.q_rad) > 1 else np.zeros(0)
+
+    @property
+    def max_joint_step_rad(self) -> float:
+        steps = self.joint_steps_rad
+        return float(steps.max()) if steps.size else 0.0
+
+
+def rotations_from_quaternions_xyzw(quaternions_xyzw: ArrayLike, what: str = "orientations_xyzw") -> Any:
+    """``(N, 3, 3)`` rotation matrices of unit quaternions ``(N, 4)`` ``[x, y, z, w]``.
+
+    Raises:
+        InputError: not ``(N, 4)`` finite numbers, or a quaternion whose norm is not 1 (the row is named).
+    """
+    try:
+        q = np.asarray(quaternions_xyzw, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InputError(f"{what} must be a list of [x, y, z, w] quaternions") from None
+    if q.ndim != 2 or q.shape[1] != 4:
+        raise InputError(f"{what} must have rows [x, y, z, w] (shape (N, 4)), got shape {q.shape}")
+    if not np.all(np.isfinite(q)):
+        raise InputError(f"{what}: row {int(np.argmax(~np.isfinite(q).all(axis=1)))} is not finite")
+    norms = np.linalg.norm(q, axis=1)
+    bad = np.abs(norms - 1.0) > QUATERNION_NORM_TOLERANCE
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise InputError(f"{what}: row {i} is not a unit quaternion (norm {norms[i]:.6g})")
+    x, y, z, w = (q / norms[:, None]).T
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], axis=-1),
+            np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], axis=-1),
+            np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], axis=-1),
+        ],
+        axis=1,
+    )
+
+
+class _Solver:
+    """The per-waypoint loop; holds the model, a pinocchio Data and the constant arrays."""
+
+    def __init__(self, robot: Robot, config: IKConfig) -> None:
+        self.pin = require("pinocchio", "inverse kinematics")
+        self.model = robot._model
+        self.frame = robot._tcp_frame
+        self.data = robot.new_data()
+        self.cfg = config
+        lim = robot.limits
+        self.lower = lim.lower_rad + config.joint_margin_rad
+        self.upper = lim.upper_rad - config.joint_margin_rad
+        if np.any(self.lower >= self.upper):
+            raise ValidationError("IKConfig.joint_margin_rad leaves no room inside the joint limits")
+        self.mid = lim.middle_rad
+        self.inv_half_sq = 1.0 / (0.5 * (lim.upper_rad - lim.lower_rad)) ** 2
+        self.eye3 = np.eye(3)
+        self.iterations = 0
+
+    def solve(
+        self,
+        q0: NDArray[np.float64],
+        p_goal: NDArray[np.float64],
+        R_goal: NDArray[np.float64] | None,
+        lower: NDArray[np.float64],
+        upper: NDArray[np.float64],
+        iterations: int,
+    ) -> tuple[NDArray[np.float64], float, float]:
+        """The configuration nearest the goal inside ``[lower, upper]``, from ``q0``; and its errors."""
+        pin, model, data, frame, cfg = self.pin, self.model, self.data, self.frame, self.cfg
+        use_R = R_goal is not None
+        goal_R = R_goal if R_goal is not None else self.eye3
+        q = np.clip(q0, lower, upper)
+        q_next = np.empty_like(q)
+        best_cost, best_q, best_p, best_r = np.inf, q, np.inf, np.inf
+        stalled = 0
+        for _ in range(iterations + 1):
+            pin.computeJointJacobians(model, data, q)
+            placement = pin.updateFramePlacement(model, data, frame)
+            J = pin.getFrameJacobian(model, data, frame, pin.LOCAL_WORLD_ALIGNED)
+            err_p, err_r, cost = lm_iteration(
+                J,
+                placement.translation,
+                placement.rotation,
+                p_goal,
+                goal_R,
+                use_R,
+                q,
+                lower,
+                upper,
+                self.mid,
+                self.inv_half_sq,
+                cfg.orientation_weight_m_per_rad,
+                cfg.damping,
+                cfg.limit_gain,
+                cfg.max_iteration_step_rad,
+                q_next,
+            )
+            if cost < best_cost:
+                stalled = 0 if cost < 0.99 * best_cost else stalled + 1
+                best_cost, best_q, best_p, best_r = cost, q, err_p, err_r
+            else:
+                stalled += 1
+            if (err_p <= cfg.position_tolerance_m and err_r <= cfg.orientation_tolerance_rad) or stalled >= 6:
+                break
+            self.iterations += 1
+            q, q_next = q_next, np.empty_like(q)
+        return best_q, best_p, best_r
+
+    def seeds(self, home: NDArray[np.float64], p_first: NDArray[np.float64]) -> list[NDArray[np.float64]]:
+        yaw = float(np.arctan2(p_first[1], p_first[0]))
+        turned = home.copy()
+        turned[0] = yaw
+        high = turned.copy()
+        high[[1, 3, 5]] = [-1.2, -2.6, 1.6]
+        low = turned.copy()
+        low[[1, 3, 5]] = [0.4, -1.6, 2.2]
+        return [np.clip(s, self.lower, self.upper) for s in (turned, home, high, low)]
+
+    def follow(
+        self,
+        q_first: NDArray[np.float64],
+        positions: NDArray[np.float64],
+        rotations: NDArray[np.float64] | None,
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """Configurations, position and orientation errors along the path, the first given."""
+        cfg = self.cfg
+        n = len(positions)
+        qs = np.empty((n, len(q_first)))
+        err_p = np.empty(n)
+        err_r = np.empty(n)
+        q_prev = q_first
+        for i in range(n):
+            R_goal = None if rotations is None else rotations[i]
+            if i == 0:
+                lo, hi, its = self.lower, self.upper, cfg.first_iterations
+            else:
+                lo = np.maximum(self.lower, q_prev - cfg.max_joint_step_rad)
+                hi = np.minimum(self.upper, q_prev + cfg.max_joint_step_rad)
+                its = cfg.iterations
+            q_prev, err_p[i], err_r[i] = self.solve(q_prev, positions[i], R_goal, lo, hi, its)
+            qs[i] = q_prev
+        return qs, err_p, err_r
+
+
+def solve_path(
+    robot: Robot,
+    positions: ArrayLike,
+    orientations_xyzw: ArrayLike | None = None,
+    config: IKConfig | None = None,
+    q_start: ArrayLike | None = None,
+) -> PathIK:
+    """Inverse kinematics for every waypoint of a path, in order.
+
+    Args:
+        robot: the arm and its base (:func:`gelato.robot.load_robot`).
+        positions: ``(N, 3)`` TCP positions, metres, scene frame.
+        orientations_xyzw: ``(N, 4)`` TCP orientations ``[x, y, z, w]`` in the scene frame, or None for the
+            gripper pointing down (TCP z along the base's −z, yaw free).
+        config: solver options.
+        q_start: ``(dof,)`` a configuration to try first for the first waypoint (e.g. the previous
+            solution of a nearby path), radians.
+
+    Returns:
+        A :class:`PathIK`; waypoints that cannot be reached keep the closest configuration found.
+    """
+    t0 = time.perf_counter()
+    cfg = config or IKConfig()
+    p_scene = np.asarray(positions, dtype=np.float64)
+    if p_scene.ndim != 2 or p_scene.shape[1] != 3 or len(p_scene) == 0:
+        raise InputError(f"positions must have shape (N, 3) with N >= 1, got {p_scene.shape}")
+    if not np.all(np.isfinite(p_scene)):
+        raise InputError("positions must be finite numbers")
+    p_base = robot.scene_to_base(p_scene)
+    rotations: NDArray[np.float64] | None = None
+    if orientations_xyzw is not None:
+        R_scene = rotations_from_quaternions_xyzw(orientations_xyzw)
+        if len(R_scene) != len(p_scene):
+            raise InputError(
+                f"orientations_xyzw has {len(R_scene)} rows for {len(p_scene)} waypoints; one per waypoint"
+            )
+        rotations = np.einsum("ji,njk->nik", robot.base.R_world_local, R_scene)
+    solver = _Solver(robot, cfg)
+    seeds: Sequence[NDArray[np.float64]] = solver.seeds(np.asarray(robot.home_rad), p_base[0])
+    if q_start is not None:
+        start = np.asarray(q_start, dtype=np.float64)
+        if start.shape != (robot.dof,) or not np.all(np.isfinite(start)):
+            raise InputError(f"q_start must be {robot.dof} finite joint positions")
+        seeds = [np.clip(start, solver.lower, solver.upper), *seeds]
+    R0 = None if rotations is None else rotations[0]
+    firsts = []
+    for k, seed in enumerate(seeds):
+        q, ep, er = solver.solve(seed, p_base[0], R0, solver.lower, solver.upper, cfg.first_iterations)
+        ok = ep <= cfg.reach_tolerance_m and er <= cfg.reach_orientation_tolerance_rad
+        firsts.append((not ok, round(ep, 4), -float(robot.limits.margin_rad(q)), k, q))
+    firsts.sort(key=lambda item: item[:4])
+    best: tuple[tuple[int, float, float], int, Any] | None = None
+    distinct: list[NDArray[np.float64]] = []
+    for *_, k, q_first in firsts:
+        if any(np.abs(q_first - d).max() < 0.2 for d in distinct):
+            continue  # the same first configuration as a seed already followed
+        distinct.append(q_first)
+        qs, errors_p, errors_r = solver.follow(q_first, p_base, rotations)
+        hit = (errors_p <= cfg.reach_tolerance_m) & (errors_r <= cfg.reach_orientation_tolerance_rad)
+        key = (int((~hit).sum()), float(errors_p.max()), -float(robot.limits.margin_rad(qs).min()))
+        if best is None or key < best[0]:
+            best = (key, k, (qs, errors_p, errors_r, hit))
+        if key[0] == 0 or len(distinct) > cfg.restarts:
+            break
+    assert best is not None
+    _, seed_index, (qs, ep, er, reached) = best
+    for a in (qs, ep, er, reached):
+        a.setflags(write=False)
+    margins = robot.limits.margin_rad(qs)
+    margins.setflags(write=False)
+    return PathIK(
+        q_rad=qs,
+        position_error_m=ep,
+        orientation_error_rad=er,
+        joint_margin_rad=margins,
+        reached=reached,
+        pointing_down=rotations is None,
+        seed=seed_index,
+        iterations=solver.iterations,
+        elapsed_s=time.perf_counter() - t0,
+    )

@@ -1,0 +1,300 @@
+"""Time stamps for a joint path: the path's own speeds, slowed by TOPP-RA only where the joints can't follow.
+
+The joint path ``q(s)`` is the cubic spline through the IK solutions, parameterised by the Cartesian
+arc length ``s`` of the TCP path, so the asked speed of waypoint ``i`` is the path velocity
+``ṡ_i = v_i``. With ``x = ṡ²`` and ``u = s̈`` (piecewise constant, ``x_{i+1} = x_i + 2 u_i Δs_i``) the joint
+velocities and accelerations at waypoint ``i`` are
+
+    q̇ = q'(s_i) ṡ_i,        q̈ = q'(s_i) u_i + q''(s_i) x_i,
+
+and the limits ask ``|q̇_j| ≤ q̇_max,j`` and ``|q̈_j| ≤ q̈_max,j`` for every joint ``j``. When the asked
+speeds keep to them, the times are the path's own (``Δt_i = 2 Δs_i / (v_i + v_{i+1})``, as
+:meth:`gelato.trajectory.Trajectory.timestamps` computes them). Otherwise TOPP-RA (Pham & Pham 2018,
+the ``toppra`` package) finds the fastest profile under the joint limits **and** under ``ṡ_i ≤ v_i`` at
+every waypoint: it never goes faster than asked, and where the asked speeds are feasible (and far
+enough from the parts that are not to brake in time) it keeps them exactly, so the path is stretched
+only where the joints need it. The report says by how much (durations before and after, the largest
+stretch of one segment) and where (waypoint ranges).
+
+Constraints are imposed at the waypoints (TOPP-RA's collocation); between waypoints the spline may
+exceed a limit by a discretisation error, which is small when waypoints are a few centimetres apart.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+from collections.abc import Iterator
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from gelato.errors import InputError, ValidationError
+from gelato.robot._deps import require
+from gelato.robot.limits import JointLimits
+
+__all__ = ["Timing", "TimingConfig", "time_parameterise"]
+
+
+@dataclass(frozen=True)
+class TimingConfig:
+    """Options of :func:`time_parameterise`.
+
+    Attributes:
+        velocity_scale: fraction of the datasheet velocity limits to plan for (1 = the limits).
+        acceleration_scale: fraction of the datasheet acceleration limits to plan for.
+        stretch_tolerance: a segment counts as stretched when it takes this much longer than asked.
+        limit_tolerance: a velocity or acceleration within this relative excess still counts as inside.
+    """
+
+    velocity_scale: float = 1.0
+    acceleration_scale: float = 1.0
+    stretch_tolerance: float = 1e-3
+    limit_tolerance: float = 1e-3
+
+    def __post_init__(self) -> None:
+        for name in ("velocity_scale", "acceleration_scale"):
+            if not 0.0 < getattr(self, name) <= 1.0:
+                raise ValidationError(f"TimingConfig.{name} must be in (0, 1]")
+        if self.stretch_tolerance < 0 or self.limit_tolerance < 0:
+            raise ValidationError("TimingConfig tolerances must not be negative")
+
+
+@dataclass(frozen=True)
+class Timing:
+    """When each waypoint is reached, and what the joints do there.
+
+    Attributes:
+        times_s: ``(N,)`` seconds from the start, first 0.
+        asked_times_s: ``(N,)`` the times of the path's own speeds.
+        path_speed_mps: ``(N,)`` the TCP path speed ``ṡ`` at each waypoint (≤ the asked speed).
+        velocities_radps: ``(N, dof)`` joint velocities at the waypoints.
+        accelerations_radps2: ``(N, dof)`` joint accelerations at the waypoints (of the segment that starts
+            there; the last row is the last segment's).
+        time_scaled: some segment takes longer than asked.
+        where: ``[first, last]`` waypoint index ranges of the stretched segments (a segment ``i`` joins
+            waypoints ``i`` and ``i + 1``; a range covers the waypoints of its segments).
+        max_stretch: largest ratio of a segment's duration to its asked duration (1 when not scaled).
+        velocity_ratio: largest ``|q̇_j| / q̇_max,j`` over waypoints and joints.
+        acceleration_ratio: largest ``|q̈_j| / q̈_max,j``.
+        within_velocity_limits, within_acceleration_limits: those ratios are at most 1 (within the
+            tolerance).
+        method: ``"asked"`` (no rescaling needed), ``"toppra"`` or ``"uniform"`` (TOPP-RA failed; every
+            time stamp stretched by one factor).
+    """
+
+    times_s: NDArray[np.float64]
+    asked_times_s: NDArray[np.float64]
+    path_speed_mps: NDArray[np.float64]
+    velocities_radps: NDArray[np.float64]
+    accelerations_radps2: NDArray[np.float64]
+    time_scaled: bool
+    where: tuple[tuple[int, int], ...]
+    max_stretch: float
+    velocity_ratio: float
+    acceleration_ratio: float
+    within_velocity_limits: bool
+    within_acceleration_limits: bool
+    method: str
+
+    @property
+    def duration_s(self) -> float:
+        return float(self.times_s[-1])
+
+    @property
+    def asked_duration_s(self) -> float:
+        return float(self.asked_times_s[-1])
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "time_scaled": self.time_scaled,
+            "duration_s": self.duration_s,
+            "asked_duration_s": self.asked_duration_s,
+            "max_stretch": self.max_stretch,
+            "scaled_waypoints": [list(r) for r in self.where],
+            "max_velocity_ratio": self.velocity_ratio,
+            "max_acceleration_ratio": self.acceleration_ratio,
+            "within_velocity_limits": self.within_velocity_limits,
+            "within_acceleration_limits": self.within_acceleration_limits,
+            "timing_method": self.method,
+        }
+
+
+@contextlib.contextmanager
+def _quiet(logger_name: str) -> Iterator[None]:
+    """TOPP-RA logs its numerical retries as warnings; they are not the user's business."""
+    logger = logging.getLogger(logger_name)
+    level = logger.level
+    logger.setLevel(logging.ERROR)
+    try:
+        yield
+    finally:
+        logger.setLevel(level)
+
+
+def _grid(positions: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Arc length ``(N,)`` of the TCP path, strictly increasing (a repeated waypoint counts 1 µm)."""
+    lengths = np.linalg.norm(np.diff(positions, axis=0), axis=1)
+    return np.concatenate([[0.0], np.cumsum(np.maximum(lengths, 1e-6))])
+
+
+def _segment_times(s: NDArray[np.float64], sd: NDArray[np.float64]) -> NDArray[np.float64]:
+    mean = sd[:-1] + sd[1:]
+    with np.errstate(divide="ignore"):
+        return np.where(mean > 0, 2.0 * np.diff(s) / np.maximum(mean, 1e-300), np.inf)
+
+
+def _joint_rates(
+    d1: NDArray[np.float64], d2: NDArray[np.float64], s: NDArray[np.float64], sd: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Joint velocities and accelerations ``(N, dof)`` at the waypoints for path speeds ``sd (N,)``."""
+    x = sd**2
+    u = np.diff(x) / (2.0 * np.diff(s))
+    u = np.concatenate([u, u[-1:]])
+    return d1 * sd[:, None], d1 * u[:, None] + d2 * x[:, None]
+
+
+def _ranges(mask: NDArray[np.bool_]) -> tuple[tuple[int, int], ...]:
+    """Waypoint ranges ``[first, last]`` covered by the segments flagged in ``mask (N-1,)``."""
+    out: list[tuple[int, int]] = []
+    for i in np.flatnonzero(mask):
+        if out and out[-1][1] >= i:
+            out[-1] = (out[-1][0], int(i) + 1)
+        else:
+            out.append((int(i), int(i) + 1))
+    return tuple(out)
+
+
+def _toppra_speeds(
+    toppra: Any,
+    path: Any,
+    s: NDArray[np.float64],
+    x_cap: NDArray[np.float64],
+    vmax: NDArray[np.float64],
+    amax: NDArray[np.float64],
+) -> NDArray[np.float64] | None:
+    """TOPP-RA's path speeds ``(N,)`` under the joint limits and ``ṡ² ≤ x_cap``; None if it fails."""
+    from toppra.constraint import LinearConstraint
+
+    class SpeedCap(LinearConstraint):
+        """``0 ≤ ṡ_i² ≤ x_cap_i``: never faster than the path asks."""
+
+        def __init__(self) -> None:
+            super().__init__()
+            self.dof = len(vmax)
+
+        def compute_constraint_params(self, path: Any, gridpoints: Any, *args: Any, **kwargs: Any) -> Any:
+            xbound = np.column_stack([np.zeros(len(gridpoints)), x_cap])
+            return None, None, None, None, None, None, xbound
+
+    constraints = [
+        toppra.constraint.JointVelocityConstraint(vmax),
+        toppra.constraint.JointAccelerationConstraint(amax),
+        SpeedCap(),
+    ]
+    instance = toppra.algorithm.TOPPRA(constraints, path, gridpoints=s, solver_wrapper="seidel")
+    d1 = path(s, 1)
+    with np.errstate(divide="ignore"):
+        v_cap0 = float(np.min(vmax / np.maximum(np.abs(d1[0]), 1e-12)))
+        v_capN = float(np.min(vmax / np.maximum(np.abs(d1[-1]), 1e-12)))
+    starts = [min(np.sqrt(x_cap[0]), v_cap0), 0.0]
+    ends = [min(np.sqrt(x_cap[-1]), v_capN), 0.0]
+    with _quiet("toppra"):
+        for sd_start in starts:
+            for sd_end in ends:
+                _, sd, _ = instance.compute_parameterization(sd_start, sd_end)
+                if sd is not None and np.all(np.isfinite(sd)):
+                    return np.minimum(np.maximum(np.asarray(sd, dtype=np.float64), 0.0), np.sqrt(x_cap))
+    return None
+
+
+def time_parameterise(
+    q_rad: ArrayLike,
+    positions: ArrayLike,
+    speeds_mps: ArrayLike,
+    limits: JointLimits,
+    config: TimingConfig | None = None,
+) -> Timing:
+    """Time stamps for the joint path ``q_rad`` that follows the TCP path ``positions`` at ``speeds_mps``.
+
+    Args:
+        q_rad: ``(N, dof)`` joint positions at the waypoints, radians.
+        positions: ``(N, 3)`` the TCP path, metres (its arc length parameterises ``q``).
+        speeds_mps: ``(N,)`` the asked TCP speed at each waypoint, m/s.
+        limits: the joint limits (velocity and acceleration are used).
+        config: options.
+
+    Raises:
+        InputError: shapes that do not match, or a segment of positive length whose two speeds are 0
+            (it would never be traversed).
+    """
+    cfg = config or TimingConfig()
+    q = np.asarray(q_rad, dtype=np.float64)
+    p = np.asarray(positions, dtype=np.float64)
+    v = np.asarray(speeds_mps, dtype=np.float64)
+    n = len(q)
+    if q.ndim != 2 or q.shape[1] != limits.dof or p.shape != (n, 3) or v.shape != (n,) or n < 2:
+        raise InputError(
+            f"timing needs q (N, {limits.dof}), positions (N, 3) and speeds (N,) with N >= 2; "
+            f"got {q.shape}, {p.shape}, {v.shape}"
+        )
+    if np.any(v < 0) or not np.all(np.isfinite(v)):
+        raise InputError("speeds must be finite and not negative")
+    s = _grid(p)
+    stopped = (v[:-1] <= 0) & (v[1:] <= 0)
+    if stopped.any():
+        i = int(np.argmax(stopped))
+        raise InputError(
+            f"waypoints {i} and {i + 1} both have speed 0, so the path never gets past them; "
+            "give one of them a positive speed"
+        )
+    toppra = require("toppra", "time parameterisation")
+    vmax = limits.velocity_radps * cfg.velocity_scale
+    amax = limits.acceleration_radps2 * cfg.acceleration_scale
+    path = toppra.SplineInterpolator(s, q)
+    d1, d2 = path(s, 1), path(s, 2)
+    asked_dt = _segment_times(s, v)
+    asked_t = np.concatenate([[0.0], np.cumsum(asked_dt)])
+
+    def ratios(sd: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float]:
+        qd, qdd = _joint_rates(d1, d2, s, sd)
+        return qd, qdd, float(np.max(np.abs(qd) / vmax)), float(np.max(np.abs(qdd) / amax))
+
+    tol = 1.0 + cfg.limit_tolerance
+    qd, qdd, vr, ar = ratios(v)
+    method = "asked"
+    sd = v.copy()
+    if vr > tol or ar > tol:
+        found = _toppra_speeds(toppra, path, s, v**2, vmax, amax)
+        if found is not None:
+            sd, method = found, "toppra"
+        else:  # one factor for the whole path: velocities scale with it, accelerations with its square
+            sd, method = v / max(vr, np.sqrt(ar), 1.0), "uniform"
+        qd, qdd, vr, ar = ratios(sd)
+    dt = _segment_times(s, sd)
+    times = np.concatenate([[0.0], np.cumsum(dt)])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        stretch = np.where(asked_dt > 0, dt / asked_dt, 1.0)
+    stretched = stretch > 1.0 + cfg.stretch_tolerance
+    # velocities/accelerations are reported in the unscaled limits' units
+    vr_limit = float(np.max(np.abs(qd) / limits.velocity_radps))
+    ar_limit = float(np.max(np.abs(qdd) / limits.acceleration_radps2))
+    for a in (times, asked_t, sd, qd, qdd):
+        a.setflags(write=False)
+    return Timing(
+        times_s=times,
+        asked_times_s=asked_t,
+        path_speed_mps=sd,
+        velocities_radps=qd,
+        accelerations_radps2=qdd,
+        time_scaled=bool(stretched.any()),
+        where=_ranges(stretched),
+        max_stretch=float(stretch.max()) if stretch.size else 1.0,
+        velocity_ratio=vr_limit,
+        acceleration_ratio=ar_limit,
+        within_velocity_limits=vr_limit <= tol,
+        within_acceleration_limits=ar_limit <= tol,
+        method=method,
+    )
