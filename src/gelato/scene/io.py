@@ -1,4 +1,4 @@
-"""Scene files (``shared/contracts.md``): JSON with ``objects`` and an optional ``axes`` entry.
+"""Scene files (``shared/contracts.md``): JSON with ``objects`` and optional ``axes`` and ``robot`` entries.
 
 Also reads OVITA/LaTTe point objects (``{"name", "x", "y", "z"}`` -> a 0.05 m cuboid, or
 ``dimensions``). Every error names the file, the object (index and name) and the field.
@@ -13,13 +13,15 @@ from typing import Any
 import numpy as np
 
 from gelato._jsonio import read_json, write_json
-from gelato.errors import GelatoError, InputError
+from gelato.errors import GelatoError, InputError, ValidationError
 from gelato.geometry import SHAPES, Cuboid, Plane, Pose, Primitive
 from gelato.scene.model import Axes, Scene, SceneObject
 
 __all__ = [
     "OVITA_POINT_SIZE_M",
+    "ROBOT_ENTRY_KEYS",
     "load_scene",
+    "robot_entry_from_dict",
     "save_scene",
     "scene_from_dict",
     "scene_to_dict",
@@ -177,6 +179,59 @@ def scene_from_dict(data: Any, source: str = "scene") -> Scene:
         return Scene(objects=objects, axes=axes)
     except GelatoError as exc:
         raise InputError(f"{source}: {exc}") from None
+
+
+#: the keys of a scene's ``robot`` entry; the base pose defaults to the scene origin.
+ROBOT_ENTRY_KEYS = ("model", "base_position", "base_quaternion_xyzw")
+
+
+def robot_entry_from_dict(data: Any, source: str = "scene") -> dict[str, Any] | None:
+    """The scene's ``robot`` entry, checked: ``{"model", "base_position", "base_quaternion_xyzw"}``.
+
+    ``model`` is a robot name (which names exist is :mod:`gelato.robot`'s business); the base pose is
+    where the robot's base frame sits in the scene frame (default: the origin, no rotation), its
+    quaternion unit within :data:`gelato.geometry.transforms.QUATERNION_NORM_TOLERANCE`.
+
+    Returns:
+        None when there is no entry; else the entry with both base keys filled in (floats).
+
+    Raises:
+        InputError: the entry is not an object, has unknown keys, no string ``model``, or a base pose that
+            is not 3 numbers and a unit quaternion.
+    """
+    raw = data.get("robot") if isinstance(data, Mapping) else None
+    if raw is None:
+        return None
+    where = f"{source}: 'robot'"
+    if not isinstance(raw, Mapping):
+        raise InputError(
+            f'{where} must be a JSON object such as {{"model": "panda", "base_position": [0, 0, 0]}}'
+        )
+    unknown = sorted(set(raw) - set(ROBOT_ENTRY_KEYS))
+    if unknown:
+        raise InputError(f"{where} has unknown keys {unknown}; keys: {', '.join(ROBOT_ENTRY_KEYS)}")
+    model = raw.get("model")
+    if not isinstance(model, str) or not model.strip():
+        raise InputError(f"{where} needs a 'model' string, e.g. \"panda\"")
+    try:
+        pose = Pose(
+            position=_numbers(raw.get("base_position", [0.0, 0.0, 0.0]), "base_position"),
+            quaternion_xyzw=_numbers(
+                raw.get("base_quaternion_xyzw", [0.0, 0.0, 0.0, 1.0]), "base_quaternion_xyzw"
+            ),
+        )
+    except ValidationError as exc:
+        message = str(exc)
+        if message.startswith(("position", "quaternion_xyzw")):
+            message = "base_" + message
+        raise InputError(f"{where}: {message}") from None
+    except InputError as exc:
+        raise InputError(f"{where}: {exc}") from None
+    return {
+        "model": model.strip(),
+        "base_position": pose.position.tolist(),
+        "base_quaternion_xyzw": pose.quaternion_xyzw.tolist(),
+    }
 
 
 def load_scene(path: str | os.PathLike[str]) -> Scene:
