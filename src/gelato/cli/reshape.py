@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import logging
+import os
 import warnings
 from pathlib import Path
 from typing import Any
@@ -49,7 +50,11 @@ def run_and_report(
     for warning in caught:
         click.echo(f"gelato: warning: {warning.message}", err=True)
     if out is not None:
-        write_json(out, result.to_dict())
+        data = result.to_dict()
+        # OUT.json carries over its sample's robot entry and tool orientations (shared/contracts.md)
+        carried = getattr(sample, "carried_over", None)
+        data.update(carried() if callable(carried) else {})
+        write_json(out, data)
     if plot is not None or agents_plot is not None:
         from gelato.viz import plot_agents, plot_reshape
 
@@ -74,6 +79,25 @@ def run_and_report(
             console.print(f"wrote {out}" + (f" and {plot}" if plot else ""))
     ok = result.complete
     return (0 if ok else 3), result
+
+
+def _with_trajectory(sample: Any, path: Path, topic: str | None) -> Any:
+    """The sample with its path taken from ``path``; a bag's orientations come along unless all identity."""
+    import dataclasses
+
+    import numpy as np
+
+    from gelato.trajectory.io import is_bag, load_trajectory, read_path_from_bag
+
+    orientations = None
+    if is_bag(path):
+        bag = read_path_from_bag(path, topic)
+        trajectory = bag.trajectory
+        if not np.allclose(np.abs(bag.orientations_xyzw), [0.0, 0.0, 0.0, 1.0]):
+            orientations = bag.orientations_xyzw
+    else:
+        trajectory = load_trajectory(path, topic)
+    return dataclasses.replace(sample, trajectory=trajectory, orientations_xyzw=orientations)
 
 
 @click.command()
@@ -113,6 +137,13 @@ def run_and_report(
     help="Rounds of agents and refinement at most.",
 )
 @click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors.")
+@click.option(
+    "--trajectory",
+    "trajectory_file",
+    type=click.Path(path_type=Path),
+    help="Take the path from this file instead of the sample's: JSON, CSV x,y,z,v or a ROS 2 bag folder.",
+)
+@click.option("--topic", help="The path topic of the --trajectory bag (nav_msgs/Path or PoseStamped).")
 @llm_options
 def reshape(
     sample: Path,
@@ -123,6 +154,8 @@ def reshape(
     agents: str | None,
     rounds: int,
     quiet: bool,
+    trajectory_file: Path | None,
+    topic: str | None,
     **llm: Any,
 ) -> int:
     """Reshape the trajectory of SAMPLE from its instruction and write the result to OUT.
@@ -132,8 +165,15 @@ def reshape(
     """
     from gelato.sample import load_sample
 
-    guard_outputs([sample, *([constraints_file] if constraints_file else [])], [out, plot])
+    inputs: list[str | os.PathLike[str]] = [
+        p for p in (sample, constraints_file, trajectory_file) if p is not None
+    ]
+    guard_outputs(inputs, [out, plot])
     loaded = load_sample(sample)
+    if trajectory_file is not None:
+        loaded = _with_trajectory(loaded, trajectory_file, topic)
+    elif topic is not None:
+        raise InputError("--topic chooses the topic of a --trajectory bag; give --trajectory BAG_DIR too")
     instruction: Any
     if constraints_file is not None:
         raw = read_json(constraints_file)
