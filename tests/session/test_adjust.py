@@ -60,11 +60,6 @@ def test_an_adjustment_is_only_the_whole_text(text: str) -> None:
     assert adjustment(text) is None
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="bug (for the lead to decide): the filler 'no' is stripped, so 'no more' (stop) reads as "
-    "'more' (go on)",
-)
 def test_no_more_is_not_more() -> None:
     assert adjustment("no more") is None
 

@@ -691,11 +691,6 @@ def test_two_threads_applying_at_once_both_make_turns_on_one_lineage() -> None:
     assert first.success and second.success
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="bug (for the lead to decide): 'more' scales the instruction turn's absolute target, so a "
-    "second 'more' asks again for the min_distance the first one reached and moves ~1 cm, reported done",
-)
 def test_more_twice_moves_an_absolute_target_twice() -> None:
     s = demo_session()
     s.apply("keep at least 20 cm from the vase")

@@ -210,12 +210,12 @@ class _Discourse(PathEnds):
         if clause.content or not clause.mentions:
             self._remember(clause)  # "the printer is hot, keep away": the printer is still named
             raise _Skip(
-                "no constraint type expresses this (supported: distance, cartesian, speed, above/below)"
+                "no constraint type expresses this (supported: distance, cartesian, speed, above/below, endpoint, profile)"
             )
         targets = self._targets(clause)
         if targets is None:
             raise _Skip(
-                "no constraint type expresses this (supported: distance, cartesian, speed, above/below)"
+                "no constraint type expresses this (supported: distance, cartesian, speed, above/below, endpoint, profile)"
             )
         if clause.connective in _EXCEPTING:
             self.pending.append(_Pending(seg.start, targets, clause.emphasis, clause.hedge, excepting=True))

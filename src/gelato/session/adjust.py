@@ -83,7 +83,7 @@ ADJUSTMENTS: dict[str, tuple[Kind, float]] = {
     "far too much": ("less", 0.75),
 }
 
-_FILLERS = ("please", "ok", "okay", "hmm", "no", "now", "yes", "go", "do it", "just")
+_FILLERS = ("please", "ok", "okay", "hmm", "now", "yes", "go", "do it", "just")
 _PUNCT = re.compile(r"[^a-z0-9? ]+")
 
 
@@ -107,6 +107,7 @@ def _strip_fillers(words: str) -> str:
 def command(text: str) -> str | None:
     """The session command ``text`` spells (``"undo"``, ...), or None."""
     words = normalise(text)
+    words = words[3:] if words.startswith("no ") else words  # "no, undo that"
     for name, spellings in COMMANDS.items():
         if words in spellings or _strip_fillers(words) in spellings:
             return name
@@ -116,43 +117,56 @@ def command(text: str) -> str | None:
 def adjustment(text: str) -> tuple[Kind, float] | None:
     """``(kind, fraction)`` when the whole of ``text`` is an adjustment phrase ("a bit more"), else None.
 
-    Only the whole text counts: "a bit more to the left" is an instruction, not an adjustment.
+    Only the whole text counts: "a bit more to the left" is an instruction, not an adjustment. A
+    leading "no" goes with backing off ("no, too much") but not with "more" or "less" alone: "no
+    more" says stop, not go on.
     """
     words = normalise(text)
+    if words.startswith("no "):
+        found = _lookup(words[3:])
+        return found if found is not None and found[0] == "less" and words[3:] != "less" else None
+    return _lookup(words)
+
+
+def _lookup(words: str) -> tuple[Kind, float] | None:
     return ADJUSTMENTS.get(words) or ADJUSTMENTS.get(_strip_fillers(words))
 
 
 # -- scaling ----------------------------------------------------------------------------------------
-def scaled(c: Mapping[str, Any], k: float, k_absolute: float) -> dict[str, Any] | None:
+def scaled(
+    c: Mapping[str, Any], k: float, k_absolute: float, absolute_from: Mapping[str, Any] | None = None
+) -> dict[str, Any] | None:
     """Constraint ``c`` at ``k`` times its effect; None when it has nothing to scale.
 
     Relative parts (``intensity`` of the direction words, a Cartesian or endpoint ``amount``, a speed
     ``factor`` as ``factor ** k``) are multiplied by ``k``: a relative command is repeated on the
     current result. Absolute parts (``min_distance`` and above/below ``clearance`` grow, ``max_distance``
     shrinks) are multiplied by ``k_absolute`` (by its inverse for ``max_distance``): they are targets,
-    so "more" moves the target. An end moved onto an object and a constant speed have nothing to scale.
+    so "more" moves the target. ``absolute_from`` (the same constraint as the last "more" asked it)
+    is where the absolute parts are taken from, so that "more" after "more" keeps moving the target.
+    An end moved onto an object and a constant speed have nothing to scale.
     """
     out = {key: v for key, v in c.items() if key != CARRIED_KEY}
     ctype = out.get("type")
-    intensity = float(out.get("intensity", 1.0))
+    last = out if absolute_from is None or absolute_from.get("type") != ctype else dict(absolute_from)
     if ctype in ("above", "below"):
-        out["intensity"] = min(intensity * k_absolute, 10.0)
-        if out.get("clearance") is not None:
-            out["clearance"] = float(out["clearance"]) * k_absolute
+        out["intensity"] = min(float(last.get("intensity", 1.0)) * k_absolute, 10.0)
+        if last.get("clearance") is not None:
+            out["clearance"] = float(last["clearance"]) * k_absolute
         return out
     if ctype == "endpoint" and out.get("target") is not None:
         return None
     if ctype == "profile" and out.get("kind") == "constant":
         return None
-    out["intensity"] = min(intensity * k, 10.0)
+    out["intensity"] = min(float(out.get("intensity", 1.0)) * k, 10.0)
     if out.get("amount") is not None:
         out["amount"] = float(out["amount"]) * k
     if out.get("factor") is not None:
         out["factor"] = float(out["factor"]) ** k
-    if out.get("min_distance") is not None:
-        out["min_distance"] = float(out["min_distance"]) * k_absolute
-    if out.get("max_distance") is not None:
-        out["max_distance"] = float(out["max_distance"]) / k_absolute
+    if last.get("min_distance") is not None:
+        out["min_distance"] = float(last["min_distance"]) * k_absolute
+    if last.get("max_distance") is not None:
+        out["max_distance"] = float(last["max_distance"]) / k_absolute
     return out
 
 

@@ -256,6 +256,11 @@ class Session:
                 )
             if not instruction.strip():
                 raise SessionError("the instruction is empty")
+            name = command(instruction)
+            if name is not None:
+                raise SessionError(
+                    f"{instruction!r} is a session command: call {name}() or say({instruction!r})"
+                )
         from gelato.api import parse_any
         from gelato.constraints import parse_constraints
 
@@ -275,7 +280,18 @@ class Session:
         """Repeat the last instruction on the shown path, at ``fraction`` of its intensity."""
         with self._lock:
             source = self._source()
-            own = [s for c in source.own_constraints if (s := scaled(c, fraction, 1.0 + 0.5 * fraction))]
+            shown = self.current_turn
+            last: tuple[dict[str, Any], ...] = ()
+            if shown is not None and shown.source == source.index:  # "more" after "more": compound
+                last = shown.own_constraints
+            if len(last) != len(source.own_constraints):
+                last = source.own_constraints
+            k_abs = 1.0 + 0.5 * fraction
+            own = [
+                s
+                for c, prev in zip(source.own_constraints, last, strict=True)
+                if (s := scaled(c, fraction, k_abs, absolute_from=prev))
+            ]
             if not own:
                 raise SessionError(
                     f"'more' has nothing to increase in turn {source.index} ({source.instruction!r})"

@@ -237,7 +237,7 @@ def backs_off(start: Array, too_far: Array, now: Array, replaced: int) -> dict[s
         "after": after,
         "threshold": before,
         "kind": "backs_off",
-        "rule": "after <= threshold",
+        "rule": "after < threshold",
         "detail": f"backs off turn {replaced}",
     }
 
