@@ -60,6 +60,11 @@ from gelato.language.tokens import MAX_INSTRUCTION_CHARS, Segment, split_clauses
 
 __all__ = ["OPPOSITE", "Draft", "parse_embedded"]
 
+_NO_TYPE = (
+    "no constraint type expresses this "
+    "(supported: distance, cartesian, speed, above/below, endpoint, profile)"
+)
+
 log = logging.getLogger(__name__)
 
 
@@ -209,14 +214,10 @@ class _Discourse(PathEnds):
         seg = clause.segment
         if clause.content or not clause.mentions:
             self._remember(clause)  # "the printer is hot, keep away": the printer is still named
-            raise _Skip(
-                "no constraint type expresses this (supported: distance, cartesian, speed, above/below, endpoint, profile)"
-            )
+            raise _Skip(_NO_TYPE)
         targets = self._targets(clause)
         if targets is None:
-            raise _Skip(
-                "no constraint type expresses this (supported: distance, cartesian, speed, above/below, endpoint, profile)"
-            )
+            raise _Skip(_NO_TYPE)
         if clause.connective in _EXCEPTING:
             self.pending.append(_Pending(seg.start, targets, clause.emphasis, clause.hedge, excepting=True))
             return
