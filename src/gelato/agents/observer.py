@@ -31,7 +31,7 @@ from gelato.errors import ConstraintError, ValidationError
 from gelato.scene import Scene
 from gelato.trajectory import validate_waypoints
 
-__all__ = ["Observer", "observe"]
+__all__ = ["Observer", "constraint_checks", "observe"]
 
 logger = logging.getLogger(__name__)
 
@@ -44,6 +44,16 @@ def _records(constraints: Iterable[Mapping[str, Any] | ConstraintRecord], scene:
                 f"constraint {i}: the observer has no check for type {rec.type!r}; types: {', '.join(CHECKS)}"
             )
     return records
+
+
+def _matching(w0: NDArray[np.float64], modified: ArrayLike) -> NDArray[np.float64]:
+    w1 = validate_waypoints(modified, "modified trajectory")
+    if w0.shape != w1.shape:
+        raise ValidationError(
+            f"the modified trajectory has {len(w1)} waypoints but the original has {len(w0)}; "
+            "the observer compares them waypoint by waypoint, so they must match"
+        )
+    return w1
 
 
 class Observer:
@@ -88,12 +98,7 @@ class Observer:
     def observation(self, modified: ArrayLike) -> Observation:
         """What every check reads for one modified trajectory (``(N, 4)``, the same N as the original)."""
         w0 = self.original
-        w1 = validate_waypoints(modified, "modified trajectory")
-        if w0.shape != w1.shape:
-            raise ValidationError(
-                f"the modified trajectory has {len(w1)} waypoints but the original has {len(w0)}; "
-                "the observer compares them waypoint by waypoint, so they must match"
-            )
+        w1 = _matching(w0, modified)
         scene = self.scene
         sd1 = scene.signed_distances(w1[:, :3]) if len(scene) else np.zeros((len(w1), 0))
         return Observation(w0, w1, scene, self.config, self.constraints, self._sd_original, sd1)
@@ -150,3 +155,23 @@ def observe(
         ConstraintError: a constraint is malformed or names an object the scene does not have.
     """
     return Observer(original, scene, constraints, config).observe(modified)
+
+
+def constraint_checks(
+    original: ArrayLike,
+    modified: ArrayLike,
+    scene: Scene,
+    constraints: Iterable[Mapping[str, Any] | ConstraintRecord],
+    config: ObserverConfig | None = None,
+) -> tuple[Check, ...]:
+    """Only the constraint checks of :func:`observe` (no safety, no sanity): what a session re-judges
+    of an earlier turn, without the clearance sampling and the bending energy the full verdict needs."""
+    cfg = config or ObserverConfig()
+    w0 = validate_waypoints(original, "original trajectory")
+    w1 = _matching(w0, modified)
+    records = _records(constraints, scene)
+    empty = np.zeros((len(w0), 0))
+    sd0 = scene.signed_distances(w0[:, :3]) if len(scene) else empty
+    sd1 = scene.signed_distances(w1[:, :3]) if len(scene) else empty
+    obs = Observation(w0, w1, scene, cfg, records, sd0, sd1)
+    return tuple(check for i, rec in enumerate(records) for check in CHECKS[rec.type].check(rec, i, obs))

@@ -195,19 +195,19 @@ class TurnSolver:
 
         Returns the ``kept`` records and the turns now undone (their constraints fail).
         """
-        from gelato.agents import observe
+        from gelato.agents.observer import constraint_checks
 
         kept: list[dict[str, Any]] = []
         undoes: list[int] = []
         for turn, its_start in earlier:
-            verdict = observe(its_start, trajectory, self.scene, turn.own_constraints, self.observer)
-            passed = all(c.passed for c in verdict.checks)
+            checks = constraint_checks(its_start, trajectory, self.scene, turn.own_constraints, self.observer)
+            passed = all(c.passed for c in checks)
             kept.append(
                 {
                     "turn": turn.index,
                     "instruction": turn.instruction,
                     "passed": passed,
-                    "checks": [c.to_dict() for c in verdict.checks],
+                    "checks": [c.to_dict() for c in checks],
                 }
             )
             if not passed:
