@@ -120,6 +120,7 @@ class Observer:
         sanity = sanity_checks(
             w0, w1, self.changes, cfg, self._energy, hold_start=not moves_start(self.constraints)
         )
+        sanity += tuple(Check.from_mapping(r) for extra in cfg.extra_checks for r in extra(w0, w1))
         verdict = Verdict.from_checks(tuple(checks), safety, sanity)
         if not verdict.success:
             logger.debug("observer rejects the trajectory: %s", "; ".join(verdict.failures()))

@@ -7,6 +7,7 @@ reasoning behind each default of :class:`ObserverConfig`.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, fields
 from typing import Any
 
@@ -62,6 +63,10 @@ class ObserverConfig:
             than ``max(speed_tolerance_mps, speed_tolerance_fraction * v)``.
         speed_tolerance_fraction: see ``speed_tolerance_mps``.
         fixed_start: the first waypoint must not move (the robot is there).
+        extra_checks: further sanity checks, each a callable ``(original (N, 4), modified (N, 4)) ->
+            [{"kind", "passed", "measure", "before", "after", "threshold", "rule", "detail"?}, ...]``
+            (a robot's reachability and joint limits, say: ``gelato.reshape(..., robot="panda")``).
+            They count like the other sanity checks: the agents' choice and the refinement react.
     """
 
     nearest_waypoints: int = 5
@@ -91,6 +96,7 @@ class ObserverConfig:
     speed_tolerance_mps: float = 0.005
     speed_tolerance_fraction: float = 0.05
     fixed_start: bool = True
+    extra_checks: tuple[Callable[[Any, Any], Sequence[Mapping[str, Any]]], ...] = ()
 
     def __post_init__(self) -> None:
         if isinstance(self.nearest_waypoints, bool) or int(self.nearest_waypoints) < 1:
@@ -104,6 +110,8 @@ class ObserverConfig:
                 raise ValidationError(f"ObserverConfig.{f.name} must be a finite number >= 0, got {value!r}")
         if self.segment_spacing_m <= 0.0:
             raise ValidationError("ObserverConfig.segment_spacing_m must be positive")
+        if not isinstance(self.extra_checks, tuple) or not all(callable(c) for c in self.extra_checks):
+            raise ValidationError("ObserverConfig.extra_checks must be a tuple of callables")
 
 
 def _number(x: float) -> float | None:
@@ -167,6 +175,21 @@ class Check:
         if rule.startswith("after <= "):
             return max(a - t, 0.0)
         return 1.0
+
+    @classmethod
+    def from_mapping(cls, raw: Mapping[str, Any], constraint: int | None = None) -> Check:
+        """A check from the record an extra check returns (the keys of :meth:`to_dict`)."""
+        return cls(
+            constraint,
+            str(raw["kind"]),
+            bool(raw["passed"]),
+            str(raw["measure"]),
+            float(raw["before"]),
+            float(raw["after"]),
+            float(raw["threshold"]),
+            str(raw["rule"]),
+            str(raw.get("detail", "")),
+        )
 
     def to_dict(self) -> dict[str, Any]:
         """The contract's check record (``shared/contracts.md``) plus ``kind``, ``rule`` and ``detail``."""
