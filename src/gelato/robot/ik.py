@@ -23,7 +23,9 @@ what keeps neighbouring waypoints on one branch of the inverse kinematics: no jo
 
 The first waypoint is solved from a few seeds (the home pose turned towards it, the home pose, an
 elbow-high and an elbow-low variant); the path is followed from the best, and when a waypoint is not
-reached the next seeds are tried too, keeping the path that reaches the most waypoints.
+reached the next seeds are tried too, keeping the path that reaches the most waypoints. When no seed
+reaches the first waypoint (a path that starts out of reach), the path is anchored at the first of a
+few evenly spaced waypoints that one reaches and followed from there to both ends.
 """
 
 from __future__ import annotations
@@ -63,6 +65,7 @@ class IKConfig:
         damping: ``λ_min``, the smallest damping of the least-squares step.
         limit_gain: ``k``, the pull towards the middle of the joint ranges (null space only).
         restarts: further seeds tried when a path from the best one misses a waypoint.
+        anchors: waypoints (evenly spaced) tried as the start when no seed reaches the first one.
     """
 
     position_tolerance_m: float = 1e-5
@@ -78,6 +81,7 @@ class IKConfig:
     damping: float = 1e-6
     limit_gain: float = 0.1
     restarts: int = 3
+    anchors: int = 8
 
     def __post_init__(self) -> None:
         for name in (
@@ -92,8 +96,10 @@ class IKConfig:
         ):
             if not getattr(self, name) > 0:
                 raise ValidationError(f"IKConfig.{name} must be positive")
-        if self.joint_margin_rad < 0 or self.limit_gain < 0 or self.restarts < 0:
-            raise ValidationError("IKConfig.joint_margin_rad, limit_gain and restarts must not be negative")
+        if self.joint_margin_rad < 0 or self.limit_gain < 0 or self.restarts < 0 or self.anchors < 0:
+            raise ValidationError(
+                "IKConfig.joint_margin_rad, limit_gain, restarts and anchors must not be negative"
+            )
         if self.iterations < 1 or self.first_iterations < 1:
             raise ValidationError("IKConfig.iterations and first_iterations must be at least 1")
 
@@ -111,6 +117,7 @@ class PathIK:
         reached: ``(N,)`` within both reach tolerances.
         pointing_down: no orientations were given; the gripper points down, its yaw free.
         seed: which seed the path was followed from (0 = the home pose turned towards the start).
+        start_waypoint: the waypoint it was followed from (0 unless no seed reaches the first one).
         iterations: iterations over the whole path (all seeds tried).
         elapsed_s: wall time.
     """
@@ -122,6 +129,7 @@ class PathIK:
     reached: NDArray[np.bool_]
     pointing_down: bool
     seed: int = 0
+    start_waypoint: int = 0
     iterations: int = 0
     elapsed_s: float = field(default=0.0, compare=False)
 
@@ -201,6 +209,7 @@ class _Solver:
         if np.any(self.lower >= self.upper):
             raise ValidationError("IKConfig.joint_margin_rad leaves no room inside the joint limits")
         self.mid = lim.middle_rad
+        self.margin = lim.margin_rad
         self.inv_half_sq = 1.0 / (0.5 * (lim.upper_rad - lim.lower_rad)) ** 2
         self.eye3 = np.eye(3)
         self.iterations = 0
@@ -267,28 +276,57 @@ class _Solver:
 
     def follow(
         self,
-        q_first: NDArray[np.float64],
+        q_anchor: NDArray[np.float64],
+        anchor: int,
         positions: NDArray[np.float64],
         rotations: NDArray[np.float64] | None,
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-        """Configurations, position and orientation errors along the path, the first given."""
+        """Configurations, position and orientation errors along the path, followed from ``anchor``
+        (whose configuration is ``q_anchor``) forwards to the end and backwards to the start."""
         cfg = self.cfg
         n = len(positions)
-        qs = np.empty((n, len(q_first)))
+        qs = np.empty((n, len(q_anchor)))
         err_p = np.empty(n)
         err_r = np.empty(n)
-        q_prev = q_first
-        for i in range(n):
+
+        def step(i: int, q_prev: NDArray[np.float64]) -> NDArray[np.float64]:
             R_goal = None if rotations is None else rotations[i]
-            if i == 0:
-                lo, hi, its = self.lower, self.upper, cfg.first_iterations
-            else:
-                lo = np.maximum(self.lower, q_prev - cfg.max_joint_step_rad)
-                hi = np.minimum(self.upper, q_prev + cfg.max_joint_step_rad)
-                its = cfg.iterations
-            q_prev, err_p[i], err_r[i] = self.solve(q_prev, positions[i], R_goal, lo, hi, its)
-            qs[i] = q_prev
+            lo = np.maximum(self.lower, q_prev - cfg.max_joint_step_rad)
+            hi = np.minimum(self.upper, q_prev + cfg.max_joint_step_rad)
+            qs[i], err_p[i], err_r[i] = self.solve(q_prev, positions[i], R_goal, lo, hi, cfg.iterations)
+            return qs[i]
+
+        R_anchor = None if rotations is None else rotations[anchor]
+        qs[anchor], err_p[anchor], err_r[anchor] = self.solve(
+            q_anchor, positions[anchor], R_anchor, self.lower, self.upper, cfg.iterations
+        )
+        q_prev = qs[anchor]
+        for i in range(anchor + 1, n):
+            q_prev = step(i, q_prev)
+        q_prev = qs[anchor]
+        for i in range(anchor - 1, -1, -1):
+            q_prev = step(i, q_prev)
         return qs, err_p, err_r
+
+    def starts(
+        self,
+        seeds: Sequence[NDArray[np.float64]],
+        positions: NDArray[np.float64],
+        rotations: NDArray[np.float64] | None,
+        anchor: int,
+    ) -> list[tuple[bool, float, float, int, NDArray[np.float64]]]:
+        """The seeds solved at waypoint ``anchor``, best first: ``(missed, error, -margin, seed, q)``."""
+        cfg = self.cfg
+        R_goal = None if rotations is None else rotations[anchor]
+        out = []
+        for k, seed in enumerate(seeds):
+            q, ep, er = self.solve(
+                seed, positions[anchor], R_goal, self.lower, self.upper, cfg.first_iterations
+            )
+            ok = ep <= cfg.reach_tolerance_m and er <= cfg.reach_orientation_tolerance_rad
+            out.append((not ok, round(ep, 4), -float(self.margin(q)), k, q))
+        out.sort(key=lambda item: item[:4])
+        return out
 
 
 def solve_path(
@@ -335,20 +373,22 @@ def solve_path(
         if start.shape != (robot.dof,) or not np.all(np.isfinite(start)):
             raise InputError(f"q_start must be {robot.dof} finite joint positions")
         seeds = [np.clip(start, solver.lower, solver.upper), *seeds]
-    R0 = None if rotations is None else rotations[0]
-    firsts = []
-    for k, seed in enumerate(seeds):
-        q, ep, er = solver.solve(seed, p_base[0], R0, solver.lower, solver.upper, cfg.first_iterations)
-        ok = ep <= cfg.reach_tolerance_m and er <= cfg.reach_orientation_tolerance_rad
-        firsts.append((not ok, round(ep, 4), -float(robot.limits.margin_rad(q)), k, q))
-    firsts.sort(key=lambda item: item[:4])
+    # the anchor: the first waypoint, or, when no seed reaches it, the first of a few evenly spaced
+    # waypoints that one reaches (the path is then followed backwards to its start as well)
+    anchor, firsts = 0, solver.starts(seeds, p_base, rotations, 0)
+    if firsts[0][0]:
+        for i in np.unique(np.linspace(0, len(p_base) - 1, cfg.anchors + 1).round().astype(int))[1:]:
+            tried = solver.starts(seeds, p_base, rotations, int(i))
+            if not tried[0][0]:
+                anchor, firsts = int(i), tried
+                break
     best: tuple[tuple[int, float, float], int, Any] | None = None
     distinct: list[NDArray[np.float64]] = []
     for *_, k, q_first in firsts:
         if any(np.abs(q_first - d).max() < 0.2 for d in distinct):
             continue  # the same first configuration as a seed already followed
         distinct.append(q_first)
-        qs, errors_p, errors_r = solver.follow(q_first, p_base, rotations)
+        qs, errors_p, errors_r = solver.follow(q_first, anchor, p_base, rotations)
         hit = (errors_p <= cfg.reach_tolerance_m) & (errors_r <= cfg.reach_orientation_tolerance_rad)
         key = (int((~hit).sum()), float(errors_p.max()), -float(robot.limits.margin_rad(qs).min()))
         if best is None or key < best[0]:
@@ -369,6 +409,7 @@ def solve_path(
         reached=reached,
         pointing_down=rotations is None,
         seed=seed_index,
+        start_waypoint=anchor,
         iterations=solver.iterations,
         elapsed_s=time.perf_counter() - t0,
     )
