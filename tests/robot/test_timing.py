@@ -40,6 +40,8 @@ def test_a_fast_path_is_slowed_to_the_limits(panda: Robot) -> None:
     assert np.all(np.diff(timing.times_s) > 0)
     assert timing.within_velocity_limits and timing.within_acceleration_limits
     assert timing.velocity_ratio == pytest.approx(1.0, abs=1e-2)  # time-optimal: some joint at its limit
+    # the ends run as fast as the joints allow there, not from and to a standstill
+    assert timing.path_speed_mps[0] > 0.1 and timing.path_speed_mps[-1] > 0.1
 
 
 def test_only_the_part_that_needs_it_is_stretched(panda: Robot) -> None:

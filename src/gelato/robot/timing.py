@@ -195,18 +195,27 @@ def _toppra_speeds(
         SpeedCap(),
     ]
     instance = toppra.algorithm.TOPPRA(constraints, path, gridpoints=s, solver_wrapper="seidel")
-    d1 = path(s, 1)
-    with np.errstate(divide="ignore"):
-        v_cap0 = float(np.min(vmax / np.maximum(np.abs(d1[0]), 1e-12)))
-        v_capN = float(np.min(vmax / np.maximum(np.abs(d1[-1]), 1e-12)))
-    starts = [min(np.sqrt(x_cap[0]), v_cap0), 0.0]
-    ends = [min(np.sqrt(x_cap[-1]), v_capN), 0.0]
+    v_start, v_end = float(np.sqrt(x_cap[0])), float(np.sqrt(x_cap[-1]))
     with _quiet("toppra"):
-        for sd_start in starts:
-            for sd_end in ends:
-                _, sd, _ = instance.compute_parameterization(sd_start, sd_end)
-                if sd is not None and np.all(np.isfinite(sd)):
-                    return np.minimum(np.maximum(np.asarray(sd, dtype=np.float64), 0.0), np.sqrt(x_cap))
+        # the fastest start from which the path can still be followed to some end speed in [0, v_end]
+        K = instance.compute_controllable_sets(0.0, v_end)
+        if np.all(np.isfinite(K[0])) and K[0, 1] >= 0.0:
+            v_start = min(v_start, float(np.sqrt(K[0, 1])))
+        _, sd, _ = instance.compute_parameterization(v_start, v_end)
+        if sd is None or not np.all(np.isfinite(sd)):
+            # the asked end speed cannot be reached: the fastest end reachable from that start (from the
+            # very edge of the controllable set the reachable sets can collapse numerically: back off)
+            sd = None
+            for factor in (1.0 - 1e-4, 0.99, 0.9):
+                L = instance.compute_reachable_sets(v_start * factor, v_start * factor)
+                if np.all(np.isfinite(L[-1])) and L[-1, 1] > 0.0:
+                    end = min(v_end, float(np.sqrt(L[-1, 1])) * (1.0 - 1e-4))
+                    _, sd, _ = instance.compute_parameterization(v_start * factor, end)
+                    break
+            if sd is None or not np.all(np.isfinite(sd)):
+                _, sd, _ = instance.compute_parameterization(0.0, 0.0)
+        if sd is not None and np.all(np.isfinite(sd)):
+            return np.minimum(np.maximum(np.asarray(sd, dtype=np.float64), 0.0), np.sqrt(x_cap))
     return None
 
 
