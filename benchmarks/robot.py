@@ -1,0 +1,204 @@
+"""Panda path IK and time parameterisation: speed (goal <= 50 ms at N = 100), accuracy, margins, DS.1 reach.
+
+Path: an arc in front of the base (0.15 m by 0.3 m, rising 0.15 m), gripper pointing down, at 1 m/s
+(fast enough that TOPP-RA has to slow part of it). For N = 100 and N = 1,000 waypoints the median wall
+time of the path IK (``gelato.robot.solve_path``), of the timing (``time_parameterise``) and of both
+(``plan_path``), against the baseline of forward kinematics alone for the same N configurations
+(pinocchio, measured in the same run); then the output's forward-kinematics error against the path
+(goal <= 0.1 mm), the smallest joint-limit margin and the largest joint step between neighbours.
+``--ikpy`` also times ikpy (the slowest library measured in docs/robot.md) on the N = 100 path.
+
+Then DS.1 placed in front of the robot: samples drawn in the run (seed 0), the Panda's base at the
+middle of the table's back edge, at the table-top height, facing the table (the scene's "front", +y);
+the share of the original paths and of gelato's results (``gelato.reshape`` on each sample's expected
+constraints, no robot in the loop) that the arm can run: every waypoint reached within 1 mm inside
+the joint position and velocity limits (``gelato robot``'s exit 0). ``--with-robot`` adds the same
+share with the robot in the loop, once ``gelato.reshape`` takes ``robot=`` (the observer's
+reachability checks).
+
+Run: python benchmarks/robot.py [--repeats 20] [--ds1 100] [--ikpy] [--with-robot]
+"""
+
+from __future__ import annotations
+
+import argparse
+import inspect
+import time
+import warnings
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from gelato.geometry import Pose
+from gelato.robot import Robot, load_robot, plan_path, solve_path, time_parameterise
+
+
+def arc(n: int, speed_mps: float = 1.0) -> np.ndarray:
+    s = np.linspace(0.0, 1.0, n)
+    positions = np.column_stack(
+        [0.45 + 0.15 * np.cos(2 * np.pi * s), 0.3 * np.sin(2 * np.pi * s), 0.25 + 0.15 * s]
+    )
+    return np.column_stack([positions, np.full(n, speed_mps)])
+
+
+def median_time(fn: Callable[[], object], repeats: int) -> float:
+    fn()  # compile and warm caches
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times))
+
+
+def speed_table(robot: Robot, repeats: int) -> None:
+    print("| N | step | median ms | ratio to FK alone |")
+    print("|---:|---|---:|---:|")
+    for n in (100, 1000):
+        w = arc(n)
+        q = solve_path(robot, w[:, :3]).q_rad
+        t_fk = median_time(lambda q=q: robot.fk(q), repeats)
+        t_ik = median_time(lambda w=w: solve_path(robot, w[:, :3]), repeats)
+        t_timing = median_time(
+            lambda w=w, q=q: time_parameterise(q, w[:, :3], w[:, 3], robot.limits), repeats
+        )
+        t_plan = median_time(lambda w=w: plan_path(robot, w), repeats)
+        for name, t in (
+            ("forward kinematics alone (baseline)", t_fk),
+            ("path IK", t_ik),
+            ("time parameterisation", t_timing),
+            ("IK + time parameterisation", t_plan),
+        ):
+            print(f"| {n} | {name} | {t * 1e3:.1f} | {t / t_fk:.1f}x |")
+        if n == 100:
+            print(f"goal: IK + timing <= 50 ms at N = 100 -> {'met' if t_plan <= 0.05 else 'MISSED'}")
+
+
+def accuracy_table(robot: Robot) -> None:
+    print(
+        "\n| N | max FK error mm | smallest joint margin rad | largest joint step rad | time scaled | "
+        "duration s (asked) |"
+    )
+    print("|---:|---:|---:|---:|---|---:|")
+    worst = 0.0
+    for n in (100, 1000):
+        w = arc(n)
+        plan = plan_path(robot, w)
+        p, _ = robot.fk(plan.ik.q_rad)
+        err = float(np.linalg.norm(p - w[:, :3], axis=1).max())
+        worst = max(worst, err)
+        t, ik = plan.timing, plan.ik
+        print(
+            f"| {n} | {err * 1e3:.4f} | {ik.min_joint_margin_rad:.3f} | {ik.max_joint_step_rad:.3f} "
+            f"| {t.time_scaled} (x{t.max_stretch:.2f} at most) "
+            f"| {t.duration_s:.2f} ({t.asked_duration_s:.2f}) |"
+        )
+    print(f"goal: FK error <= 0.1 mm -> {'met' if worst <= 1e-4 else 'MISSED'}")
+
+
+def ikpy_time(n: int = 100) -> None:
+    try:
+        import ikpy.chain
+    except ImportError:
+        print("\nikpy is not installed: pip install ikpy to time it")
+        return
+    from gelato.robot.model import ROBOTS, _urdf_path
+
+    chain = ikpy.chain.Chain.from_urdf_file(str(_urdf_path(ROBOTS["panda"])), base_elements=["panda_link0"])
+    mask = [link.joint_type == "revolute" for link in chain.links]
+    chain = ikpy.chain.Chain.from_urdf_file(
+        str(_urdf_path(ROBOTS["panda"])), base_elements=["panda_link0"], active_links_mask=mask
+    )
+    q = np.zeros(len(chain.links))
+    q[np.flatnonzero(mask)] = ROBOTS["panda"].home_rad
+    w = arc(n)
+    t0 = time.perf_counter()
+    for p in w[:, :3]:
+        q = chain.inverse_kinematics(
+            p, target_orientation=[0, 0, -1], orientation_mode="Z", initial_position=q
+        )
+    print(f"\nikpy, N = {n}, warm-started: {(time.perf_counter() - t0) * 1e3:.0f} ms")
+
+
+def base_in_front_of(raw: dict[str, Any]) -> Pose:
+    """The base at the middle of the table's back edge, at its top, facing the table's front (+y)."""
+    from scipy.spatial.transform import Rotation
+
+    table = next(o for o in raw["objects"] if o["name"] == "table")
+    front = Rotation.from_quat(table["quaternion_xyzw"]).apply([0.0, 1.0, 0.0])
+    position = np.asarray(table["position"], dtype=np.float64) - 0.5 * table["size"][1] * front
+    position[2] += 0.5 * table["size"][2]
+    yaw = float(np.arctan2(front[1], front[0]))
+    return Pose(position=position, quaternion_xyzw=Rotation.from_euler("z", yaw).as_quat())
+
+
+def ds1_reach(n_samples: int, with_robot: bool) -> None:
+    import gelato
+    from gelato.datasets.generate import make_generator
+    from gelato.sample import sample_from_dict
+
+    if with_robot and "robot" not in inspect.signature(gelato.reshape).parameters:
+        print("\n--with-robot: gelato.reshape takes no robot= yet (the observer integration); skipped")
+        with_robot = False
+    generator = make_generator("ds1")
+    rows: dict[str, list[bool]] = {"original": [], "result": [], "result, reshape succeeded": []}
+    robot_rows: list[bool] = []
+    waypoint_share: list[float] = []
+    plan_ms: list[float] = []
+    index = 0
+    while len(rows["original"]) < n_samples:
+        raw = generator.draw(0, index)
+        index += 1
+        if raw is None:
+            continue
+        sample = sample_from_dict(raw)
+        robot = load_robot("panda", base_in_front_of(raw))
+        t0 = time.perf_counter()
+        original = plan_path(robot, sample.trajectory)
+        plan_ms.append((time.perf_counter() - t0) * 1e3)
+        rows["original"].append(original.success)
+        waypoint_share.append(float(original.ik.reached.mean()))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            result = gelato.reshape(sample.trajectory, sample.scene, raw["expected"]["constraints"])
+        ok = plan_path(robot, result.trajectory).success
+        rows["result"].append(ok)
+        if result.success:
+            rows["result, reshape succeeded"].append(ok)
+        if with_robot:
+            robot_result = gelato.reshape(
+                sample.trajectory, sample.scene, raw["expected"]["constraints"], robot=robot
+            )
+            robot_rows.append(plan_path(robot, robot_result.trajectory).success)
+    print(f"\nDS.1 (seed 0, {n_samples} samples), the Panda at the table's back edge facing it:")
+    print("| paths | count | reachable inside the limits |")
+    print("|---|---:|---:|")
+    for name, values in rows.items():
+        print(f"| {name} | {len(values)} | {np.mean(values) * 100 if values else float('nan'):.0f} % |")
+    if robot_rows:
+        print(f"| result, robot in the loop | {len(robot_rows)} | {np.mean(robot_rows) * 100:.0f} % |")
+    print(
+        f"waypoints of the original paths reached: {np.mean(waypoint_share) * 100:.0f} % on average; "
+        f"IK + timing per path: median {np.median(plan_ms):.1f} ms, max {np.max(plan_ms):.1f} ms"
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=20)
+    parser.add_argument("--ds1", type=int, default=100, help="DS.1 samples (0: skip)")
+    parser.add_argument("--ikpy", action="store_true", help="also time ikpy (slow: about half a minute)")
+    parser.add_argument("--with-robot", action="store_true", help="also reshape with the robot in the loop")
+    args = parser.parse_args()
+    robot = load_robot("panda")
+    speed_table(robot, args.repeats)
+    accuracy_table(robot)
+    if args.ikpy:
+        ikpy_time()
+    if args.ds1:
+        ds1_reach(args.ds1, args.with_robot)
+
+
+if __name__ == "__main__":
+    main()
