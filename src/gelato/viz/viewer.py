@@ -9,22 +9,18 @@ show it), the **Instruction** input (Enter applies it through :meth:`Session.say
 Threads: viser runs its websocket loop in a thread of its own and calls the panel's callbacks from
 a pool. The callbacks only hand work to one worker thread of the viewer, so a turn never runs on
 viser's loop, and one turn runs at a time: what arrives while one computes is refused with a
-message (the page says "working…" and keeps counting). Everything the worker changes on the page is
-sent scene first, panel last, on the one websocket, so a client that shows the new panel text has
-already applied the new path.
+message (the page says "working…" and keeps counting). What a job changes on the page goes out in
+one batch (viser's ``atomic()``), path first, panel text last, so a page that shows the new panel
+text has drawn the new path. What it takes to run on viser 1.1 is in :mod:`gelato.viz.viewer_viser`.
 """
 
 from __future__ import annotations
 
-import asyncio
-import contextlib
-import html
-import io
 import logging
 import queue
 import threading
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -32,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from gelato._jsonio import write_json
-from gelato.errors import GelatoError, InputError
+from gelato.errors import GelatoError
 from gelato.viz.viewer_panel import (
     history_label,
     message_markdown,
@@ -49,6 +45,13 @@ from gelato.viz.viewer_scene import (
     speed_colors,
     target_markers,
 )
+from gelato.viz.viewer_viser import (
+    ENTER_FIX_HTML,
+    disable_share_url,
+    drop_idle_connections,
+    import_viser,
+    quiet_stdout,
+)
 
 __all__ = ["DEFAULT_PORT", "LOOPBACK", "Viewer"]
 
@@ -64,55 +67,12 @@ LOOPBACK = "127.0.0.1"
 #: seconds between updates of the "working… 1.5 s" line while a turn computes.
 _TICK_S = 0.25
 
-# viser 1.1's client sends GUI messages through one throttled sender (at most one per 50 ms) that
-# keeps only the newest pending message: pressing Enter less than 50 ms after the last keystroke
-# makes the form's submit replace the pending text update, and the server would apply a stale text.
-# This script (run once, from an <img onerror> in the panel's HTML, the only way viser's client runs
-# page code) holds such an Enter until the pending text has gone out, then submits the form.
-_ENTER_AFTER_MS = 70
-_ENTER_FIX_JS = f"""
-(function () {{
-  if (window.__gelatoEnterFix) return;
-  window.__gelatoEnterFix = true;
-  var lastInput = -1e9;
-  document.addEventListener('input', function (e) {{
-    if (e.target && e.target.form) lastInput = performance.now();
-  }}, true);
-  document.addEventListener('keydown', function (e) {{
-    var t = e.target;
-    if (e.key !== 'Enter' || e.isComposing || !t || t.tagName !== 'INPUT' || !t.form) return;
-    var wait = {_ENTER_AFTER_MS} - (performance.now() - lastInput);
-    if (wait <= 0) return;
-    e.preventDefault();
-    e.stopPropagation();
-    var form = t.form;
-    setTimeout(function () {{ form.requestSubmit(); }}, wait);
-  }}, true);
-}})();
-"""
-_ENTER_FIX_HTML = f'<img src="data:," alt="" style="display:none" onerror="{html.escape(_ENTER_FIX_JS)}">'
-
 _BUTTONS = (
     ("Undo", "ARROW_BACK_UP"),
     ("Redo", "ARROW_FORWARD_UP"),
     ("Reset", "RESTORE"),
     ("Export", "FILE_EXPORT"),
 )
-
-
-def _import_viser() -> Any:
-    try:
-        import viser
-    except ImportError:
-        raise InputError("the web viewer needs viser; install it with: pip install 'gelato[view]'") from None
-    return viser
-
-
-@contextlib.contextmanager
-def _quiet_stdout() -> Iterator[None]:
-    """viser prints a banner on start and a line on stop; the CLI prints the URL itself."""
-    with contextlib.redirect_stdout(io.StringIO()):
-        yield
 
 
 class Viewer:
@@ -178,10 +138,10 @@ class Viewer:
         """Start the server, draw the scene and the panel; returns at once (the server runs in threads)."""
         if self._server is not None:
             return self
-        viser = _import_viser()
-        with _quiet_stdout():
+        viser = import_viser()
+        with quiet_stdout():
             self._server = viser.ViserServer(host=self.host, port=self.port, label="gelato", verbose=False)
-        self._disable_share_url()
+        disable_share_url(self._server)
         self._build_panel()
         self._draw_static()
         self._stopping.clear()
@@ -203,8 +163,8 @@ class Viewer:
         self._jobs.put(None)
         for t in self._threads:
             t.join(timeout=timeout_s)
-        self._drop_idle_connections()
-        with _quiet_stdout():
+        drop_idle_connections(self._server)
+        with quiet_stdout():
             self._server.stop()
         self._server = None
         self._threads = []
@@ -334,44 +294,9 @@ class Viewer:
         except (OSError, GelatoError) as exc:
             self._message = (f"{self._message[0]} — but {self.save_path} could not be written: {exc}", True)
 
-    def _drop_idle_connections(self) -> None:
-        """Abort the sockets a browser opened ahead of time and never sent a request on.
-
-        Browsers keep such spare connections; on shutdown, websockets (under viser) waits for each to
-        time out (10 s, its ``open_timeout``), so ``stop()``, and Ctrl-C of ``gelato view`` with a tab
-        open, hung for seconds. Cancelling a handshake aborts its socket (websockets' own handler).
-        """
-
-        async def drop() -> int:
-            dropped = 0
-            for task in asyncio.all_tasks():
-                coro = task.get_coro()
-                frame = getattr(coro, "cr_frame", None)
-                if getattr(coro, "__qualname__", "") != "Server.conn_handler" or frame is None:
-                    continue
-                connection = frame.f_locals.get("connection")
-                state = getattr(getattr(connection, "protocol", None), "state", None)
-                if getattr(state, "name", "") == "CONNECTING":
-                    task.cancel()
-                    dropped += 1
-            return dropped
-
-        try:
-            future = asyncio.run_coroutine_threadsafe(drop(), self._server.get_event_loop())
-            logger.debug("dropped %d idle connections", future.result(timeout=2.0))
-        except Exception:  # the loop is gone, or websockets changed: stopping only takes longer
-            logger.debug("could not drop idle connections", exc_info=True)
-
     # -- the page -----------------------------------------------------------------------------------
-    def _disable_share_url(self) -> None:
-        """No public share tunnel: hide viser's share button and drop its request handler."""
-        from viser import _messages
-
-        with contextlib.suppress(AssertionError, AttributeError, KeyError):
-            self._server._websock_server.unregister_handler(_messages.ShareUrlRequest)
-
     def _build_panel(self) -> None:
-        viser = _import_viser()
+        viser = import_viser()
         gui = self._server.gui
         gui.configure_theme(control_width="large", show_logo=False, show_share_button=False)
         with gui.add_form(None) as form:
@@ -397,7 +322,7 @@ class Viewer:
         if self.save_path is not None:
             files.append(f"every turn rewrites `{self.save_path.resolve()}`")
         gui.add_markdown(" · ".join(files))
-        gui.add_html(_ENTER_FIX_HTML)
+        gui.add_html(ENTER_FIX_HTML)
 
     def _on_submit(self) -> None:
         text = str(self._instruction.value)
