@@ -92,13 +92,13 @@ _HOOKS_JS = """
 # Polled on every animation frame: the frame's time once the page's text holds the needle.
 _SHOWN_JS = "(needle) => document.body.textContent.includes(needle) ? performance.now() : false"
 # The same once a refusal of ``button`` with another time than ``previous`` is on the page.
-_REFUSED_JS = """
+_REFUSED_JS = r"""
 ([button, previous]) => {
   const m = document.body.textContent.match(new RegExp(button + ' was not done \\(at ([0-9.]+) s\\)'));
   return m && m[1] !== previous ? performance.now() : false;
 }
 """
-_REFUSED_AT_JS = """
+_REFUSED_AT_JS = r"""
 (button) => document.body.textContent
   .match(new RegExp(button + ' was not done \\(at ([0-9.]+) s\\)'))?.[1] ?? ''
 """
