@@ -105,11 +105,12 @@ def ikpy_time(n: int = 100) -> None:
         return
     from gelato.robot.model import ROBOTS, _urdf_path
 
-    chain = ikpy.chain.Chain.from_urdf_file(str(_urdf_path(ROBOTS["panda"])), base_elements=["panda_link0"])
-    mask = [link.joint_type == "revolute" for link in chain.links]
-    chain = ikpy.chain.Chain.from_urdf_file(
-        str(_urdf_path(ROBOTS["panda"])), base_elements=["panda_link0"], active_links_mask=mask
-    )
+    urdf = str(_urdf_path(ROBOTS["panda"]))
+    with warnings.catch_warnings():  # ikpy warns that fixed links are not active, which is right
+        warnings.simplefilter("ignore")
+        chain = ikpy.chain.Chain.from_urdf_file(urdf, base_elements=["panda_link0"])
+        mask = [link.joint_type == "revolute" for link in chain.links]
+        chain = ikpy.chain.Chain.from_urdf_file(urdf, base_elements=["panda_link0"], active_links_mask=mask)
     q = np.zeros(len(chain.links))
     q[np.flatnonzero(mask)] = ROBOTS["panda"].home_rad
     w = arc(n)

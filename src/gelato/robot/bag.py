@@ -1,7 +1,7 @@
 """ROS 2 bags of a plan, written with ``rosbags`` (no ROS needed; ``ros2 bag`` and Foxglove read them).
 
-A bag folder holds ``metadata.yaml`` and one storage file (SQLite3 ``.db3`` by default, the storage
-every ROS 2 distribution reads; MCAP on request). Its topics:
+A bag folder holds ``metadata.yaml`` (rosbag2 metadata version 8) and one storage file (SQLite3
+``.db3`` by default, the storage every ROS 2 distribution reads; MCAP on request). Its topics:
 
 - ``/joint_trajectory`` (``trajectory_msgs/msg/JointTrajectory``): one message, the whole plan
   (JOINTS.json without its report);
