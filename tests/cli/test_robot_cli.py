@@ -2,18 +2,22 @@
 
 from __future__ import annotations
 
+import importlib.util
 import json
+import subprocess
+import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 
-pytest.importorskip("pinocchio")
-pytest.importorskip("toppra")
-pytest.importorskip("rosbags")
-
 from gelato.cli.main import main
+
+EXTRA = ("pinocchio", "toppra", "rosbags")
+needs_extra = pytest.mark.skipif(
+    any(importlib.util.find_spec(m) is None for m in EXTRA), reason="needs the robot extra"
+)
 
 OBJECTS = [{"name": "table", "shape": "cuboid", "position": [0.5, 0.0, 0.0], "size": [0.6, 0.9, 0.04]}]
 BASE = {"model": "panda", "base_position": [0.0, 0.0, 0.02], "base_quaternion_xyzw": [0, 0, 0, 1]}
@@ -36,6 +40,7 @@ def run(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, 
     return int(info.value.code or 0), out, err
 
 
+@needs_extra
 def test_a_reachable_sample_exits_0(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     sample = write(tmp_path, {"objects": OBJECTS, "trajectory": path(), "robot": BASE})
     out = tmp_path / "joints.json"
@@ -48,6 +53,7 @@ def test_a_reachable_sample_exits_0(tmp_path: Path, capsys: pytest.CaptureFixtur
     assert "all 30 waypoints reached" in stdout
 
 
+@needs_extra
 def test_a_fast_path_is_stretched_and_says_so(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     sample = write(tmp_path, {"objects": OBJECTS, "trajectory": path(speed=4.0), "robot": BASE})
     out = tmp_path / "joints.json"
@@ -57,6 +63,7 @@ def test_a_fast_path_is_stretched_and_says_so(tmp_path: Path, capsys: pytest.Cap
     assert "time stretched" in stdout
 
 
+@needs_extra
 def test_out_of_reach_exits_3_and_still_writes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     sample = write(tmp_path, {"objects": OBJECTS, "trajectory": path(x0=2.0)})
     out = tmp_path / "joints.json"
@@ -67,6 +74,7 @@ def test_out_of_reach_exits_3_and_still_writes(tmp_path: Path, capsys: pytest.Ca
     assert "30 of 30 waypoints not reached" in stdout
 
 
+@needs_extra
 def test_bag_output_and_bag_input(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     sample = write(tmp_path, {"objects": OBJECTS, "trajectory": path(), "robot": BASE})
     bag = tmp_path / "bag"
@@ -97,6 +105,7 @@ def test_bag_output_and_bag_input(tmp_path: Path, capsys: pytest.CaptureFixture[
     assert len(json.loads((tmp_path / "o.json").read_text())["trajectory"]) == 30
 
 
+@needs_extra
 def test_out_json_keeps_the_robot_entry(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     quats = [[1.0, 0.0, 0.0, 0.0]] * 30
     sample = write(
@@ -124,6 +133,7 @@ def test_out_json_keeps_the_robot_entry(tmp_path: Path, capsys: pytest.CaptureFi
     assert report["orientation"] == "orientations_xyzw" and report["base_position"] == [0.0, 0.0, 0.02]
 
 
+@needs_extra
 @pytest.mark.parametrize(
     ("extra", "args", "message"),
     [
@@ -151,6 +161,7 @@ def test_bad_input_is_one_sentence_and_exit_2(
     assert not (tmp_path / "j.json").exists()
 
 
+@needs_extra
 def test_bag_problems_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     sample = write(tmp_path, {"objects": OBJECTS, "trajectory": path(), "robot": BASE})
     bag = tmp_path / "bag"
@@ -170,3 +181,29 @@ def test_bag_problems_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str])
     assert code == 2 and "no ROS 2 bag" in err
     code, _, err = run(["robot", str(sample), "-o", str(sample)], capsys)
     assert code == 2 and "refusing to write over the input" in err
+
+
+BLOCK_THE_EXTRA = """
+import sys
+class Block:
+    def find_spec(self, name, path=None, target=None):
+        if name.split(".")[0] in {"pinocchio", "toppra", "rosbags"}:
+            raise ImportError(name)
+sys.meta_path.insert(0, Block())
+import gelato, gelato.robot  # the core and the package itself import without the extra
+from gelato.cli.main import main
+main(sys.argv[1:])
+"""
+
+
+def test_without_the_extra_one_sentence_names_it(tmp_path: Path) -> None:
+    sample = write(tmp_path, {"objects": OBJECTS, "trajectory": path(), "robot": BASE})
+    proc = subprocess.run(
+        [sys.executable, "-c", BLOCK_THE_EXTRA, "robot", str(sample), "--out", str(tmp_path / "j.json")],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 2, proc.stderr
+    assert "install gelato[robot]" in proc.stderr and "Traceback" not in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1
