@@ -66,6 +66,9 @@ DEMO_TURNS = (
     "go a bit higher",
 )
 
+#: the turns through the page before the timed ones
+WARM_UP = ("go higher", "a bit more")
+
 # In-page hooks (capture phase, before the page's own listeners; the page's clock): when the last
 # Enter and the last pointer press happened, and when each new "working… (1.2 s)" value arrived.
 _HOOKS_JS = """
@@ -217,6 +220,8 @@ def demo_case(context: Any, n_turns: int) -> dict[str, Any]:
     for w in ("move closer to the red bowl", "go higher", "slow down near the vase", "a bit more", "less"):
         warm.say(w)  # compiles and caches what the first turns would
     alone = Session.from_sample(demo_sample())
+    for w in WARM_UP:  # the same history as the page's session below
+        alone.say(w)
     solve_ms = []
     for w in words:
         reply = alone.say(w)
@@ -226,10 +231,10 @@ def demo_case(context: Any, n_turns: int) -> dict[str, Any]:
     session = Session.from_sample(demo_sample())
     with Viewer(session, port=0) as viewer:
         page = open_viewer(context, viewer.url)
-        enter(page, "go higher", "Shown: turn 0")  # warm-up through the page
-        enter(page, "a bit more", "Shown: turn 1")
+        for k, w in enumerate(WARM_UP):  # warm-up through the page
+            enter(page, w, f"Shown: turn {k}")
         page_ms, turn_ms = [], []
-        for k, w in enumerate(words, start=2):
+        for k, w in enumerate(words, start=len(WARM_UP)):
             page_ms.append(enter(page, w, f"Shown: turn {k}"))
             turn_ms.append(1e3 * session.turns[k].elapsed_s)
         noop_ms = []
@@ -306,6 +311,8 @@ def main() -> None:
         finally:
             context.close()
 
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"{os.cpu_count()} cores, load average {load:.1f} at the end (other work slows the page's frames)")
     p50, p95 = _stats(demo["page"])
     s50, s95 = _stats(demo["solve"])
     t50, t95 = _stats(demo["turn"])
@@ -317,6 +324,8 @@ def main() -> None:
     print(f"| the same turns' solve inside the viewer | {t50:.0f} | {t95:.0f} |")
     print(f"| page round trip without a solve: a click in the history (baseline) | {n50:.0f} | {n95:.0f} |")
     print(f"| **Enter -> the new path drawn** | **{p50:.0f}** | **{p95:.0f}** |")
+    o50, o95 = _stats([p - t for p, t in zip(demo["page"], demo["turn"], strict=True)])
+    print(f"| of which not the solve (Enter -> path minus the turn's solve) | {o50:.0f} | {o95:.0f} |")
     print(
         f"Enter -> path / Session.apply alone (median): {p50 / s50:.1f}x; / page round trip: {p50 / n50:.1f}x"
     )
@@ -329,6 +338,8 @@ def main() -> None:
         print("|---|---:|---:|")
         print(f"| the turn's solve | {bt50:.0f} | {max(big['turn']):.0f} |")
         print(f"| Enter -> the new path drawn | {b50:.0f} | {max(big['page']):.0f} |")
+        rest = [p - t for p, t in zip(big["page"], big["turn"], strict=True)]
+        print(f"| of which not the solve | {float(np.median(rest)):.0f} | {max(rest):.0f} |")
         if big["press"]:
             print(
                 f"| a click while the turn computes -> its answer on the page ({len(big['press'])} clicks) | "
