@@ -17,7 +17,7 @@ from gelato.errors import ValidationError
 from gelato.scene import Scene, load_scene
 from gelato.trajectory import Trajectory
 
-__all__ = ["parse_any", "parse_instruction", "reshape"]
+__all__ = ["parse_any", "parse_instruction", "reshape", "with_robot"]
 
 
 def parse_instruction(text: str, scene: Scene, **options: Any) -> dict[str, Any]:
@@ -66,6 +66,8 @@ def reshape(
     observer: Any = None,
     concurrent: bool = True,
     certified: Any = None,
+    robot: Any = None,
+    orientations_xyzw: ArrayLike | None = None,
     **language_options: Any,
 ) -> Any:
     """Reshape ``trajectory`` in ``scene`` from text, a list of texts, or a list of constraint dicts.
@@ -82,6 +84,10 @@ def reshape(
         concurrent: run the agents of a round in threads.
         certified: :class:`gelato.agents.CertifyConfig` of the certified final stage (defaults when
             None; ``CertifyConfig(enabled=False)`` turns it off).
+        robot: the arm that has to run the result (``"panda"``, a sample's ``robot`` entry, a
+            :class:`gelato.robot.Robot`): its reachability, joint-limit and joint-speed checks join
+            the observer's sanity checks (needs ``gelato[robot]``; see :func:`with_robot`).
+        orientations_xyzw: ``(N, 4)`` the tool orientations for ``robot`` (default: pointing down).
         **language_options: passed to the parser (``backend="llm"``, ``llm_config=...``, ``fallback``).
 
     Returns:
@@ -107,7 +113,10 @@ def reshape(
     parsed = parse_any(instruction, scene, language_options)
     records = tuple(parse_constraints(parsed["constraints"], scene.names))
     unsupported = tuple(dict(u) for u in parsed.get("unsupported", []))
-    ctx = AgentContext(original, scene, records, engine or EngineConfig(), observer or ObserverConfig())
+    judge = observer or ObserverConfig()
+    if robot is not None:
+        judge = with_robot(judge, robot, orientations_xyzw)
+    ctx = AgentContext(original, scene, records, engine or EngineConfig(), judge)
     if records:
         outcome = orchestrate(
             ctx, agents, RefinementConfig(max_rounds=rounds), concurrent=concurrent, certified=certified
@@ -126,3 +135,22 @@ def reshape(
         elapsed_s=time.perf_counter() - t0,
         conflicts=outcome.conflicts if outcome is not None else (),
     )
+
+
+def with_robot(
+    observer: Any, robot: Any, orientations_xyzw: ArrayLike | None = None, entry: Any = None
+) -> Any:
+    """``observer`` (an :class:`gelato.agents.ObserverConfig`, or None for the defaults) with the
+    reachability, joint-limit and joint-speed checks of ``robot`` among its ``extra_checks``.
+
+    ``robot`` is as :func:`gelato.robot.robot_checks` takes it (``"panda"``, a ``robot`` entry, a
+    :class:`gelato.robot.Robot`); ``entry`` is the sample's ``robot`` entry that places a named model.
+    """
+    from dataclasses import replace
+
+    from gelato.agents import ObserverConfig
+    from gelato.robot.checks import robot_checks
+
+    base = observer or ObserverConfig()
+    checks = robot_checks(robot, orientations_xyzw, entry)
+    return replace(base, extra_checks=(*base.extra_checks, checks))

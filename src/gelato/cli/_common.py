@@ -24,6 +24,9 @@ __all__ = [
 ]
 
 console = Console(highlight=False, soft_wrap=False)
+
+#: the sanity checks a robot in the loop adds (gelato.robot.checks)
+ROBOT_CHECKS = ("reachable", "joint_limits", "joint_velocity")
 err_console = Console(stderr=True, highlight=False)
 
 
@@ -125,6 +128,16 @@ def print_result(result: Any, describe: list[str]) -> None:
         f"{s['penetrating_waypoints']} penetrating waypoints — "
         + ("[green]pass[/]" if s["passed"] else "[red]FAIL[/]")
     )
+    robot = [c for c in data["sanity"] if c["kind"] in ROBOT_CHECKS]
+    if robot:
+        console.print(
+            "robot: "
+            + "; ".join(
+                f"{c['kind']} {fmt(c['after'])} ({c['rule'].replace('threshold', fmt(c['threshold']))}) "
+                + ("[green]pass[/]" if c["passed"] else "[red]FAIL[/]")
+                for c in robot
+            )
+        )
     for check in data["sanity"]:
         if not check["passed"]:
             console.print(

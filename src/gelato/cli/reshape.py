@@ -144,6 +144,12 @@ def _with_trajectory(sample: Any, path: Path, topic: str | None) -> Any:
     help="Take the path from this file instead of the sample's: JSON, CSV x,y,z,v or a ROS 2 bag folder.",
 )
 @click.option("--topic", help="The path topic of the --trajectory bag (nav_msgs/Path or PoseStamped).")
+@click.option(
+    "--robot",
+    "robot_name",
+    help="Judge every candidate on this arm too (panda): reachability, joint limits and joint speeds "
+    "join the checks; the base is the sample's robot entry, else the scene origin. Needs gelato[robot].",
+)
 @llm_options
 def reshape(
     sample: Path,
@@ -156,6 +162,7 @@ def reshape(
     quiet: bool,
     trajectory_file: Path | None,
     topic: str | None,
+    robot_name: str | None,
     **llm: Any,
 ) -> int:
     """Reshape the trajectory of SAMPLE from its instruction and write the result to OUT.
@@ -190,6 +197,10 @@ def reshape(
         raise InputError(f"{sample}: no instruction in the file; give one with --instruction")
     agent_names = [a for a in agents.split(",") if a.strip()] if agents else None
     options = language_options(**llm)
+    if robot_name is not None:
+        from gelato.api import with_robot
+
+        options["observer"] = with_robot(None, robot_name, loaded.orientations_xyzw, loaded.robot)
     status, _ = run_and_report(
         loaded, instruction, out, plot, agents=agent_names, rounds=rounds, options=options, quiet=quiet
     )

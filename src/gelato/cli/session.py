@@ -111,8 +111,11 @@ def run_lines(session: Any, lines: TextIO, *, save: Path | None, echo: bool, int
 )
 @click.option("--agents", default=None, help="Comma-separated agents to run (default all).")
 @click.option("--rounds", type=click.IntRange(1, 20), default=3, show_default=True)
+@click.option("--robot", "robot_name", help="Judge every turn on this arm too (panda); needs gelato[robot].")
 @llm_options
-def session(sample: Path, save: Path | None, agents: str | None, rounds: int, **llm: Any) -> int:
+def session(
+    sample: Path, save: Path | None, agents: str | None, rounds: int, robot_name: str | None, **llm: Any
+) -> int:
     """Correct SAMPLE's path turn by turn: one instruction per line on standard input.
 
     \b
@@ -128,6 +131,7 @@ def session(sample: Path, save: Path | None, agents: str | None, rounds: int, **
     options: dict[str, Any] = {
         "agents": [a.strip() for a in agents.split(",")] if agents else None,
         "rounds": rounds,
+        "robot": robot_name,
         **language_options(**llm),
     }
     data = read_json(sample)

@@ -13,6 +13,7 @@ says so in one sentence. The calls, cheapest first::
 """
 
 from gelato.robot.bag import BAG_TOPICS, write_bag
+from gelato.robot.checks import RobotChecks, robot_checks
 from gelato.robot.export import joint_trajectory_dict
 from gelato.robot.ik import IKConfig, PathIK, solve_path
 from gelato.robot.limits import PANDA_LIMITS, JointLimits
@@ -30,6 +31,7 @@ __all__ = [
     "JointLimits",
     "PathIK",
     "Robot",
+    "RobotChecks",
     "RobotPlan",
     "Timing",
     "TimingConfig",
@@ -37,6 +39,7 @@ __all__ = [
     "load_robot",
     "plan_path",
     "read_path_from_bag",
+    "robot_checks",
     "robot_from_entry",
     "solve_path",
     "time_parameterise",

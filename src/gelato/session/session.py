@@ -81,6 +81,8 @@ class Session:
         sample: the sample's JSON (kept in ``SESSION.json``); built from the scene and the trajectory
             when None.
         agents, rounds, engine, observer, certified: as :func:`gelato.reshape`.
+        robot, orientations_xyzw: as :func:`gelato.reshape`: every turn is judged on the arm too.
+        robot_entry: the sample's ``robot`` entry, which places a ``robot`` given by name.
         **language_options: the parser's options (``backend="llm"``, ``llm_config``, ``fallback``).
 
     The session is safe to drive from several threads (the web viewer does): turns run one at a time.
@@ -97,6 +99,9 @@ class Session:
         engine: Any = None,
         observer: Any = None,
         certified: Any = None,
+        robot: Any = None,
+        orientations_xyzw: ArrayLike | None = None,
+        robot_entry: Mapping[str, Any] | None = None,
         **language_options: Any,
     ) -> None:
         from gelato.agents import ObserverConfig, RefinementConfig
@@ -113,6 +118,10 @@ class Session:
         data["trajectory"] = self._original.tolist()
         self._sample = data
         self._observer = observer or ObserverConfig()
+        if robot is not None:  # every turn is judged on the arm too (gelato.api.with_robot)
+            from gelato.api import with_robot
+
+            self._observer = with_robot(self._observer, robot, orientations_xyzw, robot_entry)
         options = {"agents": agents, "rounds": rounds, "engine": engine, "certified": certified}
         self._solver = TurnSolver(
             self.scene, self._observer, self._original, {**options, "observer": self._observer}
@@ -133,6 +142,8 @@ class Session:
             sample = load_sample(sample)
         elif isinstance(sample, Mapping):
             sample = sample_from_dict(sample)
+        if options.get("robot") is not None:
+            options = {"orientations_xyzw": sample.orientations_xyzw, "robot_entry": sample.robot, **options}
         return cls(sample.trajectory, sample.scene, sample=sample.raw, **options)
 
     # -- state --------------------------------------------------------------------------------------

@@ -124,7 +124,8 @@ class TurnSolver:
         """Solve with the holds; the newer words win over a hold they contradict.
 
         The holds that a conflict rule proves incompatible with ``own`` (closer after farther, say) are
-        left out before solving; when the solve still fails, the holds a conflict names (else all) are
+        left out before solving; when the solve still fails and a hold may be to blame (a hold fails,
+        a conflict names one, or a sanity check fails), the holds a conflict names (else all) are
         dropped and it is tried again. Returns the result and the turns whose holds were dropped.
         """
         contradicted = self.contradicted(start, own, holds)
@@ -134,6 +135,9 @@ class TurnSolver:
             return first, _turns_of(holds, subset)
         n = len(own)
         named = {i - n for c in first.conflicts for i in c.get("constraints", ()) if i >= n}
+        failing = {i - n for i in first.verdict.failed_constraints if i >= n}
+        if not named and not failing and not first.verdict.failed_sanity:
+            return first, _turns_of(holds, subset)  # only the new words fail: no hold is to blame
         tries = [[h for j, h in enumerate(subset) if j not in named]] if named else []
         tries.append([])
         for fewer in tries:
