@@ -171,6 +171,16 @@ def click(page: Any, button: str, needle: str, timeout_ms: float = 30_000) -> fl
     return shown - float(page.evaluate("window.__gelatoBench.press"))
 
 
+def wait_busy(viewer: Any, timeout_s: float = 10.0) -> None:
+    """Wait until the viewer has taken a job (it may finish at once: then a new turn is there)."""
+    turns = len(viewer.session.turns)
+    deadline = time.monotonic() + timeout_s
+    while not viewer.busy and len(viewer.session.turns) == turns:
+        if time.monotonic() > deadline:
+            raise TimeoutError("the viewer took no job")
+        time.sleep(0.005)
+
+
 def big_sample(n_waypoints: int = 1000, n_objects: int = 20, seed: int = 0) -> dict[str, Any]:
     """A long path (2 m, a slow S) over a table with ``n_objects - 1`` primitives of every shape."""
     rng = np.random.default_rng(seed)
@@ -269,7 +279,7 @@ def big_case(context: Any, n_turns: int, export_dir: Path) -> dict[str, Any]:
             box.fill(w)
             time.sleep(0.15)
             box.press("Enter")
-            wait_shown(page, "working…")
+            wait_busy(viewer)
             while viewer.busy:  # press Export while the turn computes: each press is refused at once
                 previous = page.evaluate(_REFUSED_AT_JS, "Export")
                 time.sleep(0.15)  # so that the refusal's time (tenths of a second) differs

@@ -164,11 +164,12 @@ def test_the_page_answers_while_a_turn_computes(browser: Any, tmp_path: Path, ar
         box = bench.instruction_box(page)
         box.fill("go higher")
         box.press("Enter")
-        _see(page, "working…")
-        assert viewer.busy
-        page.screenshot(path=str(artifacts / "viewer-working.png"))
+        bench.wait_busy(viewer)  # the server took it (the page may be mid-frame)
         page.get_by_role("button", name="Export", exact=True).click()
         _see(page, "Export was not done", 10_000)
+        text = _text(page)
+        assert "working… “go higher”" in text  # the same message line, still counting
+        page.screenshot(path=str(artifacts / "viewer-working.png"))
         assert viewer.busy and not export.exists()
         _see(page, "Shown: turn 1", 90_000)
         assert session.current == 1 and len(session.turns) == 2
