@@ -145,6 +145,10 @@ def ds1_reach(n_samples: int, with_robot: bool) -> None:
     generator = make_generator("ds1")
     rows: dict[str, list[bool]] = {"original": [], "result": [], "result, reshape succeeded": []}
     robot_rows: list[bool] = []
+    robot_success: list[bool] = []
+    reachable_start: list[bool] = []
+    free_on_reachable: list[bool] = []
+    robot_on_reachable: list[bool] = []
     waypoint_share: list[float] = []
     plan_ms: list[float] = []
     index = 0
@@ -165,13 +169,20 @@ def ds1_reach(n_samples: int, with_robot: bool) -> None:
             result = gelato.reshape(sample.trajectory, sample.scene, raw["expected"]["constraints"])
         ok = plan_path(robot, result.trajectory).success
         rows["result"].append(ok)
+        reachable_start.append(original.success)
+        if original.success:
+            free_on_reachable.append(ok)
         if result.success:
             rows["result, reshape succeeded"].append(ok)
         if with_robot:
             robot_result = gelato.reshape(
                 sample.trajectory, sample.scene, raw["expected"]["constraints"], robot=robot
             )
-            robot_rows.append(plan_path(robot, robot_result.trajectory).success)
+            reached = plan_path(robot, robot_result.trajectory).success
+            robot_rows.append(reached)
+            robot_success.append(robot_result.success)
+            if original.success:
+                robot_on_reachable.append(reached)
     print(f"\nDS.1 (seed 0, {n_samples} samples), the Panda at the table's back edge facing it:")
     print("| paths | count | reachable inside the limits |")
     print("|---|---:|---:|")
@@ -179,6 +190,20 @@ def ds1_reach(n_samples: int, with_robot: bool) -> None:
         print(f"| {name} | {len(values)} | {np.mean(values) * 100 if values else float('nan'):.0f} % |")
     if robot_rows:
         print(f"| result, robot in the loop | {len(robot_rows)} | {np.mean(robot_rows) * 100:.0f} % |")
+        print(
+            f"| result, robot in the loop, reshape succeeded (all its checks, the arm's included) | "
+            f"{sum(robot_success)} | {np.mean(robot_success) * 100:.0f} % of all samples |"
+        )
+    if free_on_reachable:
+        print(
+            f"| result on a reachable original, no robot in the loop | {len(free_on_reachable)} | "
+            f"{np.mean(free_on_reachable) * 100:.0f} % |"
+        )
+    if robot_on_reachable:
+        print(
+            f"| result on a reachable original, robot in the loop | {len(robot_on_reachable)} | "
+            f"{np.mean(robot_on_reachable) * 100:.0f} % |"
+        )
     print(
         f"waypoints of the original paths reached: {np.mean(waypoint_share) * 100:.0f} % on average; "
         f"IK + timing per path: median {np.median(plan_ms):.1f} ms, max {np.max(plan_ms):.1f} ms"
