@@ -1,30 +1,15 @@
 #!/usr/bin/env bash
 # Install gelato with every extra (perception, llm, dev) for development and testing.
-# Open3D's Linux wheel needs the system library libusb-1.0; install it when it is missing.
+# Open3D's Linux wheel links libusb-1.0.so.0. The perception extra ships it (the libusb-package wheel,
+# which gelato/perception/_deps.py loads before Open3D), so gelato itself needs no system package.
+# A few tests and benchmarks import open3d directly, without that preload; for them the system's
+# libusb-1.0-0 is still installed, but only when a plain `import open3d` fails after the install.
 # The web viewer's browser tests drive Debian's chromium (playwright cannot download its own browser
 # here); install it when no chromium is found.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 PYTHON=${PYTHON:-python3}
-
-need_libusb() {
-  [ "$(uname -s)" = "Linux" ] || return 1
-  ldconfig -p 2>/dev/null | grep -q "libusb-1.0.so.0" && return 1
-  return 0
-}
-
-if need_libusb; then
-  if command -v apt-get >/dev/null 2>&1; then
-    SUDO=""
-    [ "$(id -u)" -eq 0 ] || SUDO="sudo"
-    echo "setup-dev: installing libusb-1.0-0 (needed by Open3D)" >&2
-    $SUDO apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq libusb-1.0-0 libgomp1 >/dev/null
-  else
-    echo "setup-dev: Open3D needs libusb-1.0; install it with your system's package manager" >&2
-  fi
-fi
 
 need_chromium() {
   [ "$(uname -s)" = "Linux" ] || return 1
@@ -46,3 +31,19 @@ if need_chromium; then
 fi
 
 "$PYTHON" -m pip install --disable-pip-version-check -q -e '.[all]'
+
+open3d_loads() {  # plain import, as tests/perception/conftest.py's importorskip does
+  "$PYTHON" -c 'import open3d' >/dev/null 2>&1
+}
+
+if [ "$(uname -s)" = "Linux" ] && ! open3d_loads; then
+  if command -v apt-get >/dev/null 2>&1; then
+    SUDO=""
+    [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+    echo "setup-dev: a plain 'import open3d' fails; installing libusb-1.0-0 and libgomp1" >&2
+    $SUDO apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq libusb-1.0-0 libgomp1 >/dev/null
+  else
+    echo "setup-dev: a plain 'import open3d' fails; install libusb-1.0 with your system's package manager" >&2
+  fi
+fi
