@@ -14,25 +14,41 @@ first run) overlaps their start.
 :class:`concurrent.futures.ProcessPoolExecutor` notices a worker that dies (killed, a segfault,
 ``os._exit``) and fails every pending task; :class:`WorkerPool` turns that into a
 :class:`WorkerError` instead of a hang, and leaves no worker behind.
+
+:class:`RayPool` has the same interface on Ray (the ``ray`` extra): a local Ray on the loopback address
+alone by default, or a running cluster. :data:`EXECUTORS` is the one table of executors and
+:func:`make_executor` picks one by name (``gelato eval`` / ``gelato dataset generate --executor``).
 """
 
 from __future__ import annotations
 
 import collections
+import contextlib
+import importlib
+import importlib.util
 import itertools
 import logging
 import multiprocessing
+import os
 import signal
 import threading
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from types import TracebackType
-from typing import TypeVar
+from typing import Any, Protocol, TypeVar
 
-from gelato.errors import GelatoError
+from gelato.errors import GelatoError, InputError
 
-__all__ = ["WorkerError", "WorkerPool", "start_method"]
+__all__ = [
+    "EXECUTORS",
+    "Executor",
+    "RayPool",
+    "WorkerError",
+    "WorkerPool",
+    "make_executor",
+    "start_method",
+]
 
 log = logging.getLogger(__name__)
 
@@ -88,6 +104,8 @@ class WorkerPool:
         preload: modules the fork server imports before forking the workers (the module of the task
             function, so each worker does not import it again).
     """
+
+    name = "process"
 
     def __init__(self, workers: int, *, what: str = "running tasks", preload: Sequence[str] = ()) -> None:
         if workers < 1:
@@ -185,3 +203,268 @@ def _start_workers(executor: ProcessPoolExecutor, workers: int) -> None:
             executor.submit(_ready)
     except (BrokenProcessPool, RuntimeError):  # a worker died already, or the pool was shut down
         pass  # WorkerPool.imap reports it
+
+
+class Executor(Protocol):
+    """What :data:`EXECUTORS` make: a context manager whose ``imap`` maps a function over tasks.
+
+    Results come lazily and in task order, a few tasks per worker ahead of the one awaited (so memory
+    stays bounded whatever the number of tasks); an exception of the function is raised as it is; a
+    worker that dies is a :class:`WorkerError`. ``workers`` is known once the block is entered.
+    """
+
+    workers: int
+    name: str
+
+    def __enter__(self) -> Executor: ...
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None: ...
+
+    def imap(self, func: Callable[[T], R], tasks: Iterable[T]) -> Iterator[R]: ...
+
+
+#: The environment of a local Ray. Ray's own node-address lookup answers 127.0.0.1 when its
+#: "cluster" mode is off, as it always is on macOS and Windows; on Linux it is on and Ray asks the routing
+#: table for the address that reaches other machines, then binds every gRPC server (GCS, raylet, object
+#: manager, each worker's) to that address, even when ``_node_ip_address="127.0.0.1"`` is given. And no
+#: usage statistics are collected or sent.
+LOCAL_RAY_ENV = {"RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER": "0", "RAY_USAGE_STATS_ENABLED": "0"}
+LOOPBACK = "127.0.0.1"
+#: Ray's default shared-memory store claims 30 % of the machine's memory; these tasks pass kilobytes.
+LOCAL_OBJECT_STORE_BYTES = 512 * 2**20
+_RAY_INSTALL = "the Ray executor needs the package 'ray', which is not installed: install gelato[ray]"
+
+
+def _apply(func: Callable[[T], R], task: T) -> R:
+    return func(task)
+
+
+def _import_modules(names: Sequence[str]) -> None:
+    """A task that imports the ``preload`` modules, so each worker does it while the caller warms up."""
+    for name in names:
+        importlib.import_module(name)
+
+
+def _is_loopback(address: str) -> bool:
+    host = address.split("://")[-1].rsplit(":", 1)[0].strip("[]")
+    return host in ("localhost", "::1") or host.startswith("127.")
+
+
+def _describe_ray_error(exc: BaseException) -> str:
+    name = type(exc).__name__
+    return {
+        "WorkerCrashedError": "it crashed or was killed, possibly by the out-of-memory killer",
+        "OutOfMemoryError": "Ray's memory monitor killed it: the node ran out of memory",
+        "NodeDiedError": "its Ray node died",
+        "LocalRayletDiedError": "the local Ray node died",
+    }.get(name, name)
+
+
+class RayPool:
+    """Run one function over many tasks on Ray, results in task order: :class:`WorkerPool` on Ray.
+
+    Without ``address`` a local Ray is started for the block and shut down after it, with ``workers``
+    CPUs, on the loopback address alone (:data:`LOCAL_RAY_ENV`, node IP 127.0.0.1, no dashboard and so
+    no metrics agent, no client server); the node's address is checked once it runs. With ``address``
+    (``HOST:PORT`` of a cluster's head, or ``auto``) the block connects to that cluster and only
+    disconnects afterwards; gelato must be installed on its nodes. When this process already runs Ray
+    (its own ``ray.init``), that Ray is used and left running.
+
+    Each task is one Ray task of one CPU that is never retried (``max_retries=0``): a worker that dies
+    is a :class:`WorkerError`, and no task runs twice.
+
+    Args:
+        workers: CPUs of the local Ray, and tasks running at once (None: every core here; on a
+            cluster, the cluster's CPUs).
+        what: what the tasks do, for the error message ("evaluating samples").
+        preload: modules each worker imports as soon as it starts.
+        address: a running Ray cluster (None: a local Ray).
+    """
+
+    name = "ray"
+
+    def __init__(
+        self,
+        workers: int | None = None,
+        *,
+        what: str = "running tasks",
+        preload: Sequence[str] = (),
+        address: str | None = None,
+    ) -> None:
+        if workers is not None and workers < 1:
+            raise ValueError(f"workers must be at least 1, got {workers}")
+        if importlib.util.find_spec("ray") is None:
+            raise InputError(_RAY_INSTALL)
+        self.workers = workers or 0
+        self._asked = workers
+        self.what = what
+        self.address = address
+        self._preload = list(preload)
+        self._ray: Any = None
+        self._owned = False
+        self._undo = contextlib.ExitStack()  # what entering changed in this process (environment)
+        self._remote: Any = None
+        self._warming: list[Any] = []  # the preload tasks; held only so that they are not cancelled
+
+    def __enter__(self) -> RayPool:
+        try:
+            # a cluster on this machine (a loopback address) is reached on the loopback address too
+            ray = self._ray = _import_ray(
+                self._undo if self.address is None or _is_loopback(self.address) else None
+            )
+            if not ray.is_initialized():
+                self._owned = True
+                self._init(ray)
+            cpus = int(ray.cluster_resources().get("CPU", 1)) if self.address is not None else 0
+            self.workers = self._asked or cpus or os.cpu_count() or 1
+            self._remote = ray.remote(num_cpus=1, max_retries=0)(_apply)
+            if self._preload:
+                warm = ray.remote(num_cpus=1, max_retries=0)(_import_modules)
+                self._warming = [warm.remote(self._preload) for _ in range(self.workers)]
+        except BaseException:
+            self.__exit__(None, None, None)
+            raise
+        return self
+
+    def _init(self, ray: Any) -> None:
+        common: dict[str, Any] = {"log_to_driver": True, "configure_logging": False}
+        if self.address is not None:
+            ray.init(address=self.address, **common)
+            return
+        ray.init(
+            address="local",  # a new local Ray, even when RAY_ADDRESS names a running one
+            num_cpus=self._asked or os.cpu_count() or 1,
+            include_dashboard=False,
+            _node_ip_address=LOOPBACK,
+            object_store_memory=LOCAL_OBJECT_STORE_BYTES,
+            **common,
+        )
+        node_ip = ray.util.get_node_ip_address()
+        if node_ip != LOOPBACK:
+            raise GelatoError(
+                f"the local Ray runs on {node_ip}, not on the loopback address {LOOPBACK}; "
+                "this Ray version does not keep to it, so use --executor process"
+            )
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        ray, self._ray, self._remote, self._warming = self._ray, None, None, []
+        try:
+            if ray is not None and self._owned and ray.is_initialized():
+                _shutdown(ray)
+        finally:
+            self._owned = False
+            self._undo.close()
+
+    def imap(self, func: Callable[[T], R], tasks: Iterable[T]) -> Iterator[R]:
+        """``func(task)`` for every task, lazily and in task order (see :meth:`WorkerPool.imap`).
+
+        Raises:
+            WorkerError: a Ray worker or node died; a local Ray is then shut down on leaving the block.
+        """
+        if self._ray is None:
+            raise RuntimeError("RayPool.imap outside its with block")
+        ray = self._ray
+        remote = self._remote.options(name=getattr(func, "__name__", "task"))  # its name in logs, ps
+        todo = iter(tasks)
+        pending: collections.deque[Any] = collections.deque()
+        try:
+            for task in itertools.islice(todo, LOOKAHEAD_PER_WORKER * self.workers):
+                pending.append(remote.remote(func, task))
+            while pending:
+                ref = pending.popleft()
+                try:
+                    result = ray.get(ref)
+                except ray.exceptions.RayTaskError as exc:
+                    cause = getattr(exc, "cause", None)
+                    if isinstance(cause, Exception) and not isinstance(cause, ray.exceptions.RayError):
+                        raise cause from exc  # the function's own exception, as the process pool raises it
+                    raise
+                except ray.exceptions.RayError as exc:
+                    log.debug("Ray task failed: %s", exc)
+                    raise WorkerError(
+                        f"a Ray worker died ({_describe_ray_error(exc)}) while {self.what}; rerun with "
+                        "--executor process --workers 1 to do the work in this process"
+                    ) from exc
+                pending.extend(remote.remote(func, task) for task in itertools.islice(todo, 1))
+                yield result
+        finally:
+            for ref in pending:
+                with contextlib.suppress(Exception):  # already finished, or gone with its worker
+                    ray.cancel(ref)
+
+
+def _import_ray(loopback: contextlib.ExitStack | None) -> Any:
+    """``import ray``; with ``loopback``, under :data:`LOCAL_RAY_ENV` until that stack is closed."""
+    if loopback is not None:
+        saved = {key: os.environ.get(key) for key in LOCAL_RAY_ENV}
+        os.environ.update(LOCAL_RAY_ENV)
+        loopback.callback(_restore_env, saved)
+    try:
+        ray = importlib.import_module("ray")
+    except ImportError:
+        raise InputError(_RAY_INSTALL) from None
+    if loopback is not None:
+        # ray imported before (by the caller) read the setting then; its processes read the environment
+        constants = importlib.import_module("ray._private.ray_constants")
+        if getattr(constants, "ENABLE_RAY_CLUSTER", False):
+            setattr(constants, "ENABLE_RAY_CLUSTER", False)  # noqa: B010
+            loopback.callback(setattr, constants, "ENABLE_RAY_CLUSTER", True)
+    return ray
+
+
+def _restore_env(saved: dict[str, str | None]) -> None:
+    for key, value in saved.items():
+        if value is None:
+            os.environ.pop(key, None)
+        else:
+            os.environ[key] = value
+
+
+def _shutdown(ray: Any) -> None:
+    """Stop the Ray this process started, waiting for its processes where this Ray version can."""
+    try:
+        ray.shutdown(wait_for_processes=True)
+    except TypeError:
+        ray.shutdown()
+
+
+def _process_pool(workers: int | None, *, what: str, preload: Sequence[str], address: str | None) -> Executor:
+    if address is not None:
+        raise InputError(f"--address {address} names a Ray cluster; it applies to --executor ray only")
+    return WorkerPool(workers or 1, what=what, preload=preload)
+
+
+def _ray_pool(workers: int | None, *, what: str, preload: Sequence[str], address: str | None) -> Executor:
+    return RayPool(workers, what=what, preload=preload, address=address)
+
+
+#: executor name -> factory ``(workers, *, what, preload, address)``: the one table of executors.
+EXECUTORS: dict[str, Callable[..., Executor]] = {"process": _process_pool, "ray": _ray_pool}
+
+
+def make_executor(
+    name: str,
+    workers: int | None,
+    *,
+    what: str = "running tasks",
+    preload: Sequence[str] = (),
+    address: str | None = None,
+) -> Executor:
+    """The executor ``name`` (``process``: :class:`WorkerPool`, ``ray``: :class:`RayPool`).
+
+    Raises:
+        InputError: an unknown name (the message lists every executor), or ``address`` without Ray.
+    """
+    if name not in EXECUTORS:
+        raise InputError(f"unknown executor {name!r}; executors: {', '.join(EXECUTORS)}")
+    return EXECUTORS[name](workers, what=what, preload=preload, address=address)

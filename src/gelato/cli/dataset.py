@@ -6,10 +6,13 @@ import json
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import click
 
+from gelato._pool import EXECUTORS
 from gelato.datasets import KINDS, generate_dataset, load_dataset
+from gelato.errors import InputError
 
 
 @click.group()
@@ -48,8 +51,22 @@ def dataset() -> None:
     "--workers",
     type=click.IntRange(min=1),
     default=None,
-    help="Processes drawing samples [default: 1 below 1000 samples, else up to 4 cores]; "
-    "the output does not depend on it.",
+    help="Processes drawing samples (Ray: the local Ray's CPUs) [default: 1 below 1000 samples, else "
+    "up to 4 cores]; the output does not depend on it.",
+)
+@click.option(
+    "--executor",
+    type=click.Choice(tuple(EXECUTORS)),
+    default="process",
+    show_default=True,
+    help="Where samples are drawn: worker processes, or Ray (needs gelato[ray]); the same bytes.",
+)
+@click.option(
+    "--address",
+    default=None,
+    metavar="ADDR",
+    help="With --executor ray: a running Ray cluster (HOST:PORT, or auto) [default: a local Ray on "
+    "127.0.0.1].",
 )
 def generate(
     kind: str,
@@ -60,12 +77,17 @@ def generate(
     fixed: bool,
     split_seed: int,
     workers: int | None,
+    executor: str,
+    address: str | None,
 ) -> int:
     """Write KIND's manifest.json and samples.jsonl into --out (same bytes for the same seed and options).
 
     KIND is ds1 (single commands), ds2 (separate commands), ds3 (one compound sentence) or latte
     (LaTTe's synthetic data, regenerated). Formats: docs/datasets.md.
     """
+    if address is not None and executor != "ray":
+        raise InputError(f"--address {address} names a Ray cluster; it applies to --executor ray only")
+    pool: dict[str, Any] = {"workers": workers, "executor": executor, "address": address}
     started = time.perf_counter()
     if sys.stderr.isatty():
         from rich.progress import Progress
@@ -80,12 +102,12 @@ def generate(
                 fixed=fixed,
                 split_seed=split_seed,
                 force=force,
-                workers=workers,
                 progress=lambda k: bar.advance(task, k),
+                **pool,
             )
     else:
         manifest = generate_dataset(
-            kind, n, seed, out_dir, fixed=fixed, split_seed=split_seed, force=force, workers=workers
+            kind, n, seed, out_dir, fixed=fixed, split_seed=split_seed, force=force, **pool
         )
     elapsed = time.perf_counter() - started
     counts = manifest["counts"]

@@ -2,7 +2,8 @@
 
 Writes ``REPORT_DIR/report.md``, ``REPORT_DIR/results.csv`` (one row per sample x method/agent) and
 the figures (PNG). Exit status 0 when the report is written — failing samples are results, not
-errors; 2 for bad input (no such folder, an unknown method or split).
+errors; 2 for bad input (no such folder, an unknown method or split) or a worker that died.
+``--executor ray`` runs the samples on Ray (a local Ray on 127.0.0.1, or ``--address`` a cluster).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from typing import Any
 
 import click
 
+from gelato._pool import EXECUTORS
 from gelato.errors import InputError
 
 _SPLITS = ("auto", "all", "train", "val", "test")
@@ -47,7 +49,22 @@ def _methods(text: str | None) -> list[str] | None:
     "--workers",
     type=click.IntRange(min=1),
     default=None,
-    help="Processes evaluating samples [default: every core; one for fewer than 32 samples].",
+    help="Processes evaluating samples (Ray: the local Ray's CPUs) [default: every core; one for fewer "
+    "than 32 samples; a cluster's CPUs with --address].",
+)
+@click.option(
+    "--executor",
+    type=click.Choice(tuple(EXECUTORS)),
+    default="process",
+    show_default=True,
+    help="Where samples run: worker processes, or Ray (needs gelato[ray]; see docs/evaluation.md).",
+)
+@click.option(
+    "--address",
+    default=None,
+    metavar="ADDR",
+    help="With --executor ray: a running Ray cluster (HOST:PORT of its head, or auto) [default: a "
+    "local Ray on 127.0.0.1, shut down afterwards].",
 )
 @click.option(
     "--limit",
@@ -82,6 +99,8 @@ def evaluate(
     dirs: tuple[Path, ...],
     out_dir: Path,
     workers: int | None,
+    executor: str,
+    address: str | None,
     limit: int | None,
     methods_text: str | None,
     split: str,
@@ -102,6 +121,8 @@ def evaluate(
     if not logging.getLogger().isEnabledFor(logging.INFO):
         # unsafe intermediate paths of point-based runs are results here, not warnings
         logging.getLogger("gelato.engine").setLevel(logging.ERROR)
+    if address is not None and executor != "ray":
+        raise InputError(f"--address {address} names a Ray cluster; it applies to --executor ray only")
     requested = _methods(methods_text)
     if requested is not None:
         check_methods(requested)
@@ -128,12 +149,13 @@ def evaluate(
             speed_shift=float(manifest.get("speed_shift") or 0.0),
             rounds=rounds,
         )
-        run = _run(folder.name, items, settings, workers, show)
+        run = _run(folder.name, items, settings, show, workers=workers, executor=executor, address=address)
         results.append(DatasetResult(folder.name or str(folder), manifest, chosen, settings, run))
         if not quiet:
             click.echo(
                 f"{folder}: {run.n_samples} samples x {len(settings.methods)} methods in {run.wall_s:.1f} s "
-                f"({run.samples_per_s:.1f} samples/s, {run.workers} workers)",
+                f"({run.samples_per_s:.1f} samples/s, {run.workers} workers"
+                + (", Ray)" if run.executor == "ray" else ")"),
                 err=True,
             )
     command = "gelato " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[1:] else None
@@ -162,12 +184,12 @@ def _commit() -> str | None:
     return f"gelato commit {out.stdout.strip()}" if out.returncode == 0 and out.stdout.strip() else None
 
 
-def _run(name: str, items: list[dict[str, Any]], settings: Any, workers: int | None, show: bool) -> Any:
+def _run(name: str, items: list[dict[str, Any]], settings: Any, show: bool, **pool: Any) -> Any:
+    """``evaluate_samples`` with ``pool``: ``workers`` (None: the default), ``executor``, ``address``."""
     from gelato.evaluation import evaluate_samples
 
-    n_workers = workers  # None: the runner's default (every core, one for a small run)
     if not show:
-        return evaluate_samples(items, settings, workers=n_workers)
+        return evaluate_samples(items, settings, **pool)
     from rich.console import Console
     from rich.progress import (
         BarColumn,
@@ -182,4 +204,4 @@ def _run(name: str, items: list[dict[str, Any]], settings: Any, workers: int | N
                TimeRemainingColumn())  # fmt: skip
     with Progress(*columns, console=Console(stderr=True), transient=True) as bar:
         task = bar.add_task(name, total=len(items))
-        return evaluate_samples(items, settings, workers=n_workers, progress=lambda k: bar.advance(task, k))
+        return evaluate_samples(items, settings, progress=lambda k: bar.advance(task, k), **pool)

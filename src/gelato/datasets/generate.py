@@ -12,7 +12,7 @@ import time
 from collections.abc import Callable, Iterator
 from typing import Any, Protocol
 
-from gelato._pool import WorkerPool
+from gelato._pool import Executor, make_executor
 from gelato._version import __version__
 from gelato.datasets.household_dataset import HouseholdGenerator
 from gelato.datasets.io import encode_sample, prepare_output_dir, write_lines, write_manifest
@@ -94,16 +94,16 @@ def _draw_block(args: tuple[Generator, int, int, int]) -> list[tuple[str, list[s
 
 
 def _kept(
-    generator: Generator, n: int, seed: int, workers: int, block: int = 64
+    generator: Generator, n: int, seed: int, pool: Executor, block: int = 64
 ) -> Iterator[tuple[int, str, list[str]]]:
     """``(index, encoded body, tags)`` of the first ``n`` kept samples, in index order.
 
-    Blocks of indices are drawn in parallel when ``workers > 1`` (a :class:`~gelato._pool.WorkerPool`);
-    the result does not depend on it. Blocks are handed out a few at a time, so the blocks drawn beyond
-    the ``n``-th kept sample are at most a few per worker.
+    Blocks of indices are drawn in parallel by ``pool`` (a :class:`~gelato._pool.WorkerPool` of more
+    than one process, or Ray); the result does not depend on it. Blocks are handed out a few at a time,
+    so the blocks drawn beyond the ``n``-th kept sample are at most a few per worker.
     """
     kept = index = 0
-    with WorkerPool(workers, what="drawing samples", preload=(__name__,)) as pool:
+    with pool:
         while kept < n:
             count = n - kept if not generator.may_drop else int((n - kept) * 1.06) + block
             chunks = [
@@ -136,6 +136,8 @@ def generate_dataset(
     force: bool = False,
     workers: int | None = None,
     progress: Callable[[int], None] | None = None,
+    executor: str = "process",
+    address: str | None = None,
 ) -> dict[str, Any]:
     """Write ``n`` samples of ``kind`` to ``out_dir``; return the manifest.
 
@@ -147,19 +149,26 @@ def generate_dataset(
         fixed: ``latte`` only: correct the reference generator's three defects.
         split_seed: seed of the 70/20/10 train/test/val permutation.
         force: replace ``manifest.json`` and ``samples.jsonl`` of a non-empty folder.
-        workers: processes drawing samples (None: :func:`default_workers`); the bytes written do not
-            depend on it.
+        workers: processes drawing samples (None: :func:`default_workers`; on a Ray cluster, its
+            CPUs); the bytes written do not depend on it.
         progress: called with 1 after each sample (for a progress bar).
+        executor: ``process`` (the worker pool) or ``ray`` (the same bytes).
+        address: the Ray cluster to use (``executor="ray"`` only; None: a local Ray on 127.0.0.1).
 
     Raises:
-        InputError: an unknown kind, a bad number, ``fixed`` with another kind, or a folder that may
-            not be written.
+        InputError: an unknown kind, a bad number, ``fixed`` with another kind, a folder that may
+            not be written, an unknown executor, or Ray not installed.
+        WorkerError: a worker died; nothing is written.
     """
     generator = make_generator(kind, fixed=fixed)
     _check_int(n, "the number of samples (--n)", 1)
     _check_int(seed, "the seed (--seed)", 0)
     _check_int(split_seed, "the split seed", 0)
-    workers = default_workers(n) if workers is None else _check_int(workers, "the number of workers", 1)
+    if workers is not None:
+        workers = _check_int(workers, "the number of workers", 1)
+    elif address is None:
+        workers = default_workers(n)
+    pool = make_executor(executor, workers, what="drawing samples", preload=(__name__,), address=address)
     path = prepare_output_dir(out_dir, force=force)
     splits = assign_splits(n, split_seed)
     started = time.perf_counter()
@@ -167,7 +176,7 @@ def generate_dataset(
     tags: dict[str, int] = {}
 
     def lines() -> Iterator[str]:
-        for number, (index, body, sample_tags) in enumerate(_kept(generator, n, seed, workers)):
+        for number, (index, body, sample_tags) in enumerate(_kept(generator, n, seed, pool)):
             stats.update(draws=index + 1, dropped=index + 1 - (number + 1))
             for tag in sample_tags:
                 tags[tag] = tags.get(tag, 0) + 1
@@ -178,12 +187,13 @@ def generate_dataset(
     written = write_lines(path, lines())
     elapsed = time.perf_counter() - started
     log.info(
-        "%s: %d samples in %.2f s (%.0f samples/s, %d workers)",
+        "%s: %d samples in %.2f s (%.0f samples/s, %d workers, %s)",
         kind,
         written,
         elapsed,
         written / max(elapsed, 1e-9),
-        workers,
+        pool.workers,
+        pool.name,
     )
     manifest = {
         "format": FORMAT,

@@ -10,7 +10,8 @@ processes from a fork server, never a fork of this process, which may run numba'
 While the workers start, this process evaluates one sample, so the kernels are compiled and cached on
 disk once and every worker only loads them. A worker that dies is a
 :class:`~gelato._pool.WorkerError`, not a hang. With ``workers = 1`` everything runs in the calling
-process.
+process. ``executor="ray"`` hands the same chunks to Ray instead (:class:`~gelato._pool.RayPool`: a
+local Ray on 127.0.0.1, or a cluster at ``address``); the rows are the same.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from gelato._pool import WorkerPool
+from gelato._pool import make_executor
 from gelato.errors import GelatoError, ValidationError
 from gelato.evaluation.cases import EvalSettings, SampleCase
 from gelato.evaluation.methods import METHODS
@@ -42,13 +43,15 @@ class EvalRun:
         rows: one dict per sample x method (x agent), in sample order.
         n_samples: samples evaluated.
         wall_s: wall time of the evaluation (the warm-up sample excluded), seconds.
-        workers: processes used.
+        workers: processes used (Ray: tasks at once).
+        executor: ``process`` or ``ray`` (:data:`gelato._pool.EXECUTORS`).
     """
 
     rows: list[Row]
     n_samples: int
     wall_s: float
     workers: int
+    executor: str = "process"
 
     @property
     def samples_per_s(self) -> float:
@@ -99,8 +102,15 @@ def evaluate_one(raw: Row, settings: EvalSettings) -> list[Row]:
     return rows
 
 
-def _evaluate_chunk(args: tuple[list[Row], EvalSettings]) -> list[list[Row]]:
-    samples, settings = args
+#: loggers whose level a worker takes from the caller (``gelato eval`` quiets the engine's warnings about
+#: unsafe intermediate paths, which are results here); a worker process does not inherit it
+_WORKER_LOGGERS = ("gelato.engine",)
+
+
+def _evaluate_chunk(args: tuple[list[Row], EvalSettings, tuple[int, ...]]) -> list[list[Row]]:
+    samples, settings, levels = args
+    for name, level in zip(_WORKER_LOGGERS, levels, strict=True):
+        logging.getLogger(name).setLevel(level)
     return [evaluate_one(raw, settings) for raw in samples]
 
 
@@ -120,6 +130,8 @@ def evaluate_samples(
     workers: int | None = None,
     chunk_size: int = 8,
     progress: Callable[[int], None] | None = None,
+    executor: str = "process",
+    address: str | None = None,
 ) -> EvalRun:
     """Evaluate every method of ``settings`` on ``samples``.
 
@@ -130,31 +142,38 @@ def evaluate_samples(
             starting worker processes would cost more than they save); 1 runs in this process.
         chunk_size: samples per task handed to a worker.
         progress: called with the number of samples finished after each task.
+        executor: ``process`` (the worker pool) or ``ray``; on Ray, ``workers`` is the local Ray's
+            CPUs, and with ``address`` (a running cluster) None means the cluster's CPUs.
+        address: the Ray cluster to use (``executor="ray"`` only; None: a local Ray).
 
     Raises:
         WorkerError: a worker process died (killed, crashed); no rows are returned.
+        InputError: an unknown executor, ``address`` without Ray, or Ray not installed.
     """
-    if workers is None:
+    if workers is None and address is None:
         workers = 1 if len(samples) < SMALL_RUN else (os.cpu_count() or 1)
-    workers = max(1, int(workers))
-    workers = min(workers, max(1, len(samples)))
+    if workers is not None:
+        workers = min(max(1, int(workers)), max(1, len(samples)))
     rows: list[Row] = []
-    tasks = [(chunk, settings) for chunk in _chunks(samples, chunk_size)]
-    with WorkerPool(workers, what="evaluating samples", preload=(__name__,)) as pool:  # workers start
+    levels = tuple(logging.getLogger(name).level for name in _WORKER_LOGGERS)
+    tasks = [(chunk, settings, levels) for chunk in _chunks(samples, chunk_size)]
+    pool = make_executor(executor, workers, what="evaluating samples", preload=(__name__,), address=address)
+    with pool:  # workers start
         if samples:
             evaluate_one(samples[0], settings)  # warm-up: compile and cache the kernels the workers load
         t0 = time.perf_counter()
-        for (chunk, _), per_sample in zip(tasks, pool.imap(_evaluate_chunk, tasks), strict=True):
+        for (chunk, _, _), per_sample in zip(tasks, pool.imap(_evaluate_chunk, tasks), strict=True):
             for sample_rows in per_sample:
                 rows.extend(sample_rows)
             if progress is not None:
                 progress(len(chunk))
     wall = time.perf_counter() - t0
     log.info(
-        "%d samples in %.2f s (%.1f samples/s, %d workers)",
+        "%d samples in %.2f s (%.1f samples/s, %d workers, %s)",
         len(samples),
         wall,
         len(samples) / max(wall, 1e-9),
-        workers,
+        pool.workers,
+        pool.name,
     )
-    return EvalRun(rows, len(samples), wall, workers)
+    return EvalRun(rows, len(samples), wall, pool.workers, pool.name)
