@@ -1,0 +1,186 @@
+"""The real ``gelato serve`` process: 127.0.0.1 only, ready after its warm-up, answers, stops cleanly.
+
+Also the command's refusals (no extra, a remote host, a busy port), which exit 2 with one sentence
+before anything listens.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import httpx
+import pytest
+
+from gelato.cli.main import main
+from gelato.cli.serve import is_loopback
+from gelato.demo import demo_sample
+
+READY_TIMEOUT_S = 90.0  # a cold numba cache compiles the kernels during the warm-up
+
+
+def _socket_inodes(pid: int) -> set[str]:
+    inodes = set()
+    for fd in Path(f"/proc/{pid}/fd").iterdir():
+        try:
+            target = os.readlink(fd)
+        except OSError:
+            continue
+        if target.startswith("socket:["):
+            inodes.add(target[len("socket:[") : -1])
+    return inodes
+
+
+def _listening(pid: int | None = None, port: int | None = None) -> list[tuple[str, int]]:
+    """(hex local address, port) of the TCP sockets listening, of process ``pid`` and / or on ``port``."""
+    owned = _socket_inodes(pid) if pid is not None else None
+    found = []
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        for line in Path(table).read_text().splitlines()[1:]:
+            fields = line.split()
+            address, hex_port = fields[1].split(":")
+            if fields[3] != "0A":  # 0A: LISTEN
+                continue
+            if (owned is None or fields[9] in owned) and (port is None or int(hex_port, 16) == port):
+                found.append((address, int(hex_port, 16)))
+    return found
+
+
+def _children(pid: int) -> list[int]:
+    kids = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            kids.append(int(stat.parent.name))
+    return kids
+
+
+def _wait_ready(url: str, proc: subprocess.Popen[str]) -> dict[str, Any]:
+    deadline = time.monotonic() + READY_TIMEOUT_S
+    while time.monotonic() < deadline:
+        assert proc.poll() is None, "the server exited during its warm-up"
+        response = httpx.get(f"{url}/health", timeout=5)
+        if response.status_code == 200:
+            return dict(response.json())
+        assert response.status_code == 503 and response.json()["status"] == "warming up"
+        time.sleep(0.1)
+    raise AssertionError(f"not ready after {READY_TIMEOUT_S} s")
+
+
+@pytest.mark.skipif(not Path("/proc/net/tcp").exists(), reason="reads Linux's /proc")
+@pytest.mark.parametrize("stop", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
+def test_the_real_server_on_loopback_answers_and_stops_cleanly(stop: signal.Signals) -> None:
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "gelato.cli.main", "serve", "--port", "0", "--timeout-s", "2"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+    )
+    try:
+        assert proc.stdout is not None
+        line = proc.stdout.readline()  # "gelato serve: http://127.0.0.1:PORT (API docs at /docs) — ..."
+        assert line.startswith("gelato serve: http://127.0.0.1:"), line
+        url = line.split()[2]
+        port = int(url.rsplit(":", 1)[1])
+        health = _wait_ready(url, proc)
+        assert health["ready"] and health["limits"]["timeout_s"] == 2.0
+        assert proc.stdout.readline().startswith("gelato serve: ready (kernels warm in ")
+        # every socket the process listens on is 127.0.0.1:PORT, and nothing else listens on PORT
+        assert _listening(pid=proc.pid) == [("0100007F", port)]
+        assert _listening(port=port) == [("0100007F", port)]
+        assert _children(proc.pid) == []
+
+        with httpx.Client(base_url=url, timeout=30) as client:
+            body = dict(demo_sample().raw)
+            out = client.post("/reshape", json=body)
+            assert out.status_code == 200 and out.json()["success"] is True
+            assert client.post("/parse", json=body).json()["constraints"][0]["target"] == "red bowl"
+            assert client.get("/schema").status_code == 200 and client.get("/docs").status_code == 200
+            bad = client.post("/reshape", content=b'{"objects": [')
+            assert bad.status_code == 400 and bad.json()["error"].startswith("malformed JSON")
+            assert client.post("/reshape", json=body).status_code == 200
+        # a body that stops arriving is 408 within the time limit (2 s), and the server goes on
+        with socket.create_connection(("127.0.0.1", port), timeout=10) as raw:
+            raw.sendall(
+                b"POST /reshape HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                b"Content-Length: 1000\r\n\r\n" + b'{"objects": '
+            )
+            answer = b""
+            while chunk := raw.recv(65536):  # the server closes the connection after its answer
+                answer += chunk
+            answer = answer.decode()
+        assert answer.startswith("HTTP/1.1 408"), answer
+        assert "did not arrive within" in answer
+        assert httpx.get(f"{url}/health", timeout=5).status_code == 200
+
+        proc.send_signal(stop)
+        out_text, err_text = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 0, err_text
+    assert out_text.strip().endswith("gelato serve: stopped"), out_text
+    assert not err_text.strip(), err_text
+    assert _listening(port=port) == []
+    assert not Path(f"/proc/{proc.pid}").exists()
+
+
+def _run(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str]:
+    with pytest.raises(SystemExit) as info:
+        main(list(args))
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1, err  # one sentence
+    return int(info.value.code or 0), err
+
+
+def test_without_the_extra_it_is_one_sentence_and_exit_2(capsys, monkeypatch) -> None:
+    monkeypatch.setitem(sys.modules, "fastapi", None)  # find_spec answers None: not installed
+    code, err = _run(capsys, "serve")
+    assert code == 2 and "fastapi is not installed; install gelato[serve]" in err
+
+
+@pytest.mark.parametrize("host", ["0.0.0.0", "::", "192.168.1.20", "example.org"])
+def test_a_remote_host_is_refused_without_allow_remote(capsys, host: str) -> None:
+    code, err = _run(capsys, "serve", "--host", host, "--port", "0")
+    assert code == 2 and f"refusing to listen on {host}" in err and "--allow-remote" in err
+
+
+def test_a_busy_port_is_one_sentence_and_exit_2(capsys) -> None:
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        code, err = _run(capsys, "serve", "--port", str(port))
+    assert code == 2 and f"port {port} on 127.0.0.1 is in use" in err
+
+
+def test_bad_llm_options_are_refused_at_start_up(capsys) -> None:
+    code, err = _run(capsys, "serve", "--port", "0", "--llm", "--llm-retries", "-1")
+    assert code == 2 and "retries" in err
+
+
+def test_loopback_hosts() -> None:
+    assert all(is_loopback(h) for h in ("127.0.0.1", "127.1.2.3", "::1", "[::1]", "localhost"))
+    assert not any(is_loopback(h) for h in ("0.0.0.0", "::", "10.0.0.1", "example.org", ""))
+
+
+def test_help_lists_serve(capsys) -> None:
+    code, _ = 0, None
+    with pytest.raises(SystemExit) as info:
+        main(["--help"])
+    out = capsys.readouterr().out
+    assert info.value.code == 0 and "serve" in out and "/reshape" in out
+    del code
+    json.dumps(out)  # plain text
