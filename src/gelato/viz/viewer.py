@@ -139,6 +139,10 @@ class Viewer:
         if self._server is not None:
             return self
         viser = import_viser()
+        if self.host not in (LOOPBACK, "localhost", "::1"):
+            logger.warning(
+                "the viewer listens on %s: other machines can reach it and drive the session", self.host
+            )
         with quiet_stdout():
             self._server = viser.ViserServer(host=self.host, port=self.port, label="gelato", verbose=False)
         disable_share_url(self._server)
