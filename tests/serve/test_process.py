@@ -171,6 +171,13 @@ def test_bad_llm_options_are_refused_at_start_up(capsys) -> None:
     assert code == 2 and "retries" in err
 
 
+def test_the_listening_socket_is_tcp_so_answers_go_out_without_nagle_delay() -> None:
+    from gelato.cli.serve import _bind
+
+    with _bind("127.0.0.1", 0) as sock:  # asyncio sets TCP_NODELAY only on IPPROTO_TCP sockets' connections
+        assert sock.proto == socket.IPPROTO_TCP and sock.getsockname()[0] == "127.0.0.1"
+
+
 def test_loopback_hosts() -> None:
     assert all(is_loopback(h) for h in ("127.0.0.1", "127.1.2.3", "::1", "[::1]", "localhost"))
     assert not any(is_loopback(h) for h in ("0.0.0.0", "::", "10.0.0.1", "example.org", ""))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import importlib.util
 import ipaddress
 import logging
@@ -33,16 +34,26 @@ def is_loopback(host: str) -> bool:
 
 
 def _bind(host: str, port: int) -> socket.socket:
+    """A listening TCP socket on ``host:port``.
+
+    Made with ``IPPROTO_TCP`` explicitly: asyncio sets ``TCP_NODELAY`` only on connections of such a
+    socket, and without it every keep-alive answer waits ~40 ms for the client's delayed ACK (Nagle).
+    """
     address = "127.0.0.1" if host == "localhost" else host.strip("[]")
     family = socket.AF_INET6 if ":" in address else socket.AF_INET
+    sock = socket.socket(family, socket.SOCK_STREAM, socket.IPPROTO_TCP)
     try:
-        return socket.create_server((address, port), family=family, backlog=128)
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        sock.bind((address, port))
+        sock.listen(128)
     except OSError as exc:
-        if exc.errno in (98, 48):  # EADDRINUSE on Linux, macOS
+        sock.close()
+        if exc.errno in (errno.EADDRINUSE,):
             raise InputError(
                 f"port {port} on {address} is in use; choose another with --port (0 picks a free one)"
             ) from None
         raise InputError(f"cannot listen on {address}:{port} ({exc.strerror or exc})") from None
+    return sock
 
 
 def _server_class() -> Any:
