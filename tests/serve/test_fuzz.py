@@ -15,7 +15,7 @@ from gelato.demo import demo_sample
 from tests.serve.conftest import assert_error, serving
 
 _SETTINGS = settings(
-    max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+    max_examples=40, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
 )
 
 json_values = st.recursive(

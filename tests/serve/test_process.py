@@ -12,6 +12,7 @@ import signal
 import socket
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 from typing import Any
@@ -21,7 +22,7 @@ import pytest
 
 from gelato.cli.main import main
 from gelato.cli.serve import is_loopback
-from gelato.demo import demo_sample
+from gelato.demo import demo_sample, demo_trajectory
 
 READY_TIMEOUT_S = 90.0  # a cold numba cache compiles the kernels during the warm-up
 
@@ -77,22 +78,44 @@ def _wait_ready(url: str, proc: subprocess.Popen[str]) -> dict[str, Any]:
     raise AssertionError(f"not ready after {READY_TIMEOUT_S} s")
 
 
-@pytest.mark.skipif(not Path("/proc/net/tcp").exists(), reason="reads Linux's /proc")
-@pytest.mark.parametrize("stop", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
-def test_the_real_server_on_loopback_answers_and_stops_cleanly(stop: signal.Signals) -> None:
+def _start(*options: str) -> tuple[subprocess.Popen[str], str, int]:
     proc = subprocess.Popen(
-        [sys.executable, "-m", "gelato.cli.main", "serve", "--port", "0", "--timeout-s", "2"],
+        [sys.executable, "-m", "gelato.cli.main", "serve", "--port", "0", *options],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
         env={**os.environ, "PYTHONUNBUFFERED": "1"},
     )
+    assert proc.stdout is not None
+    line = proc.stdout.readline()  # "gelato serve: http://127.0.0.1:PORT (API docs at /docs) — ..."
+    if not line.startswith("gelato serve: http://127.0.0.1:"):
+        proc.kill()
+        raise AssertionError(line + (proc.stderr.read() if proc.stderr else ""))
+    url = line.split()[2]
+    return proc, url, int(url.rsplit(":", 1)[1])
+
+
+def _stopped_cleanly(proc: subprocess.Popen[str], port: int, stop: signal.Signals | None) -> None:
+    try:
+        if stop is not None:
+            proc.send_signal(stop)
+        out_text, err_text = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 0, err_text
+    assert out_text.strip().endswith("gelato serve: stopped"), out_text
+    assert not err_text.strip(), err_text
+    assert _listening(port=port) == []
+    assert not Path(f"/proc/{proc.pid}").exists()
+
+
+@pytest.mark.skipif(not Path("/proc/net/tcp").exists(), reason="reads Linux's /proc")
+def test_the_real_server_on_loopback_answers_and_stops_on_sigterm() -> None:
+    proc, url, port = _start("--timeout-s", "2")
     try:
         assert proc.stdout is not None
-        line = proc.stdout.readline()  # "gelato serve: http://127.0.0.1:PORT (API docs at /docs) — ..."
-        assert line.startswith("gelato serve: http://127.0.0.1:"), line
-        url = line.split()[2]
-        port = int(url.rsplit(":", 1)[1])
         health = _wait_ready(url, proc)
         assert health["ready"] and health["limits"]["timeout_s"] == 2.0
         assert proc.stdout.readline().startswith("gelato serve: ready (kernels warm in ")
@@ -123,18 +146,36 @@ def test_the_real_server_on_loopback_answers_and_stops_cleanly(stop: signal.Sign
         assert answer.startswith("HTTP/1.1 408"), answer
         assert "did not arrive within" in answer
         assert httpx.get(f"{url}/health", timeout=5).status_code == 200
+    except BaseException:
+        proc.kill()
+        proc.wait()
+        raise
+    _stopped_cleanly(proc, port, signal.SIGTERM)
 
-        proc.send_signal(stop)
-        out_text, err_text = proc.communicate(timeout=30)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
-    assert proc.returncode == 0, err_text
-    assert out_text.strip().endswith("gelato serve: stopped"), out_text
-    assert not err_text.strip(), err_text
-    assert _listening(port=port) == []
-    assert not Path(f"/proc/{proc.pid}").exists()
+
+@pytest.mark.skipif(not Path("/proc/net/tcp").exists(), reason="reads Linux's /proc")
+def test_ctrl_c_mid_request_lets_it_finish_and_stops_cleanly() -> None:
+    proc, url, port = _start()
+    try:
+        _wait_ready(url, proc)
+        body = {**dict(demo_sample().raw), "trajectory": demo_trajectory(3000).to_list()}  # ~0.5 s
+        answers: list[httpx.Response] = []
+        request = threading.Thread(
+            target=lambda: answers.append(httpx.post(f"{url}/reshape", json=body, timeout=60))
+        )
+        request.start()
+        deadline = time.monotonic() + 30
+        while httpx.get(f"{url}/health", timeout=5).json()["pool"]["running"] == 0:
+            assert time.monotonic() < deadline and request.is_alive(), "the reshape never started"
+            time.sleep(0.01)
+        proc.send_signal(signal.SIGINT)
+        request.join(30)
+        assert answers and answers[0].status_code == 200 and len(answers[0].json()["trajectory"]) == 3000
+    except BaseException:
+        proc.kill()
+        proc.wait()
+        raise
+    _stopped_cleanly(proc, port, None)
 
 
 def _run(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str]:
