@@ -72,7 +72,26 @@ def test_a_number_too_large_for_a_float_is_422(client, demo_body) -> None:
     assert "1e999" in text  # JSON's reader makes it an infinite speed
     assert_error(_post(client, text.encode()), 422, "finite")
     far = text.replace("1e999", "0.05").replace("[-0.6, -0.05, 1.0,", "[-0.6, -0.05, 1e999,", 1)
-    assert_error(_post(client, far.encode()), 422, "coordinate is inf m", "at most 1000 m")
+    assert_error(
+        _post(client, far.encode()), 422, "coordinate or an object's size is inf m", "at most 1000 m"
+    )
+    assert_next_works(client)
+
+
+@pytest.mark.parametrize(
+    ("old", "new"),
+    [
+        ("[-0.6, -0.05, 1.0, 0.05]", "[-0.6, -0.05, 1.0, 1{zeros}]"),
+        ('"radius": 0.08', '"radius": 1{zeros}'),
+        ('"size": [1.2, 0.8, 0.04]', '"size": [1{zeros}, 0.8, 0.04]'),
+    ],
+    ids=["speed", "radius", "size"],
+)
+def test_an_integer_too_large_for_a_float_is_422(client, demo_body, old: str, new: str) -> None:
+    text = json.dumps(demo_body)
+    assert old in text
+    body = text.replace(old, new.format(zeros="0" * 400), 1).encode()
+    assert_error(_post(client, body), 422, "401 digits is too large for a 64-bit float")
     assert_next_works(client)
 
 

@@ -22,6 +22,7 @@ json_values = st.recursive(
     st.none()
     | st.booleans()
     | st.integers(-(10**6), 10**6)
+    | st.integers(10**300, 10**320)  # past a float's range: refused as JSON is read
     | st.floats(allow_nan=False, allow_infinity=False, width=64)
     | st.text(max_size=20),
     lambda inner: st.lists(inner, max_size=5) | st.dictionaries(st.text(max_size=12), inner, max_size=5),

@@ -63,13 +63,15 @@ def test_a_body_over_the_size_limit_is_413(strict, demo_body) -> None:
         ({"instruction": None, "instructions": ["go up " * 6, "go left " * 6]}, ("at most 60",)),
         ({"instruction": None, "constraints": [{"type": "cartesian", "direction": "up", "intensity": 1}] * 3},
          ("3 constraints", "at most 2")),
-        ({"trajectory": [[0.0, 0.0, 1.0, 0.2], [12.5, 0.0, 1.0, 0.2]]}, ("12.5 m from the scene origin",
+        ({"trajectory": [[0.0, 0.0, 1.0, 0.2], [12.5, 0.0, 1.0, 0.2]]}, ("size is 12.5 m",
                                                                          "at most 10 m")),
         ({"objects": [{"name": "far", "x": 0.0, "y": -40.0, "z": 0.0}]}, ("40 m", "at most 10 m")),
+        ({"objects": [{"name": "moon", "shape": "sphere", "position": [0, 0, 0], "radius": 20}]},
+         ("20 m", "at most 10 m")),
         ({"trajectory": [[(-1.0) ** i, 0.0, 1.0, 0.2] for i in range(4)]}, ("6 m long", "at most 3 m")),
     ],
     ids=["waypoints", "objects", "instruction", "instructions", "constraints", "coordinate", "object-far",
-         "path-length"],
+         "object-size", "path-length"],
 )  # fmt: skip
 def test_counts_over_a_limit_are_422_before_any_work(strict, demo_body, change: Any, words: tuple) -> None:
     body = _small(demo_body)

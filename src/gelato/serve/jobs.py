@@ -44,8 +44,12 @@ class Answer:
 
 
 def _dumps(data: Any) -> bytes:
-    # as write_json writes OUT.json: non-finite floats as null, so the answer is always valid JSON
-    return json.dumps(_finite(data), allow_nan=False, separators=(",", ":")).encode("utf-8")
+    """Compact JSON; as write_json writes OUT.json, non-finite floats as null (the rare slow path)."""
+    try:
+        text = json.dumps(data, allow_nan=False, separators=(",", ":"))
+    except ValueError:
+        text = json.dumps(_finite(data), allow_nan=False, separators=(",", ":"))
+    return text.encode("utf-8")
 
 
 # ---- warnings of one job ------------------------------------------------------------------------------

@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass
-from typing import Any
+from typing import Any, TypeGuard
 
 import numpy as np
 
@@ -48,7 +48,7 @@ class Limits:
             entry (422 past it).
         max_constraints: entries of a ``constraints`` list given instead of an instruction (422 past it).
         max_coordinate_m: the largest ``|x|``, ``|y|``, ``|z|`` of a waypoint or an object's position,
-            metres (422 past it).
+            and the largest dimension of an object (radius, height, size), metres (422 past it).
         max_path_length_m: the trajectory's length, the sum of its segments, metres (422 past it). The
             safety check samples every segment each 5 mm, so a solve grows with the path's length as
             much as with its waypoints (a single 10 km segment takes ~15 s; 100 m about 0.3 s).
@@ -79,6 +79,14 @@ def _reject_constant(name: str) -> float:
     raise ValueError(f"{name} is not a number JSON allows")
 
 
+def _parse_int(text: str) -> int:
+    # an integer of more than 308 digits is no 64-bit float; refused here, before any reader converts it
+    digits = len(text.lstrip("-"))
+    if digits > 308:
+        raise RequestError(422, f"a number of {digits} digits is too large for a 64-bit float")
+    return int(text)
+
+
 def decode_json(body: bytes) -> Any:
     """Parse a request body as JSON; raise a 400 :class:`RequestError` saying what is wrong with it.
 
@@ -92,7 +100,7 @@ def decode_json(body: bytes) -> Any:
     except UnicodeDecodeError:
         raise RequestError(400, "the request body is not UTF-8 text; send JSON") from None
     try:
-        return json.loads(text, parse_constant=_reject_constant)
+        return json.loads(text, parse_constant=_reject_constant, parse_int=_parse_int)
     except json.JSONDecodeError as exc:
         raise RequestError(
             400, f"malformed JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}"
@@ -140,34 +148,39 @@ def check_limits(data: Any, limits: Limits) -> Mapping[str, Any]:
     return data
 
 
-def _is_number(value: Any) -> bool:
+def _is_number(value: Any) -> TypeGuard[float]:
     return isinstance(value, int | float) and not isinstance(value, bool)
 
 
 def _check_extent(data: Mapping[str, Any], limits: Limits) -> None:
-    """Coordinates and path length within the limits (entries that are not numbers are left to the reader)."""
-    rows = data.get("trajectory")
-    path = rows if isinstance(rows, list) and all(_is_point(r) for r in rows) else []
+    """Coordinates, object sizes and path length within the limits.
+
+    Entries that are not numbers are left to the sample reader, whose message says what is wrong.
+    (Integers too large for a float never get here: :func:`decode_json` refuses them.)
+    """
+    xyz = _trajectory_xyz(data.get("trajectory"))
+    values: list[float] = [float(np.abs(xyz).max())] if xyz is not None and xyz.size else []
     objects = data.get("objects")
-    positions = []
     for raw in objects if isinstance(objects, list) else []:
-        if isinstance(raw, Mapping):
-            position = raw.get("position", [raw.get(k) for k in "xyz"])
-            positions.extend([position] if _is_point(position) else [])
-    for point in (*path, *positions):
-        largest = max(abs(v) for v in point[:3])  # ints too large for a float compare fine
-        if largest > limits.max_coordinate_m:
-            try:
-                shown = f"{float(largest):.6g} m"
-            except OverflowError:  # an integer of hundreds of digits
-                shown = "more than 1e308 m"
-            raise RequestError(
-                422,
-                f"a coordinate is {shown} from the scene origin; this server takes at most "
-                f"{limits.max_coordinate_m:g} m (metres, in the robot's frame)",
-            )
-    if len(path) >= 2:
-        xyz = np.array([p[:3] for p in path], dtype=np.float64)
+        if not isinstance(raw, Mapping):
+            continue
+        position = raw.get("position", [raw.get(k) for k in "xyz"])
+        size, dimensions = raw.get("size"), raw.get("dimensions")
+        for entry in (
+            position[:3] if isinstance(position, list) else [],
+            [raw.get("radius"), raw.get("height")],
+            size if isinstance(size, list) else [],
+            dimensions if isinstance(dimensions, list) else [],
+        ):
+            values.extend(abs(v) for v in entry if _is_number(v))
+    largest = max(values, default=0.0)
+    if largest > limits.max_coordinate_m:
+        raise RequestError(
+            422,
+            f"a coordinate or an object's size is {largest:.6g} m; this server takes at most "
+            f"{limits.max_coordinate_m:g} m (metres, in the robot's frame)",
+        )
+    if xyz is not None and len(xyz) >= 2:
         length = float(np.linalg.norm(np.diff(xyz, axis=0), axis=1).sum())
         if length > limits.max_path_length_m:
             raise RequestError(
@@ -177,8 +190,15 @@ def _check_extent(data: Mapping[str, Any], limits: Limits) -> None:
             )
 
 
-def _is_point(value: Any) -> bool:
-    return isinstance(value, list) and len(value) >= 3 and all(_is_number(v) for v in value[:3])
+def _trajectory_xyz(rows: Any) -> np.ndarray | None:
+    """``(N, 3)`` positions of well-formed trajectory rows, or None (the reader says what is wrong)."""
+    if not isinstance(rows, list) or not rows:
+        return None
+    try:
+        array = np.asarray(rows, dtype=np.float64)
+    except (TypeError, ValueError):  # ragged rows, words, nested lists
+        return None
+    return array[:, :3] if array.ndim == 2 and array.shape[1] >= 3 else None
 
 
 def _json_kind(value: Any) -> str:
