@@ -31,6 +31,7 @@ import logging
 import multiprocessing
 import os
 import signal
+import socket
 import threading
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor
@@ -238,6 +239,8 @@ LOOPBACK = "127.0.0.1"
 #: Ray's default shared-memory store claims 30 % of the machine's memory; these tasks pass kilobytes.
 LOCAL_OBJECT_STORE_BYTES = 512 * 2**20
 _RAY_INSTALL = "the Ray executor needs the package 'ray', which is not installed: install gelato[ray]"
+#: how long a cluster's head may take to accept a connection (Ray itself retries for minutes)
+CONNECT_TIMEOUT_S = 5.0
 
 
 def _apply(func: Callable[[T], R], task: T) -> R:
@@ -248,6 +251,22 @@ def _import_modules(names: Sequence[str]) -> None:
     """A task that imports the ``preload`` modules, so each worker does it while the caller warms up."""
     for name in names:
         importlib.import_module(name)
+
+
+def _check_reachable(address: str) -> None:
+    """Fail at once when nothing listens at ``HOST:PORT``: ``ray.init`` would retry for minutes."""
+    if address == "auto":
+        return  # Ray reads the address of a cluster started on this machine from its temporary folder
+    host, sep, port = address.split("://")[-1].rpartition(":")
+    if not sep or not host or not port.isdigit():
+        raise InputError(f"--address {address!r} is not HOST:PORT of a Ray cluster's head (or auto)")
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=CONNECT_TIMEOUT_S).close()
+    except OSError as exc:
+        raise InputError(
+            f"no Ray cluster answers at {address} ({exc.strerror or exc}); give the HOST:PORT of a running "
+            "cluster's head, or leave out --address for a local Ray"
+        ) from None
 
 
 def _is_loopback(address: str) -> bool:
@@ -334,7 +353,11 @@ class RayPool:
     def _init(self, ray: Any) -> None:
         common: dict[str, Any] = {"log_to_driver": True, "configure_logging": False}
         if self.address is not None:
-            ray.init(address=self.address, **common)
+            _check_reachable(self.address)
+            try:
+                ray.init(address=self.address, **common)
+            except ConnectionError as exc:  # "auto" without a cluster, among others
+                raise InputError(f"cannot connect to the Ray cluster at {self.address}: {exc}") from None
             return
         ray.init(
             address="local",  # a new local Ray, even when RAY_ADDRESS names a running one

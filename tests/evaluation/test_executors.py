@@ -110,6 +110,26 @@ def test_address_without_ray_is_a_usage_error(ds1_dir: Path, tmp_path: Path, cap
     assert "it applies to --executor ray only" in capsys.readouterr().err
 
 
+@needs_ray
+def test_an_address_where_no_cluster_answers_is_one_sentence_at_once(
+    ds1_dir: Path, tmp_path: Path, capsys
+) -> None:
+    with socket.socket() as probe:  # a port nothing listens on
+        probe.bind(("127.0.0.1", 0))
+        address = f"127.0.0.1:{probe.getsockname()[1]}"
+    started = time.monotonic()
+    with pytest.raises(SystemExit) as info:
+        main(["eval", str(ds1_dir), "--out", str(tmp_path / "r"), "--executor", "ray", "--address", address])
+    assert info.value.code == 2 and time.monotonic() - started < 30  # ray.init alone retries for minutes
+    assert (
+        capsys.readouterr()
+        .err.strip()
+        .splitlines()[-1]
+        .startswith(f"gelato: no Ray cluster answers at {address} (Connection refused)")
+    )
+    assert not (tmp_path / "r").exists()
+
+
 # ---- sockets and processes ---------------------------------------------------------------------------
 
 
