@@ -63,6 +63,8 @@ def test_reshape_answers_the_out_json_of_gelato_reshape(client, capsys, demo_bod
     code, _ = _run_cli(capsys, "reshape", str(path), "--out", str(out), "-q")
     response = client.post("/reshape", json=demo_body)
     assert response.status_code == 200 and response.headers["content-type"] == "application/json"
+    spans = dict(part.strip().split(";dur=") for part in response.headers["server-timing"].split(","))
+    assert list(spans) == ["read", "queue", "job", "return"] and float(spans["job"]) > 0
     answer = response.json()
     assert _without_time(answer) == _without_time(json.loads(out.read_text()))
     assert code == 0 and answer["success"] is True and answer["complete"] is True

@@ -12,6 +12,7 @@ from __future__ import annotations
 import asyncio
 import logging
 import threading
+import time
 from collections.abc import AsyncIterator, Callable, Mapping
 from contextlib import asynccontextmanager
 from dataclasses import asdict, dataclass, field
@@ -152,9 +153,19 @@ class _Service:
         limits = self.config.limits
         loop = asyncio.get_running_loop()
         deadline = loop.time() + limits.timeout_s
+        marks = {"arrived": time.perf_counter()}
+
+        def timed_job(body: bytes) -> Answer:
+            marks["started"] = time.perf_counter()
+            try:
+                return job(body)
+            finally:
+                marks["finished"] = time.perf_counter()
+
         try:
             body = await _read_body(request, limits, deadline - loop.time())
-            future = self.pool.try_submit(partial(job, body))
+            marks["read"] = time.perf_counter()
+            future = self.pool.try_submit(partial(timed_job, body))
             if future is None:
                 stats = self.pool.stats()
                 raise RequestError(
@@ -180,10 +191,22 @@ class _Service:
         except Exception as exc:
             return _answer_of(exc)
         response = Response(content=answer.body, media_type="application/json")
+        response.headers["Server-Timing"] = _server_timing(marks, time.perf_counter())
         for text in answer.warnings:
             logger.warning("%s", text)
             response.headers.append("X-Gelato-Warning", _header_text(text))
         return response
+
+
+def _server_timing(marks: dict[str, float], now: float) -> str:
+    """``Server-Timing`` (ms): reading the body, waiting for a worker, the job, back to the event loop."""
+    spans = (
+        ("read", marks["arrived"], marks["read"]),
+        ("queue", marks["read"], marks["started"]),
+        ("job", marks["started"], marks["finished"]),
+        ("return", marks["finished"], now),
+    )
+    return ", ".join(f"{name};dur={(end - start) * 1e3:.2f}" for name, start, end in spans)
 
 
 async def _read_body(request: Request, limits: Limits, timeout_s: float) -> bytes:
