@@ -74,7 +74,7 @@ WARM_UP = ("go higher", "a bit more")
 _HOOKS_JS = """
 () => {
   if (window.__gelatoBench) return;
-  const bench = window.__gelatoBench = {enter: 0, press: 0, ticks: []};
+  const bench = window.__gelatoBench = {enter: 0, press: 0, ticks: [], firstShown: {}};
   document.addEventListener('keydown', (e) => {
     if (e.key === 'Enter') bench.enter = performance.now();
   }, true);
@@ -84,6 +84,11 @@ _HOOKS_JS = """
     // viser's notice that WebGL runs in software: true here, and in the way of the screenshots
     for (const n of document.querySelectorAll('.mantine-Notification-root')) {
       if (n.textContent.includes('Software WebGL')) n.style.display = 'none';
+    }
+    const turn = document.body.textContent.match(/Shown: turn ([0-9]+)/);
+    if (turn && !(turn[1] in bench.firstShown)) {  // the frame after the text came, as wait_shown
+      bench.firstShown[turn[1]] = null;
+      requestAnimationFrame(() => { bench.firstShown[turn[1]] = performance.now(); });
     }
     const m = document.body.textContent.match(/working… .*?\\(([0-9.]+) s\\)/);
     const value = m ? m[1] : '';
@@ -295,7 +300,9 @@ def big_case(context: Any, n_turns: int, export_dir: Path) -> dict[str, Any]:
                 press_ms.append(
                     float(handle.json_value()) - float(page.evaluate("window.__gelatoBench.press"))
                 )
-            shown = wait_shown(page, f"Shown: turn {k}", timeout_ms=120_000)
+            wait_shown(page, f"Shown: turn {k}", timeout_ms=120_000)
+            # when it first showed (the loop above may have been waiting on something else then)
+            shown = float(page.evaluate(f"window.__gelatoBench.firstShown['{k}']"))
             page_ms.append(shown - float(page.evaluate("window.__gelatoBench.enter")))
             turn_ms.append(1e3 * session.turns[k].elapsed_s)
             ticks = page.evaluate("window.__gelatoBench.ticks")
