@@ -6,6 +6,7 @@ on 127.0.0.1 at a free port.
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import threading
 import time
@@ -16,22 +17,21 @@ from typing import Any
 
 import pytest
 
-pytest.importorskip("fastapi", reason="the service needs FastAPI (pip install 'gelato[serve]')")
-pytest.importorskip("httpx", reason="FastAPI's TestClient needs httpx (the dev extra)")
-
-from fastapi.testclient import TestClient
-
 from gelato.demo import demo_sample
-from gelato.serve import create_app
-from gelato.serve.app import ServeConfig
 from tests.language.conftest import DATA, KITCHEN, FakeOpenAI, Reply, _handler
 
 __all__ = ["KITCHEN", "Reply"]
 
+#: without the serve extra (FastAPI, uvicorn) or httpx only test_cli_serve.py runs: it checks the
+#: one-sentence refusal of `gelato serve` itself
+HAVE_SERVE = all(importlib.util.find_spec(m) is not None for m in ("fastapi", "uvicorn", "httpx"))
+if not HAVE_SERVE:
+    collect_ignore = ["test_app.py", "test_bad_input.py", "test_fuzz.py", "test_limits.py", "test_process.py"]
+
 READY_TIMEOUT_S = 60.0  # a cold numba cache compiles the kernels during the first warm-up
 
 
-def wait_ready(client: TestClient, timeout_s: float = READY_TIMEOUT_S) -> dict[str, Any]:
+def wait_ready(client: Any, timeout_s: float = READY_TIMEOUT_S) -> dict[str, Any]:
     deadline = time.monotonic() + timeout_s
     while True:
         response = client.get("/health")
@@ -42,8 +42,12 @@ def wait_ready(client: TestClient, timeout_s: float = READY_TIMEOUT_S) -> dict[s
 
 
 @contextmanager
-def serving(config: ServeConfig | None = None, wait: bool = True, **kwargs: Any) -> Iterator[TestClient]:
+def serving(config: Any = None, wait: bool = True, **kwargs: Any) -> Iterator[Any]:
     """A TestClient over ``create_app(config, **kwargs)`` with its lifespan run; ready unless ``wait``."""
+    from fastapi.testclient import TestClient
+
+    from gelato.serve import create_app
+
     with TestClient(create_app(config, **kwargs), raise_server_exceptions=False) as client:
         if wait:
             wait_ready(client)
@@ -51,7 +55,7 @@ def serving(config: ServeConfig | None = None, wait: bool = True, **kwargs: Any)
 
 
 @pytest.fixture(scope="module")
-def client() -> Iterator[TestClient]:
+def client() -> Iterator[Any]:
     """A ready app with the default configuration."""
     with serving() as c:
         yield c
@@ -83,7 +87,7 @@ def assert_error(response: Any, status: int, *words: str) -> str:
     return str(sentence)
 
 
-def assert_next_works(client: TestClient, body: dict[str, Any] | None = None) -> None:
+def assert_next_works(client: Any, body: dict[str, Any] | None = None) -> None:
     """A good reshape right after still answers 200 with an OUT.json."""
     response = client.post("/reshape", json=body or json.loads(json.dumps(dict(demo_sample().raw))))
     assert response.status_code == 200, response.text
