@@ -186,9 +186,7 @@ class _Service:
             except asyncio.CancelledError:  # the server is stopping or the client went away
                 self.pool.abandon(future)
                 raise
-        except asyncio.CancelledError:
-            raise
-        except Exception as exc:
+        except Exception as exc:  # (CancelledError is no Exception: it goes on up)
             return _answer_of(exc)
         response = Response(content=answer.body, media_type="application/json")
         response.headers["Server-Timing"] = _server_timing(marks, time.perf_counter())
