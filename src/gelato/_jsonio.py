@@ -18,10 +18,21 @@ def _reject_constant(name: str) -> float:
     raise ValueError(f"{name} is not a number JSON allows")
 
 
+#: digits an integer literal may have: beyond a float's range (about 1.8e308) it is no coordinate
+MAX_INT_DIGITS = 308
+
+
+def _bounded_int(text: str) -> int:
+    if len(text.lstrip("-")) > MAX_INT_DIGITS:
+        raise ValueError(f"an integer of {len(text.lstrip('-'))} digits is beyond the range of a number")
+    return int(text)
+
+
 def read_json(path: str | os.PathLike[str]) -> Any:
     """Parse a JSON file; a missing file, unreadable bytes or malformed JSON raise :class:`InputError`.
 
-    ``NaN`` and ``Infinity`` literals (which Python's json accepts by default) are rejected.
+    ``NaN`` and ``Infinity`` literals (which Python's json accepts by default) are rejected, and so are
+    integers of more than :data:`MAX_INT_DIGITS` digits (no float can hold them).
     """
     p = Path(path)
     try:
@@ -35,7 +46,7 @@ def read_json(path: str | os.PathLike[str]) -> Any:
     except OSError as exc:
         raise InputError(f"{p}: cannot be read ({exc.strerror})") from None
     try:
-        return json.loads(text, parse_constant=_reject_constant)
+        return json.loads(text, parse_constant=_reject_constant, parse_int=_bounded_int)
     except json.JSONDecodeError as exc:
         raise InputError(f"{p}: malformed JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}") from None
     except ValueError as exc:

@@ -218,3 +218,22 @@ def test_out_json_says_a_result_with_unsupported_parts_is_not_complete() -> None
     assert out["unsupported"] and out["success"] and not out["complete"]
     done = gelato.reshape(traj, scene, "slow down").to_dict()
     assert done["success"] and done["complete"]
+
+
+def test_a_path_kilometres_long_is_one_sentence_not_an_allocation(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    traj = straight()
+    traj[5][0] = 1e7  # a waypoint 10,000 km away: checking clearance every 5 mm would need 4e9 points
+    sample = write(tmp_path, {"objects": SCENE, "trajectory": traj, "instruction": "go higher"})
+    code, _, err = run(["reshape", str(sample), "--out", str(tmp_path / "o.json")], capsys)
+    assert code == 2 and "are the waypoints in metres?" in err and len(err.strip().splitlines()) == 1
+
+
+def test_an_integer_beyond_a_float_is_one_sentence(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    text = json.dumps({"objects": SCENE, "trajectory": straight(), "instruction": "go higher"})
+    sample = write(tmp_path, text.replace('"radius": 0.08', '"radius": ' + "9" * 400, 1))
+    code, _, err = run(["reshape", str(sample), "--out", str(tmp_path / "o.json")], capsys)
+    assert code == 2 and "400 digits" in err and len(err.strip().splitlines()) == 1

@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from gelato.agents.verdict import Check, ObserverConfig, Safety
+from gelato.errors import ValidationError
 from gelato.scene import Scene
 from gelato.trajectory import validate_waypoints
 
@@ -33,6 +34,10 @@ __all__ = [
 Array = NDArray[np.float64]
 
 
+#: points the safety check samples along a path at most (5 km at the default 5 mm spacing)
+MAX_SEGMENT_SAMPLES = 1_000_000
+
+
 def sample_segments(positions: Array, spacing_m: float) -> tuple[Array, NDArray[np.int64]]:
     """Points strictly between consecutive waypoints, at most ``spacing_m`` apart.
 
@@ -44,6 +49,12 @@ def sample_segments(positions: Array, spacing_m: float) -> tuple[Array, NDArray[
         ``(S, 3)`` sampled points and ``(S,)`` the index of the segment (its first waypoint) of each.
     """
     seg = np.diff(positions, axis=0)
+    length = float(np.linalg.norm(seg, axis=1).sum())
+    if length / spacing_m > MAX_SEGMENT_SAMPLES:
+        raise ValidationError(
+            f"the path is {length:.4g} m long: checking its clearance every {spacing_m * 1e3:g} mm would "
+            f"take more than {MAX_SEGMENT_SAMPLES:,} points (are the waypoints in metres?)"
+        )
     counts = np.ceil(np.linalg.norm(seg, axis=1) / spacing_m).astype(np.int64) - 1  # interior samples
     counts = np.maximum(counts, 0)
     segment = np.repeat(np.arange(len(seg), dtype=np.int64), counts)
