@@ -40,6 +40,7 @@ def _interrupt(signum: int, frame: FrameType | None) -> None:
 )
 @click.option("--agents", default=None, help="Comma-separated agents to run (default all).")
 @click.option("--rounds", type=click.IntRange(1, 20), default=3, show_default=True)
+@click.option("--robot", "robot_name", help="Judge every turn on this arm too (panda); needs gelato[robot].")
 @llm_options
 def view(
     sample: Path,
@@ -48,6 +49,7 @@ def view(
     out: Path | None,
     agents: str | None,
     rounds: int,
+    robot_name: str | None,
     **llm: Any,
 ) -> int:
     """Correct SAMPLE's path in the browser: the scene in 3-D, an Instruction box, Undo/Redo/Reset/Export.
@@ -66,6 +68,7 @@ def view(
     options: dict[str, Any] = {
         "agents": [a.strip() for a in agents.split(",")] if agents else None,
         "rounds": rounds,
+        "robot": robot_name,
         **language_options(**llm),
     }
     data = read_json(sample)
