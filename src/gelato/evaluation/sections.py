@@ -506,7 +506,8 @@ def dataset_section(
     lines = [
         f"## {name}: kind `{manifest.get('kind')}`, split `{split}`, {run.n_samples} samples",
         "",
-        f"Evaluated in {run.wall_s:.1f} s with {run.workers} worker(s): {run.samples_per_s:.1f} samples/s "
+        f"Evaluated in {run.wall_s:.1f} s with {run.workers} worker(s)"
+        f"{' on Ray' if run.executor == 'ray' else ''}: {run.samples_per_s:.1f} samples/s "
         f"for the methods {', '.join(f'`{m}`' for m in settings.methods)}. Generator seed "
         f"{manifest.get('seed')}, speed shift {manifest.get('speed_shift')}"
         + (f", mode `{manifest['mode']}`" if "mode" in manifest else "")
