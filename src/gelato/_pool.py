@@ -230,10 +230,10 @@ class Executor(Protocol):
 
 
 #: The environment of a local Ray. Ray's own node-address lookup answers 127.0.0.1 when its
-#: "cluster" mode is off, as it always is on macOS and Windows; on Linux it is on and Ray asks the routing
-#: table for the address that reaches other machines, then binds every gRPC server (GCS, raylet, object
-#: manager, each worker's) to that address, even when ``_node_ip_address="127.0.0.1"`` is given. And no
-#: usage statistics are collected or sent.
+#: "cluster" mode is off, as it always is on macOS and Windows; on Linux it is on, and Ray replaces a
+#: given ``_node_ip_address="127.0.0.1"`` by the address that reaches other machines (ray 2.61: the GCS,
+#: the raylet and each worker then listen on every interface, the runtime-env agent on that address).
+#: And no usage statistics are collected or sent.
 LOCAL_RAY_ENV = {"RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER": "0", "RAY_USAGE_STATS_ENABLED": "0"}
 LOOPBACK = "127.0.0.1"
 #: Ray's default shared-memory store claims 30 % of the machine's memory; these tasks pass kilobytes.
@@ -256,7 +256,7 @@ def _import_modules(names: Sequence[str]) -> None:
 def _check_reachable(address: str) -> None:
     """Fail at once when nothing listens at ``HOST:PORT``: ``ray.init`` would retry for minutes."""
     if address == "auto":
-        return  # Ray reads the address of a cluster started on this machine from its temporary folder
+        return  # Ray looks for a cluster started on this machine itself
     host, sep, port = address.split("://")[-1].rpartition(":")
     if not sep or not host or not port.isdigit():
         raise InputError(f"--address {address!r} is not HOST:PORT of a Ray cluster's head (or auto)")
@@ -288,10 +288,10 @@ class RayPool:
     """Run one function over many tasks on Ray, results in task order: :class:`WorkerPool` on Ray.
 
     Without ``address`` a local Ray is started for the block and shut down after it, with ``workers``
-    CPUs, on the loopback address alone (:data:`LOCAL_RAY_ENV`, node IP 127.0.0.1, no dashboard and so
-    no metrics agent, no client server); the node's address is checked once it runs. With ``address``
-    (``HOST:PORT`` of a cluster's head, or ``auto``) the block connects to that cluster and only
-    disconnects afterwards; gelato must be installed on its nodes. When this process already runs Ray
+    CPUs, on the loopback address alone (:data:`LOCAL_RAY_ENV`, node IP 127.0.0.1; no dashboard, so
+    its agent opens no port, and no client server); the node's address is checked once it runs. With
+    ``address`` (``HOST:PORT`` of a cluster's head, or ``auto``) the block connects to that cluster and
+    only disconnects afterwards; gelato must be installed on its nodes. When this process already runs Ray
     (its own ``ray.init``), that Ray is used and left running.
 
     Each task is one Ray task of one CPU that is never retried (``max_retries=0``): a worker that dies
