@@ -441,13 +441,16 @@ def external_forces(P, P0, fields, geo, k_self, k_obs):
     reach[:, 1] = -np.inf
     skip = np.zeros((n, n_obj + 1), dtype=np.int64)
     cache = np.full((n, n_obj), -np.inf)
-    locality = field_locality(P0, fields, geo, False)
+    # np.bool_ / np.int64, not the literals False / 0: numba would compile field_locality and
+    # external_pass again for literal arguments instead of sharing solve_loop's specialisations
+    locality = field_locality(P0, fields, geo, np.bool_(False))
     for f in range(fields.shape[0]):  # closer fields need their target's distance every iteration
         if int(fields[f, COL_KIND]) == KIND_CLOSER:
             for i in range(n):
                 if locality[f, i] > 0.0:
                     skip[i, int(fields[f, COL_TARGET])] = -1
-    external_pass(P, P0, fields, locality, geo, reach, skip, cache, k_self, k_obs, 1.0, 0, out, out_logv)
+    it = np.int64(0)
+    external_pass(P, P0, fields, locality, geo, reach, skip, cache, k_self, k_obs, 1.0, it, out, out_logv)
     return out, out_logv
 
 
@@ -467,7 +470,13 @@ def solve_loop(
         ``(iterations_run, converged)``.
     """
     n, n_obj = W0.shape[0], geo.shape[0]
-    W[:, :] = W0
+    if W.shape[0] != n or W.shape[1] != W0.shape[1]:
+        raise ValueError("W must have the shape of W0")
+    # an element loop, not ``W[:, :] = W0``: a slice assignment compiles numba's shape-error message
+    # formatting (string code), about a quarter of this kernel's compile time
+    for i in range(n):
+        for c in range(W0.shape[1]):
+            W[i, c] = W0[i, c]
     L0, c0 = rest_shape(W0)
     locality = field_locality(W0, fields, geo, fix_goal)
     reach = object_reach(fields, geo)
