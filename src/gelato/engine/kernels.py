@@ -33,8 +33,8 @@ Layouts (few arrays, because every array argument of a numba call costs referenc
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from gelato.geometry._jit import njit  # numba's, deferred (see gelato.geometry.kernel_cache)
 from gelato.geometry.kernels import local_query
 
 __all__ = [
@@ -432,7 +432,7 @@ def external_pass(
         out_logv[i] = logv
 
 
-@njit(cache=True)
+@njit(cache=True, export="external_forces")
 def external_forces(P, P0, fields, geo, k_self, k_obs):
     """``F_ext (N, 3)`` and the speed log-factor ``(N,)`` at positions ``P`` (initial path ``P0``)."""
     n, n_obj = P.shape[0], geo.shape[0]
@@ -454,7 +454,7 @@ def external_forces(P, P0, fields, geo, k_self, k_obs):
     return out, out_logv
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", export="solve_loop")
 def solve_loop(
     W0, fields, geo, k, k_ang, k_self, k_speed, k_obs, eta, iterations, tol, max_step, fix_goal, W, norms
 ):

@@ -10,9 +10,9 @@ functions take the object table ``geo (M, GEO_COLUMNS)`` of :mod:`gelato.engine.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from gelato.engine.kernels import _lower_bound, query
+from gelato.geometry._jit import njit  # numba's, deferred (see gelato.geometry.kernel_cache)
 
 __all__ = ["clearance_scan", "repair"]
 
@@ -28,7 +28,7 @@ def _n_samples(P, i, spacing):
     return max(int(np.ceil(_length(P, i) / spacing)), 2)
 
 
-@njit(cache=True)
+@njit(cache=True, export="clearance_scan")
 def clearance_scan(P, geo, margin, spacing, exempt):
     """Safety of a path ``P (N, >=3)`` against the primitives, at the waypoints and along the segments.
 
@@ -73,7 +73,7 @@ def clearance_scan(P, geo, margin, spacing, exempt):
     return best, penetrating, violations
 
 
-@njit(cache=True)
+@njit(cache=True, export="repair")
 def repair(P, movable, exempt, geo, margin, spacing, rounds):
     """Project a path ``P (N, >=3)`` in place until it keeps ``margin`` from every primitive.
 

@@ -32,8 +32,10 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from numba import njit, prange
 from numpy.typing import NDArray
+
+# numba's njit, deferred until a kernel runs under numba (the ahead-of-time twins need no numba)
+from gelato.geometry._jit import njit, prange
 
 __all__ = [
     "CODE_CAPSULE",
@@ -257,8 +259,14 @@ def _points_body(code, mode, prm, R, t, points, q_out, n_out, sd_out):  # pragma
             sd_out[i] = sd
 
 
+_EXPORT_NAMES = {MODE_ALL: "points_all", MODE_CLOSEST: "points_closest", MODE_DISTANCE: "points_distance"}
+
+
 def _make_points_loop(mode: int, parallel: bool) -> Any:
-    """Compile (lazily, on first call) the batched loop of one output ``mode``, on one or all cores."""
+    """The batched loop of one output ``mode``, on one or all cores (compiled on first call).
+
+    The single-core loops have ahead-of-time twins (:mod:`gelato.geometry.kernel_cache`).
+    """
 
     def loop(code, prm, R, t, points, q_out, n_out, sd_out):  # pragma: no cover - compiled
         if code == CODE_SPHERE:
@@ -276,7 +284,8 @@ def _make_points_loop(mode: int, parallel: bool) -> Any:
         else:
             _points_body(CODE_INFINITE_PLANE, mode, prm, R, t, points, q_out, n_out, sd_out)
 
-    return njit(cache=True, error_model="numpy", parallel=parallel)(loop)
+    export = None if parallel else _EXPORT_NAMES[mode]
+    return njit(cache=True, error_model="numpy", parallel=parallel, export=export)(loop)
 
 
 #: (mode, parallel) -> compiled batched loop
@@ -287,7 +296,7 @@ _POINTS_LOOPS = {
 }
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", export="query_scene")
 def _query_scene_serial(codes, prms, Rs, ts, points, q_out, n_out, sd_out):
     for i in range(points.shape[0]):
         for m in range(codes.shape[0]):
