@@ -8,10 +8,14 @@ Two backends share one output, ``{"constraints": [...], "unsupported": [...]}``:
   disk cache (:mod:`gelato.language.llm`).
 """
 
+from typing import TYPE_CHECKING, Any
+
 from gelato.language.dispatch import BACKENDS, parse_instruction, parse_instructions
 from gelato.language.grounding import Grounder
-from gelato.language.llm import LLMConfig
 from gelato.language.priority import PriorityConfig
+
+if TYPE_CHECKING:
+    from gelato.language.llm import LLMConfig
 
 __all__ = [
     "BACKENDS",
@@ -21,3 +25,12 @@ __all__ = [
     "parse_instruction",
     "parse_instructions",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    # the LLM backend's module (prompts, answer schema, cache) is imported only when it is used
+    if name == "LLMConfig":
+        from gelato.language.llm import LLMConfig
+
+        return LLMConfig
+    raise AttributeError(f"module 'gelato.language' has no attribute {name!r}")
