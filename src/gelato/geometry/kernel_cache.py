@@ -27,7 +27,9 @@ When the module is missing (the first run after an install or after a kernel cha
 
 Folder: ``$NUMBA_CACHE_DIR/gelato`` when set, else this package's ``__pycache__`` when writable, else
 ``~/.cache/gelato``; the file names carry a hash of the kernels' source, numba's, llvmlite's and NumPy's
-versions and the Python build, so a stale module is never loaded. ``GELATO_AOT=0`` (or
+versions and the Python build, so a stale module is never loaded. The module is built from numba's
+JIT cache, so it is exactly as fresh as that cache (``docs/engine.md``, Limitations: numba does not
+notice an edit of a kernel in another file than the one that calls it). ``GELATO_AOT=0`` (or
 ``NUMBA_DISABLE_JIT=1``) turns all this off; ``python -m gelato.geometry.kernel_cache`` builds the
 module now and says where it is.
 """
@@ -352,7 +354,9 @@ def _compile_jit(key: str, names: list[str]) -> dict[str, Any]:
                 if not lock.acquired:
                     deferred.append(name)
                     continue
+                started = time.perf_counter()
                 kernels[name].dispatcher.compile(_argument_types(name))
+                logger.debug("JIT kernel %s ready in %.1f s", name, time.perf_counter() - started)
     return {name: kernels[name].dispatcher for name in names}
 
 
@@ -476,8 +480,9 @@ def _main(argv: list[str]) -> int:
     parser.add_argument("--build", action="store_true", help=argparse.SUPPRESS)  # the builder process
     parser.add_argument("--force", action="store_true", help="rebuild even if the module exists")
     args = parser.parse_args(argv)
-    if args.build:
+    if args.build:  # the builder's log (build.log in the cache folder): each kernel's time
         logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s")
+        logger.setLevel(logging.DEBUG)
         return _builder()
     if not enabled():
         print(status())
