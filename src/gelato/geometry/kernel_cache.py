@@ -275,7 +275,10 @@ def status() -> str:
     if module_path(key).exists():
         return f"ahead-of-time kernels: {module_path(key)}"
     if _failed_path(key).exists():
-        return f"ahead-of-time kernels failed to build (see {_failed_path(key)}); numba's JIT is used"
+        return (
+            f"ahead-of-time kernels failed to build (see {_failed_path(key)}; --force tries again); "
+            "numba's JIT is used"
+        )
     return f"ahead-of-time kernels not built yet (they will be in {cache_dir()})"
 
 
