@@ -51,12 +51,18 @@ def run(cmd: list[str], env: dict[str, str] | None = None) -> float:
 
 
 def wait_for(path: Path, since: float, timeout_s: float = 900.0) -> float:
-    """Seconds from ``since`` until ``path`` exists (the builder's module)."""
+    """Seconds from ``since`` until ``path`` exists (the builder's module); then waits for the builder."""
+    import fcntl
+
     while not path.exists():
         if time.perf_counter() - since > timeout_s:
             raise SystemExit(f"{path} did not appear within {timeout_s:.0f} s")
         time.sleep(0.1)
-    return time.perf_counter() - since
+    ready = time.perf_counter() - since
+    with open(path.with_name(path.name.split(".")[0] + ".build.lock"), "a") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)  # the builder holds it until it is done
+    time.sleep(1.0)  # and exits
+    return ready
 
 
 def module_in(cache: Path) -> Path:
@@ -112,7 +118,7 @@ def main() -> None:
         ("first run, empty caches", cold, True),
         ("first run, empty caches, JIT only (GELATO_AOT=0)", cold_jit, True),
         ("ahead-of-time module ready (from the first run's start)", ready, False),
-        ("second run (the module in place)", second, True),
+        ("second run (the module in place, the builder gone)", second, True),
     ]
     print("| process | median s | min s | ratio to the baseline |")
     print("|---|---:|---:|---:|")
