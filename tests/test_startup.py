@@ -256,3 +256,22 @@ def test_gelato_aot_0_turns_the_twins_off() -> None:
         env = {**os.environ, "GELATO_AOT": value}
         done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
         assert done.stdout.strip() == expected, done.stderr
+
+
+def test_a_process_without_the_engine_can_compile_the_reshape_kernels(tmp_path: Path) -> None:
+    """``gelato register`` never imports the engine; the first-run compile must still find its kernels."""
+    code = (
+        "import sys\n"
+        "import gelato.geometry.kernels\n"
+        "assert 'gelato.engine.kernels' not in sys.modules\n"
+        "from numba.core.dispatcher import Dispatcher\n"
+        "Dispatcher.compile = lambda self, sig: None  # the names and the locks, not the compile\n"
+        "from gelato.geometry import kernel_cache as k\n"
+        "k.cache_dir().mkdir(parents=True)\n"
+        "done = k._compile_jit('test', list(k._RUN_ORDER))\n"
+        "print(sorted(done))\n"
+    )
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == str(sorted(kernel_cache._RUN_ORDER))

@@ -346,8 +346,12 @@ def _compile_jit(key: str, names: list[str]) -> dict[str, Any]:
     Each export is taken under its own file lock; one that another process holds is deferred and
     taken after the free ones, by which time it is usually in numba's cache. Returns the dispatchers.
     """
+    import importlib
+
     from gelato.geometry import _jit
 
+    for module in _MODULES:  # a process that never imported the engine (gelato register) declares it now
+        importlib.import_module(module)
     _jit.materialize()
     kernels = _jit.exported()
     deferred: list[str] = []
@@ -365,12 +369,9 @@ def _compile_jit(key: str, names: list[str]) -> dict[str, Any]:
 
 def _builder() -> int:
     """The builder process: compile the JIT kernels (from the end of the list), then the module."""
-    import importlib
     import warnings
 
     warnings.simplefilter("ignore")  # numba.pycc announces its pending deprecation
-    for module in _MODULES:
-        importlib.import_module(module)
     key = _key()
     path, failed = module_path(key), _failed_path(key)
     with _FileLock(_lock_path(key, "build"), blocking=True):
