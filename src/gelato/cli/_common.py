@@ -20,6 +20,7 @@ __all__ = [
     "guard_outputs",
     "language_options",
     "llm_options",
+    "open_session",
     "print_result",
 ]
 
@@ -161,3 +162,24 @@ def print_result(result: Any, describe: list[str]) -> None:
         console.print("no conflict was proved: the solver fell short of a path that may exist")
     verdict = "[green]success[/]" if data["success"] else "[red]not satisfied[/]"
     console.print(f"result: {verdict} in {data['elapsed_s'] * 1000:.0f} ms")
+
+
+def open_session(
+    sample: Path, agents: str | None, rounds: int, robot: str | None, llm: dict[str, Any]
+) -> Any:
+    """The :class:`gelato.session.Session` of ``gelato session`` / ``gelato view``: SAMPLE is a sample or a
+    saved SESSION.json to go on with; the options are the commands' own."""
+    from gelato._jsonio import read_json
+    from gelato.sample import sample_from_dict
+    from gelato.session import Session
+
+    options: dict[str, Any] = {
+        "agents": [a.strip() for a in agents.split(",")] if agents else None,
+        "rounds": rounds,
+        "robot": robot,
+        **language_options(**llm),
+    }
+    data = read_json(sample)
+    if isinstance(data, dict) and "turns" in data and "sample" in data:
+        return Session.from_dict(data, source=str(sample), **options)
+    return Session.from_sample(sample_from_dict(data, str(sample)), **options)

@@ -9,8 +9,14 @@ from typing import Any, TextIO
 import click
 from rich.table import Table
 
-from gelato._jsonio import read_json
-from gelato.cli._common import console, err_console, fmt, guard_outputs, language_options, llm_options
+from gelato.cli._common import (
+    console,
+    err_console,
+    fmt,
+    guard_outputs,
+    llm_options,
+    open_session,
+)
 
 __all__ = ["print_turn", "run_lines", "session"]
 
@@ -124,21 +130,10 @@ def session(
     Exit status: 0 when the path shown at the end is done (or the original), 3 when its last turn
     is not done, 2 for bad input. A bad line is a message and the session goes on.
     """
-    from gelato.sample import sample_from_dict
-    from gelato.session import HELP, Session
+    from gelato.session import HELP
 
     guard_outputs([sample], [save])
-    options: dict[str, Any] = {
-        "agents": [a.strip() for a in agents.split(",")] if agents else None,
-        "rounds": rounds,
-        "robot": robot_name,
-        **language_options(**llm),
-    }
-    data = read_json(sample)
-    if isinstance(data, dict) and "turns" in data and "sample" in data:
-        current = Session.from_dict(data, source=str(sample), **options)
-    else:
-        current = Session.from_sample(sample_from_dict(data, str(sample)), **options)
+    current = open_session(sample, agents, rounds, robot_name, llm)
     interactive = sys.stdin.isatty()
     if interactive:
         console.print(f"{len(current.scene)} objects: {', '.join(current.scene.names)}")

@@ -10,8 +10,7 @@ from typing import Any
 
 import click
 
-from gelato._jsonio import read_json
-from gelato.cli._common import console, guard_outputs, language_options, llm_options
+from gelato.cli._common import console, guard_outputs, llm_options, open_session
 
 __all__ = ["view"]
 
@@ -60,22 +59,10 @@ def view(
     session`. Click a turn in the history to show it. SAMPLE may also be a saved SESSION.json to go on
     with. Exit status 0 after Ctrl-C, 2 for bad input.
     """
-    from gelato.sample import sample_from_dict
-    from gelato.session import Session
     from gelato.viz.viewer import DEFAULT_PORT, Viewer
 
     guard_outputs([sample], [save, out])
-    options: dict[str, Any] = {
-        "agents": [a.strip() for a in agents.split(",")] if agents else None,
-        "rounds": rounds,
-        "robot": robot_name,
-        **language_options(**llm),
-    }
-    data = read_json(sample)
-    if isinstance(data, dict) and "turns" in data and "sample" in data:
-        session = Session.from_dict(data, source=str(sample), **options)
-    else:
-        session = Session.from_sample(sample_from_dict(data, str(sample)), **options)
+    session = open_session(sample, agents, rounds, robot_name, llm)
     wanted = DEFAULT_PORT if port is None else port
     viewer = Viewer(session, port=wanted, save_path=save, export_path=out)
     if threading.current_thread() is threading.main_thread():
