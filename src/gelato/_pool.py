@@ -421,9 +421,11 @@ class RayPool:
                 pending.extend(remote.remote(func, task) for task in itertools.islice(todo, 1))
                 yield result
         finally:
-            for ref in pending:
-                with contextlib.suppress(Exception):  # already finished, or gone with its worker
-                    ray.cancel(ref)
+            # The tasks still in flight (at most the lookahead) are left to finish and their results
+            # dropped, never ``ray.cancel``-ed: a cancel that races with the task's completion aborts
+            # this process inside Ray (ray-project/ray#54846, still in Ray 2.61). A local Ray is shut
+            # down on leaving the block, which ends them; on a cluster they run to their end.
+            pending.clear()
 
 
 def _import_ray(loopback: contextlib.ExitStack | None) -> Any:

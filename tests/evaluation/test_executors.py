@@ -238,6 +238,24 @@ def test_results_come_in_task_order_and_a_task_error_as_it_is(local_ray: RayPool
 
 
 @needs_ray
+def test_an_error_or_an_early_stop_cancels_no_task(local_ray: RayPool, monkeypatch) -> None:
+    """``ray.cancel`` racing with a finishing task aborts the driver inside Ray 2.61 (it killed a CI run
+    here): the tasks in flight are left to finish, never cancelled, and the pool goes on working."""
+    import ray
+
+    cancelled: list[object] = []
+    monkeypatch.setattr(ray, "cancel", lambda ref, **kw: cancelled.append(ref))
+    for _ in range(20):  # each error leaves tasks in flight, some of them finishing just then
+        with pytest.raises(KeyError, match="two"):
+            list(local_ray.imap(_fails_on_two, range(12)))
+    stopped = local_ray.imap(_square, range(12))
+    assert [next(stopped), next(stopped)] == [0, 1]
+    stopped.close()  # the caller stops reading
+    assert cancelled == []
+    assert list(local_ray.imap(_square, range(5))) == [0, 1, 4, 9, 16]
+
+
+@needs_ray
 @needs_proc
 def test_the_local_ray_listens_and_talks_on_127_0_0_1_only(local_ray: RayPool) -> None:
     import ray
