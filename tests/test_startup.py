@@ -2,7 +2,8 @@
 
 No timings here (``benchmarks/startup.py`` measures them): these are the properties the fast start-up
 rests on. ``import gelato`` and ``gelato --help`` load neither numba nor matplotlib; with the compiled
-module in place a whole ``gelato reshape`` does not import numba; every twin gives bitwise the answer of
+module in place a whole ``gelato reshape`` does not import numba, nor the certified stage's solvers when
+the band's rounds succeed; every twin gives bitwise the answer of
 numba's JIT on the same arguments, and refuses arguments it was not compiled for.
 """
 
@@ -76,6 +77,10 @@ def test_a_warm_reshape_does_not_import_numba(twins: Any, tmp_path: Path) -> Non
     modules = _modules_after(code)
     assert (tmp_path / "o.json").is_file()
     assert _heavy(modules) == set()
+    # the band's rounds succeed here: the certified stage's solvers (about 0.4 s of imports) stay unloaded
+    assert {
+        m for m in modules if m.split(".")[0] in ("osqp", "clarabel") or m.startswith("scipy.sparse")
+    } == set()
 
 
 def test_the_jit_and_the_twins_write_the_same_result_file(twins: Any, tmp_path: Path) -> None:

@@ -29,12 +29,9 @@ import functools
 import logging
 import time
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import clarabel
 import numpy as np
-import osqp
-import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from gelato.agents.linear import LinearSystem, build_system, subset
@@ -42,6 +39,12 @@ from gelato.agents.strategies import AgentContext, Attempt
 from gelato.agents.verdict import Verdict
 from gelato.errors import ValidationError
 from gelato.trajectory import Trajectory
+
+if TYPE_CHECKING:
+    import scipy.sparse as sp
+
+# osqp, clarabel and scipy.sparse (about 0.4 s to import together) are imported where a solve needs them:
+# most reshapes succeed in the band's rounds and never reach this stage (see benchmarks/startup.py).
 
 __all__ = ["CertifyConfig", "CertifyOutcome", "certify", "prove_linear_conflicts"]
 
@@ -136,6 +139,8 @@ def _objective(n: int, cfg: CertifyConfig) -> tuple[sp.csc_matrix, sp.csc_matrix
     """``(Q_change, Q_bend)``, each ``(4N, 4N)`` over ``[x0 y0 z0 v0 x1 ...]``: the cost is
     ``1/2 y^T Q_change y + 1/2 b^T Q_bend b`` with ``y`` the change of the attempt and ``b`` the change of
     the original (so the bending the agents added is smoothed away too; see the module)."""
+    import scipy.sparse as sp
+
     eye = sp.identity(n, format="csr")
     d2 = sp.diags([1.0, -2.0, 1.0], [0, 1, 2], shape=(max(n - 2, 0), n), format="csr")
     d1 = sp.diags([-1.0, 1.0], [0, 1], shape=(max(n - 1, 0), n), format="csr")
@@ -152,6 +157,9 @@ def _objective(n: int, cfg: CertifyConfig) -> tuple[sp.csc_matrix, sp.csc_matrix
 
 
 def _osqp(p_matrix: sp.spmatrix, q: Array, a: sp.spmatrix, lo: Array, hi: Array) -> Any:
+    import osqp
+    import scipy.sparse as sp
+
     solver = osqp.OSQP()
     solver.setup(
         sp.csc_matrix(p_matrix), q, sp.csc_matrix(a), lo, hi,
@@ -171,6 +179,8 @@ def _solved(res: Any) -> bool:
 
 def _feasibility(system: LinearSystem) -> Array | None:
     """OSQP's certificate of infeasibility ``(rows,)`` of ``system`` alone, None when it is feasible."""
+    import scipy.sparse as sp
+
     n = 4 * system.n_waypoints
     res = _osqp(sp.identity(n) * 1e-3, np.zeros(n), system.matrix(), system.lower, system.upper)
     if _solved(res) or "primal infeasible" not in str(res.info.status) or res.prim_inf_cert is None:
@@ -189,6 +199,9 @@ def _elastic_step(
     problem), in its form ``A z + s_c = b``, ``s_c`` in a zero cone (equalities) then a nonnegative
     cone (``a . z <= b``); the matrix is assembled directly from the system's triplets.
     """
+    import clarabel
+    import scipy.sparse as sp
+
     n = q_matrix.shape[0]
     r, c, v = system.triplets()
     lo, hi = system.lower, system.upper
@@ -361,6 +374,8 @@ def _descend(
     A step that makes the path no worse by :func:`_merit` is taken and the trust region doubles; one
     that makes it worse is undone and the region halves.
     """
+    import scipy.sparse as sp
+
     judge = ctx.judge
     original = judge.original
     n = len(start)

@@ -33,7 +33,6 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from gelato.agents.checks import CHECKS, Observation, _cartesian_affected, _speed_waypoints
@@ -45,6 +44,8 @@ from gelato.constraints import SpeedConstraint
 from gelato.engine.whole_path import arc_fraction
 
 if TYPE_CHECKING:
+    import scipy.sparse as sp
+
     from gelato.agents.certified import CertifyConfig
     from gelato.agents.strategies import AgentContext
 
@@ -117,6 +118,8 @@ class LinearSystem:
         return np.concatenate(self.rows), np.concatenate(self.cols), np.concatenate(self.vals)
 
     def matrix(self) -> sp.csr_matrix:
+        import scipy.sparse as sp  # here, not at import: most reshapes never build the matrix
+
         if not self.rows:
             return sp.csr_matrix((self.n_rows, 4 * self.n_waypoints))
         data = (np.concatenate(self.vals), (np.concatenate(self.rows), np.concatenate(self.cols)))
