@@ -107,7 +107,7 @@ def main() -> None:
         ready.append(wait_for(module, t0))
         second.append(run(reshape, env))
         cold_jit.append(run(reshape, {"NUMBA_CACHE_DIR": str(folder / f"cache-jit-{i}"), "GELATO_AOT": "0"}))
-    t_cold = float(np.median(cold))
+    t_cold = float(np.median(cold)) if cold else float("nan")
 
     print(f"gelato reshape of the demo sample; {warm_note}")
     print(f"load average {load0[0]:.1f} at the start, {os.getloadavg()[0]:.1f} at the end (2 cores)\n")
@@ -123,12 +123,15 @@ def main() -> None:
     print("| process | median s | min s | ratio to the baseline |")
     print("|---|---:|---:|---:|")
     for name, times, ratio in rows:
+        if not times:  # --cold 0
+            continue
         median = float(np.median(times))
         print(f"| {name} | {median:.2f} | {min(times):.2f} | {f'{median / t_base:.2f}x' if ratio else ''} |")
     warm_ok = t_warm / t_base <= WARM_GOAL
     cold_ok = t_cold <= COLD_GOAL_S
     print(f"\ngoal: warm <= {WARM_GOAL}x the baseline -> {'met' if warm_ok else 'MISSED'}")
-    print(f"goal: first run <= {COLD_GOAL_S:.0f} s -> {'met' if cold_ok else 'MISSED'}")
+    if cold:
+        print(f"goal: first run <= {COLD_GOAL_S:.0f} s -> {'met' if cold_ok else 'MISSED'}")
 
 
 if __name__ == "__main__":
