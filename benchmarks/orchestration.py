@@ -2,7 +2,8 @@
 
 Scene: a table and 9 objects on it (M = 10); a path of N = 100 waypoints above it; one instruction of
 three clauses. Prints the median wall time of ``gelato.reshape`` (parse + agents + observer +
-refinement), with the agents run concurrently and one after another, against the baseline of a single
+refinement) as called (the default: the agents one after another on CPython) and with the agents in a
+thread pool (``concurrent=True``), against the baseline of a single
 optimiser pass of the same three constraints (``gelato.engine.reshape_once``) measured in the same run.
 
 Then the certified final stage (goal: it adds <= 40 ms median when it runs): on DS.2 samples drawn in
@@ -86,8 +87,8 @@ def main() -> None:
     result = gelato.reshape(traj, scene, INSTRUCTION)
     t_parse = median_time(lambda: gelato.parse_instruction(INSTRUCTION, scene), args.repeats)
     t_single = median_time(lambda: reshape_once(traj, scene, constraints), args.repeats)
-    t_conc = median_time(lambda: gelato.reshape(traj, scene, INSTRUCTION), args.repeats)
-    t_serial = median_time(lambda: gelato.reshape(traj, scene, INSTRUCTION, concurrent=False), args.repeats)
+    t_default = median_time(lambda: gelato.reshape(traj, scene, INSTRUCTION), args.repeats)
+    t_conc = median_time(lambda: gelato.reshape(traj, scene, INSTRUCTION, concurrent=True), args.repeats)
     print(
         f"N = {len(traj)}, M = {len(scene)}, {len(constraints)} constraints; "
         f"result: success={result.success}, agent={result.agent}, rounds={result.rounds}"
@@ -97,11 +98,11 @@ def main() -> None:
     for name, t in (
         ("one optimiser pass (baseline)", t_single),
         ("parse (embedded)", t_parse),
-        ("whole pipeline, agents concurrent", t_conc),
-        ("whole pipeline, agents in turn", t_serial),
+        ("whole pipeline (default)", t_default),
+        ("whole pipeline, agents in threads (concurrent=True)", t_conc),
     ):
         print(f"| {name} | {t * 1e3:.1f} | {t / t_single:.1f}x |")
-    print(f"goal: whole pipeline <= 60 ms -> {'met' if min(t_conc, t_serial) <= 0.06 else 'MISSED'}")
+    print(f"goal: whole pipeline <= 60 ms -> {'met' if t_default <= 0.06 else 'MISSED'}")
     if args.certified:
         certified_stage(args.certified)
 

@@ -64,7 +64,7 @@ def reshape(
     rounds: int = 3,
     engine: Any = None,
     observer: Any = None,
-    concurrent: bool = True,
+    concurrent: bool | None = None,
     certified: Any = None,
     robot: Any = None,
     orientations_xyzw: ArrayLike | None = None,
@@ -81,7 +81,9 @@ def reshape(
         rounds: rounds of agents + refinement at most (the paper's 3).
         engine: :class:`gelato.engine.EngineConfig` (defaults when None).
         observer: :class:`gelato.agents.ObserverConfig` (defaults when None).
-        concurrent: run the agents of a round in threads.
+        concurrent: the agents of a round in threads (True), one after another (False), or in threads
+            only where the interpreter has no global lock (None, the default: on CPython's usual build
+            the threads only take turns and were measured 1.0-1.8x slower). The result is the same.
         certified: :class:`gelato.agents.CertifyConfig` of the certified final stage (defaults when
             None; ``CertifyConfig(enabled=False)`` turns it off).
         robot: the arm that has to run the result (``"panda"``, a sample's ``robot`` entry, a

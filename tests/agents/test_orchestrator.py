@@ -123,3 +123,32 @@ def test_concurrent_and_serial_runs_agree() -> None:
     b = orchestrate(context(case["objects"], case["constraints"]), concurrent=False)
     assert a.chosen.agent == b.chosen.agent
     np.testing.assert_array_equal(a.chosen.trajectory.waypoints, b.chosen.trajectory.waypoints)
+
+
+def test_threads_or_not_the_result_is_the_same(monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    """The default runs the agents one after another on an interpreter with a global lock, in threads
+    without one; threads or not, every attempt is bitwise the same."""
+    import sys
+    from concurrent.futures import ThreadPoolExecutor
+
+    from gelato.agents import orchestrator
+
+    assert orchestrator.threads_help() is (hasattr(sys, "_is_gil_enabled") and not sys._is_gil_enabled())
+    case = DATA[0]
+    pools: list[int] = []
+
+    class Counting(ThreadPoolExecutor):
+        def __init__(self, *args, **kwargs) -> None:  # type: ignore[no-untyped-def]
+            pools.append(1)
+            super().__init__(*args, **kwargs)
+
+    monkeypatch.setattr(orchestrator, "ThreadPoolExecutor", Counting)
+    outs = {}
+    for mode in (None, True, False):
+        ctx = context(case["objects"], case["constraints"])
+        outs[mode] = orchestrate(ctx, refinement=RefinementConfig(max_rounds=3), concurrent=mode)
+    assert len(pools) == 1 + int(orchestrator.threads_help())  # True always; None only without a lock
+    for mode in (True, False):
+        assert [a.agent for a in outs[mode].attempts] == [a.agent for a in outs[None].attempts]
+        for a, b in zip(outs[mode].attempts, outs[None].attempts, strict=True):
+            np.testing.assert_array_equal(a.trajectory.waypoints, b.trajectory.waypoints)

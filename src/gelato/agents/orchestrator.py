@@ -1,4 +1,9 @@
-"""Orchestration: the agents run concurrently, the observer judges, the planner refines, <= 3 rounds.
+"""Orchestration: the agents attack each round, the observer judges, the planner refines, <= 3 rounds.
+
+The agents of a round are independent; they run one after another where the interpreter has a global
+lock (CPython's default build: the compiled loops hold it, and threads measured 1.0-1.8x slower, never
+faster) and in a thread pool where it has none (a free-threaded build), unless ``concurrent`` says
+otherwise. Either way the result is the same.
 
 ``orchestrate`` returns as soon as a round has a successful agent, choosing among the successful ones
 the path that deviates least (:func:`~gelato.agents.strategies.deviation_score`). When no round
@@ -8,6 +13,7 @@ succeeds it returns the best attempt (most checks passed, then least deviation) 
 from __future__ import annotations
 
 import logging
+import sys
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -26,7 +32,14 @@ from gelato.agents.strategies import (
 )
 from gelato.errors import ValidationError
 
-__all__ = ["Outcome", "orchestrate", "resolve_agents"]
+__all__ = ["Outcome", "orchestrate", "resolve_agents", "threads_help"]
+
+
+def threads_help() -> bool:
+    """Whether threads can run the agents at once: the interpreter has no global lock (Python >= 3.13t)."""
+    gil_enabled = getattr(sys, "_is_gil_enabled", None)
+    return gil_enabled is not None and not gil_enabled()
+
 
 logger = logging.getLogger(__name__)
 
@@ -105,10 +118,13 @@ def orchestrate(
     agents: Sequence[str] | None = None,
     refinement: RefinementConfig | None = None,
     *,
-    concurrent: bool = True,
+    concurrent: bool | None = None,
     certified: CertifyConfig | None = None,
 ) -> Outcome:
     """Run the agents, refine up to ``refinement.max_rounds`` rounds, and choose the result.
+
+    ``concurrent``: the agents of a round in a thread pool (True), one after another (False), or in
+    threads only where that can be faster (None: :func:`threads_help`).
 
     When no round succeeds, the certified stage (:func:`~gelato.agents.certified.certify`) changes the
     best attempt as little as possible until the observer accepts it, or proves a conflict.
@@ -119,7 +135,8 @@ def orchestrate(
     attempts: list[Attempt] = []
     steps: list[RefinementStep] = []
     _ = ctx.judge  # build the shared observer before any thread needs it
-    pool = ThreadPoolExecutor(max_workers=len(strategies)) if concurrent and len(strategies) > 1 else None
+    threads = threads_help() if concurrent is None else concurrent
+    pool = ThreadPoolExecutor(max_workers=len(strategies)) if threads and len(strategies) > 1 else None
     try:
         for round_no in range(1, cfg.max_rounds + 1):
             if pool is not None:
