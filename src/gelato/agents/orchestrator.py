@@ -14,11 +14,13 @@ from __future__ import annotations
 
 import logging
 import sys
+import time
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from gelato.agents.certified import CertifyConfig, certify
+from gelato.agents.coarse import lift, resample
 from gelato.agents.conflicts import find_conflicts
 from gelato.agents.refinement import RefinementConfig, RefinementStep, plan_refinement
 from gelato.agents.strategies import (
@@ -162,11 +164,57 @@ def orchestrate(
     if chosen.success or not ctx.constraints:
         return Outcome(chosen, tuple(attempts), last_round, tuple(steps))
     proved = find_conflicts(ctx)
-    if proved or not stage.enabled:  # no path can pass: the certified stage has nothing to find
+    if proved:  # no path can pass: the later stages have nothing to find
         return Outcome(chosen, tuple(attempts), last_round, tuple(steps), proved)
+    lifted = _coarse_stage(ctx, agents, cfg, concurrent, stage, last_round)
+    attempts.extend(lifted)
+    if any(a.success for a in lifted):
+        return Outcome(_choose(ctx, lifted), tuple(attempts), last_round, tuple(steps))
+    if not stage.enabled:
+        return Outcome(chosen, tuple(attempts), last_round, tuple(steps))
     done = certify(ctx, chosen, stage, last_round)  # the last level of the last round's refinement
     if done.attempt is not None:
         attempts.append(done.attempt)
         if done.attempt.success or done.attempt.passed_checks > chosen.passed_checks:
             chosen = done.attempt
     return Outcome(chosen, tuple(attempts), last_round, tuple(steps), done.conflicts, done.elapsed_s)
+
+
+def _coarse_stage(
+    ctx: AgentContext,
+    agents: Sequence[str] | None,
+    cfg: RefinementConfig,
+    concurrent: bool | None,
+    certified: CertifyConfig,
+    last_round: int,
+) -> list[Attempt]:
+    """A long path whose rounds failed, reshaped on a coarse copy: the coarse orchestration's successful
+    attempts, each lifted to the full path and judged there (:mod:`gelato.agents.coarse`). Named
+    ``coarse-<agent>``; empty for a short path or when the stage is off."""
+    n = len(ctx.trajectory)
+    if not cfg.coarse_waypoints or n <= cfg.coarse_above:
+        return []
+    t0 = time.perf_counter()
+    coarse, u_fine, u_coarse = resample(ctx.trajectory, cfg.coarse_waypoints)
+    inner = orchestrate(
+        replace(ctx, trajectory=coarse),
+        agents,
+        replace(cfg, coarse_waypoints=0),
+        concurrent=concurrent,
+        certified=certified,
+    )
+    winners = [a for a in inner.attempts if a.success]
+    out = []
+    for a in winners:
+        path = lift(ctx.trajectory, coarse, a.trajectory, u_fine, u_coarse)
+        verdict = ctx.judge.observe(path)
+        out.append(replace(a, agent=f"coarse-{a.agent}", trajectory=path, verdict=verdict, round=last_round))
+    logger.info(
+        "coarse stage (%d -> %d waypoints): %d of %d coarse successes pass at full resolution, %.0f ms",
+        n,
+        cfg.coarse_waypoints,
+        sum(a.success for a in out),
+        len(out),
+        1e3 * (time.perf_counter() - t0),
+    )
+    return out

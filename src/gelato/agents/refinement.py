@@ -37,6 +37,9 @@ class RefinementConfig:
         field_gain_factor: weight multiplier of a constraint that fails even alone.
         soften_factor: weight multiplier of every constraint when only sanity checks fail.
         max_scale: no multiplier grows beyond this (nor shrinks below its inverse).
+        coarse_waypoints: waypoints of the coarse copy on which a long path is reshaped again when its
+            rounds fail (:mod:`gelato.agents.coarse`); 0 turns the coarse stage off.
+        coarse_above: the stage runs for paths of more waypoints than this only.
     """
 
     max_rounds: int = 3
@@ -45,6 +48,8 @@ class RefinementConfig:
     field_gain_factor: float = 1.5
     soften_factor: float = 0.7
     max_scale: float = 8.0
+    coarse_waypoints: int = 100
+    coarse_above: int = 250
 
     def __post_init__(self) -> None:
         if not isinstance(self.max_rounds, int) or self.max_rounds < 1:
@@ -54,6 +59,15 @@ class RefinementConfig:
         for name in ("conflict_gain_factor", "range_factor", "field_gain_factor", "max_scale"):
             if not getattr(self, name) >= 1.0:
                 raise ValidationError(f"RefinementConfig.{name} must be >= 1, got {getattr(self, name)!r}")
+        for name in ("coarse_waypoints", "coarse_above"):
+            value = getattr(self, name)
+            if not isinstance(value, int) or isinstance(value, bool) or value < 0:
+                raise ValidationError(f"RefinementConfig.{name} must be a whole number >= 0, got {value!r}")
+        if self.coarse_waypoints and not 3 <= self.coarse_waypoints < self.coarse_above:
+            raise ValidationError(
+                "RefinementConfig.coarse_waypoints must be 0 (off) or at least 3 and below coarse_above, "
+                f"got {self.coarse_waypoints} and {self.coarse_above}"
+            )
         if not 0.0 < self.soften_factor <= 1.0:
             raise ValidationError(
                 f"RefinementConfig.soften_factor must be in (0, 1], got {self.soften_factor!r}"

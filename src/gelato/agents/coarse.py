@@ -1,0 +1,81 @@
+"""The coarse stage: a long path the rounds could not reshape is reshaped at a coarse resolution.
+
+The elastic band smooths a change over a few waypoints per iteration, so on a long path (1,000
+waypoints) a local pull against a global one — "go higher" while staying near a bowl — leaves a narrow
+dip that the smoothness check refuses, in every agent and every round. The same command on a resampled
+copy of ~100 waypoints bends over a length ten times longer. The stage therefore
+
+1. resamples the original at evenly spaced arc length (:func:`resample`; all four channels),
+2. runs the agents, the planner and the certified stage on that copy (the caller's orchestration),
+3. lifts each successful coarse result back: the original plus the coarse change of position (times
+   the coarse factor of speed), interpolated over the arc length with a monotone cubic (PCHIP,
+   :func:`lift`) — smooth, and with no overshoot between the coarse waypoints (a change never swings
+   past its neighbours towards an object),
+4. lets the observer judge the lifted path **at the full resolution**, against the full original.
+
+Nothing is taken on trust from the coarse copy: a lifted path that fails any check at full resolution
+(safety, smoothness, a constraint) is just another failed attempt. A channel the coarse result left
+unchanged is unchanged in the lifted one (a speed-only command still moves no waypoint); the ends follow
+the coarse ends exactly.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from gelato.trajectory import Trajectory
+
+__all__ = ["arc_parameter", "lift", "resample"]
+
+Array = NDArray[np.float64]
+
+
+def arc_parameter(waypoints: Array) -> Array:
+    """``(N,)`` the arc length of each waypoint as a fraction of the path's, 0 to 1 (the index fraction
+    for a path of no length)."""
+    length = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(waypoints[:, :3], axis=0), axis=1))])
+    if length[-1] <= 0.0:
+        return np.linspace(0.0, 1.0, len(waypoints))
+    return length / length[-1]  # exactly 1 at the end: the last waypoint gets the coarse end's change
+
+
+def resample(trajectory: Trajectory, n: int) -> tuple[Trajectory, Array, Array]:
+    """The path at ``n`` waypoints evenly spaced in arc length, with ``(u_fine, u_coarse)``: the arc
+    parameters of the original's and the copy's waypoints."""
+    if n < 3:
+        raise ValueError(f"a coarse path needs at least 3 waypoints, got {n}")
+    fine = trajectory.waypoints
+    u_fine = arc_parameter(fine)
+    u_coarse = np.linspace(0.0, 1.0, n)
+    coarse = np.column_stack([np.interp(u_coarse, u_fine, fine[:, k]) for k in range(fine.shape[1])])
+    return Trajectory(coarse), u_fine, u_coarse
+
+
+def lift(
+    original: Trajectory, coarse_before: Trajectory, coarse_after: Trajectory, u_fine: Array, u_coarse: Array
+) -> Trajectory:
+    """The original plus the coarse change, interpolated at ``u_fine``.
+
+    Positions get the change ``after - before`` and the speed the factor ``after / before`` (speeds
+    change by factors, and a factor keeps a slow waypoint from going below zero; where a coarse speed is
+    0 the change is added instead, clipped at 0). Each is a monotone piecewise cubic through the coarse
+    values (scipy's PCHIP): smooth, through every coarse value, never beyond its neighbours. A channel the
+    coarse result left unchanged stays bitwise as it was.
+    """
+    from scipy.interpolate import PchipInterpolator
+
+    before, after = coarse_before.waypoints, coarse_after.waypoints
+    fine = original.waypoints.copy()
+    for k in range(3):
+        change = after[:, k] - before[:, k]
+        if np.any(change != 0.0):
+            fine[:, k] += PchipInterpolator(u_coarse, change)(u_fine)
+    if np.any(after[:, 3] != before[:, 3]):
+        if np.all(before[:, 3] > 0.0):
+            fine[:, 3] *= PchipInterpolator(u_coarse, after[:, 3] / before[:, 3])(u_fine)
+        else:
+            fine[:, 3] = np.maximum(
+                fine[:, 3] + PchipInterpolator(u_coarse, after[:, 3] - before[:, 3])(u_fine), 0.0
+            )
+    return Trajectory(fine)
