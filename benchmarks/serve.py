@@ -21,7 +21,11 @@ The client threads share the machine's two cores with the server, as a caller on
 computer would. Bounded: a fixed count of requests per level, a per-level time limit, and the server is
 stopped with SIGTERM at the end (and killed if it does not stop).
 
+With ``--server-args "--processes 2"`` the server is two pre-forked processes on one socket; RSS is
+then the supervisor's and its workers' added up.
+
 Run: python benchmarks/serve.py [--requests 80] [--large-requests 24] [--levels 1,4,8] [--skip-large]
+[--server-args "--processes 2"]
 """
 
 from __future__ import annotations
@@ -85,12 +89,23 @@ def _median_spans(level: Level) -> dict[str, float]:
 
 
 def _rss_kib(pid: int) -> dict[str, int]:
-    fields = {}
-    with open(f"/proc/{pid}/status", encoding="ascii") as status:
-        for line in status:
-            key, _, value = line.partition(":")
-            if key in ("VmRSS", "VmHWM"):
-                fields[key] = int(value.split()[0])
+    """VmRSS and VmHWM of the server: the process and, with ``--processes``, its workers, added up."""
+    pids = [pid]
+    for stat in os.listdir("/proc"):
+        if stat.isdigit():
+            try:
+                with open(f"/proc/{stat}/stat", encoding="ascii") as fh:
+                    if int(fh.read().rsplit(")", 1)[1].split()[1]) == pid:
+                        pids.append(int(stat))
+            except OSError:
+                continue
+    fields = {"VmRSS": 0, "VmHWM": 0}
+    for p in pids:
+        with open(f"/proc/{p}/status", encoding="ascii") as status:
+            for line in status:
+                key, _, value = line.partition(":")
+                if key in fields:
+                    fields[key] += int(value.split()[0])
     return fields
 
 
@@ -288,7 +303,10 @@ def main() -> None:
         f"{after['VmRSS'] / 1024:.0f} MiB after the last ({after['VmRSS'] / before['VmRSS']:.2f}x); "
         f"peak {after['VmHWM'] / 1024:.0f} MiB"
     )
-    console.print(f"requests done by the pool: {pool['done']}; server exit status after SIGTERM: {code}")
+    console.print(
+        f"requests done by the pool of the process that answered /health ({pool['done']}; one of "
+        f"{args.server_args or 'one process'}); server exit status after SIGTERM: {code}"
+    )
     console.print(f"load average after: {os.getloadavg()[0]:.2f}")
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import signal
 import socket
 import subprocess
@@ -164,6 +165,123 @@ def test_ctrl_c_mid_request_lets_it_finish_and_stops_cleanly() -> None:
         proc.send_signal(signal.SIGINT)
         request.join(30)
         assert answers and answers[0].status_code == 200 and len(answers[0].json()["trajectory"]) == 3000
+    except BaseException:
+        proc.kill()
+        proc.wait()
+        raise
+    _stopped_cleanly(proc, port, None)
+
+
+# ---- --processes N: pre-forked workers on one socket --------------------------------------------------
+
+
+def _pids_answering(url: str, want: int, tries: int = 300) -> set[int]:
+    """The worker pids that answer ``/health`` over new connections (the kernel spreads them)."""
+    seen: set[int] = set()
+    for _ in range(tries):
+        with httpx.Client(timeout=5) as client:  # a new connection each time
+            seen.add(int(client.get(f"{url}/health").json()["process"]["pid"]))
+        if len(seen) >= want:
+            break
+    return seen
+
+
+def _gone(pids: set[int], within_s: float) -> bool:
+    deadline = time.monotonic() + within_s
+    while time.monotonic() < deadline:
+        if not any(Path(f"/proc/{p}").exists() and "Z" not in _state(p) for p in pids):
+            return True
+        time.sleep(0.05)
+    return False
+
+
+def _state(pid: int) -> str:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return "gone"
+
+
+@pytest.mark.skipif(not Path("/proc/net/tcp").exists(), reason="reads Linux's /proc")
+def test_processes_share_one_loopback_socket_and_stop_together() -> None:
+    proc, url, port = _start("--processes", "2")
+    try:
+        assert proc.stdout is not None
+        assert _wait_ready(url, proc)["process"]["of"] == 2
+        ready = sorted(proc.stdout.readline() for _ in range(2))
+        assert all(
+            " ready (kernels warm in " in line and line.startswith("gelato serve: worker ") for line in ready
+        )
+        workers = set(_children(proc.pid))
+        assert len(workers) == 2
+        assert _pids_answering(url, 2) == workers  # both serve; the supervisor serves nothing
+        for pid in (proc.pid, *workers):  # one socket, inherited: 127.0.0.1:PORT only
+            assert _listening(pid=pid) == [("0100007F", port)]
+        body = dict(demo_sample().raw)
+        assert httpx.post(f"{url}/reshape", json=body, timeout=30).json()["success"] is True
+    except BaseException:
+        proc.kill()
+        proc.wait()
+        raise
+    _stopped_cleanly(proc, port, signal.SIGTERM)
+    assert _gone(workers, within_s=10)
+
+
+@pytest.mark.skipif(not Path("/proc/net/tcp").exists(), reason="reads Linux's /proc")
+def test_a_dead_worker_is_replaced_and_a_killed_supervisor_takes_its_workers() -> None:
+    proc, url, port = _start("--processes", "2")
+    try:
+        _wait_ready(url, proc)
+        first = set(_children(proc.pid))
+        victim = min(first)
+        os.kill(victim, signal.SIGKILL)  # the out-of-memory killer, say
+        deadline = time.monotonic() + READY_TIMEOUT_S
+        while True:
+            now = set(_children(proc.pid)) - {victim}
+            if len(now) == 2 and _pids_answering(url, 2) == now:
+                break
+            assert time.monotonic() < deadline, "no replacement worker answered"
+            time.sleep(0.2)
+        assert proc.poll() is None
+        workers = now
+        os.kill(proc.pid, signal.SIGKILL)  # no chance to stop them: they notice their parent died
+        proc.wait(timeout=10)
+        assert _gone(workers, within_s=15)
+        assert _listening(port=port) == []
+        assert proc.stderr is not None
+        assert re.search(
+            rf"worker [12] \(pid {victim}\) was killed by signal 9; started another", proc.stderr.read()
+        )
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        for pid in _children(proc.pid):
+            os.kill(pid, signal.SIGKILL)
+
+
+@pytest.mark.skipif(not Path("/proc/net/tcp").exists(), reason="reads Linux's /proc")
+def test_ctrl_c_to_the_supervisor_lets_every_request_finish() -> None:
+    proc, url, port = _start("--processes", "2")
+    try:
+        _wait_ready(url, proc)
+        body = {**dict(demo_sample().raw), "trajectory": demo_trajectory(3000).to_list()}
+        answers: list[httpx.Response] = []
+        requests = [
+            threading.Thread(
+                target=lambda: answers.append(httpx.post(f"{url}/reshape", json=body, timeout=60))
+            )
+            for _ in range(2)
+        ]
+        for r in requests:
+            r.start()
+        time.sleep(0.3)  # both have arrived
+        proc.send_signal(
+            signal.SIGINT
+        )  # a terminal sends it to the supervisor's group: the workers have their own
+        for r in requests:
+            r.join(60)
+        assert len(answers) == 2 and all(a.status_code == 200 for a in answers)
     except BaseException:
         proc.kill()
         proc.wait()

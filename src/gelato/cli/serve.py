@@ -6,6 +6,7 @@ import errno
 import importlib.util
 import ipaddress
 import logging
+import os
 import signal
 import socket
 from types import FrameType
@@ -103,6 +104,15 @@ def _server_class() -> Any:
     help="Requests computed at once (worker threads).",
 )
 @click.option(
+    "--processes",
+    type=click.IntRange(1, 16),
+    default=1,
+    show_default=True,
+    help="Server processes sharing the port, each with its own --max-concurrency threads and warm "
+    "kernels: the kernels hold the interpreter lock, so more throughput on more cores needs more "
+    "processes (about 200 MiB each).",
+)
+@click.option(
     "--max-queue",
     type=click.IntRange(0, 4096),
     default=16,
@@ -150,6 +160,7 @@ def serve(
     port: int,
     allow_remote: bool,
     max_concurrency: int,
+    processes: int,
     max_queue: int,
     timeout_s: float,
     max_body_bytes: int,
@@ -194,42 +205,60 @@ def serve(
         max_path_length_m=max_path_length_m,
         timeout_s=timeout_s,
     )
-    import uvicorn
+    from gelato.serve.app import ServeConfig
 
-    from gelato.serve.app import ServeConfig, create_app
-
-    config = ServeConfig(limits, max_concurrency, max_queue, language)
-
-    def ready(seconds: float | None, error: str | None) -> None:
-        if error is None:
-            click.echo(f"gelato serve: ready (kernels warm in {seconds:.1f} s)")
-        else:
-            click.echo(f"gelato serve: warm-up failed ({error}); serving anyway", err=True)
-
-    app = create_app(config, on_ready=ready)
+    config = ServeConfig(limits, max_concurrency, max_queue, language, processes=processes)
     sock = _bind(host, port)
     bound_host, bound_port = sock.getsockname()[:2]
     shown = f"[{bound_host}]" if ":" in bound_host else bound_host
+    if not is_loopback(host):
+        click.echo(f"gelato serve: warning: listening on {host}, reachable from other machines", err=True)
+    each = f" in {processes} processes" if processes > 1 else ""
+    click.echo(
+        f"gelato serve: http://{shown}:{bound_port} (API docs at /docs){each} — warming up the kernels; "
+        "Ctrl-C stops"
+    )
+    try:
+        if processes == 1:
+            status = _run_server(sock, config, max_concurrency + max_queue, None)
+        else:
+            from gelato.serve.processes import supervise
+
+            status = supervise(
+                processes,
+                lambda index: _run_server(sock, config, max_concurrency + max_queue, index),
+                lambda line: click.echo(line, err=True),
+            )
+    finally:
+        sock.close()
+    click.echo("gelato serve: stopped")
+    return status
+
+
+def _run_server(sock: socket.socket, config: Any, bound: int, worker: int | None) -> int:
+    """Serve the bound socket until SIGINT / SIGTERM (worker: its number among --processes, or None)."""
+    import uvicorn
+
+    from gelato.serve.app import create_app
+
+    who = "" if worker is None else f"worker {worker} (pid {os.getpid()}) "
+
+    def ready(seconds: float | None, error: str | None) -> None:
+        if error is None:
+            click.echo(f"gelato serve: {who}ready (kernels warm in {seconds:.1f} s)")
+        else:
+            click.echo(f"gelato serve: {who}warm-up failed ({error}); serving anyway", err=True)
+
     server = _server_class()(
         uvicorn.Config(
-            app,
+            create_app(config, on_ready=ready),
             log_config=None,  # gelato's logging (-v, --debug) decides what is shown
             access_log=logging.getLogger().getEffectiveLevel() <= logging.INFO,  # -v
             timeout_keep_alive=5,
             timeout_graceful_shutdown=5,
             # connections beyond these get uvicorn's own (plain-text) 503: the loop itself stays bounded
-            limit_concurrency=4 * (max_concurrency + max_queue) + 16,
+            limit_concurrency=4 * bound + 16,
         )
     )
-    if not is_loopback(host):
-        click.echo(f"gelato serve: warning: listening on {host}, reachable from other machines", err=True)
-    click.echo(
-        f"gelato serve: http://{shown}:{bound_port} (API docs at /docs) — warming up the kernels; "
-        "Ctrl-C stops"
-    )
-    try:
-        server.run(sockets=[sock])
-    finally:
-        sock.close()
-    click.echo("gelato serve: stopped")
+    server.run(sockets=[sock])
     return 0

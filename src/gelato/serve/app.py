@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import asyncio
 import logging
+import os
 import threading
 import time
 from collections.abc import AsyncIterator, Callable, Mapping
@@ -60,6 +61,7 @@ class ServeConfig:
         language: parser options (``backend``, ``llm_config``, ``fallback``), as
             :func:`gelato.cli._common.language_options` returns them.
         retry_after_s: the ``Retry-After`` of a 503, seconds.
+        processes: server processes sharing the port (``--processes``; each has this configuration).
     """
 
     limits: Limits = field(default_factory=Limits)
@@ -67,10 +69,13 @@ class ServeConfig:
     max_queue: int = 16
     language: Mapping[str, Any] = field(default_factory=lambda: {"backend": "embedded"})
     retry_after_s: int = 1
+    processes: int = 1
 
     def __post_init__(self) -> None:
-        if self.max_concurrency < 1 or self.max_queue < 0 or self.retry_after_s < 1:
-            raise GelatoError("the server needs max_concurrency >= 1, max_queue >= 0 and retry_after_s >= 1")
+        if self.max_concurrency < 1 or self.max_queue < 0 or self.retry_after_s < 1 or self.processes < 1:
+            raise GelatoError(
+                "the server needs max_concurrency >= 1, max_queue >= 0, retry_after_s >= 1 and processes >= 1"
+            )
 
 
 def one_sentence(text: object) -> str:
@@ -307,6 +312,7 @@ def create_app(
             "warmup_error": service.warmup_error,
             "backend": cfg.language.get("backend", "embedded"),
             "pool": asdict(service.pool.stats()),
+            "process": {"pid": os.getpid(), "of": cfg.processes},  # the pool is this process's
             "limits": cfg.limits.to_dict(),
         }
         headers = None if ready else {"Retry-After": str(cfg.retry_after_s)}
