@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import json
 import os
+import threading
+import time
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -154,23 +156,34 @@ def test_enter_right_after_typing_applies_the_whole_text(browser: Any) -> None:
 
 
 def test_the_page_answers_while_a_turn_computes(browser: Any, tmp_path: Path, artifacts: Path) -> None:
-    """1,000 waypoints among 20 objects: "go higher" after "closer to the sphere 5" takes 1.5-3 s here;
-    the page shows "working…", counts, and answers a click at once (refused: one thing at a time)."""
+    """1,000 waypoints among 20 objects: while "go higher" computes, the page shows "working…", counts,
+    and answers a click at once (refused: one thing at a time). The turn takes 0.2-3 s here, so the test
+    holds it open until the click has been answered, rather than count on it being slow."""
     session = Session.from_sample(sample_from_dict(bench.big_sample()))
     export = tmp_path / "OUT.json"
     with Viewer(session, port=0, export_path=export) as viewer:
         page = bench.open_viewer(browser, viewer.url, 60_000)
         bench.enter(page, "move closer to the sphere 5", "Shown: turn 0", 90_000)
+        release = threading.Event()
+        say = session.say
+
+        def held_say(text: str) -> Any:  # the viewer's worker thread computes the turn in here
+            assert release.wait(60), "the test never released the turn"
+            return say(text)
+
+        session.say = held_say  # type: ignore[method-assign]
         box = bench.instruction_box(page)
         box.fill("go higher")
         box.press("Enter")
         bench.wait_busy(viewer)  # the server took it (the page may be mid-frame)
         page.get_by_role("button", name="Export", exact=True).click()
         _see(page, "Export was not done", 10_000)
+        time.sleep(0.6)  # "working…" is updated every 0.25 s meanwhile
         text = _text(page)
         assert "working… “go higher”" in text  # the same message line, still counting
         page.screenshot(path=str(artifacts / "viewer-working.png"))
         assert viewer.busy and not export.exists()
+        release.set()
         _see(page, "Shown: turn 1", 90_000)
         assert session.current == 1 and len(session.turns) == 2
         assert "was not done" not in _text(page)
