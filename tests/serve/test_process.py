@@ -265,7 +265,7 @@ def test_ctrl_c_to_the_supervisor_lets_every_request_finish() -> None:
     proc, url, port = _start("--processes", "2")
     try:
         _wait_ready(url, proc)
-        body = {**dict(demo_sample().raw), "trajectory": demo_trajectory(3000).to_list()}
+        body = {**dict(demo_sample().raw), "trajectory": demo_trajectory(8000).to_list()}  # ~0.8 s each
         answers: list[httpx.Response] = []
         requests = [
             threading.Thread(
@@ -275,13 +275,14 @@ def test_ctrl_c_to_the_supervisor_lets_every_request_finish() -> None:
         ]
         for r in requests:
             r.start()
-        time.sleep(0.3)  # both have arrived
+        time.sleep(0.25)  # both have arrived and are computing
         proc.send_signal(
             signal.SIGINT
         )  # a terminal sends it to the supervisor's group: the workers have their own
         for r in requests:
             r.join(60)
         assert len(answers) == 2 and all(a.status_code == 200 for a in answers)
+        assert all(len(a.json()["trajectory"]) == 8000 for a in answers)
     except BaseException:
         proc.kill()
         proc.wait()
