@@ -450,3 +450,38 @@ def test_a_single_kinked_waypoint_fails_smoothness_but_a_sharp_smooth_detour_pas
     assert not sanity(observe1(kinked, CLOSER), "smoothness").passed
     detour = displaced(PATH, [0.0, 0.2, 0.0], bump(PATH, BOWL_X, 0.05 * np.sqrt(2.0)))  # sigma 5 cm
     assert sanity(observe1(detour, CLOSER), "smoothness").passed
+
+
+def _nearest5(path: np.ndarray) -> np.ndarray:
+    return np.sort(SCENE.object("red bowl").primitive.signed_distance(path[:, :3]))[:5]
+
+
+@pytest.mark.parametrize("direction", ["closer", "farther"])
+def test_a_bound_at_intensity_0_may_give_back_its_room_and_no_more(direction: str) -> None:
+    """A held bound ("within d", "at least d": what a session carries) lets the path drift up to the
+    bound; at intensity 1 the same target never passes a path that moved the wrong way."""
+    drift = [0.0, -0.01, 0.0] if direction == "closer" else [0.0, 0.01, -0.004]  # the wrong way, a little
+    moved = displaced(PATH, drift, bump(PATH, BOWL_X))
+    d0, d1 = _nearest5(PATH), _nearest5(moved)
+    if direction == "closer":
+        assert d1.mean() > d0.mean() + 1e-3  # it did drift away
+        bound = {"max_distance": float(d1.max()) + 0.002}  # the drift stays within it
+        too_tight = {"max_distance": float(d0.max())}  # the original's own worst: no room for the drift
+    else:
+        assert d1.mean() < d0.mean() - 1e-3
+        bound = {
+            "min_distance": float(SCENE.object("red bowl").primitive.signed_distance(moved[:, :3]).min())
+        }
+        too_tight = {
+            "min_distance": float(SCENE.object("red bowl").primitive.signed_distance(PATH[:, :3]).min())
+        }
+    base = {"type": "distance", "direction": direction, "target": "red bowl"}
+    held = observe1(moved, {**base, **bound, "intensity": 0.0})
+    assert check(held, "distance").passed and check(held, "distance").threshold < 0
+    assert all(c.passed for c in held.checks)
+    asked = observe1(moved, {**base, **bound, "intensity": 1.0})
+    assert not check(asked, "distance").passed and check(asked, "distance").threshold >= 0
+    kind = "max_distance" if direction == "closer" else "min_distance"
+    tight = observe1(moved, {**base, **too_tight, "intensity": 0.0}, metric_tolerance_m=0.0)
+    assert not all(c.passed for c in tight.checks), [(c.kind, c.passed) for c in tight.checks]
+    assert any(not c.passed for c in tight.checks if c.kind in (kind, "distance"))

@@ -98,9 +98,15 @@ def check_distance(c: DistanceConstraint, index: int, obs: Observation) -> list[
     """Mean distance of the nearest waypoints to the target's surface, plus ``min_distance``/``max_distance``.
 
     closer:  ``before - after >= I * min(d_change, f * (before - floor))`` where ``floor`` is the safety
-             margin (or ``min_distance``) the path may not cross — the room left to get closer;
-    farther: ``after - before >= I * min(d_change, max(min_distance - min_i d0_i, 0))`` — with a
-             ``min_distance`` the path only has to get as far as that target asks.
+             margin (or ``min_distance``) the path may not cross — the room left to get closer; with a
+             ``max_distance`` at most ``before - max_distance``;
+    farther: ``after - before >= I * d_change``, with a ``min_distance`` at most ``min_distance -
+             min_i d0_i``.
+    A metric target is the request: the change asked for is no more than it needs (and at least 0:
+    "closer" never passes a path that moved away). At intensity 0 — a bound to keep, not a move to make,
+    as the session carries an earlier turn — the threshold may go below 0: where the original meets the
+    bound with room to spare the mean may give back that room, never more than the bound's own check
+    allows.
     ``min_distance`` holds at every waypoint; ``max_distance`` at each of the nearest waypoints.
     """
     cfg = obs.config
@@ -115,12 +121,14 @@ def check_distance(c: DistanceConstraint, index: int, obs: Observation) -> list[
             cfg.distance_change_m, cfg.distance_headroom_fraction * max(before - floor, 0.0)
         )
         if c.max_distance is not None:
-            threshold = min(threshold, max(before - c.max_distance, 0.0))
+            room = before - c.max_distance
+            threshold = min(threshold, room if c.intensity == 0 else max(room, 0.0))
         passed, rule = before - after >= threshold - 1e-12, "before - after >= threshold"
     else:
         threshold = c.intensity * cfg.distance_change_m
         if c.min_distance is not None:  # the metric target is the request: no more than it is needed
-            threshold = min(threshold, max(c.min_distance - float(d0.min()), 0.0))
+            room = c.min_distance - float(d0.min())
+            threshold = min(threshold, room if c.intensity == 0 else max(room, 0.0))
         passed, rule = after - before >= threshold - 1e-12, "after - before >= threshold"
     checks = [Check(index, "distance", bool(passed), measure, before, after, threshold, rule)]
     tol = cfg.metric_tolerance_m
