@@ -1,4 +1,10 @@
-"""The per-dataset sections of ``report.md`` (and their figures), built from result rows."""
+"""The per-dataset sections of ``report.md`` (and their figures), built from result rows.
+
+:func:`dataset_section` puts them together: the tables of every method, the agents, geometry-aware vs
+point-based, success by group and the parser here; the feasibility sections in
+:mod:`gelato.evaluation.sections_feasibility`, the LaTTe metrics in :mod:`gelato.evaluation.sections_latte`,
+and the formats and tables they share in :mod:`gelato.evaluation.tables`.
+"""
 
 from __future__ import annotations
 
@@ -12,10 +18,7 @@ from gelato.evaluation.aggregate import (
     Summary,
     as_number,
     best_agent,
-    false_alarm_rate,
-    feasible_rows,
     group_by,
-    infeasible_rows,
     method_rows,
     rate,
     round_curve,
@@ -23,6 +26,18 @@ from gelato.evaluation.aggregate import (
 from gelato.evaluation.cases import EvalSettings
 from gelato.evaluation.parser_match import MATCH_FIELDS
 from gelato.evaluation.runner import EvalRun
+from gelato.evaluation.sections_feasibility import _diagnosis_by_family, _feasibility, _feasibility_groups
+from gelato.evaluation.sections_latte import LATTE_PUBLISHED_ROWS, _latte
+from gelato.evaluation.tables import (
+    _BASELINES,
+    NOT_APPLICABLE,
+    Row,
+    _method_keys,
+    fmt_diagnosis,
+    fmt_num,
+    fmt_pct,
+    table,
+)
 
 __all__ = [
     "LATTE_PUBLISHED_ROWS",
@@ -33,56 +48,6 @@ __all__ = [
     "fmt_pct",
     "table",
 ]
-
-Row = dict[str, Any]
-
-#: LaTTe's published numbers on its 100k test split (19,344 samples), ``shared/reference/latte-dataset.md``.
-LATTE_PUBLISHED_ROWS: list[list[str]] = [
-    ["LaTTe 100k test split (published)", "copy the input", "0.00437", "0.0271", "0.139", "3.57"],
-    [
-        "LaTTe 100k test split (published)",
-        "best LaTTe model",
-        "0.00224–0.00234",
-        "≈0.022",
-        "≈0.11",
-        "2.33–2.47",
-    ],
-]
-_BASELINES = ("gelato", "point-based", "once", "extract", "copy")
-
-
-def fmt_pct(value: float | None) -> str:
-    return "–" if value is None else f"{100.0 * value:.1f} %"
-
-
-NOT_APPLICABLE = "—"  #: a method that cannot report conflicts has no diagnosis rate
-
-
-def fmt_diagnosis(rows: Sequence[Mapping[str, Any]]) -> str:
-    """The diagnosis rate of rows of infeasible samples; :data:`NOT_APPLICABLE` when none has one."""
-    value = rate(rows, "diagnosed")
-    return NOT_APPLICABLE if value is None and rows else fmt_pct(value)
-
-
-def fmt_num(value: float | None, *, digits: int = 3, scale: float = 1.0) -> str:
-    return "–" if value is None else f"{value * scale:.{digits}g}"
-
-
-def table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
-    """A markdown table, followed by an empty line."""
-    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    out += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
-    return [*out, ""]
-
-
-def _method_keys(rows: Sequence[Row]) -> list[tuple[str, str | None]]:
-    keys: list[tuple[str, str | None]] = []
-    for r in rows:
-        m = str(r.get("method"))
-        key = (m, str(r.get("agent"))) if m == AGENT_METHOD else (m, None)
-        if m != "parser" and key not in keys:
-            keys.append(key)
-    return keys
 
 
 def _methods_table(rows: Sequence[Row]) -> list[str]:
@@ -224,116 +189,6 @@ def _groups(rows: Sequence[Row], key: str, title: str, methods: Sequence[str] = 
     return [f"### Success by {title}", "", *table([title, "n", *present], body)]
 
 
-def _diagnosing(rows: Sequence[Row]) -> list[str]:
-    """The methods of ``rows`` that report conflicts (their rows carry ``n_conflicts``)."""
-    return [
-        m
-        for m in _BASELINES
-        if any(as_number(r.get("n_conflicts")) is not None for r in method_rows(rows, m))
-    ]
-
-
-def _feasibility(rows: Sequence[Row]) -> list[str]:
-    """Success on the feasible samples and diagnosis of the infeasible ones, per method."""
-    keys = _method_keys(rows)
-    first = method_rows(rows, *keys[0]) if keys else []
-    n_ok, n_bad = len(feasible_rows(first)), len(infeasible_rows(first))
-    if not n_bad:
-        return []
-    body = []
-    for method, agent in keys:
-        mine = method_rows(rows, method, agent)
-        ok, bad = feasible_rows(mine), infeasible_rows(mine)
-        alarm = false_alarm_rate(ok)
-        body.append(
-            [
-                f"agent {agent} (alone)" if agent is not None else method,
-                fmt_pct(rate(ok)),
-                fmt_diagnosis(bad),
-                NOT_APPLICABLE if alarm is None else fmt_pct(alarm),
-                fmt_pct(rate(mine)),
-            ]
-        )
-    header = [
-        "method",
-        f"success, feasible (n={n_ok})",
-        f"diagnosed, infeasible (n={n_bad})",
-        "conflict reported on a feasible sample",
-        f"success, all (n={n_ok + n_bad})",
-    ]
-    return [
-        "### Feasible and infeasible samples",
-        "",
-        f"{n_ok} samples are feasible by construction and {n_bad} "
-        f"({fmt_pct(n_bad / max(n_ok + n_bad, 1))}) were built so that their constraints cannot all hold "
-        "(`expected.feasible = false`, the proof in `expected.conflicts`). A method *diagnoses* such a "
-        "sample when it reports failure and one of its conflicts names exactly one proved group "
-        f"(its parser's constraints mapped onto the expected ones); {NOT_APPLICABLE}: the method cannot "
-        "report conflicts.",
-        "",
-        *table(header, body),
-    ]
-
-
-def _feasibility_groups(rows: Sequence[Row], key: str, title: str) -> list[str]:
-    """Success on feasible samples and diagnosis of infeasible ones, per group of ``key``."""
-    present = [m for m in _BASELINES if method_rows(rows, m)]
-    if not present or not infeasible_rows(method_rows(rows, present[0])):
-        return []
-    groups = group_by(method_rows(rows, present[0]), key)
-    groups.pop("", None)
-    diagnosing = _diagnosing(rows)
-    body = []
-    for g in sorted(groups):
-        ids = {r["id"] for r in groups[g]}
-        ok = {m: feasible_rows(r for r in method_rows(rows, m) if r["id"] in ids) for m in present}
-        bad = {m: infeasible_rows(r for r in method_rows(rows, m) if r["id"] in ids) for m in present}
-        first = present[0]
-        body.append(
-            [
-                g,
-                str(len(ok[first])),
-                *[fmt_pct(rate(ok[m])) for m in present],
-                str(len(bad[first])),
-                *[fmt_diagnosis(bad[m]) if bad[m] else "–" for m in diagnosing],
-            ]
-        )
-    header = [title, "feasible n", *present, "infeasible n", *[f"{m} diagnosed" for m in diagnosing]]
-    return [
-        f"### Success on feasible samples and diagnosis of infeasible ones, by {title}",
-        "",
-        *table(header, body),
-    ]
-
-
-def _diagnosis_by_family(rows: Sequence[Row]) -> list[str]:
-    """The diagnosis rate per infeasible family (the sample's deliberate interaction)."""
-    diagnosing = _diagnosing(rows)
-    present = [m for m in _BASELINES if method_rows(rows, m)]
-    bad = infeasible_rows(method_rows(rows, present[0])) if present else []
-    if not diagnosing or not bad:
-        return []
-    families = group_by(bad, "interaction")
-    body = []
-    for family in sorted(families):
-        ids = {r["id"] for r in families[family]}
-        body.append(
-            [
-                family,
-                str(len(ids)),
-                *[
-                    fmt_diagnosis([r for r in infeasible_rows(method_rows(rows, m)) if r["id"] in ids])
-                    for m in diagnosing
-                ],
-            ]
-        )
-    return [
-        "### Diagnosis of infeasible samples, by family",
-        "",
-        *table(["family", "n", *[f"{m} diagnosed" for m in diagnosing]], body),
-    ]
-
-
 def _parser(rows: Sequence[Row]) -> list[str]:
     parsed = [r for r in method_rows(rows, "parser") if as_number(r.get("parse_n_expected"))]
     if not parsed:
@@ -354,132 +209,6 @@ def _parser(rows: Sequence[Row]) -> list[str]:
         [[*per_field, fmt_pct(rate(parsed, "parse_count")), fmt_pct(rate(parsed, "parse_exact"))]],
     )
     return lines
-
-
-#: what each ablation of the LaTTe preset takes away (``docs/evaluation.md``)
-_ABLATIONS = {
-    "latte-no-radius": "R replaced by its mean 0.6",
-    "latte-no-intensity": "every intensity set to 1 (0.7 / 1.5 ignored)",
-    "latte-no-spacing": "the speed change no longer scales with the waypoint spacing L̄",
-    "latte-ovita-speed": "the engine's multiplicative speed factor on OVITA-shifted speeds (no lift)",
-}
-
-
-def _ablation(rows: Sequence[Row]) -> list[str]:
-    full = Summary(method_rows(rows, "latte"))
-    if not full.n or full["mse"] is None:
-        return []
-    body = [
-        ["full preset", "–", fmt_num(full["mse"]), "–", fmt_num(full["mse_xyz"]), fmt_num(full["mse_speed"])]
-    ]
-    for name, what in _ABLATIONS.items():
-        s = Summary(method_rows(rows, name))
-        if s.n and s["mse"] is not None and full["mse"]:
-            delta = f"{s['mse'] / full['mse']:.2f}×"
-            body.append(
-                [name, what, fmt_num(s["mse"]), delta, fmt_num(s["mse_xyz"]), fmt_num(s["mse_speed"])]
-            )
-    if len(body) == 1:
-        return []
-    header = ["preset", "what is removed", "MSE", "MSE / full", "MSE xyz", "MSE speed"]
-    return [
-        "#### What R, the intensity weights and the speed mapping contribute (ablation)",
-        "",
-        *table(header, body),
-    ]
-
-
-def _defects(rows: Sequence[Row], keys: Sequence[tuple[str, str | None]]) -> list[str]:
-    """MSE on the samples the reference generator handles as its text says, and on those it does not."""
-    first = method_rows(rows, keys[0][0], keys[0][1])
-    hit = {r["id"] for r in first if r.get("defects")}
-    if not hit:
-        return []
-    kinds = sorted({str(r["defects"]) for r in first if r.get("defects")})
-    body = []
-    for m, a in keys:
-        mine = method_rows(rows, m, a)
-        clean = Summary([r for r in mine if r["id"] not in hit])["mse"]
-        by_kind = [fmt_num(Summary([r for r in mine if r.get("defects") == k])["mse"]) for k in kinds]
-        body.append([m if a is None else f"{m} {a}", fmt_num(Summary(mine)["mse"]), fmt_num(clean), *by_kind])
-    counts = {k: sum(1 for r in first if r.get("defects") == k) for k in kinds}
-    header = ["method", "MSE (all)", f"MSE without defect (n={len(first) - len(hit)})",
-              *[f"{k} (n={counts[k]})" for k in kinds]]  # fmt: skip
-    return [
-        "#### The reference generator's defects",
-        "",
-        "In `faithful` mode the ground truth keeps the reference generator's defects "
-        "(`shared/reference/latte-dataset.md`): e.g. a global speed command with an intensity word "
-        "leaves the trajectory unchanged, while every method here changes the speed as the text asks.",
-        "",
-        *table(header, body),
-    ]
-
-
-def _latte(name: str, rows: Sequence[Row], out: Path, draw: bool) -> tuple[list[str], dict[str, Path]]:
-    keys = [(m, a) for m, a in _method_keys(rows) if any("mse" in r for r in method_rows(rows, m, a))]
-    if not keys:
-        return [], {}
-    cols = [("mse", "MSE"), ("mae", "MAE"), ("dfd", "DFD"), ("dtw", "DTW")]
-    lines = [
-        "### LaTTe metrics (waypoints 1..39 against the ground truth; dataset units, speed shift cancels)",
-        "",
-    ]
-    body = [
-        [
-            m if a is None else f"{m} {a}",
-            str(Summary(method_rows(rows, m, a)).n),
-            *[fmt_num(Summary(method_rows(rows, m, a))[k]) for k, _ in cols],
-        ]
-        for m, a in keys
-    ]
-    body += [[f"{r[1]} ({r[0]})", "19344", *r[2:]] for r in LATTE_PUBLISHED_ROWS]
-    lines += table(["method", "n", *[c for _, c in cols]], body)
-    lines += ["#### xyz vs speed", ""]
-    split_cols = [f"{k}_{p}" for p in ("xyz", "speed") for k in ("mse", "mae", "dfd", "dtw")]
-    body = [
-        [m, *[fmt_num(Summary(method_rows(rows, m, a))[k]) for k in split_cols]] for m, a in keys if a is None
-    ]
-    lines += table(["method", *split_cols], body)
-    lines += _ablation(rows)
-    lines += _defects(rows, keys)
-    types = sorted(group_by(method_rows(rows, keys[0][0]), "category"))
-    lines += ["#### MSE by change type", ""]
-    body = []
-    for m, a in keys:
-        mine = group_by(method_rows(rows, m, a), "category")
-        body.append(
-            [m if a is None else f"{m} {a}", *[fmt_num(Summary(mine.get(t, []))["mse"]) for t in types]]
-        )
-    lines += table(
-        [
-            "method",
-            *[f"{t} (n={len(group_by(method_rows(rows, keys[0][0]), 'category')[t])})" for t in types],
-        ],
-        body,
-    )
-    paths = {}
-    if draw:
-        shown = [
-            m
-            for m, a in keys
-            if a is None and m in ("latte", "latte-no-radius", "latte-no-intensity", "extract", "copy")
-        ]
-        series = {
-            m: [Summary(group_by(method_rows(rows, m), "category").get(t, []))["mse"] for t in types]
-            for m in shown
-        }
-        paths[f"{name}-latte"] = figures.bar_groups(
-            out / f"{name}-latte.png",
-            types,
-            series,
-            title=f"{name}: MSE by change type",
-            ylabel="MSE",
-            ylim=None,
-            hline=(0.00224, "LaTTe published (all types)"),
-        )
-        lines += [f"![latte]({name}-latte.png)", ""]
-    return lines, paths
 
 
 def _errors(rows: Sequence[Row]) -> list[str]:
