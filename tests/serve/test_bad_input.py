@@ -156,6 +156,10 @@ def test_an_unsupported_request_is_404_or_405(client, demo_body) -> None:
     assert_error(client.get("/reshape"), 405, "GET /reshape is not allowed", "POST /reshape")
     assert_error(client.post("/health"), 405, "GET /health")
     assert_error(client.delete("/schema"), 405, "GET /schema")
+    # RFC 9110: a 405 names the methods the path takes (found by a schemathesis run)
+    assert client.get("/reshape").headers["Allow"] == "POST"
+    assert client.request("TRACE", "/health").headers["Allow"] == "GET"
+    assert client.put("/parse").headers["Allow"] == "POST"
     assert_next_works(client)
 
 

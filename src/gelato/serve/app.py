@@ -290,8 +290,13 @@ def create_app(
         if exc.status_code == 404:
             return _error(404, f"no endpoint {where}; endpoints: {', '.join(ENDPOINTS)}")
         if exc.status_code == 405:
-            allowed = [e for e in ENDPOINTS if e.split()[1] == request.url.path]
-            return _error(405, f"{where} is not allowed; this path answers {', '.join(allowed)}")
+            routed = (exc.headers or {}).get("Allow", "")  # Starlette knows the route's methods
+            allowed = [e for e in ENDPOINTS if e.split()[1] == request.url.path] or [
+                f"{m.strip()} {request.url.path}" for m in routed.split(",") if m.strip()
+            ]
+            answer = _error(405, f"{where} is not allowed; this path answers {', '.join(allowed)}")
+            answer.headers["Allow"] = routed or ", ".join(e.split()[0] for e in allowed)  # RFC 9110
+            return answer
         return _error(exc.status_code, exc.detail)
 
     @app.exception_handler(RequestValidationError)

@@ -45,7 +45,10 @@ _OBJECT = {
 }
 _SCENE_PROPERTIES: dict[str, Any] = {
     "objects": {"type": "array", "items": _OBJECT},
-    "axes": {"type": "object", "description": 'direction words, e.g. {"right": [1, 0, 0], ...}'},
+    "axes": {
+        "type": ["object", "null"],
+        "description": 'direction words, e.g. {"right": [1, 0, 0], ...}; null: the default axes',
+    },
     "instruction": {"type": "string"},
     "instructions": {"type": "array", "items": {"type": "string"}, "description": "separate commands"},
 }
