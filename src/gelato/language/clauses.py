@@ -1,8 +1,7 @@
-"""One clause's grammar: tag its words, then read its actions, objects, amounts and modifiers.
+"""One clause's grammar: read its tagged words as actions, objects, amounts and modifiers.
 
-Tagging goes left to right: a full object name first (so "black and gold garden spider" stays one
-object), then an amount ("10 cm"), then the longest phrase of the lexicon ("slow down" before
-"down"); any other word stays a plain word. Reading the tags:
+Words are tagged first (:mod:`gelato.language.tagging`: names, amounts, lexicon phrases) and noun
+phrases read by :mod:`gelato.language.noun_phrases`. Reading the tags:
 
 - **actions** follow the lexicon's kinds: strong and transitive verbs act; a locative ("near")
   acts only when nothing stronger does and never inside a "when/while" clause; a manner adverb adds a
@@ -25,18 +24,16 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from functools import lru_cache
 
-from gelato.language.amounts import Amount, find_amounts
+from gelato.language.amounts import Amount
 from gelato.language.grounding import Grounder
-from gelato.language.lexicon import REGION_NOUNS, SUBORDINATORS, Action, Entry, phrase_table
+from gelato.language.lexicon import SUBORDINATORS, Action
+from gelato.language.noun_phrases import _SPEED_WORDS, Mention, _noun_phrase, _word_before
+from gelato.language.tagging import Item, find_names, tag
 from gelato.language.tokens import Segment, Token
-from gelato.language.vocabulary import singular
 
 __all__ = ["Clause", "Item", "Mention", "analyse_segment", "find_names", "tag"]
 
-_MAX_PHRASE = 6
-_DETS = frozenset(["the", "a", "an", "this", "that", "these", "those", "both", "each", "every", "its"])
 #: an action phrase ending in one of these opens a noun phrase ("away from the vase")
 _PREPOSITIONS = frozenset(["from", "of", "to", "into", "with", "toward", "towards"])
 #: fillers that are verbs: with one, a lone locative is a change ("go near the vase")
@@ -50,55 +47,12 @@ _DIRECTIONAL = frozenset(["toward", "towards", "go to", "move to", "head to", "h
                           "getting to", "make your way to"])  # fmt: skip
 _PASSING = frozenset(["pass", "passing", "passes", "go past", "going past", "go by", "going by", "pass by",
                       "passing by", "get past"])  # fmt: skip
-#: the path itself, never an object unless the scene has one by that name
-_PATH_NOUNS = frozenset(
-    ["path", "trajectory", "route", "motion", "movement", "way", "point", "points", "spot"]
-)
 #: what may precede a bare noun phrase that opens a clause ("especially the vase")
 _PREFIX = frozenset(["filler", "emphasis", "hedge", "intensity"])
-_DEICTIC_DETERMINERS = frozenset(["this", "that", "these", "those"])
 #: comparatives: an amount without a bound next to them is a change ("10 cm closer"), not a limit
 _COMPARATIVES = frozenset(
     ["closer", "nearer", "further", "farther", "further away", "farther away", "more closely"]
 )
-
-
-@lru_cache(maxsize=1)
-def _table() -> dict[tuple[str, ...], Entry]:
-    return phrase_table()
-
-
-@dataclass(frozen=True)
-class Item:
-    """A tagged run of words ``[start, end)`` of a clause."""
-
-    category: str  #: a lexicon category, or ``object``, ``amount``, ``word``
-    start: int
-    end: int
-    text: str
-    value: object = None
-
-
-@dataclass
-class Mention:
-    """An object reference: exact ``names``, a noun ``phrase`` still to ground, or an ``anaphor``."""
-
-    phrase: tuple[str, ...] = ()
-    names: list[str] | None = None
-    anaphor: str | None = None  #: "one" (it, there) or "all" (them)
-    word: str = ""  #: the pronoun as written
-    plural: bool = False
-    anchored: bool = True  #: after a preposition or verb (False: a bare phrase opening the clause)
-    definite: bool = True  #: an exact name, or introduced by a determiner ("the ...")
-    start: int = 0
-    end: int = 0
-    cue: str = ""  #: the preposition or verb that introduced it ("next to", "at", "approach")
-    soft: bool = False  #: after "with" / "for" / "about": not naming an object is no error
-    span: tuple[int, int] | None = None  #: characters of the cue and the phrase in the instruction
-    vague: bool = False  #: "the trajectory", "a point": names no object unless the scene has one
-
-    def text(self) -> str:
-        return " ".join(self.phrase) if self.phrase else (self.anaphor or "")
 
 
 @dataclass
@@ -169,167 +123,6 @@ class Clause:
         return None
 
 
-def find_names(words: Sequence[str], grounder: Grounder) -> list[tuple[int, int, str]]:
-    """Full object names in ``words`` (singular or plural), longest first: ``(start, end, name)``."""
-    singular_words = [singular(w) for w in words]
-    lengths = sorted({len(seq) for seq in grounder.name_sequences} | {1, 2, 3}, reverse=True)
-    joined = {"".join(seq): name for seq, name in grounder.name_sequences.items()}
-    table = _table()
-    found = []
-    i = 0
-    while i < len(words):
-        for length in lengths:
-            seq = tuple(singular_words[i : i + length])
-            if len(seq) != length:
-                continue
-            name = grounder.name_sequences.get(seq) or (joined.get("".join(seq)) if length <= 3 else None)
-            if name is not None and length == 1 and seq in table and (i == 0 or words[i - 1] not in _DETS):
-                name = None  # a name that is also a grammar word ("fly", "top") needs "the" before it
-            if name is not None:  # the name as written, or written together / apart ("stop watch")
-                found.append((i, i + length, name))
-                i += length
-                break
-        else:
-            i += 1
-    return found
-
-
-#: nouns that measure the amount before them ("15 cm of clearance", "5 cm to spare"), never objects
-_MEASURE_NOUNS = frozenset(
-    ["clearance", "room", "space", "margin", "gap", "headroom", "distance", "leeway", "buffer", "spare",
-     "radius", "safety margin"]
-)  # fmt: skip
-
-
-def _measure_tail(words: Sequence[str], i: int) -> int:
-    """End of a measure phrase after an amount ending at ``i`` ("of clearance", "to spare"), or ``i``."""
-    if i + 1 < len(words) and words[i] in ("of", "to") and words[i + 1] in _MEASURE_NOUNS:
-        return i + 2
-    if i < len(words) and words[i] in _MEASURE_NOUNS:
-        return i + 1
-    return i
-
-
-def _object_noun(words: Sequence[str], i: int, j: int, grounder: Grounder) -> bool:
-    """Is ``words[i:j]``, after a determiner, a word of a scene object ("the goal" of a "soccer goal")?"""
-    return i > 0 and words[i - 1] in _DETS and all(singular(w) in grounder.vocabulary for w in words[i:j])
-
-
-def _direction_noun(words: Sequence[str], i: int, entry: Entry) -> bool:
-    """Is ``words[i]`` "right" after "the", where a longer phrase would read it as an intensifier?"""
-    if words[i] != "right" or i == 0 or words[i - 1] != "the":
-        return False
-    return not (isinstance(entry.value, Action) and entry.value.type == "cartesian")
-
-
-def tag(words: Sequence[str], grounder: Grounder) -> list[Item]:
-    """Tag a clause's words (see the module docstring for the order)."""
-    names = {start: (end, name) for start, end, name in find_names(words, grounder)}
-    amounts = {a.start: a for a in find_amounts(words)}
-    table = _table()
-    items: list[Item] = []
-    i = 0
-    n = len(words)
-    while i < n:
-        if i in names:
-            end, name = names[i]
-            items.append(Item("object", i, end, " ".join(words[i:end]), name))
-            i = end
-            continue
-        if i in amounts:
-            a = amounts[i]
-            end = _measure_tail(words, a.end)
-            items.append(Item("amount", i, end, " ".join(words[i:end]), a))
-            i = end
-            continue
-        limit = min(n, i + _MAX_PHRASE)
-        for j in range(i + 1, limit + 1):  # a phrase never runs into a name or an amount
-            if j - 1 > i and (j - 1 in names or j - 1 in amounts):
-                limit = j - 1
-                break
-        for j in range(limit, i, -1):
-            entry = table.get(tuple(words[i:j]))
-            if entry is not None and j - i > 1 and _direction_noun(words, i, entry):
-                continue  # "to the right next to the cup": "right" is the direction, not "right next to"
-            if entry is not None and entry.category == "end" and _object_noun(words, i, j, grounder):
-                entry = None  # "closer to the goal" in a scene with a "soccer goal"
-            if entry is not None:
-                items.append(Item(entry.category, i, j, " ".join(words[i:j]), entry.value))
-                i = j
-                break
-        else:
-            items.append(Item("word", i, i + 1, words[i]))
-            i += 1
-    followed = [k + 1 < len(items) and items[k + 1].category == "amount" for k in range(len(items))]
-    return [_as_bound(item, before_amount) for item, before_amount in zip(items, followed, strict=True)]
-
-
-#: locatives that bound the amount right after them: "stay under 10 cm from the vase"
-_BOUND_LOCATIVES = {"over": "min", "under": "max"}
-
-
-def _as_bound(item: Item, before_amount: bool) -> Item:
-    if before_amount and item.category == "action" and item.text in _BOUND_LOCATIVES:
-        return Item("bound", item.start, item.end, item.text, _BOUND_LOCATIVES[item.text])
-    return item
-
-
-def _noun_phrase(items: Sequence[Item], k: int, anchored: bool) -> tuple[Mention | None, int]:
-    """The noun phrase starting at ``items[k]`` -> (mention or None, index after it)."""
-    plural = False
-    deictic = ""
-    start = items[k].start if k < len(items) else 0
-    while k < len(items) and items[k].category == "determiner":
-        plural = plural or bool(items[k].value)
-        deictic = items[k].text if items[k].text in _DEICTIC_DETERMINERS else deictic
-        k += 1
-    if k < len(items) and items[k].category == "anaphor":
-        kind = str(items[k].value)
-        return Mention(anaphor=kind, word=items[k].text, start=start, end=items[k].end), k + 1
-    words: list[str] = []
-    names: list[str] = []
-    if anchored and k < len(items) and items[k].category == "filler" and items[k].text.startswith("the "):
-        words.extend(items[k].text.split()[1:])  # "near the robot": a noun phrase in an object slot
-        k += 1
-    while k < len(items) and items[k].category in ("word", "object"):
-        if items[k].category == "object":
-            names.append(str(items[k].value))
-        else:
-            words.append(items[k].text)
-        k += 1
-    end = items[k - 1].end if k > 0 else start
-    following = items[k] if k < len(items) else None
-    if words and not names and following is not None:
-        if words[-1] in REGION_NOUNS and (following.category in ("cue", "time") or _weak(following)):
-            return None, k  # "the vicinity of the mug": the object follows
-        if following.category == "filler" and following.text in _SPEED_WORDS:
-            return Mention(phrase=tuple(words), anchored=False, definite=False, start=start, end=end), k
-    if names:
-        return Mention(
-            phrase=tuple(words) or (names[0],),
-            names=names[:1],
-            plural=plural,
-            anchored=anchored,
-            start=start,
-            end=end,
-        ), k
-    if words:
-        mention = Mention(phrase=tuple(words), plural=plural, anchored=anchored, start=start, end=end)
-        # "the height of the trajectory", "at a point 10 cm left": the path itself or a place, unless
-        # the scene has such an object
-        head = words[-1].removesuffix("'s")  # "the path's end"
-        mention.vague = head in _PATH_NOUNS or head in REGION_NOUNS
-        return mention, k
-    if deictic and anchored:  # "avoid that"; at a clause's start "that" is a conjunction ("... that you")
-        kind = "all" if deictic in ("these", "those") else "one"
-        return Mention(anaphor=kind, word=deictic, start=start, end=end), k
-    return None, k
-
-
-def _weak(item: Item) -> bool:
-    return item.category == "action" and isinstance(item.value, Action) and item.value.kind == "weak"
-
-
 def _resolve_actions(
     clause: Clause, found: list[tuple[Action, str, int, bool]], intensities: list[tuple[int, float]]
 ) -> None:
@@ -387,19 +180,10 @@ def _resolve_actions(
             clause.action_starts.append(k)  # an item index for now; analyse_segment makes it a word index
 
 
-_SPEED_WORDS = frozenset(["speed", "pace", "velocity", "the speed", "the pace", "your speed"])
 #: prepositions whose noun phrase is often no object at all ("with the gripper open", "for now")
 _SOFT_CUES = frozenset(["with", "for", "about"])
 #: a start verb before "to" or an "-ing" form only says a change begins ("start moving left")
 _ASPECT_VERBS = frozenset(["start", "starts", "begin", "begins", "start off", "starting off"])
-
-
-def _word_before(items: Sequence[Item], k: int) -> str:
-    """The preposition before an object name, past its determiners ("in *the* basket" -> "in")."""
-    j = k - 1
-    while j >= 0 and items[j].category == "determiner":
-        j -= 1
-    return items[j].text if j >= 0 and items[j].category in ("filler", "cue") else ""
 
 
 def _end(clause: Clause, items: Sequence[Item], k: int) -> None:

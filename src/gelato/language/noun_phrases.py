@@ -1,0 +1,109 @@
+"""Noun phrases of a clause: the :class:`Mention` of an object and how one is read from tagged items.
+
+A noun phrase is determiners, then a pronoun or plain words and object names. A region noun before its
+object ("the *vicinity* of the mug") and a noun before a speed word name no object; "the path" and
+"a point" are vague, naming an object only when the scene has one so called.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from gelato.language.lexicon import REGION_NOUNS, Action
+from gelato.language.tagging import Item
+
+__all__ = ["Mention"]
+
+#: the path itself, never an object unless the scene has one by that name
+_PATH_NOUNS = frozenset(
+    ["path", "trajectory", "route", "motion", "movement", "way", "point", "points", "spot"]
+)
+_DEICTIC_DETERMINERS = frozenset(["this", "that", "these", "those"])
+_SPEED_WORDS = frozenset(["speed", "pace", "velocity", "the speed", "the pace", "your speed"])
+
+
+@dataclass
+class Mention:
+    """An object reference: exact ``names``, a noun ``phrase`` still to ground, or an ``anaphor``."""
+
+    phrase: tuple[str, ...] = ()
+    names: list[str] | None = None
+    anaphor: str | None = None  #: "one" (it, there) or "all" (them)
+    word: str = ""  #: the pronoun as written
+    plural: bool = False
+    anchored: bool = True  #: after a preposition or verb (False: a bare phrase opening the clause)
+    definite: bool = True  #: an exact name, or introduced by a determiner ("the ...")
+    start: int = 0
+    end: int = 0
+    cue: str = ""  #: the preposition or verb that introduced it ("next to", "at", "approach")
+    soft: bool = False  #: after "with" / "for" / "about": not naming an object is no error
+    span: tuple[int, int] | None = None  #: characters of the cue and the phrase in the instruction
+    vague: bool = False  #: "the trajectory", "a point": names no object unless the scene has one
+
+    def text(self) -> str:
+        return " ".join(self.phrase) if self.phrase else (self.anaphor or "")
+
+
+def _noun_phrase(items: Sequence[Item], k: int, anchored: bool) -> tuple[Mention | None, int]:
+    """The noun phrase starting at ``items[k]`` -> (mention or None, index after it)."""
+    plural = False
+    deictic = ""
+    start = items[k].start if k < len(items) else 0
+    while k < len(items) and items[k].category == "determiner":
+        plural = plural or bool(items[k].value)
+        deictic = items[k].text if items[k].text in _DEICTIC_DETERMINERS else deictic
+        k += 1
+    if k < len(items) and items[k].category == "anaphor":
+        kind = str(items[k].value)
+        return Mention(anaphor=kind, word=items[k].text, start=start, end=items[k].end), k + 1
+    words: list[str] = []
+    names: list[str] = []
+    if anchored and k < len(items) and items[k].category == "filler" and items[k].text.startswith("the "):
+        words.extend(items[k].text.split()[1:])  # "near the robot": a noun phrase in an object slot
+        k += 1
+    while k < len(items) and items[k].category in ("word", "object"):
+        if items[k].category == "object":
+            names.append(str(items[k].value))
+        else:
+            words.append(items[k].text)
+        k += 1
+    end = items[k - 1].end if k > 0 else start
+    following = items[k] if k < len(items) else None
+    if words and not names and following is not None:
+        if words[-1] in REGION_NOUNS and (following.category in ("cue", "time") or _weak(following)):
+            return None, k  # "the vicinity of the mug": the object follows
+        if following.category == "filler" and following.text in _SPEED_WORDS:
+            return Mention(phrase=tuple(words), anchored=False, definite=False, start=start, end=end), k
+    if names:
+        return Mention(
+            phrase=tuple(words) or (names[0],),
+            names=names[:1],
+            plural=plural,
+            anchored=anchored,
+            start=start,
+            end=end,
+        ), k
+    if words:
+        mention = Mention(phrase=tuple(words), plural=plural, anchored=anchored, start=start, end=end)
+        # "the height of the trajectory", "at a point 10 cm left": the path itself or a place, unless
+        # the scene has such an object
+        head = words[-1].removesuffix("'s")  # "the path's end"
+        mention.vague = head in _PATH_NOUNS or head in REGION_NOUNS
+        return mention, k
+    if deictic and anchored:  # "avoid that"; at a clause's start "that" is a conjunction ("... that you")
+        kind = "all" if deictic in ("these", "those") else "one"
+        return Mention(anaphor=kind, word=deictic, start=start, end=end), k
+    return None, k
+
+
+def _weak(item: Item) -> bool:
+    return item.category == "action" and isinstance(item.value, Action) and item.value.kind == "weak"
+
+
+def _word_before(items: Sequence[Item], k: int) -> str:
+    """The preposition before an object name, past its determiners ("in *the* basket" -> "in")."""
+    j = k - 1
+    while j >= 0 and items[j].category == "determiner":
+        j -= 1
+    return items[j].text if j >= 0 and items[j].category in ("filler", "cue") else ""
