@@ -40,6 +40,7 @@ from gelato.errors import GelatoError, InputError, SessionError
 from gelato.sample import Sample, load_sample, sample_from_dict
 from gelato.scene import Scene, load_scene, scene_to_dict
 from gelato.session.adjust import adjustment, command, scaled
+from gelato.session.export import out_dict
 from gelato.session.solve import TurnSolver
 from gelato.session.turn import Turn
 from gelato.trajectory import Trajectory, validate_waypoints
@@ -449,56 +450,24 @@ class Session:
         return session
 
     def to_out_dict(self) -> dict[str, Any]:
-        """The shown result as ``OUT.json`` (what the viewer's Export writes), plus a ``session`` entry.
-
-        ``original`` and the checks refer to the path the shown turn started from; ``session`` holds the
-        session's original path and the instructions of the lineage.
-        """
+        """The shown result as ``OUT.json`` (what the viewer's Export writes), plus a ``session`` entry
+        (:func:`gelato.session.export.out_dict`)."""
         with self._lock:
             turn = self.current_turn
             lineage = self.lineage
-            if turn is None:
-                from gelato.agents import observe
-
-                verdict = observe(self._original, self._original, self.scene, (), self._observer).to_dict()
-                out: dict[str, Any] = {
-                    "trajectory": self._original.tolist(),
-                    "original": self._original.tolist(),
-                    "constraints": [],
-                    **{k: verdict[k] for k in ("checks", "safety", "sanity")},
-                    "unsupported": [],
-                    "success": False,
-                    "complete": False,
-                    "agent": None,  # nothing was solved
-                    "rounds": 0,
-                    "agents": [],
-                    "conflicts": [],
-                }
-            else:
-                result = self._results.get(turn.index)
-                out = result.to_dict() if result is not None else {}
-                out.update(
-                    trajectory=turn.trajectory.tolist(),
-                    original=self._path(turn.base).tolist(),
-                    constraints=[dict(c) for c in turn.constraints],
-                    checks=[dict(c) for c in turn.checks],
-                    safety=dict(turn.safety),
-                    sanity=[dict(c) for c in turn.sanity],
-                    unsupported=[dict(u) for u in turn.unsupported],
-                    success=turn.success,
-                    complete=turn.complete,
-                )
-                if not turn.success or turn.conflicts:
-                    out["conflicts"] = [dict(c) for c in turn.conflicts]
-                if result is None:  # a turn loaded from SESSION.json: its solver's record is gone
-                    out.update(agent=turn.agent, rounds=None, agents=[])
-            out["session"] = {
-                "turn": self._current,
-                "lineage": lineage,
-                "instructions": [self._turns[i].instruction for i in lineage],
-                "original": self._original.tolist(),
-            }
-            return out
+            return out_dict(
+                turn,
+                None if turn is None else self._results.get(turn.index),
+                self._original if turn is None else self._path(turn.base),
+                self._original,
+                self.scene,
+                self._observer,
+                {
+                    "turn": self._current,
+                    "lineage": lineage,
+                    "instructions": [self._turns[i].instruction for i in lineage],
+                },
+            )
 
 
 def _words(instruction: Any) -> str:
