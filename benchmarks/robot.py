@@ -14,15 +14,19 @@ the share of the original paths and of gelato's results (``gelato.reshape`` on e
 constraints, no robot in the loop) that the arm can run: every waypoint reached within 1 mm inside
 the joint position and velocity limits (``gelato robot``'s exit 0). ``--with-robot`` adds the same
 share with the robot in the loop, once ``gelato.reshape`` takes ``robot=`` (the observer's
-reachability checks).
+reachability checks). DS.1's tables are up to 1.4 m wide and the arm reaches about 0.85 m pointing down,
+so few originals are runnable as drawn; ``--ds1-fit M`` scales each sample uniformly about the base
+(objects, path positions and the constraints' metric targets; speeds as they are) until its path lies
+within M metres of the base horizontally — the same tasks at the arm's scale.
 
-Run: python benchmarks/robot.py [--repeats 20] [--ds1 100] [--ikpy] [--with-robot]
+Run: python benchmarks/robot.py [--repeats 20] [--ds1 100] [--ikpy] [--with-robot] [--ds1-fit 0.7]
 """
 
 from __future__ import annotations
 
 import argparse
 import inspect
+import json
 import time
 import warnings
 from collections.abc import Callable
@@ -134,7 +138,35 @@ def base_in_front_of(raw: dict[str, Any]) -> Pose:
     return Pose(position=position, quaternion_xyzw=Rotation.from_euler("z", yaw).as_quat())
 
 
-def ds1_reach(n_samples: int, with_robot: bool) -> None:
+_METRIC_FIELDS = ("min_distance", "max_distance", "amount", "clearance", "within")
+
+
+def fit_to_reach(raw: dict[str, Any], base: Pose, reach_m: float) -> tuple[dict[str, Any], float]:
+    """The sample scaled about the base, uniformly, until no waypoint is farther than ``reach_m`` from it
+    horizontally (never enlarged): objects' positions and sizes, the path's positions (not its speeds),
+    and the metric targets of the expected constraints. Returns the copy and the scale."""
+    c = np.asarray(base.position, dtype=np.float64)
+    path = np.asarray(raw["trajectory"], dtype=np.float64)
+    far = float(np.max(np.linalg.norm(path[:, :2] - c[:2], axis=1)))
+    scale = min(1.0, reach_m / far) if far > 0 else 1.0
+    out = json.loads(json.dumps(raw))
+    for o in out["objects"]:
+        o["position"] = (c + scale * (np.asarray(o["position"]) - c)).tolist()
+        for key in ("radius", "height"):
+            if key in o:
+                o[key] = scale * o[key]
+        if "size" in o:
+            o["size"] = [scale * v for v in o["size"]]
+    path[:, :3] = c + scale * (path[:, :3] - c)
+    out["trajectory"] = path.tolist()
+    for record in out["expected"]["constraints"]:
+        for key in _METRIC_FIELDS:
+            if isinstance(record.get(key), (int, float)):
+                record[key] = scale * record[key]
+    return out, scale
+
+
+def ds1_reach(n_samples: int, with_robot: bool, fit_m: float = 0.0) -> None:
     import gelato
     from gelato.datasets.generate import make_generator
     from gelato.sample import sample_from_dict
@@ -151,14 +183,19 @@ def ds1_reach(n_samples: int, with_robot: bool) -> None:
     robot_on_reachable: list[bool] = []
     waypoint_share: list[float] = []
     plan_ms: list[float] = []
+    scales: list[float] = []
     index = 0
     while len(rows["original"]) < n_samples:
         raw = generator.draw(0, index)
         index += 1
         if raw is None:
             continue
+        base = base_in_front_of(raw)
+        if fit_m > 0:
+            raw, scale = fit_to_reach(raw, base, fit_m)
+            scales.append(scale)
         sample = sample_from_dict(raw)
-        robot = load_robot("panda", base_in_front_of(raw))
+        robot = load_robot("panda", base)
         t0 = time.perf_counter()
         original = plan_path(robot, sample.trajectory)
         plan_ms.append((time.perf_counter() - t0) * 1e3)
@@ -183,7 +220,13 @@ def ds1_reach(n_samples: int, with_robot: bool) -> None:
             robot_success.append(robot_result.success)
             if original.success:
                 robot_on_reachable.append(reached)
-    print(f"\nDS.1 (seed 0, {n_samples} samples), the Panda at the table's back edge facing it:")
+    fitted = (
+        f", each scaled about the base until its path lies within {fit_m:.2f} m of it (scale median "
+        f"{np.median(scales):.2f}, min {np.min(scales):.2f})"
+        if scales
+        else ""
+    )
+    print(f"\nDS.1 (seed 0, {n_samples} samples), the Panda at the table's back edge facing it{fitted}:")
     print("| paths | count | reachable inside the limits |")
     print("|---|---:|---:|")
     for name, values in rows.items():
@@ -216,6 +259,13 @@ def main() -> None:
     parser.add_argument("--ds1", type=int, default=100, help="DS.1 samples (0: skip)")
     parser.add_argument("--ikpy", action="store_true", help="also time ikpy (slow: about half a minute)")
     parser.add_argument("--with-robot", action="store_true", help="also reshape with the robot in the loop")
+    parser.add_argument(
+        "--ds1-fit",
+        type=float,
+        default=0.0,
+        metavar="M",
+        help="scale each DS.1 sample about the base until its path is within M metres of it (0: as drawn)",
+    )
     args = parser.parse_args()
     robot = load_robot("panda")
     speed_table(robot, args.repeats)
@@ -223,7 +273,7 @@ def main() -> None:
     if args.ikpy:
         ikpy_time()
     if args.ds1:
-        ds1_reach(args.ds1, args.with_robot)
+        ds1_reach(args.ds1, args.with_robot, args.ds1_fit)
 
 
 if __name__ == "__main__":
