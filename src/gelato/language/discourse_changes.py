@@ -7,38 +7,21 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from gelato.language.clauses import Clause, Mention
+from gelato.language.clauses import Clause
+from gelato.language.discourse_rules import DiscourseRules
 from gelato.language.drafts import (
     _COORDINATING,
     _METRIC_KEYS,
     _NO_CHANGE_THERE,
     OPPOSITE,
     Draft,
-    _Pending,
     _Skip,
 )
 from gelato.language.metrics import fill_metrics
-from gelato.language.tokens import Segment
 
 
-class Changes:
+class Changes(DiscourseRules):
     """The discourse's rules for stated changes; its state and helpers are the discourse's."""
-
-    drafts: list[Draft]
-    frames: list[Draft]
-    pending: list[_Pending]
-    unsupported: list[tuple[int, int, str, str]]
-    last_targets: list[str]
-    last_unsupported: bool
-
-    def _skip(self, seg: Segment, reason: str, start: int | None = None) -> None:
-        raise NotImplementedError
-
-    def _resolve(self, mention: Mention) -> list[str] | None:
-        raise NotImplementedError
-
-    def _span_text(self, start: int, end: int) -> str:
-        raise NotImplementedError
 
     def _targets(self, clause: Clause) -> list[str] | None:
         raise NotImplementedError

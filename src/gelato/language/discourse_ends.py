@@ -6,7 +6,8 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from gelato.language.clauses import Clause, Mention
+from gelato.language.clauses import Clause
+from gelato.language.discourse_rules import DiscourseRules
 from gelato.language.drafts import (
     _ARRIVALS,
     _ATTACHING,
@@ -25,31 +26,15 @@ from gelato.language.path_edits import (
     read_path_edits,
     unused_amounts,
 )
-from gelato.language.tokens import Segment
 
 
-class PathEnds:
+class PathEnds(DiscourseRules):
     """The discourse's rules for the ends of the path; its state and helpers are the discourse's."""
 
-    drafts: list[Draft]
-    frames: list[Draft]
-    pending: list[_Pending]
-    unsupported: list[tuple[int, int, str, str]]
-    last_targets: list[str]
-    last_unsupported: bool
     beyond: str | None
     sentence_first: int
     previous_end: int
     text: str
-
-    def _skip(self, seg: Segment, reason: str, start: int | None = None) -> None:
-        raise NotImplementedError
-
-    def _resolve(self, mention: Mention) -> list[str] | None:
-        raise NotImplementedError
-
-    def _span_text(self, start: int, end: int) -> str:
-        raise NotImplementedError
 
     def _is_beyond(self, clause: Clause) -> bool:
         """ "after reaching the goal", "once you get to the end", "before the start", "overshoot"."""
