@@ -277,6 +277,7 @@ class Session:
         from gelato.constraints import parse_constraints
 
         with self._lock:
+            started = time.perf_counter()  # the turn's time includes parsing (an LLM's answer too)
             parsed = parse_any(instruction, self.scene, self._language)
             records = parse_constraints(parsed["constraints"], self.scene.names)
             unsupported = tuple(dict(u) for u in parsed.get("unsupported", []))
@@ -286,7 +287,9 @@ class Session:
                     f"nothing in {_words(instruction)!r} can be done" + (f": {reason}" if reason else "")
                 )
             own = [r.model_dump(mode="json", exclude_none=True) for r in records]
-            return self._make_turn(_words(instruction), "instruction", own, unsupported, base=self._current)
+            return self._make_turn(
+                _words(instruction), "instruction", own, unsupported, base=self._current, started=started
+            )
 
     def more(self, fraction: float = 1.0, *, words: str | None = None) -> Turn:
         """Repeat the last instruction on the shown path, at ``fraction`` of its intensity."""
@@ -356,8 +359,9 @@ class Session:
         source: int | None = None,
         replaces: int | None = None,
         blend: float | None = None,
+        started: float | None = None,
     ) -> Turn:
-        t0 = time.perf_counter()
+        t0 = time.perf_counter() if started is None else started
         earlier = [(t, self._path(t.base)) for t in self._holding(base)]
         too_far = None if replaces is None else self._path(replaces)
         result, fields = self._solver.judge(self._path(base), own, earlier, too_far, blend, replaces)

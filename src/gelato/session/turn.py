@@ -55,7 +55,7 @@ class Turn:
         agent: the agent whose attempt was chosen (None when nothing was solved).
         dropped: indices of earlier turns whose carried constraints were left out of the solve because
             they could not hold together with this instruction (the newer words win).
-        elapsed_s: wall time of the turn, seconds.
+        elapsed_s: wall time of the turn, seconds (its parsing included).
     """
 
     index: int
