@@ -5,6 +5,9 @@ Usage::
     python benchmarks/reshape.py            # the table of docs/engine.md
     python benchmarks/reshape.py --quick    # a smaller grid
 
+The timed engine runs all J iterations (``tolerance=0``) like the reference; the last two columns are the
+engine with its default configuration, which stops once no waypoint moves more than the tolerance.
+
 The reference (:func:`reference_solve`) is a straightforward transcription of Algorithm 1 in
 Python/numpy: for every iteration, for every waypoint, it asks the scene for the closest points of all
 objects (one batched numpy/compiled call per waypoint) and adds up the force terms with numpy. It
@@ -345,8 +348,12 @@ def main(argv: list[str] | None = None) -> int:
     sizes_m = (1, 10) if args.quick else (1, 10, 50)
     diff = check_agreement(cfg)
     print(f"engine vs reference, N=40, M=10, J={cfg.iterations}: max |difference| = {diff:.2e}")
-    print("| N | M | engine (ms) | reference (ms) | ratio | engine ns per N*M*J |")
-    print("|---:|---:|---:|---:|---:|---:|")
+    print(
+        "| N | M | engine (ms) | reference (ms) | ratio | engine ns per N*M*J "
+        "| engine, default early stop (ms) | its iterations |"
+    )
+    print("|---:|---:|---:|---:|---:|---:|---:|---:|")
+    early = EngineConfig()  # what a user gets: stops once no waypoint moves more than the tolerance
     for m in sizes_m:
         scene = bench_scene(m)
         for n in sizes_n:
@@ -358,6 +365,9 @@ def main(argv: list[str] | None = None) -> int:
             ref_cfg = replace(cfg, iterations=j_ref)
             t_ref = _median_time(lambda: reference_solve(traj, fields, ref_cfg), 1) * cfg.iterations / j_ref  # noqa: B023
             per = t_engine / (n * m * cfg.iterations) * 1e9
+            early_fields = build_fields(scene, bench_constraints(scene), early)
+            t_early = _median_time(lambda: solve(traj, early_fields, early), args.repeats)  # noqa: B023
+            early_iterations = solve(traj, early_fields, early).iterations
             cells = [
                 n,
                 m,
@@ -365,6 +375,8 @@ def main(argv: list[str] | None = None) -> int:
                 f"{t_ref * 1e3:.0f}",
                 f"{t_ref / t_engine:.0f}x",
                 f"{per:.1f}",
+                f"{t_early * 1e3:.2f}",
+                early_iterations,
             ]
             print("| " + " | ".join(str(c) for c in cells) + " |", flush=True)
     return 0
