@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from gelato.agents import AgentContext, RefinementConfig, bending_energy, orchestrate
+from gelato.agents import AgentContext, ObserverConfig, RefinementConfig, bending_energy, orchestrate
 from gelato.agents import orchestrator as orch
 from gelato.agents.coarse import arc_parameter, lift, resample
 from gelato.constraints import parse_constraints
@@ -87,8 +87,16 @@ def _held_case(n: int) -> tuple[Trajectory, list[dict]]:
     return start, constraints
 
 
-def _run(start: Trajectory, constraints: list[dict], **refinement: int):  # type: ignore[no-untyped-def]
-    ctx = AgentContext(start, SCENE, tuple(parse_constraints(constraints, SCENE.names)), EngineConfig())
+def _run(
+    start: Trajectory, constraints: list[dict], observer: ObserverConfig | None = None, **refinement: int
+):  # type: ignore[no-untyped-def]
+    ctx = AgentContext(
+        start,
+        SCENE,
+        tuple(parse_constraints(constraints, SCENE.names)),
+        EngineConfig(),
+        observer or ObserverConfig(),
+    )
     return orchestrate(ctx, refinement=RefinementConfig(**refinement))
 
 
@@ -174,3 +182,41 @@ def test_the_stage_options_are_checked() -> None:
     with pytest.raises(ValidationError, match="whole number"):
         RefinementConfig(coarse_waypoints=-1)
     assert RefinementConfig(coarse_waypoints=0).coarse_waypoints == 0
+
+
+def test_extra_checks_judge_the_lifted_paths_at_full_resolution(long_case) -> None:  # type: ignore[no-untyped-def]
+    """An outside check sized per waypoint (the arm's, with one orientation per waypoint) never sees the
+    coarse copy: it judges the lifted paths, which it can fail like any other."""
+    start, constraints = long_case
+    seen: list[int] = []
+
+    def per_waypoint(original: np.ndarray, modified: np.ndarray) -> list[dict]:
+        if len(modified) != len(start):
+            raise ValueError(f"sized for {len(start)} waypoints, got {len(modified)}")
+        seen.append(len(modified))
+        top = float(modified[:, 2].max())
+        return [{"kind": "ceiling", "passed": top <= 1.5, "measure": "highest waypoint (m)",
+                 "before": float(original[:, 2].max()), "after": top, "threshold": 1.5,
+                 "rule": "after <= threshold"}]  # fmt: skip
+
+    out = _run(start, constraints, ObserverConfig(extra_checks=(per_waypoint,)))
+    assert out.success and out.chosen.agent.startswith("coarse-") and out.coarse_s > 0
+    assert seen and set(seen) == {len(start)}
+    assert any(c.kind == "ceiling" and c.passed for c in out.chosen.verdict.sanity)
+
+
+def test_lift_keeps_a_path_that_starts_at_rest_moving_where_it_moved() -> None:
+    """A coarse "halve every speed" on a path that starts at rest: each waypoint's speed is halved (0
+    stays 0), never zeroed where the path was moving."""
+    fine = demo_trajectory(1000).waypoints.copy()
+    fine[:, 3] = 0.2
+    fine[0, 3] = 0.0  # at rest at the start
+    fine[503, 3] = 0.05  # one slow waypoint
+    fine = Trajectory(fine)
+    coarse, u_fine, u_coarse = resample(fine, 100)
+    halved = coarse.waypoints.copy()
+    halved[:, 3] *= 0.5
+    lifted = lift(fine, coarse, Trajectory(halved), u_fine, u_coarse).waypoints
+    np.testing.assert_array_equal(lifted[:, :3], fine.waypoints[:, :3])
+    assert lifted[0, 3] == 0.0
+    np.testing.assert_allclose(lifted[1:, 3], 0.5 * fine.waypoints[1:, 3], rtol=1e-9)

@@ -57,11 +57,12 @@ def lift(
 ) -> Trajectory:
     """The original plus the coarse change, interpolated at ``u_fine``.
 
-    Positions get the change ``after - before`` and the speed the factor ``after / before`` (speeds
-    change by factors, and a factor keeps a slow waypoint from going below zero; where a coarse speed is
-    0 the change is added instead, clipped at 0). Each is a monotone piecewise cubic through the coarse
-    values (scipy's PCHIP): smooth, through every coarse value, never beyond its neighbours. A channel the
-    coarse result left unchanged stays bitwise as it was.
+    Positions get the change ``after - before``; the speed gets the factor ``A(u) / B(u)``, where
+    ``A`` and ``B`` interpolate the coarse speeds after and before (speeds change by factors, and a
+    factor keeps a slow waypoint slow and above zero); where ``B`` is 0 (a path that starts or stops at
+    rest) the change ``A - B`` is added instead, clipped at 0. Each is a monotone piecewise cubic
+    through the coarse values (scipy's PCHIP): smooth, through every coarse value, never beyond its
+    neighbours. A channel the coarse result left unchanged stays bitwise as it was.
     """
     from scipy.interpolate import PchipInterpolator
 
@@ -72,10 +73,12 @@ def lift(
         if np.any(change != 0.0):
             fine[:, k] += PchipInterpolator(u_coarse, change)(u_fine)
     if np.any(after[:, 3] != before[:, 3]):
-        if np.all(before[:, 3] > 0.0):
-            fine[:, 3] *= PchipInterpolator(u_coarse, after[:, 3] / before[:, 3])(u_fine)
-        else:
-            fine[:, 3] = np.maximum(
-                fine[:, 3] + PchipInterpolator(u_coarse, after[:, 3] - before[:, 3])(u_fine), 0.0
-            )
+        a = PchipInterpolator(u_coarse, after[:, 3])(u_fine)
+        b = PchipInterpolator(u_coarse, before[:, 3])(u_fine)
+        moving = b > 1e-12
+        fine[:, 3] = np.where(
+            moving,
+            fine[:, 3] * np.divide(a, b, out=np.ones_like(a), where=moving),
+            np.maximum(fine[:, 3] + a - b, 0.0),
+        )
     return Trajectory(fine)

@@ -127,7 +127,8 @@ def closer_and_farther(ctx: AgentContext) -> list[Conflict]:
     """Closer to X and farther from X: one mean distance would have to fall and rise at once.
 
     Impossible as soon as the two thresholds add up to more than nothing: a fall of at least ``ta``
-    and a rise of at least ``tb`` need ``ta + tb <= 0`` (a hold at intensity 0 only forbids the rise).
+    and a rise of at least ``tb`` need ``ta + tb <= 0``; a hold at intensity 0 has a threshold of 0 or below
+    (minus the room it may give back), so it conflicts only with a demand larger than that room.
     """
     verdict = ctx.judge.observe(ctx.trajectory)  # the thresholds, as the observer sets them
     out = []

@@ -57,6 +57,8 @@ class Outcome:
         refinements: the planner's decisions between rounds.
         conflicts: the constraints proved not to hold together (``OUT.json``'s ``conflicts``).
         certified_s: wall time of the certified stage, seconds (0 when it did not run).
+        coarse_s: wall time of the coarse stage, seconds (0 when it did not run); its attempts are
+            the ``coarse-<agent>`` ones, counted in the last round.
     """
 
     chosen: Attempt
@@ -65,6 +67,7 @@ class Outcome:
     refinements: tuple[RefinementStep, ...]
     conflicts: tuple[dict[str, object], ...] = ()
     certified_s: float = 0.0
+    coarse_s: float = 0.0
 
     @property
     def success(self) -> bool:
@@ -166,18 +169,22 @@ def orchestrate(
     proved = find_conflicts(ctx)
     if proved:  # no path can pass: the later stages have nothing to find
         return Outcome(chosen, tuple(attempts), last_round, tuple(steps), proved)
-    lifted = _coarse_stage(ctx, agents, cfg, concurrent, stage, last_round)
+    lifted, coarse_s = _coarse_stage(ctx, agents, cfg, concurrent, stage, last_round)
     attempts.extend(lifted)
     if any(a.success for a in lifted):
-        return Outcome(_choose(ctx, lifted), tuple(attempts), last_round, tuple(steps))
+        return Outcome(_choose(ctx, lifted), tuple(attempts), last_round, tuple(steps), coarse_s=coarse_s)
+    if lifted:  # the certified stage starts from the best attempt, a lifted one included
+        chosen = _choose(ctx, [chosen, *lifted])
     if not stage.enabled:
-        return Outcome(chosen, tuple(attempts), last_round, tuple(steps))
+        return Outcome(chosen, tuple(attempts), last_round, tuple(steps), coarse_s=coarse_s)
     done = certify(ctx, chosen, stage, last_round)  # the last level of the last round's refinement
     if done.attempt is not None:
         attempts.append(done.attempt)
         if done.attempt.success or done.attempt.passed_checks > chosen.passed_checks:
             chosen = done.attempt
-    return Outcome(chosen, tuple(attempts), last_round, tuple(steps), done.conflicts, done.elapsed_s)
+    return Outcome(
+        chosen, tuple(attempts), last_round, tuple(steps), done.conflicts, done.elapsed_s, coarse_s
+    )
 
 
 def _coarse_stage(
@@ -187,22 +194,29 @@ def _coarse_stage(
     concurrent: bool | None,
     certified: CertifyConfig,
     last_round: int,
-) -> list[Attempt]:
+) -> tuple[list[Attempt], float]:
     """A long path whose rounds failed, reshaped on a coarse copy: the coarse orchestration's successful
-    attempts, each lifted to the full path and judged there (:mod:`gelato.agents.coarse`). Named
-    ``coarse-<agent>``; empty for a short path or when the stage is off."""
+    attempts, each lifted to the full path and judged there (:mod:`gelato.agents.coarse`), named
+    ``coarse-<agent>``, and the stage's wall time; nothing for a short path or when the stage is off."""
     n = len(ctx.trajectory)
     if not cfg.coarse_waypoints or n <= cfg.coarse_above:
-        return []
+        return [], 0.0
     t0 = time.perf_counter()
     coarse, u_fine, u_coarse = resample(ctx.trajectory, cfg.coarse_waypoints)
-    inner = orchestrate(
-        replace(ctx, trajectory=coarse),
-        agents,
-        replace(cfg, coarse_waypoints=0),
-        concurrent=concurrent,
-        certified=certified,
-    )
+    # the extra checks (the arm's, say) may be sized per waypoint of the full path: they judge the
+    # lifted paths below, at full resolution, not the coarse copy
+    observer = replace(ctx.observer, extra_checks=())
+    try:
+        inner = orchestrate(
+            replace(ctx, trajectory=coarse, observer=observer),
+            agents,
+            replace(cfg, coarse_waypoints=0),
+            concurrent=concurrent,
+            certified=certified,
+        )
+    except Exception:  # the stage may only add attempts: a failure of its own leaves the result as it was
+        logger.warning("the coarse stage failed; going on without it", exc_info=True)
+        return [], time.perf_counter() - t0
     winners = [a for a in inner.attempts if a.success]
     out = []
     for a in winners:
@@ -217,4 +231,4 @@ def _coarse_stage(
         len(out),
         1e3 * (time.perf_counter() - t0),
     )
-    return out
+    return out, time.perf_counter() - t0
