@@ -250,7 +250,7 @@ def test_a_dead_worker_is_replaced_and_a_killed_supervisor_takes_its_workers() -
         assert _listening(port=port) == []
         assert proc.stderr is not None
         assert re.search(
-            rf"worker [12] \(pid {victim}\) was killed by signal 9; started another", proc.stderr.read()
+            rf"worker [12] \(pid {victim}\) was killed by signal 9; starting another", proc.stderr.read()
         )
     finally:
         if proc.poll() is None:
@@ -288,3 +288,14 @@ def test_ctrl_c_to_the_supervisor_lets_every_request_finish() -> None:
         proc.wait()
         raise
     _stopped_cleanly(proc, port, None)
+
+
+@pytest.mark.skipif(not Path("/proc/net/tcp").exists(), reason="reads Linux's /proc")
+def test_a_stop_during_start_up_is_still_a_clean_stop() -> None:
+    """SIGTERM while the workers are still starting (before their servers handle signals): every worker
+    ends, the supervisor says stopped and exits 0, nothing listens."""
+    proc, _url, port = _start("--processes", "2")
+    time.sleep(0.05)  # the workers exist, their servers do not yet
+    workers = set(_children(proc.pid))
+    _stopped_cleanly(proc, port, signal.SIGTERM)
+    assert _gone(workers, within_s=10)

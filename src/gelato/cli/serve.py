@@ -192,6 +192,8 @@ def serve(
             f"refusing to listen on {host}: the service has no authentication, so it listens on "
             "127.0.0.1 unless you pass --allow-remote"
         )
+    if processes > 1 and not hasattr(os, "fork"):
+        raise InputError("--processes above 1 needs fork(), which this system lacks; run one process")
     language = language_options(**llm)
     if language["backend"] == "llm" and importlib.util.find_spec("openai") is None:
         raise InputError("the LLM backend needs the openai package: install gelato[llm]")

@@ -14,6 +14,11 @@ shared socket (the kernel hands each connection to one of them). The supervisor 
 * **a worker that dies** (a crash, the out-of-memory killer) is replaced, at most
   :data:`MAX_RESTARTS` times in :data:`RESTART_WINDOW_S`; past that the supervisor stops the rest and
   exits with status 1.
+* **no lost signal** — the stop signals are blocked while a worker is forked: the supervisor records
+  the pid before a stop can run, and the worker installs its own handling before one can reach it.
+
+Linux and other systems with ``fork``; where there is none (Windows), ``--processes`` above 1 is
+refused.
 """
 
 from __future__ import annotations
@@ -43,15 +48,23 @@ def _die_with_parent() -> None:
         ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
 
 
+_STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+
 def _fork_worker(index: int, run: Callable[[int], int], parent: int) -> int:
+    """Fork one worker; called with the stop signals blocked, so that neither the supervisor (between
+    the fork and recording the pid) nor the worker (before its own handlers) can lose one."""
+    sys.stdout.flush()
+    sys.stderr.flush()
     pid = os.fork()
     if pid:
         return pid
     status = 1
     try:  # the worker: never returns into the supervisor's code
         os.setpgid(0, 0)
-        for sig in (signal.SIGINT, signal.SIGTERM):
-            signal.signal(sig, signal.SIG_DFL)
+        for sig in _STOP_SIGNALS:
+            signal.signal(sig, signal.SIG_DFL)  # a stop before uvicorn's handlers ends the worker
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, _STOP_SIGNALS)  # a pending one is delivered here
         _die_with_parent()
         if os.getppid() != parent:  # the supervisor died before the request above took effect
             os._exit(0)
@@ -82,11 +95,19 @@ def supervise(processes: int, run: Callable[[int], int], echo: Callable[[str], N
             with contextlib.suppress(ProcessLookupError):
                 os.kill(pid, signal.SIGTERM)
 
-    previous = {sig: signal.signal(sig, stop) for sig in (signal.SIGINT, signal.SIGTERM)}
+    def spawn(index: int) -> None:
+        signal.pthread_sigmask(signal.SIG_BLOCK, _STOP_SIGNALS)
+        try:
+            if not stopping:  # a stop that came first forks nothing more
+                workers[_fork_worker(index, run, parent)] = index
+        finally:
+            signal.pthread_sigmask(signal.SIG_UNBLOCK, _STOP_SIGNALS)  # a pending stop runs here
+
+    previous = {sig: signal.signal(sig, stop) for sig in _STOP_SIGNALS}
     failed = False
     try:
         for index in range(1, processes + 1):
-            workers[_fork_worker(index, run, parent)] = index
+            spawn(index)
         while workers:
             try:
                 pid, status = os.wait()
@@ -96,8 +117,8 @@ def supervise(processes: int, run: Callable[[int], int], echo: Callable[[str], N
             if not index:
                 continue
             code = os.waitstatus_to_exitcode(status)
-            if stopping:
-                failed |= code != 0
+            if stopping:  # our SIGTERM may end a worker before its server has its own handlers
+                failed |= code not in (0, -signal.SIGTERM)
                 continue
             now = time.monotonic()
             while restarts and now - restarts[0] > RESTART_WINDOW_S:
@@ -112,8 +133,8 @@ def supervise(processes: int, run: Callable[[int], int], echo: Callable[[str], N
                 stop(signal.SIGTERM, None)
                 continue
             restarts.append(now)
-            workers[_fork_worker(index, run, parent)] = index
-            echo(f"gelato serve: worker {index} (pid {pid}) {how}; started another")
+            echo(f"gelato serve: worker {index} (pid {pid}) {how}; starting another")
+            spawn(index)
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
