@@ -423,8 +423,9 @@ class RayPool:
         finally:
             # The tasks still in flight (at most the lookahead) are left to finish and their results
             # dropped, never ``ray.cancel``-ed: a cancel that races with the task's completion aborts
-            # this process inside Ray (ray-project/ray#54846, still in Ray 2.61). A local Ray is shut
-            # down on leaving the block, which ends them; on a cluster they run to their end.
+            # this process inside Ray (ray-project/ray#54846, still in Ray 2.61). They keep their CPUs
+            # until they finish or the block ends (a local Ray is shut down; on a cluster the job ends
+            # when this process disconnects), so a later imap in the same block may wait for them.
             pending.clear()
 
 
