@@ -173,8 +173,9 @@ def orchestrate(
     attempts.extend(lifted)
     if any(a.success for a in lifted):
         return Outcome(_choose(ctx, lifted), tuple(attempts), last_round, tuple(steps), coarse_s=coarse_s)
-    if lifted:  # the certified stage starts from the best attempt, a lifted one included
-        chosen = _choose(ctx, [chosen, *lifted])
+    # a lifted path that failed is recorded, not certified from: the certified stage starts where it
+    # would without the coarse stage, so the stage can only add successes (one DS.1 sample at 1,000
+    # waypoints was lost when it started from a lifted attempt)
     if not stage.enabled:
         return Outcome(chosen, tuple(attempts), last_round, tuple(steps), coarse_s=coarse_s)
     done = certify(ctx, chosen, stage, last_round)  # the last level of the last round's refinement
