@@ -8,19 +8,17 @@ from __future__ import annotations
 
 import importlib.util
 import json
-import threading
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from http.server import ThreadingHTTPServer
 from typing import Any
 
 import pytest
 
 from gelato.demo import demo_sample
-from tests.language.conftest import DATA, KITCHEN, FakeOpenAI, Reply, _handler
+from tests.language.conftest import DATA, KITCHEN, Reply, llm_server
 
-__all__ = ["KITCHEN", "Reply"]
+__all__ = ["KITCHEN", "Reply", "llm_server"]  # llm_server: the language tests' fixture
 
 #: without the serve extra (FastAPI, uvicorn) or httpx only test_cli_serve.py runs: it checks the
 #: one-sentence refusal of `gelato serve` itself
@@ -92,23 +90,6 @@ def assert_next_works(client: Any, body: dict[str, Any] | None = None) -> None:
     response = client.post("/reshape", json=body or json.loads(json.dumps(dict(demo_sample().raw))))
     assert response.status_code == 200, response.text
     assert response.json()["success"] is True
-
-
-@pytest.fixture
-def llm_server() -> Iterator[FakeOpenAI]:
-    """The replaying OpenAI-compatible server on 127.0.0.1 at a free port (``.base_url`` ends in /v1)."""
-    fake = FakeOpenAI()
-    server = ThreadingHTTPServer(("127.0.0.1", 0), _handler(fake))
-    server.daemon_threads = True
-    thread = threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.02}, daemon=True)
-    thread.start()
-    fake.base_url = f"http://127.0.0.1:{server.server_address[1]}/v1"
-    try:
-        yield fake
-    finally:
-        server.shutdown()
-        server.server_close()
-        thread.join(timeout=5)
 
 
 @pytest.fixture(scope="session")

@@ -61,6 +61,33 @@ def llm_options(func: F) -> F:
     return func
 
 
+def executor_options(what: str) -> Callable[[F], F]:
+    """``--executor`` and ``--address`` of the commands that spread samples over workers (``what``: the
+    work, as the help says it: "run", "are drawn")."""
+
+    def decorate(func: F) -> F:
+        from gelato._pool import EXECUTORS
+
+        address = click.option(
+            "--address",
+            default=None,
+            metavar="ADDR",
+            help="With --executor ray: a running Ray cluster (HOST:PORT of its head, or auto) [default: a "
+            "local Ray on 127.0.0.1, shut down afterwards].",
+        )
+        executor = click.option(
+            "--executor",
+            type=click.Choice(tuple(EXECUTORS)),
+            default="process",
+            show_default=True,
+            help=f"Where samples {what}: worker processes, or Ray (needs gelato[ray]; see "
+            "docs/evaluation.md); the same results.",
+        )
+        return executor(address(func))
+
+    return decorate
+
+
 def language_options(
     use_llm: bool,
     llm_base_url: str | None = None,

@@ -10,7 +10,7 @@ from typing import Any
 
 import click
 
-from gelato._pool import EXECUTORS
+from gelato.cli._common import executor_options
 from gelato.datasets import KINDS, generate_dataset, load_dataset
 from gelato.errors import InputError
 
@@ -54,20 +54,7 @@ def dataset() -> None:
     help="Processes drawing samples (Ray: the local Ray's CPUs) [default: 1 below 1000 samples, else "
     "up to 4 cores]; the output does not depend on it.",
 )
-@click.option(
-    "--executor",
-    type=click.Choice(tuple(EXECUTORS)),
-    default="process",
-    show_default=True,
-    help="Where samples are drawn: worker processes, or Ray (needs gelato[ray]); the same bytes.",
-)
-@click.option(
-    "--address",
-    default=None,
-    metavar="ADDR",
-    help="With --executor ray: a running Ray cluster (HOST:PORT, or auto) [default: a local Ray on "
-    "127.0.0.1].",
-)
+@executor_options("are drawn")
 def generate(
     kind: str,
     n: int,

@@ -17,7 +17,7 @@ from typing import Any
 
 import click
 
-from gelato._pool import EXECUTORS
+from gelato.cli._common import executor_options
 from gelato.errors import InputError
 
 _SPLITS = ("auto", "all", "train", "val", "test")
@@ -52,20 +52,7 @@ def _methods(text: str | None) -> list[str] | None:
     help="Processes evaluating samples (Ray: the local Ray's CPUs) [default: every core; one for fewer "
     "than 32 samples; a cluster's CPUs with --address].",
 )
-@click.option(
-    "--executor",
-    type=click.Choice(tuple(EXECUTORS)),
-    default="process",
-    show_default=True,
-    help="Where samples run: worker processes, or Ray (needs gelato[ray]; see docs/evaluation.md).",
-)
-@click.option(
-    "--address",
-    default=None,
-    metavar="ADDR",
-    help="With --executor ray: a running Ray cluster (HOST:PORT of its head, or auto) [default: a "
-    "local Ray on 127.0.0.1, shut down afterwards].",
-)
+@executor_options("run")
 @click.option(
     "--limit",
     type=click.IntRange(min=1),
