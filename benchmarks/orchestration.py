@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import argparse
 import time
-from collections.abc import Callable
 
 import numpy as np
+from _timing import median_time
 
 import gelato
 from gelato.engine import reshape_once
@@ -62,16 +62,6 @@ def build_case(n_waypoints: int = 100) -> tuple[Trajectory, object]:
     s = np.linspace(0, 1, n_waypoints)
     positions = np.column_stack([-0.6 + 1.2 * s, 0.05 + 0.5 * s, 0.98 + 0.03 * np.sin(np.pi * s)])
     return Trajectory(np.column_stack([positions, np.full(n_waypoints, 0.2)])), scene
-
-
-def median_time(fn: Callable[[], object], repeats: int) -> float:
-    fn()  # compile and warm caches
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return float(np.median(times))
 
 
 def main() -> None:

@@ -20,11 +20,11 @@ from __future__ import annotations
 
 import argparse
 import sys
-import time
 from dataclasses import replace
 from typing import Any
 
 import numpy as np
+from _timing import median_time
 
 from gelato.engine import EngineConfig, FieldSet, build_fields, solve
 from gelato.engine import kernels as K
@@ -241,15 +241,6 @@ def bench_constraints(scene: Scene) -> list[dict[str, Any]]:
     ]
 
 
-def _median_time(fn: Any, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return float(np.median(times))
-
-
 def check_agreement(cfg: EngineConfig) -> float:
     """Largest difference between the engine's optimiser loop and the reference on a small case."""
     scene = bench_scene(10)
@@ -360,13 +351,14 @@ def main(argv: list[str] | None = None) -> int:
             traj = bench_path(n)
             fields = build_fields(scene, bench_constraints(scene), cfg)
             solve(traj, fields, cfg)  # compile / warm up
-            t_engine = _median_time(lambda: solve(traj, fields, cfg), args.repeats)  # noqa: B023
+            t_engine = median_time(lambda: solve(traj, fields, cfg), args.repeats, warm=False)  # noqa: B023
             j_ref = max(2, min(cfg.iterations, int(6000 / n)))
             ref_cfg = replace(cfg, iterations=j_ref)
-            t_ref = _median_time(lambda: reference_solve(traj, fields, ref_cfg), 1) * cfg.iterations / j_ref  # noqa: B023
+            once = median_time(lambda: reference_solve(traj, fields, ref_cfg), 1, warm=False)  # noqa: B023
+            t_ref = once * cfg.iterations / j_ref
             per = t_engine / (n * m * cfg.iterations) * 1e9
             early_fields = build_fields(scene, bench_constraints(scene), early)
-            t_early = _median_time(lambda: solve(traj, early_fields, early), args.repeats)  # noqa: B023
+            t_early = median_time(lambda: solve(traj, early_fields, early), args.repeats, warm=False)  # noqa: B023
             early_iterations = solve(traj, early_fields, early).iterations
             cells = [
                 n,

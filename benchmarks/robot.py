@@ -29,10 +29,10 @@ import inspect
 import json
 import time
 import warnings
-from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+from _timing import median_time
 
 from gelato.geometry import Pose
 from gelato.robot import Robot, load_robot, plan_path, solve_path, time_parameterise
@@ -44,16 +44,6 @@ def arc(n: int, speed_mps: float = 1.0) -> np.ndarray:
         [0.45 + 0.15 * np.cos(2 * np.pi * s), 0.3 * np.sin(2 * np.pi * s), 0.25 + 0.15 * s]
     )
     return np.column_stack([positions, np.full(n, speed_mps)])
-
-
-def median_time(fn: Callable[[], object], repeats: int) -> float:
-    fn()  # compile and warm caches
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return float(np.median(times))
 
 
 def speed_table(robot: Robot, repeats: int) -> None:

@@ -13,32 +13,20 @@ import subprocess
 import sys
 from pathlib import Path
 
-from gelato.language import LLMConfig
 from gelato.session import Session
 from tests.language.conftest import KITCHEN, Reply
+from tests.language.test_llm import _config
 
 
 def _path(n: int = 30) -> list[list[float]]:
     return [[-0.5 + i / (n - 1), 0.05 + 0.2 * i / (n - 1), 1.0, 0.2] for i in range(n)]
 
 
-def _config(server, tmp_path: Path, **changes) -> LLMConfig:
-    values = {
-        "model": "recorded-model",
-        "base_url": server.base_url,
-        "api_key": "test-key",
-        "timeout_s": 5.0,
-        "retries": 0,
-        "retry_delay_s": 0.0,
-        "use_cache": False,
-    }
-    values.update(changes)
-    return LLMConfig(**values)
-
-
 def _session(server, tmp_path: Path) -> Session:
     sample = {**KITCHEN, "trajectory": _path()}
-    return Session.from_sample(sample, backend="llm", llm_config=_config(server, tmp_path))
+    return Session.from_sample(
+        sample, backend="llm", llm_config=_config(server, tmp_path, retries=0, use_cache=False)
+    )
 
 
 def test_turns_are_parsed_by_the_llm_and_adjustments_are_not(llm_server, recorded, tmp_path):
