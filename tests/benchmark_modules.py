@@ -14,6 +14,8 @@ def load_benchmark(name: str) -> ModuleType:
     """``benchmarks/<name>.py`` as the module ``<name>`` (loaded once per test session)."""
     if name in sys.modules:
         return sys.modules[name]
+    if str(BENCHMARKS) not in sys.path:  # the scripts import their shared helpers (_timing) as a script would
+        sys.path.append(str(BENCHMARKS))
     spec = importlib.util.spec_from_file_location(name, BENCHMARKS / f"{name}.py")
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
 from types import ModuleType
 
 import numpy as np
@@ -45,9 +43,6 @@ def wavy_pass(n: int = 80) -> Trajectory:
 @pytest.fixture(scope="session")
 def reference() -> ModuleType:
     """``benchmarks/reshape.py`` (it holds the per-waypoint reference implementation of Algorithm 1)."""
-    path = Path(__file__).resolve().parents[2] / "benchmarks" / "reshape.py"
-    spec = importlib.util.spec_from_file_location("gelato_bench_reshape", path)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    from tests.benchmark_modules import load_benchmark
+
+    return load_benchmark("reshape")
