@@ -87,8 +87,8 @@ T_FLANGE_TCP = np.array(
 QUERY_DISTANCE_M = 5.0
 #: a cone's base polygon: vertices on the circumscribed circle, so the hull holds the cone
 CONE_SEGMENTS = 64
-#: half the thickness of the box that stands for a finite plane (a rectangle)
-PLANE_HALF_THICKNESS_M = 0.001
+#: half the thickness of the box that stands for a finite plane (a rectangle; added back to its distances)
+PLANE_HALF_THICKNESS_M = 0.0005
 OVITA_POINT_SIZE_M = 0.05
 
 
@@ -372,6 +372,11 @@ class PandaReplayer:
             if len(set(self.objects)) != len(self.objects):
                 raise ValueError(f"object names must be unique: {self.objects}")
             self.bodies = []
+            #: finite planes (rectangles, a thin box here): their half thickness is added back, floored at 0
+            self.rectangle = np.array(
+                [str(o.get("shape", "")).lower() == "plane" and o.get("size") is not None for o in objects],
+                bool,
+            )
             for obj in objects:
                 shape, position, quat = _shape_of(p, self.cid, obj)
                 body = p.createMultiBody(
@@ -417,7 +422,9 @@ class PandaReplayer:
                 c = self._column.get(pt[3])
                 if c is not None and pt[8] < out[c, o]:
                     out[c, o] = pt[8]
-        return out + self.padding_m[:, None]
+        out += self.padding_m[:, None]
+        out[:, self.rectangle] = np.maximum(out[:, self.rectangle] + PLANE_HALF_THICKNESS_M, 0.0)
+        return out
 
     def link_frames(self, q: Iterable[float]) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """Every link's URDF frame in the scene: ``name -> (position (3,), rotation (3, 3))``."""
