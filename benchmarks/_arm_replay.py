@@ -246,48 +246,60 @@ class Replay:
             for pr in self.below()
         ]
 
-    def compare(self, report: Mapping[str, Any]) -> dict[str, Any]:
+    def compare(self, report: Mapping[str, Any], ignore_links: Iterable[str] = ()) -> dict[str, Any]:
         """Where a JOINTS.json ``report`` (``collision_free``, ``min_link_clearance_m``, ``contacts``) and
         this replay disagree, beyond the tolerance.
 
+        Args:
+            report: the other checker's report.
+            ignore_links: links left out of our side (e.g. ``"panda_link0"``, the fixed base, for a
+                checker that judges the base once and not per waypoint).
+
         Returns:
-            ``{"agree": bool, "collision_free": (theirs, ours), "min_clearance_delta_m": theirs - ours,
-            "missed": [...], "spurious": [...]}``: ``missed`` are our pairs below ``margin - tolerance``
-            the report does not list; ``spurious`` the report's pairs we see at or above
-            ``margin + tolerance`` everywhere (both as ``(link, object, our min distance)``).
+            ``{"agree", "collision_free": (theirs, ours), "min_clearance_m": (theirs, ours),
+            "overclaim_m", "missed", "spurious"}``. ``missed``: our pairs below ``margin - tolerance``
+            the report does not list; ``spurious``: the report's pairs we see at or above
+            ``margin + tolerance`` everywhere (both as ``(link, object, our min distance)``);
+            ``overclaim_m``: how much the report's smallest clearance exceeds ours beyond the tolerance
+            while ours is above ``-tolerance`` (0 if not) — a report may be conservative (a lower bound
+            over a motion; a depth taken where it first found a contact), never more optimistic than
+            the replay. ``agree``: the verdicts match (or ours lies within the tolerance of the margin),
+            nothing missed, nothing spurious, no overclaim.
         """
+        ignored = set(ignore_links)
+        ours_pairs = [pr for pr in self.pairs.values() if pr.link not in ignored]
+        ours_min = min((pr.min_distance_m for pr in ours_pairs), default=float("inf"))
+        ours_clear = ours_min >= self.margin_m - self.tolerance_m
         theirs_free = report.get("collision_free")
         theirs_min = report.get("min_link_clearance_m")
         listed = {(c["link"], c["object"]) for c in report.get("contacts", [])}
-        missed = [
-            (pr.link, pr.object, pr.min_distance_m)
-            for pr in self.below(self.margin_m - self.tolerance_m)
-            if (pr.link, pr.object) not in listed
-        ]
+        missed = sorted(
+            (
+                (pr.link, pr.object, pr.min_distance_m)
+                for pr in ours_pairs
+                if pr.min_distance_m < self.margin_m - self.tolerance_m and (pr.link, pr.object) not in listed
+            ),
+            key=lambda m: m[2],
+        )
         spurious = []
         for link, obj in sorted(listed):
             ours = self.pairs.get((link, obj))
             d = float("nan") if ours is None else ours.min_distance_m
             if ours is None or d >= self.margin_m + self.tolerance_m:
                 spurious.append((link, obj, d))
-        delta = None if theirs_min is None else float(theirs_min) - self.min_distance_m
-        free_ok = theirs_free is None or bool(theirs_free) == self.clear or self._borderline()
-        agree = (
-            free_ok
-            and not missed
-            and not spurious
-            and (delta is None or abs(delta) <= self.tolerance_m or not np.isfinite(delta))
-        )
+        overclaim = 0.0
+        if theirs_min is not None and np.isfinite(ours_min) and ours_min > -self.tolerance_m:
+            overclaim = max(0.0, float(theirs_min) - ours_min - self.tolerance_m)
+        borderline = abs(ours_min - self.margin_m) <= self.tolerance_m
+        free_ok = theirs_free is None or bool(theirs_free) == ours_clear or borderline
         return {
-            "agree": bool(agree),
-            "collision_free": (theirs_free, self.clear),
-            "min_clearance_delta_m": delta,
+            "agree": bool(free_ok and not missed and not spurious and overclaim == 0.0),
+            "collision_free": (theirs_free, bool(ours_clear)),
+            "min_clearance_m": (theirs_min, ours_min),
+            "overclaim_m": overclaim,
             "missed": missed,
             "spurious": spurious,
         }
-
-    def _borderline(self) -> bool:
-        return abs(self.min_distance_m - self.margin_m) <= self.tolerance_m
 
 
 def _segment_configs(
