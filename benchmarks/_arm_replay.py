@@ -44,7 +44,8 @@ API::
     r = replay(objects, base_position, base_quaternion_xyzw, q_rad)      # (N, 7) waypoints
     r.clear, r.min_distance_m, r.min_pair, r.pairs[("panda_hand", "bottle")].waypoints
     r.contacts()                  # contract records {"link", "object", "waypoints", "clearance_m"}
-    r.compare(report)             # against a JOINTS.json report: where the two disagree
+    r.compare(report, ignore_links=['panda_link0'])   # against a JOINTS.json report
+    replay_sample(sample_dict, q_rad)                  # a sample's objects and robot entry
     with PandaReplayer(objects, base_position, base_quaternion_xyzw) as arm:   # reuse one world
         arm.replay(q1); arm.replay(q2); arm.tcp_pose(q); arm.link_frames(q)
 """
@@ -68,6 +69,7 @@ __all__ = [
     "Replay",
     "mesh_disagreement",
     "replay",
+    "replay_sample",
 ]
 
 ARM_JOINTS = tuple(f"panda_joint{i}" for i in range(1, 8))
