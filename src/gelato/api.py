@@ -87,8 +87,9 @@ def reshape(
         certified: :class:`gelato.agents.CertifyConfig` of the certified final stage (defaults when
             None; ``CertifyConfig(enabled=False)`` turns it off).
         robot: the arm that has to run the result (``"panda"``, a sample's ``robot`` entry, a
-            :class:`gelato.robot.Robot`): its reachability, joint-limit and joint-speed checks join
-            the observer's sanity checks (needs ``gelato[robot]``; see :func:`with_robot`).
+            :class:`gelato.robot.Robot`): its reachability, joint-limit, joint-speed and whole-arm
+            clearance checks join the observer's sanity checks, and the certified stage steers the
+            path where the arm would hit (needs ``gelato[robot]``; see :func:`with_robot`).
         orientations_xyzw: ``(N, 4)`` the tool orientations for ``robot`` (default: pointing down).
         **language_options: passed to the parser (``backend="llm"``, ``llm_config=...``, ``fallback``).
 
@@ -117,7 +118,7 @@ def reshape(
     unsupported = tuple(dict(u) for u in parsed.get("unsupported", []))
     judge = observer or ObserverConfig()
     if robot is not None:
-        judge = with_robot(judge, robot, orientations_xyzw)
+        judge = with_robot(judge, robot, orientations_xyzw, scene=scene)
     ctx = AgentContext(original, scene, records, engine or EngineConfig(), judge)
     if records:
         outcome = orchestrate(
@@ -140,13 +141,18 @@ def reshape(
 
 
 def with_robot(
-    observer: Any, robot: Any, orientations_xyzw: ArrayLike | None = None, entry: Any = None
+    observer: Any,
+    robot: Any,
+    orientations_xyzw: ArrayLike | None = None,
+    entry: Any = None,
+    scene: Any = None,
 ) -> Any:
     """``observer`` (an :class:`gelato.agents.ObserverConfig`, or None for the defaults) with the
     reachability, joint-limit and joint-speed checks of ``robot`` among its ``extra_checks``.
 
     ``robot`` is as :func:`gelato.robot.robot_checks` takes it (``"panda"``, a ``robot`` entry, a
-    :class:`gelato.robot.Robot`); ``entry`` is the sample's ``robot`` entry that places a named model.
+    :class:`gelato.robot.Robot`); ``entry`` is the sample's ``robot`` entry that places a named model;
+    with ``scene`` the whole arm's clearance to its objects is checked too (``arm_clearance``).
     """
     from dataclasses import replace
 
@@ -154,5 +160,5 @@ def with_robot(
     from gelato.robot.checks import robot_checks
 
     base = observer or ObserverConfig()
-    checks = robot_checks(robot, orientations_xyzw, entry)
+    checks = robot_checks(robot, orientations_xyzw, entry, scene)
     return replace(base, extra_checks=(*base.extra_checks, checks))

@@ -51,8 +51,12 @@ class Sample:
     robot: Mapping[str, Any] | None = None
 
     def carried_over(self) -> dict[str, Any]:
-        """The entries an OUT.json carries over from its sample: ``robot`` and ``orientations_xyzw``."""
-        out: dict[str, Any] = {}
+        """The entries an OUT.json carries over from its sample: ``objects`` (so that ``gelato robot
+        OUT.json`` checks the arm against the scene the path was reshaped in), ``robot`` and
+        ``orientations_xyzw``."""
+        from gelato.scene.io import scene_to_dict
+
+        out: dict[str, Any] = {"objects": scene_to_dict(self.scene)["objects"]}
         if self.robot is not None:
             out["robot"] = dict(self.robot)
         if self.orientations_xyzw is not None:

@@ -205,7 +205,7 @@ def _elastic_step(
     n = q_matrix.shape[0]
     r, c, v = system.triplets()
     lo, hi = system.lower, system.upper
-    soft = np.array([g.constraint is not None for g in system.groups], dtype=bool)
+    soft = np.array([g.constraint is not None or g.soft for g in system.groups], dtype=bool)
     m = len(lo)
     slack_of = np.full(m, -1, dtype=np.int64)
     slack_of[soft] = n + np.arange(int(soft.sum()))

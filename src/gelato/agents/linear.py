@@ -18,6 +18,7 @@ factor / within     ``v0_i (f - tol) <= v_i <= v0_i (f + tol)``; ``|v_i - v0_i| 
 above / below       ``gap_i + u . delta_i >= clearance`` over the footprint; with no waypoint over it,
                     the waypoint nearest it is brought over its centre (a square inside the footprint)
 safety              ``d + n . delta >= margin`` at waypoints and segment samples near an object
+outside checks      ``g . delta_i >= lower`` as the check gives them (the arm's clearance), soft
 fixed start         ``delta_0 = 0``; unchanged positions / speeds pinned to the original
 ==================  =====================================================================================
 
@@ -90,6 +91,24 @@ def _safety_rows(lin: Linearization, system: LinearSystem) -> None:
     system.add_rows(cols, vals, (required[sm] + cfg.buffer_m - lower[si, sm])[keep], _INF, group)
 
 
+def _outside_rows(lin: Linearization, system: LinearSystem) -> None:
+    """Rows from the outside checks that linearise themselves (``linear_rows(path) -> [(i, g, lower)]``:
+    ``g . delta_i >= lower`` on waypoint i's position — a robot's whole-arm clearance), soft."""
+    cfg = lin.cfg
+    for extra in lin.obs.config.extra_checks:
+        linear_rows = getattr(extra, "linear_rows", None)
+        if linear_rows is None:
+            continue
+        rows = [(i, g, lo) for i, g, lo in linear_rows(lin.obs.modified) if lin.movable[i]]
+        if not rows:
+            continue
+        group = RowGroup("outside", None, "the outside checks' linearised conditions", False, soft=True)
+        idx = np.array([i for i, _, _ in rows], dtype=np.int64)
+        vals = np.array([g for _, g, _ in rows], dtype=np.float64)
+        lower = np.array([lo for _, _, lo in rows], dtype=np.float64) + cfg.buffer_m
+        system.add_rows(pos_cols(idx), vals, lower, _INF, group)
+
+
 def _fixed_rows(lin: Linearization, system: LinearSystem, slack_m: float = 0.0) -> None:
     """The fixed ends (each coordinate within ``slack_m`` of where it was) and the unchanged channels."""
     obs = lin.obs
@@ -153,6 +172,7 @@ def build_system(
         LINEARIZERS[rec.type](rec, i, lin, system)
     if not exact_only:
         _safety_rows(lin, system)
+        _outside_rows(lin, system)
     # a proof may not lean on pinning the start harder than the observer does: it allows a move of
     # position_tolerance_m, and the box of that half-width holds every such move
     _fixed_rows(lin, system, obs.config.position_tolerance_m if exact_only else 0.0)

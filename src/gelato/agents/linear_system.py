@@ -23,12 +23,15 @@ Array = NDArray[np.float64]
 
 @dataclass(frozen=True)
 class RowGroup:
-    """What a block of rows states: its key (``"constraint 2"``, ``"fixed_start"``), words, exactness."""
+    """What a block of rows states: its key (``"constraint 2"``, ``"fixed_start"``), words, exactness;
+    ``soft`` rows of no constraint may be violated at a cost like a constraint's (an outside check's
+    linearisation, which may not be satisfiable within one step)."""
 
     key: str
     constraint: int | None
     text: str
     exact: bool
+    soft: bool = False
 
 
 @dataclass

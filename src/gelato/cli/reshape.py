@@ -200,7 +200,9 @@ def reshape(
     if robot_name is not None:
         from gelato.api import with_robot
 
-        options["observer"] = with_robot(None, robot_name, loaded.orientations_xyzw, loaded.robot)
+        options["observer"] = with_robot(
+            None, robot_name, loaded.orientations_xyzw, loaded.robot, scene=loaded.scene
+        )
     status, _ = run_and_report(
         loaded, instruction, out, plot, agents=agent_names, rounds=rounds, options=options, quiet=quiet
     )

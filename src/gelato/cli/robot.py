@@ -17,8 +17,9 @@ __all__ = ["robot"]
 ORIENTATION_MODES = ("auto", "down", "given")
 
 
-def _read_input(path: Path, topic: str | None) -> tuple[Any, Any, dict[str, Any] | None, bool]:
-    """``(waypoints (N, 4), orientations (N, 4) or None, robot entry or None, orientations are real)``.
+def _read_input(path: Path, topic: str | None) -> tuple[Any, Any, dict[str, Any] | None, bool, Any]:
+    """``(waypoints (N, 4), orientations (N, 4) or None, robot entry or None, orientations are real,
+    the scene or None)``: a JSON file with ``objects`` (a sample, an OUT.json) brings its scene.
 
     A JSON file is a sample or an OUT.json (its ``trajectory`` is the result); a CSV holds ``x,y,z,v``;
     a folder with ``metadata.yaml`` is a ROS 2 bag. A bag's orientations count as given unless every
@@ -29,15 +30,15 @@ def _read_input(path: Path, topic: str | None) -> tuple[Any, Any, dict[str, Any]
     if is_bag(path):
         bag = read_path_from_bag(path, topic)
         identity = np.allclose(np.abs(bag.orientations_xyzw), [0.0, 0.0, 0.0, 1.0])
-        return bag.trajectory.waypoints, bag.orientations_xyzw, None, not identity
+        return bag.trajectory.waypoints, bag.orientations_xyzw, None, not identity, None
     if topic is not None:
         raise InputError(f"{path}: --topic is for a ROS 2 bag (a folder with metadata.yaml)")
     if path.is_dir():
         raise InputError(f"{path}: a folder without metadata.yaml is no ROS 2 bag")
     if path.suffix.lower() == ".csv":
-        return load_trajectory(path).waypoints, None, None, False
+        return load_trajectory(path).waypoints, None, None, False, None
     from gelato.sample import orientations_from_data
-    from gelato.scene.io import robot_entry_from_dict
+    from gelato.scene.io import robot_entry_from_dict, scene_from_dict
     from gelato.trajectory import trajectory_from_data
 
     data = read_json(path)
@@ -48,6 +49,7 @@ def _read_input(path: Path, topic: str | None) -> tuple[Any, Any, dict[str, Any]
         orientations,
         robot_entry_from_dict(data, str(path)),
         orientations is not None,
+        scene_from_dict(data, str(path)) if isinstance(data, dict) and data.get("objects") else None,
     )
 
 
@@ -94,8 +96,9 @@ def robot(
 
     The base is the file's robot entry (default: the scene origin). Exit status 0 when every waypoint is
     reached within 1 mm inside the joint position and velocity limits (time stretched where the asked
-    speeds would break them), 3 when not (JOINTS.json is still written, with the closest
-    configurations), 2 for bad input.
+    speeds would break them) and, when the file has objects, the whole arm (links, hand, open fingers)
+    keeps 1 cm from every one of them over the motion; 3 when not (JOINTS.json is still written, with
+    the closest configurations and the contacts), 2 for bad input.
     """
     from gelato.robot import load_robot, plan_path, robot_from_entry
     from gelato.robot.export import joint_trajectory_dict
@@ -103,7 +106,7 @@ def robot(
     guard_outputs([path], [out, bag])
     if bag is not None and bag.exists():
         raise InputError(f"{bag} already exists; a bag is written to a new folder")
-    waypoints, orientations, entry, given = _read_input(path, topic)
+    waypoints, orientations, entry, given, scene = _read_input(path, topic)
     if orientation == "given" and orientations is None:
         raise InputError(f"{path}: --orientation given, but the input holds no orientations")
     follow = orientation == "given" or (orientation == "auto" and given)
@@ -117,7 +120,7 @@ def robot(
         arm = load_robot(robot_name)
     else:
         raise InputError(f"{path}: no robot entry in the file; name the arm with --robot panda")
-    plan = plan_path(arm, waypoints, orientations if follow else None)
+    plan = plan_path(arm, waypoints, orientations if follow else None, scene=scene)
     write_json(out, joint_trajectory_dict(plan))
     if bag is not None:
         from gelato.robot.bag import write_bag

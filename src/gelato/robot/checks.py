@@ -13,7 +13,15 @@ joint_limits   the smallest margin of any joint to its position limit, at least 
 joint_velocity the largest joint speed over its datasheet limit after time parameterisation, at most 1
                (the time is stretched where the path's own speeds would break it, and ``detail`` says
                where; it fails only when even the stretched timing breaks it)
+arm_clearance  with a scene: the smallest distance of any link, the hand or the open fingers to any
+               object over the motion, at least the margin (0.01 m); ``detail`` names the link, the
+               object and the waypoints of each contact
 ============== ======================================================================================
+
+With a scene, :meth:`RobotChecks.linear_rows` also gives the certified stage one row per waypoint
+where a link comes near an object: the clearance's gradient mapped to the TCP's step,
+``g · Δp_i ≥ margin − d_i`` with ``g = (∂d/∂q) J⁺[:, :3]`` (``J`` the TCP Jacobian: the IK follows the
+TCP with the least joint motion), so the path is lifted or moved where the hand would hit.
 
 The records are plain dicts (the observer turns them into its ``Check``); this module imports nothing
 above :mod:`gelato.robot`.
@@ -29,6 +37,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from gelato.robot._deps import require
+from gelato.robot.collision import ArmCollision, CollisionConfig
 from gelato.robot.ik import IKConfig
 from gelato.robot.model import Robot
 from gelato.robot.plan import RobotPlan, plan_path
@@ -49,14 +59,24 @@ class RobotChecks:
         orientations_xyzw: ``(N, 4)`` the tool orientations of the sample (scene frame), or None for
             pointing down with the yaw free. Reshaping keeps waypoint i's orientation at waypoint i.
         ik_config, timing_config: options of the planning (defaults when None).
+        scene: the objects the whole arm must keep clear of (None: the TCP alone, as before).
+        collision_config: margins of the arm's clearance (defaults when None).
     """
 
     robot: Robot
     orientations_xyzw: NDArray[np.float64] | None = None
     ik_config: IKConfig | None = None
     timing_config: TimingConfig | None = None
+    scene: Any = None
+    collision_config: CollisionConfig | None = None
+    collision: ArmCollision | None = field(default=None, init=False, repr=False)
     _plans: OrderedDict[bytes, RobotPlan] = field(default_factory=OrderedDict, init=False, repr=False)
     _lock: threading.Lock = field(default_factory=threading.Lock, init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        if self.scene is not None and len(self.scene):
+            self.collision = ArmCollision(self.robot, self.scene, self.collision_config)
+            self.collision.validate_base()
 
     def plan(self, waypoints: ArrayLike, q_start: ArrayLike | None = None) -> RobotPlan:
         """The arm's plan for ``waypoints`` (cached: the agents judge the same path several times)."""
@@ -72,6 +92,7 @@ class RobotChecks:
                     ik_config=self.ik_config,
                     timing_config=self.timing_config,
                     q_start=q_start,
+                    collision=self.collision,
                 )
                 self._plans[key] = plan
                 if len(self._plans) > _CACHE_SIZE:
@@ -93,7 +114,7 @@ class RobotChecks:
             if timing.time_scaled
             else "the path's own speeds keep the limits"
         )
-        return [
+        records = [
             {
                 "kind": "reachable",
                 "passed": after.reachable,
@@ -130,16 +151,66 @@ class RobotChecks:
                 "detail": stretched,
             },
         ]
+        if after.collision is not None and before.collision is not None:
+            arm = after.collision
+            records.append(
+                {
+                    "kind": "arm_clearance",
+                    "passed": arm.collision_free,
+                    "measure": f"smallest distance of a {name} link, the hand or a finger to any object "
+                    "over the motion (m)",
+                    "before": before.collision.min_link_clearance_m,
+                    "after": arm.min_link_clearance_m,
+                    "threshold": arm.margin_m,
+                    "rule": "after >= threshold",
+                    "detail": "; ".join(c.sentence() for c in arm.contacts[:4])
+                    + (f"; and {len(arm.contacts) - 4} more" if len(arm.contacts) > 4 else ""),
+                }
+            )
+        return records
+
+    def linear_rows(
+        self, modified: ArrayLike, activation_m: float = 0.02
+    ) -> list[tuple[int, NDArray[np.float64], float]]:
+        """Rows ``g · Δp_i >= lower`` for the certified stage where a link comes within the margin plus
+        ``activation_m`` of an object on the arm's plan of ``modified (N, 4)``: ``(i, g (3,), lower)``
+        with ``g`` the clearance's gradient in the TCP position (scene frame) and ``lower`` the
+        clearance still missing (see the module)."""
+        if self.collision is None:
+            return []
+        plan = self.plan(modified)
+        arm = plan.collision
+        if arm is None:
+            return []
+        pin = require("pinocchio", "the arm's clearance rows")
+        model, frame = self.robot._model, self.robot._tcp_frame
+        data = self.robot.new_data()
+        R_sb = self.robot.base.R_world_local
+        margin = arm.margin_m
+        rows: list[tuple[int, NDArray[np.float64], float]] = []
+        near = {i for (i, _, _), (_, _, d) in arm.nearest.items() if d < margin + activation_m}
+        for i in sorted(near | set(arm.waypoints_in_contact())):
+            q = plan.ik.q_rad[i]
+            J = pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL_WORLD_ALIGNED)
+            to_q = np.linalg.pinv(J)[:, :3] @ R_sb.T  # TCP step (scene) -> joint step
+            d_all, grads, _ = self.collision.distance_gradients(q, margin + activation_m)
+            for d, grad in zip(d_all, grads, strict=True):
+                g = grad @ to_q
+                if float(g @ g) > 1e-12:
+                    rows.append((i, g, margin - d))
+        return rows
 
 
 def robot_checks(
     robot: Any,
     orientations_xyzw: ArrayLike | None = None,
     entry: Any = None,
+    scene: Any = None,
 ) -> RobotChecks:
     """The checker for ``robot``: a :class:`RobotChecks` (as is), a :class:`Robot`, a model name such as
     ``"panda"`` (its base from the sample's ``robot`` ``entry`` when given, else the scene origin), or a
-    ``robot`` entry itself (``{"model", "base_position", "base_quaternion_xyzw"}``).
+    ``robot`` entry itself (``{"model", "base_position", "base_quaternion_xyzw"}``). With ``scene``
+    the whole arm is judged against its objects (``arm_clearance``).
 
     Raises:
         InputError: an unknown model, a malformed entry, or a name that contradicts the entry's model.
@@ -151,6 +222,11 @@ def robot_checks(
     from gelato.robot.model import load_robot, robot_from_entry
 
     if isinstance(robot, RobotChecks):
+        if scene is not None and robot.scene is None:
+            return RobotChecks(
+                robot.robot, robot.orientations_xyzw, robot.ik_config, robot.timing_config, scene,
+                robot.collision_config,
+            )  # fmt: skip
         return robot
     if isinstance(robot, Mapping):
         arm = robot_from_entry(robot)
@@ -170,4 +246,4 @@ def robot_checks(
     if orientations_xyzw is not None:
         orientations = np.asarray(orientations_xyzw, dtype=np.float64)
         rotations_from_quaternions_xyzw(orientations)  # unit quaternions, one per waypoint, or one sentence
-    return RobotChecks(arm, orientations)
+    return RobotChecks(arm, orientations, scene=scene)

@@ -31,7 +31,7 @@ few evenly spaced waypoints that one reaches and followed from there to both end
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -66,6 +66,11 @@ class IKConfig:
         limit_gain: ``k``, the pull towards the middle of the joint ranges (null space only).
         restarts: further seeds tried when a path from the best one misses a waypoint.
         anchors: waypoints (evenly spaced) tried as the start when no seed reaches the first one.
+        avoid_passes: with a scene (collision-aware IK), how many times the path is followed again
+            with the collision avoidance where the arm came too close (0: never).
+        avoid_iterations: null-space iterations of the avoidance at each such waypoint.
+        avoid_activation_m: links closer than the margin plus this are pushed away.
+        avoid_window: waypoints on each side of a contact that are pushed too.
     """
 
     position_tolerance_m: float = 1e-5
@@ -82,6 +87,10 @@ class IKConfig:
     limit_gain: float = 0.1
     restarts: int = 3
     anchors: int = 8
+    avoid_passes: int = 2
+    avoid_iterations: int = 6
+    avoid_activation_m: float = 0.02
+    avoid_window: int = 3
 
     def __post_init__(self) -> None:
         for name in (
@@ -96,9 +105,13 @@ class IKConfig:
         ):
             if not getattr(self, name) > 0:
                 raise ValidationError(f"IKConfig.{name} must be positive")
-        if self.joint_margin_rad < 0 or self.limit_gain < 0 or self.restarts < 0 or self.anchors < 0:
+        if (
+            min(self.joint_margin_rad, self.limit_gain, self.restarts, self.anchors) < 0
+            or min(self.avoid_passes, self.avoid_iterations, self.avoid_activation_m, self.avoid_window) < 0
+        ):
             raise ValidationError(
-                "IKConfig.joint_margin_rad, limit_gain, restarts and anchors must not be negative"
+                "IKConfig.joint_margin_rad, limit_gain, restarts, anchors and the avoid_* options "
+                "must not be negative"
             )
         if self.iterations < 1 or self.first_iterations < 1:
             raise ValidationError("IKConfig.iterations and first_iterations must be at least 1")
@@ -212,6 +225,7 @@ class _Solver:
         self.margin = lim.margin_rad
         self.inv_half_sq = 1.0 / (0.5 * (lim.upper_rad - lim.lower_rad)) ** 2
         self.eye3 = np.eye(3)
+        self.no_extra = np.zeros(robot.dof)
         self.iterations = 0
 
     def solve(
@@ -222,16 +236,22 @@ class _Solver:
         lower: NDArray[np.float64],
         upper: NDArray[np.float64],
         iterations: int,
+        push: Callable[[NDArray[np.float64]], NDArray[np.float64]] | None = None,
     ) -> tuple[NDArray[np.float64], float, float]:
-        """The configuration nearest the goal inside ``[lower, upper]``, from ``q0``; and its errors."""
+        """The configuration nearest the goal inside ``[lower, upper]``, from ``q0``; and its errors.
+
+        With ``push`` (a joint motion wanted at ``q``: the collision avoidance), the first
+        ``avoid_iterations`` iterations add it in the task's null space, then the task is converged.
+        """
         pin, model, data, frame, cfg = self.pin, self.model, self.data, self.frame, self.cfg
+        pushing = cfg.avoid_iterations if push is not None else 0
         use_R = R_goal is not None
         goal_R = R_goal if R_goal is not None else self.eye3
         q = np.clip(q0, lower, upper)
         q_next = np.empty_like(q)
         best_cost, best_q, best_p, best_r = np.inf, q, np.inf, np.inf
         stalled = 0
-        for _ in range(iterations + 1):
+        for it in range(iterations + 1 + pushing):
             pin.computeJointJacobians(model, data, q)
             placement = pin.updateFramePlacement(model, data, frame)
             J = pin.getFrameJacobian(model, data, frame, pin.LOCAL_WORLD_ALIGNED)
@@ -251,8 +271,13 @@ class _Solver:
                 cfg.damping,
                 cfg.limit_gain,
                 cfg.max_iteration_step_rad,
+                push(q) if push is not None and it < pushing else self.no_extra,
                 q_next,
             )
+            if it < pushing:
+                self.iterations += 1
+                q, q_next = q_next, np.empty_like(q)
+                continue
             if cost < best_cost:
                 stalled = 0 if cost < 0.99 * best_cost else stalled + 1
                 best_cost, best_q, best_p, best_r = cost, q, err_p, err_r
@@ -280,9 +305,12 @@ class _Solver:
         anchor: int,
         positions: NDArray[np.float64],
         rotations: NDArray[np.float64] | None,
+        push: Callable[[NDArray[np.float64]], NDArray[np.float64]] | None = None,
+        pushed: NDArray[np.bool_] | None = None,
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         """Configurations, position and orientation errors along the path, followed from ``anchor``
-        (whose configuration is ``q_anchor``) forwards to the end and backwards to the start."""
+        (whose configuration is ``q_anchor``) forwards to the end and backwards to the start; at the
+        waypoints ``pushed`` the collision avoidance ``push`` joins the solve."""
         cfg = self.cfg
         n = len(positions)
         qs = np.empty((n, len(q_anchor)))
@@ -293,12 +321,14 @@ class _Solver:
             R_goal = None if rotations is None else rotations[i]
             lo = np.maximum(self.lower, q_prev - cfg.max_joint_step_rad)
             hi = np.minimum(self.upper, q_prev + cfg.max_joint_step_rad)
-            qs[i], err_p[i], err_r[i] = self.solve(q_prev, positions[i], R_goal, lo, hi, cfg.iterations)
+            here = push if pushed is not None and pushed[i] else None
+            qs[i], err_p[i], err_r[i] = self.solve(q_prev, positions[i], R_goal, lo, hi, cfg.iterations, here)
             return qs[i]
 
         R_anchor = None if rotations is None else rotations[anchor]
+        at_anchor = push if pushed is not None and pushed[anchor] else None
         qs[anchor], err_p[anchor], err_r[anchor] = self.solve(
-            q_anchor, positions[anchor], R_anchor, self.lower, self.upper, cfg.iterations
+            q_anchor, positions[anchor], R_anchor, self.lower, self.upper, cfg.iterations, at_anchor
         )
         q_prev = qs[anchor]
         for i in range(anchor + 1, n):
@@ -335,6 +365,7 @@ def solve_path(
     orientations_xyzw: ArrayLike | None = None,
     config: IKConfig | None = None,
     q_start: ArrayLike | None = None,
+    collision: Any = None,
 ) -> PathIK:
     """Inverse kinematics for every waypoint of a path, in order.
 
@@ -346,6 +377,10 @@ def solve_path(
         config: solver options.
         q_start: ``(dof,)`` a configuration to try first for the first waypoint (e.g. the previous
             solution of a nearby path), radians.
+        collision: an :class:`gelato.robot.collision.ArmCollision` of the arm in its scene: the IK is
+            then collision-aware — where the arm comes closer to an object than the margin, the path
+            is followed again with the links pushed away in the task's null space (the elbow, and the
+            gripper's free yaw when pointing down), and the result with fewer contacts is kept.
 
     Returns:
         A :class:`PathIK`; waypoints that cannot be reached keep the closest configuration found.
@@ -397,6 +432,8 @@ def solve_path(
             break
     assert best is not None
     _, seed_index, (qs, ep, er, reached) = best
+    if collision is not None and cfg.avoid_passes:
+        qs, ep, er, reached = _avoid(solver, collision, anchor, p_base, rotations, (qs, ep, er, reached))
     for a in (qs, ep, er, reached):
         a.setflags(write=False)
     margins = robot.limits.margin_rad(qs)
@@ -413,3 +450,59 @@ def solve_path(
         iterations=solver.iterations,
         elapsed_s=time.perf_counter() - t0,
     )
+
+
+def _avoid(
+    solver: _Solver,
+    collision: Any,
+    anchor: int,
+    positions: NDArray[np.float64],
+    rotations: NDArray[np.float64] | None,
+    found: tuple[Any, Any, Any, Any],
+) -> tuple[Any, Any, Any, Any]:
+    """The collision-aware passes of :func:`solve_path`: follow the path again from its anchor with
+    the avoidance at the waypoints near a contact, keep what has fewer contacts (never fewer reached)."""
+    cfg = solver.cfg
+
+    pin, model, data, frame = solver.pin, solver.model, solver.data, solver.frame
+    target = collision.config.margin_m + cfg.avoid_activation_m
+
+    def push(q: NDArray[np.float64]) -> NDArray[np.float64]:
+        """For each link nearer than ``target``, the null-space step ``N g (d* − d) / |N g|²`` that
+        would bring it to ``d*`` (``N = I − A⁺A`` of the task rows), summed and capped."""
+        d, grads, _ = collision.distance_gradients(q, target)
+        if not len(d):
+            return solver.no_extra
+        J = pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL_WORLD_ALIGNED)
+        if rotations is None:  # position and the TCP's z axis; the yaw about it is free
+            R = data.oMf[frame].rotation
+            A = np.vstack([J[:3], R[:, :2].T @ J[3:]])
+        else:
+            A = J
+        N = np.eye(len(q)) - np.linalg.pinv(A) @ A
+        out = np.zeros(len(q))
+        for di, gi in zip(d, grads, strict=True):
+            ng = N @ gi
+            norm2 = float(ng @ ng)
+            if norm2 > 1e-8:
+                out += ng * (target - di) / norm2
+        step = float(np.abs(out).max())
+        return out * (0.25 / step) if step > 0.25 else out
+
+    qs, ep, er, hit = found
+    clearance = collision.check(qs)
+    current = (int((~hit).sum()), len(clearance.waypoints_in_contact()), -clearance.min_link_clearance_m)
+    pushed = np.zeros(len(positions), dtype=bool)
+    for _ in range(cfg.avoid_passes):
+        if clearance.collision_free:
+            break
+        for i in clearance.waypoints_in_contact():
+            pushed[max(0, i - cfg.avoid_window) : i + cfg.avoid_window + 1] = True
+        new_qs, new_ep, new_er = solver.follow(qs[anchor], anchor, positions, rotations, push, pushed)
+        new_hit = (new_ep <= cfg.reach_tolerance_m) & (new_er <= cfg.reach_orientation_tolerance_rad)
+        clearance = collision.check(new_qs)
+        key = (int((~new_hit).sum()), len(clearance.waypoints_in_contact()), -clearance.min_link_clearance_m)
+        if key >= current:
+            break
+        current, (qs, ep, er, hit) = key, (new_qs, new_ep, new_er, new_hit)
+    return qs, ep, er, hit

@@ -82,6 +82,7 @@ def lm_iteration(
     damping: float,
     gain: float,
     max_step: float,
+    extra_null: np.ndarray,
     q_out: np.ndarray,
 ) -> tuple[float, float, float]:  # pragma: no cover - compiled
     """Errors at ``q`` and the next configuration (written to ``q_out``).
@@ -94,6 +95,8 @@ def lm_iteration(
         q, lower, upper: ``(dof,)`` the configuration and the box it must stay in, radians.
         mid, inv_half_sq: ``(dof,)`` middle of each range and ``1 / half-width²``.
         w_rot, damping, gain, max_step: ``w_R``, ``λ_min``, ``k`` and the trust region (radians).
+        extra_null: ``(dof,)`` a further joint motion wanted in the task's null space (the arm's
+            collision avoidance; zeros for none), radians.
 
     Returns:
         ``(position error m, orientation error rad, cost ‖e‖²)`` at ``q``.
@@ -134,7 +137,7 @@ def lm_iteration(
     lam = cost + damping
     null = np.empty(dof)
     for j in range(dof):
-        null[j] = -gain * (q[j] - mid[j]) * inv_half_sq[j]
+        null[j] = -gain * (q[j] - mid[j]) * inv_half_sq[j] + extra_null[j]
     free = np.ones(dof, dtype=np.bool_)
     fixed = np.zeros(dof)
     dq = np.zeros(dof)

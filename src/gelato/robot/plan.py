@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from gelato.errors import InputError
+from gelato.robot.collision import ArmClearance, ArmCollision
 from gelato.robot.ik import IKConfig, PathIK, solve_path
 from gelato.robot.model import Robot
 from gelato.robot.timing import Timing, TimingConfig, time_parameterise
@@ -30,12 +31,15 @@ class RobotPlan:
         robot: the arm and its base.
         ik: one configuration per waypoint, with errors and margins.
         timing: the time stamps and joint velocities.
+        collision: the whole arm's clearance to the scene over the motion (None: planned without a
+            scene, the TCP alone).
         elapsed_s: wall time of IK and timing together.
     """
 
     robot: Robot
     ik: PathIK
     timing: Timing
+    collision: ArmClearance | None = None
     elapsed_s: float = field(default=0.0, compare=False)
 
     @property
@@ -53,9 +57,15 @@ class RobotPlan:
         return self.within_position_limits and self.timing.within_velocity_limits
 
     @property
+    def collision_free(self) -> bool:
+        """No link comes closer to an object than the margin over the motion (True without a scene)."""
+        return self.collision is None or self.collision.collision_free
+
+    @property
     def success(self) -> bool:
-        """Exit 0 of ``gelato robot``: every waypoint reached, inside the position and velocity limits."""
-        return self.reachable and self.within_joint_limits
+        """Exit 0 of ``gelato robot``: every waypoint reached, inside the position and velocity limits,
+        and (with a scene) the whole arm clear of every object over the motion."""
+        return self.reachable and self.within_joint_limits and self.collision_free
 
     def report(self) -> dict[str, Any]:
         """JOINTS.json's ``report``: the contract's keys first, then the details."""
@@ -67,6 +77,10 @@ class RobotPlan:
             "within_joint_limits": self.within_joint_limits,
             "time_scaled": timing.time_scaled,
             "duration_s": timing.duration_s,
+        }
+        if self.collision is not None:
+            out.update(self.collision.report())
+        out |= {
             "robot": self.robot.name,
             "base_position": self.robot.base.position.tolist(),
             "base_quaternion_xyzw": self.robot.base.quaternion_xyzw.tolist(),
@@ -104,7 +118,8 @@ class RobotPlan:
             )
         else:
             tail = f"the path's own speeds keep the joint limits ({timing.duration_s:.3g} s)"
-        return f"{head}; smallest joint margin {ik.min_joint_margin_rad:.3f} rad; {tail}"
+        text = f"{head}; smallest joint margin {ik.min_joint_margin_rad:.3f} rad; {tail}"
+        return text if self.collision is None else f"{text}; {self.collision.sentence()}"
 
 
 def plan_path(
@@ -115,6 +130,8 @@ def plan_path(
     ik_config: IKConfig | None = None,
     timing_config: TimingConfig | None = None,
     q_start: ArrayLike | None = None,
+    scene: Any = None,
+    collision: ArmCollision | None = None,
 ) -> RobotPlan:
     """IK and time stamps for a path.
 
@@ -125,11 +142,19 @@ def plan_path(
         orientations_xyzw: ``(N, 4)`` TCP orientations in the scene frame, or None for pointing down.
         ik_config, timing_config: options.
         q_start: a configuration to try first for the first waypoint (radians).
+        scene: the objects the whole arm must keep clear of (:class:`gelato.scene.Scene`): the IK is
+            then collision-aware and the plan carries the arm's clearance (``collision``).
+        collision: an :class:`ArmCollision` already built for this robot and scene (instead of
+            ``scene``; the checks reuse one across many paths).
     """
     t0 = time.perf_counter()
     w = np.asarray(waypoints, dtype=np.float64)
     if w.ndim != 2 or w.shape[1] != 4 or len(w) < 2:
         raise InputError(f"a path must have at least 2 rows [x, y, z, v], got shape {w.shape}")
-    ik = solve_path(robot, w[:, :3], orientations_xyzw, ik_config, q_start)
+    if collision is None and scene is not None:
+        collision = ArmCollision(robot, scene)
+        collision.validate_base()
+    ik = solve_path(robot, w[:, :3], orientations_xyzw, ik_config, q_start, collision)
     timing = time_parameterise(ik.q_rad, w[:, :3], w[:, 3], robot.limits, timing_config)
-    return RobotPlan(robot, ik, timing, time.perf_counter() - t0)
+    clearance = collision.check(ik.q_rad) if collision is not None else None
+    return RobotPlan(robot, ik, timing, clearance, time.perf_counter() - t0)

@@ -122,7 +122,9 @@ class Session:
         if robot is not None:  # every turn is judged on the arm too (gelato.api.with_robot)
             from gelato.api import with_robot
 
-            self._observer = with_robot(self._observer, robot, orientations_xyzw, robot_entry)
+            self._observer = with_robot(
+                self._observer, robot, orientations_xyzw, robot_entry, scene=self.scene
+            )
         options = {"agents": agents, "rounds": rounds, "engine": engine, "certified": certified}
         self._solver = TurnSolver(
             self.scene, self._observer, self._original, {**options, "observer": self._observer}

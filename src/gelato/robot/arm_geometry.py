@@ -1,0 +1,280 @@
+"""The arm's collision geometry: the URDF's collision shapes as convex solids, their covering spheres,
+batched forward kinematics of every link and the bounds on how far a link can move between two
+configurations.
+
+What comes from the URDF (``example-robot-data``'s ``panda.urdf``, read by pinocchio):
+
+* one collision mesh per link (``link0`` … ``link7``, ``hand``; 100–150 vertices each) — gelato uses
+  the **convex hull** of each (coal's ``Convex``), a superset of the mesh, so a hull that is clear
+  means a mesh that is clear, and coal's GJK/EPA gives an exact *signed* distance to a primitive
+  (a triangle soup has no inside, so it cannot say how deep a penetration is);
+* four boxes per finger (the open fingers: the finger joints are locked at 0.04 m);
+* the SRDF's ``disable_collisions`` pairs, which leave the link pairs that can meet each other.
+
+Covering spheres (built here from the hulls, not shipped): each hull is cut into slabs along its
+principal axis, and each slab's piece of the hull — a convex polytope whose vertices are the hull's
+vertices inside the slab plus the crossings of the hull's edges with the slab's two planes — is
+enclosed in one sphere. The union of the spheres contains the whole hull, so the distance from an
+object to the spheres is a **lower bound** of the distance to the hull: cheap (one batched
+signed-distance call per path) and never optimistic.
+
+Sweep bound: a point of a link carried by joint ``k`` moves, when the joints move from ``q_a`` to
+``q_b`` along the straight line in joint space, along a curve no longer than
+``L = sum_{j <= k} R_{g,j} |q_b,j − q_a,j|``, where ``R_{g,j}`` bounds the distance of the link's
+points from joint ``j``'s axis whatever the configuration (the link offsets along the chain plus the
+hull's extent, by the triangle inequality). Every point of that curve is within ``L/2`` of one of its
+ends, so the clearance anywhere on the motion is at least the smaller end's clearance minus ``L/2``.
+"""
+
+from __future__ import annotations
+
+import functools
+import itertools
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from gelato.errors import ValidationError
+from gelato.robot._deps import require
+
+__all__ = ["ArmGeometry", "LinkShape", "arm_geometry"]
+
+Array = NDArray[np.float64]
+
+#: the fixed base link: it cannot move, so it is checked once against the scene (see ``collision``)
+BASE_LINK = "panda_link0"
+
+
+@dataclass(frozen=True)
+class LinkShape:
+    """One collision solid of the arm.
+
+    Attributes:
+        name: the URDF geometry's name (``panda_hand_0``).
+        link: the link it belongs to (``panda_hand``): what reports name.
+        joint: the pinocchio joint that carries it (0 = the fixed base).
+        T_joint_shape: ``(4, 4)`` its placement in the joint's frame.
+        vertices_joint: ``(K, 3)`` the vertices of its convex solid in the joint's frame, metres.
+        shape: the coal collision object (``Convex`` of the hull, or ``Box``) in its own frame.
+    """
+
+    name: str
+    link: str
+    joint: int
+    T_joint_shape: Array
+    vertices_joint: Array
+    shape: Any
+
+
+@dataclass(frozen=True)
+class ArmGeometry:
+    """Every collision solid of an arm, its covering spheres and its kinematic chain.
+
+    Attributes:
+        shapes: the solids, in URDF order.
+        sphere_shape: ``(S,)`` index of the solid each covering sphere belongs to (sorted).
+        sphere_joint: ``(S,)`` the joint that carries each sphere.
+        sphere_centre_joint: ``(S, 3)`` sphere centres in their joint's frame, metres.
+        sphere_radius: ``(S,)`` metres.
+        sweep_radius: ``(G, dof)`` ``R_{g,j}``: a bound on the distance of solid g's points from joint
+            j's axis, whatever the configuration (0 for joints after the one that carries it).
+        T_parent_joint: ``(dof, 4, 4)`` each joint's frame in its parent joint's frame at q = 0.
+        axis_joint: ``(dof, 3)`` each joint's rotation axis in its own frame.
+        self_pairs: ``(P, 2)`` pairs of solids that may touch (different links, not disabled by the SRDF).
+    """
+
+    shapes: tuple[LinkShape, ...]
+    sphere_shape: NDArray[np.int64]
+    sphere_joint: NDArray[np.int64]
+    sphere_centre_joint: Array
+    sphere_radius: Array
+    sweep_radius: Array
+    T_parent_joint: Array
+    axis_joint: Array
+    self_pairs: NDArray[np.int64]
+
+    @property
+    def links(self) -> tuple[str, ...]:
+        return tuple(s.link for s in self.shapes)
+
+    @property
+    def shape_joint(self) -> NDArray[np.int64]:
+        return np.array([s.joint for s in self.shapes], dtype=np.int64)
+
+    @property
+    def sphere_starts(self) -> NDArray[np.int64]:
+        """``(G,)`` index of each solid's first sphere (for ``np.minimum.reduceat``)."""
+        return np.searchsorted(self.sphere_shape, np.arange(len(self.shapes))).astype(np.int64)
+
+    # -- kinematics -------------------------------------------------------------------------------
+    def joint_frames(self, q: Array) -> Array:
+        """``(N, dof + 1, 4, 4)`` every joint's frame in the base frame (index 0: the base itself).
+
+        Batched over configurations ``q (N, dof)`` radians; revolute joints about ``axis_joint``.
+        """
+        q = np.asarray(q, dtype=np.float64).reshape(-1, self.T_parent_joint.shape[0])
+        n, dof = q.shape
+        out = np.empty((n, dof + 1, 4, 4))
+        out[:, 0] = np.eye(4)
+        for j in range(dof):
+            rot = _axis_rotations(self.axis_joint[j], q[:, j])
+            local = np.broadcast_to(self.T_parent_joint[j], (n, 4, 4)).copy()
+            local[:, :3, :3] = local[:, :3, :3] @ rot
+            out[:, j + 1] = out[:, j] @ local
+        return out
+
+    def sweep_lengths(self, q: Array) -> Array:
+        """``(N − 1, G)`` ``L``: the longest path any point of each solid travels between neighbouring
+        configurations of ``q (N, dof)`` (the module's sweep bound), metres."""
+        steps = np.abs(np.diff(np.asarray(q, dtype=np.float64), axis=0))
+        return steps @ self.sweep_radius.T
+
+
+def _axis_rotations(axis: Array, angles: Array) -> Array:
+    """``(N, 3, 3)`` rotations by ``angles (N,)`` about the unit ``axis (3,)`` (Rodrigues)."""
+    k = np.asarray(axis, dtype=np.float64)
+    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    s, c = np.sin(angles)[:, None, None], np.cos(angles)[:, None, None]
+    return np.eye(3) + s * K + (1.0 - c) * (K @ K)
+
+
+def _covering_spheres(vertices: Array, edges: NDArray[np.int64], max_slabs: int = 10) -> list[Array]:
+    """Spheres ``[cx, cy, cz, r]`` whose union contains the convex hull of ``vertices (K, 3)``
+    (``edges (E, 2)`` its edges): one per slab along the principal axis (see the module)."""
+    centre = vertices.mean(axis=0)
+    _, _, vt = np.linalg.svd(vertices - centre, full_matrices=False)
+    axis = vt[0]
+    t = (vertices - centre) @ axis
+    across = vertices - centre - np.outer(t, axis)
+    width = 2.0 * float(np.linalg.norm(across, axis=1).max())
+    length = float(t.max() - t.min())
+    slabs = int(np.clip(np.ceil(length / max(0.5 * width, 1e-6)), 1, max_slabs))
+    bounds = np.linspace(t.min(), t.max(), slabs + 1)
+    ta, tb = t[edges[:, 0]], t[edges[:, 1]]
+    out = []
+    for lo, hi in itertools.pairwise(bounds):
+        pts = [vertices[(t >= lo - 1e-12) & (t <= hi + 1e-12)]]
+        for plane in (lo, hi):
+            cross = (np.minimum(ta, tb) < plane) & (np.maximum(ta, tb) > plane)
+            if cross.any():
+                a, b = edges[cross, 0], edges[cross, 1]
+                f = ((plane - t[a]) / (t[b] - t[a]))[:, None]
+                pts.append(vertices[a] + f * (vertices[b] - vertices[a]))
+        piece = np.concatenate(pts)
+        c = 0.5 * (piece.min(axis=0) + piece.max(axis=0))
+        r = float(np.linalg.norm(piece - c, axis=1).max()) * (1.0 + 1e-9) + 1e-9
+        out.append(np.array([*c, r]))
+    return out
+
+
+def _hull(vertices: Array) -> tuple[Array, NDArray[np.int64]]:
+    from scipy.spatial import ConvexHull
+
+    hull = ConvexHull(vertices)
+    pts = vertices[hull.vertices]
+    remap = np.full(len(vertices), -1, dtype=np.int64)
+    remap[hull.vertices] = np.arange(len(hull.vertices))
+    tri = remap[hull.simplices]
+    edges = np.unique(
+        np.sort(np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [0, 2]]]), axis=1), axis=0
+    )
+    return pts, edges
+
+
+def _box_vertices(half: Array) -> tuple[Array, NDArray[np.int64]]:
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=np.float64)
+    pts = signs * half
+    edges = np.array([(a, b) for a in range(8) for b in range(a + 1, 8) if (signs[a] != signs[b]).sum() == 1])
+    return pts, edges
+
+
+def _disabled_pairs(srdf: Path) -> set[frozenset[str]]:
+    if not srdf.is_file():
+        raise ValidationError(f"the robot's SRDF {srdf} is missing; reinstall gelato[robot]")
+    root = ET.parse(srdf).getroot()
+    return {frozenset((e.get("link1", ""), e.get("link2", ""))) for e in root.iter("disable_collisions")}
+
+
+@functools.cache
+def arm_geometry(name: str) -> ArmGeometry:
+    """The collision geometry of the robot ``name`` (see :data:`gelato.robot.ROBOTS`), built once."""
+    from gelato.robot.model import ROBOTS, _pinocchio_model, _urdf_path
+
+    pin = require("pinocchio", "the arm's collision geometry")
+    coal = require("coal", "the arm's collision geometry")
+    spec = ROBOTS[name]
+    urdf = _urdf_path(spec)
+    model, _ = _pinocchio_model(name)
+    full = pin.buildModelFromUrdf(str(urdf))
+    # the URDF's mesh paths are package://example-robot-data/...: the share folder holds that package
+    share = next(p for p in urdf.parents if p.name == "example-robot-data").parent
+    geom_full = pin.buildGeomFromUrdf(full, str(urdf), pin.COLLISION, package_dirs=[str(share)])
+    q_ref = pin.neutral(full)
+    lock = []
+    for joint, value in spec.locked_joints:
+        jid = full.getJointId(joint)
+        q_ref[full.joints[jid].idx_q] = value
+        lock.append(jid)
+    reduced, geom = pin.buildReducedModel(full, geom_full, lock, q_ref)
+    dof = reduced.nq
+    if dof != model.nq:
+        raise ValidationError("the collision model's joints are not those of the kinematic model")
+    T_parent_joint = np.array([reduced.jointPlacements[j].homogeneous for j in range(1, dof + 1)])
+    axes = []
+    for j in range(1, dof + 1):
+        kind = reduced.joints[j].shortname()
+        if kind not in ("JointModelRX", "JointModelRY", "JointModelRZ"):
+            raise ValidationError(f"joint {reduced.names[j]} is a {kind}; only revolute joints are supported")
+        axes.append(np.eye(3)["XYZ".index(kind[-1])])
+    shapes: list[LinkShape] = []
+    spheres: list[tuple[int, Array]] = []
+    for obj in geom.geometryObjects:
+        g = obj.geometry
+        T = np.asarray(obj.placement.homogeneous)
+        if isinstance(g, coal.Box):
+            local, edges = _box_vertices(np.asarray(g.halfSide, dtype=np.float64))
+            solid = g
+        else:
+            g.buildConvexHull(True, "Qt")
+            mesh_pts = np.array([g.vertex(i) for i in range(g.num_vertices)], dtype=np.float64)
+            local, edges = _hull(mesh_pts)
+            solid = g.convex
+        link = reduced.frames[obj.parentFrame].name
+        vertices_joint = local @ T[:3, :3].T + T[:3, 3]
+        index = len(shapes)
+        shapes.append(LinkShape(obj.name, link, int(obj.parentJoint), T, vertices_joint, solid))
+        for sphere in _covering_spheres(local, edges):
+            spheres.append((index, np.array([*(T[:3, :3] @ sphere[:3] + T[:3, 3]), sphere[3]])))
+    sphere_shape = np.array([i for i, _ in spheres], dtype=np.int64)
+    order = np.argsort(sphere_shape, kind="stable")
+    sphere_shape = sphere_shape[order]
+    sph = np.array([s for _, s in spheres])[order]
+    # R_{g,j}: chain offsets from joint j to the solid's joint, plus the solid's reach from that joint
+    offsets = np.linalg.norm(T_parent_joint[:, :3, 3], axis=1)  # |o_j − o_{j−1}|, fixed by the links
+    sweep = np.zeros((len(shapes), dof))
+    for gi, s in enumerate(shapes):
+        reach = float(np.linalg.norm(s.vertices_joint, axis=1).max())
+        for j in range(1, s.joint + 1):  # joint j (1-based) carries the solid when j <= its joint
+            sweep[gi, j - 1] = offsets[j : s.joint].sum() + reach
+    disabled = _disabled_pairs(urdf.parent.parent / "srdf" / (urdf.stem + ".srdf"))
+    pairs = [
+        (a, b)
+        for a in range(len(shapes))
+        for b in range(a + 1, len(shapes))
+        if shapes[a].link != shapes[b].link and frozenset((shapes[a].link, shapes[b].link)) not in disabled
+    ]
+    return ArmGeometry(
+        shapes=tuple(shapes),
+        sphere_shape=sphere_shape,
+        sphere_joint=np.array([shapes[i].joint for i in sphere_shape], dtype=np.int64),
+        sphere_centre_joint=sph[:, :3].copy(),
+        sphere_radius=sph[:, 3].copy(),
+        sweep_radius=sweep,
+        T_parent_joint=T_parent_joint,
+        axis_joint=np.array(axes),
+        self_pairs=np.array(pairs, dtype=np.int64).reshape(-1, 2),
+    )

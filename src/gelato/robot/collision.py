@@ -1,0 +1,563 @@
+"""The whole arm against the scene: links, hand and open fingers kept clear of every object, over the
+motion and not only at the waypoints.
+
+:class:`ArmCollision` holds an arm (:mod:`gelato.robot.arm_geometry`) placed in a scene and answers
+:meth:`~ArmCollision.check` for a joint path ``q (N, dof)`` with an :class:`ArmClearance`: the clearance
+of every link to every object (and of the link pairs the SRDF leaves to each other) at every waypoint
+and as a lower bound over every motion between two waypoints, the contacts closer than the margin
+(link, object, waypoints, clearance), and whether the motion is collision-free.
+
+How it is computed, cheapest first:
+
+1. Batched forward kinematics of every joint frame (numpy), the covering spheres' centres from them,
+   and one signed-distance call of gelato's exact primitives for all centres: a lower bound ``d_s`` of
+   each solid's distance to each object.
+2. Where ``d_s`` minus the sweep bound comes within ``exact_within_m`` of the margin, coal (GJK/EPA on
+   the solid's convex hull and the primitive as coal's own shape) gives the exact signed distance, the
+   nearest points and the normal.
+3. Over a motion from waypoint ``a`` to ``b`` (the straight line in joint space, what a joint
+   trajectory interpolates), the clearance is at least ``min(d_a, d_b) − L/2`` (see the sweep bound in
+   :mod:`gelato.robot.arm_geometry`). Where that does not certify the margin and neither end is itself
+   too close, the motion is bisected in joint space and the halves judged the same way (``L`` halves
+   with them) until the margin is certified, a sample is found closer than the margin, or ``L/2`` is
+   below ``sweep_tolerance_m``.
+
+The fixed base (``panda_link0``) cannot move: it is not judged per waypoint; :meth:`ArmCollision.
+validate_base` refuses a base inside an object or an object around the whole base once, as bad input.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from gelato.errors import InputError, ValidationError
+from gelato.robot._deps import require
+from gelato.robot.arm_geometry import BASE_LINK, ArmGeometry, arm_geometry
+from gelato.robot.model import Robot
+
+__all__ = ["ArmClearance", "ArmCollision", "CollisionConfig", "Contact"]
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class CollisionConfig:
+    """Options of the arm's clearance (units in the names).
+
+    Attributes:
+        margin_m: every link keeps at least this from every object (the TCP's margin, 0.01 m).
+        self_margin_m: the link pairs the SRDF leaves to each other keep at least this.
+        exact_within_m: pairs whose sphere bound is within ``margin + exact_within_m`` are measured
+            exactly by coal (the rest are certified by the spheres alone).
+        sweep_tolerance_m: a motion is bisected until its sweep bound ``L/2`` is below this.
+        max_samples: at most this many bisection configurations per path (then the bound stays).
+        self_collision: judge the link pairs against each other too.
+    """
+
+    margin_m: float = 0.01
+    self_margin_m: float = 0.002
+    exact_within_m: float = 0.03
+    sweep_tolerance_m: float = 0.0005
+    max_samples: int = 20000
+    self_collision: bool = True
+
+    def __post_init__(self) -> None:
+        for name in ("margin_m", "self_margin_m", "exact_within_m"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value >= 0.0):
+                raise ValidationError(f"CollisionConfig.{name} must be a number >= 0, got {value!r}")
+        if not (np.isfinite(self.sweep_tolerance_m) and self.sweep_tolerance_m > 0.0):
+            raise ValidationError("CollisionConfig.sweep_tolerance_m must be positive")
+        if self.max_samples < 0:
+            raise ValidationError("CollisionConfig.max_samples must be >= 0")
+
+
+@dataclass(frozen=True)
+class Contact:
+    """A link closer to an object (or to another link) than the margin.
+
+    Attributes:
+        link: the arm's link (``panda_hand``).
+        object: the scene object's name, or the other link's for a self-collision.
+        waypoints: the waypoints where it is too close, and both ends of a motion too close between them.
+        clearance_m: the smallest distance measured, metres (negative: inside).
+    """
+
+    link: str
+    object: str
+    waypoints: tuple[int, ...]
+    clearance_m: float
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "link": self.link,
+            "object": self.object,
+            "waypoints": list(self.waypoints),
+            "clearance_m": round(float(self.clearance_m), 6),
+        }
+
+    def sentence(self) -> str:
+        shown = _ranges(self.waypoints)
+        inside = "inside" if self.clearance_m < 0 else "within the margin of"
+        return f"{self.link} {inside} {self.object} ({self.clearance_m * 1e3:.1f} mm) at waypoints {shown}"
+
+
+def _ranges(indices: tuple[int, ...], most: int = 6) -> str:
+    if not indices:
+        return ""
+    runs: list[tuple[int, int]] = []
+    for i in indices:
+        if runs and i == runs[-1][1] + 1:
+            runs[-1] = (runs[-1][0], i)
+        else:
+            runs.append((i, i))
+    text = ", ".join(f"{a}" if a == b else f"{a}-{b}" for a, b in runs[:most])
+    return text + (", ..." if len(runs) > most else "")
+
+
+@dataclass(frozen=True)
+class ArmClearance:
+    """How close the arm comes to the scene along a joint path.
+
+    Attributes:
+        links: the links judged (one column each).
+        objects: the scene's objects, then the links met as self-collision partners.
+        waypoint_clearance_m: ``(N, len(links), len(objects))`` each link's distance to each object at
+            each waypoint: exact (coal) where within ``exact_within_m`` of the margin, else the sphere
+            lower bound; +inf where not judged (self pairs the SRDF disables, a link to itself).
+        motion_clearance_m: ``(len(links), len(objects))`` a certified lower bound of each pair's
+            clearance over the whole motion (waypoints and the motions between them): what decides.
+        measured_clearance_m: ``(len(links), len(objects))`` the smallest exact distance measured at a
+            waypoint or a configuration sampled between them (+inf where the spheres alone certified
+            the pair, farther than ``margin + exact_within_m``): what is reported.
+        contacts: every link–object pair closer than its margin somewhere, closest first.
+        margin_m: the margin used for objects.
+        samples: configurations added between waypoints by the bisection.
+        exact_queries: coal distance calls.
+        nearest: per ``(waypoint, link, object)`` measured exactly: ``(point on the link (3,), unit
+            direction that moves the link away (3,), distance)``, scene frame — for the steering.
+        elapsed_s: wall time.
+    """
+
+    links: tuple[str, ...]
+    objects: tuple[str, ...]
+    waypoint_clearance_m: Array
+    motion_clearance_m: Array
+    measured_clearance_m: Array
+    contacts: tuple[Contact, ...]
+    margin_m: float
+    samples: int = 0
+    exact_queries: int = 0
+    nearest: dict[tuple[int, int, int], tuple[Array, Array, float]] = field(
+        default_factory=dict, repr=False, compare=False
+    )
+    elapsed_s: float = field(default=0.0, compare=False)
+
+    @property
+    def collision_free(self) -> bool:
+        return not self.contacts
+
+    @property
+    def min_link_clearance_m(self) -> float:
+        """The smallest distance between any link and any object over the motion, as measured exactly
+        (coal) at the waypoints and the configurations sampled between them; where the spheres alone
+        certified every pair, their bound (+inf: no object)."""
+        m = self.measured_clearance_m
+        if m.size and np.isfinite(m).any():
+            return (
+                float(min(m[np.isfinite(m)].min(), self.lower_bound_m))
+                if not self.collision_free
+                else float(m[np.isfinite(m)].min())
+            )
+        return self.lower_bound_m
+
+    @property
+    def lower_bound_m(self) -> float:
+        """A certified lower bound of the clearance over the whole motion (+inf: no object)."""
+        m = self.motion_clearance_m
+        return float(m.min()) if m.size else float("inf")
+
+    def waypoints_in_contact(self) -> list[int]:
+        return sorted({i for c in self.contacts for i in c.waypoints})
+
+    def report(self) -> dict[str, Any]:
+        """JOINTS.json's collision keys (``shared/contracts.md``, "The arm as geometry")."""
+        value = self.min_link_clearance_m
+        return {
+            "collision_free": self.collision_free,
+            "min_link_clearance_m": round(value, 6) if np.isfinite(value) else None,
+            "contacts": [c.to_dict() for c in self.contacts],
+            "min_link_clearance_lower_bound_m": round(self.lower_bound_m, 6)
+            if np.isfinite(self.lower_bound_m)
+            else None,
+            "collision_margin_m": self.margin_m,
+            "collision_samples": self.samples,
+        }
+
+    def sentence(self) -> str:
+        if self.collision_free:
+            v = self.min_link_clearance_m
+            shown = f"{v * 1e3:.1f} mm" if np.isfinite(v) else "no object"
+            return f"the arm keeps {self.margin_m * 1e3:g} mm from every object (closest {shown})"
+        head = "; ".join(c.sentence() for c in self.contacts[:3])
+        more = f" and {len(self.contacts) - 3} more" if len(self.contacts) > 3 else ""
+        return f"the arm collides: {head}{more}"
+
+
+def _coal_primitive(coal: Any, primitive: Any) -> tuple[Any, Any]:
+    """The coal shape and transform of one of gelato's primitives (the same solid, see the tests)."""
+    shape = primitive.shape
+    pose = primitive.pose
+    R, t = np.asarray(pose.R_world_local, dtype=np.float64), np.asarray(pose.position, dtype=np.float64)
+    if shape == "sphere":
+        solid = coal.Sphere(primitive.radius)
+    elif shape == "cuboid":
+        solid = coal.Box(*primitive.size)
+    elif shape == "cylinder":
+        solid = coal.Cylinder(primitive.radius, primitive.height)
+    elif shape == "cone":
+        solid = coal.Cone(primitive.radius, primitive.height)
+    elif shape == "capsule":
+        solid = coal.Capsule(primitive.radius, primitive.height)
+    elif shape == "plane" and primitive.size is None:
+        solid = coal.Halfspace(np.array([0.0, 0.0, 1.0]), 0.0)  # the solid half-space below it
+    elif shape == "plane":
+        solid = coal.Box(primitive.size[0], primitive.size[1], 1e-4)  # a thin rectangle (0.05 mm)
+    else:  # pragma: no cover - SHAPES is the table of shapes
+        raise ValidationError(f"no collision shape for a {shape!r}")
+    return solid, coal.Transform3s(R, t)
+
+
+class ArmCollision:
+    """An arm placed in a scene, ready to judge joint paths (build once, :meth:`check` many times).
+
+    Args:
+        robot: the arm and its base (:func:`gelato.robot.load_robot`).
+        scene: the objects, in the scene frame (the table is an object like any other).
+        config: margins and tolerances.
+    """
+
+    def __init__(self, robot: Robot, scene: Any, config: CollisionConfig | None = None) -> None:
+        self.coal = require("coal", "the arm's collision check")
+        self.robot = robot
+        self.scene = scene
+        self.config = config or CollisionConfig()
+        self.geometry: ArmGeometry = arm_geometry(robot.name)
+        g = self.geometry
+        self.T_scene_base = np.eye(4)
+        self.T_scene_base[:3, :3] = robot.base.R_world_local
+        self.T_scene_base[:3, 3] = robot.base.position
+        self.objects = tuple(scene.names) if len(scene) else ()
+        self._coal_objects = [_coal_primitive(self.coal, o.primitive) for o in scene]
+        links = tuple(dict.fromkeys(s.link for s in g.shapes if s.link != BASE_LINK))
+        self.links = links
+        self._shape_link = np.array([links.index(s.link) if s.link in links else -1 for s in g.shapes])
+        moving = np.flatnonzero(self._shape_link >= 0)
+        m = len(self.objects)
+        # pairs: (solid a, object b) for every moving solid, then (solid a, solid b) the SRDF allows
+        obj_a = np.repeat(moving, m)
+        obj_b = np.tile(np.arange(m), len(moving))
+        self_ab = g.self_pairs if self.config.self_collision else np.zeros((0, 2), dtype=np.int64)
+        self.pair_a = np.concatenate([obj_a, self_ab[:, 0]]).astype(np.int64)
+        self.pair_b = np.concatenate([obj_b, self_ab[:, 1]]).astype(np.int64)
+        self.pair_self = np.concatenate([np.zeros(len(obj_a), bool), np.ones(len(self_ab), bool)])
+        self.pair_margin = np.where(self.pair_self, self.config.self_margin_m, self.config.margin_m)
+        # the partner's column in the report: an object, or the other link (after the objects)
+        partners = list(self.objects)
+        for b in self_ab[:, 1]:
+            name = g.shapes[b].link
+            if name not in partners:
+                partners.append(name)
+        self.partners = tuple(partners)
+        col = [int(b) for b in obj_b] + [partners.index(g.shapes[b].link) for b in self_ab[:, 1]]
+        self.pair_col = np.array(col, dtype=np.int64)
+        self.pair_row = self._shape_link[self.pair_a]
+        # sphere pairs for the self pairs' lower bound
+        sa, sb, owner = [], [], []
+        for p, (a, b) in enumerate(self_ab):
+            ia = np.flatnonzero(g.sphere_shape == a)
+            ib = np.flatnonzero(g.sphere_shape == b)
+            sa.append(np.repeat(ia, len(ib)))
+            sb.append(np.tile(ib, len(ia)))
+            owner.append(np.full(len(ia) * len(ib), p))
+        self._self_sa = np.concatenate(sa).astype(np.int64) if sa else np.zeros(0, np.int64)
+        self._self_sb = np.concatenate(sb).astype(np.int64) if sb else np.zeros(0, np.int64)
+        owner_a = np.concatenate(owner).astype(np.int64) if owner else np.zeros(0, np.int64)
+        self._self_starts = np.searchsorted(owner_a, np.arange(len(self_ab))).astype(np.int64)
+        self._request = self.coal.DistanceRequest()
+        self._result = self.coal.DistanceResult()
+
+    # -- frames -----------------------------------------------------------------------------------
+    def frames(self, q: ArrayLike) -> Array:
+        """``(N, dof + 1, 4, 4)`` every joint's frame in the scene frame."""
+        return self.T_scene_base @ self.geometry.joint_frames(np.asarray(q, dtype=np.float64))
+
+    def sphere_centres(self, frames: Array) -> Array:
+        """``(N, S, 3)`` the covering spheres' centres in the scene frame."""
+        g = self.geometry
+        F = frames[:, g.sphere_joint]
+        return np.einsum("nsij,sj->nsi", F[..., :3, :3], g.sphere_centre_joint) + F[..., :3, 3]
+
+    def sphere_bounds(self, frames: Array) -> Array:
+        """``(N, P)`` a lower bound of every pair's distance from the covering spheres."""
+        g = self.geometry
+        centres = self.sphere_centres(frames)
+        n, s = centres.shape[:2]
+        parts = []
+        m = len(self.objects)
+        if m:
+            sd = self.scene.signed_distances(centres.reshape(-1, 3)).reshape(n, s, m)
+            sd = sd - g.sphere_radius[None, :, None]
+            per_shape = np.minimum.reduceat(sd, g.sphere_starts, axis=1)  # (N, G, M)
+            moving = np.flatnonzero(self._shape_link >= 0)
+            parts.append(per_shape[:, moving, :].reshape(n, -1))
+        if len(self._self_sa):
+            gap = np.linalg.norm(centres[:, self._self_sa] - centres[:, self._self_sb], axis=2)
+            gap -= g.sphere_radius[self._self_sa] + g.sphere_radius[self._self_sb]
+            parts.append(np.minimum.reduceat(gap, self._self_starts, axis=1))
+        return np.concatenate(parts, axis=1) if parts else np.zeros((n, 0))
+
+    def pair_sweeps(self, q: Array) -> Array:
+        """``(N − 1, P)`` the sweep bound ``L`` of every pair between neighbouring configurations."""
+        L = self.geometry.sweep_lengths(q)
+        out = L[:, self.pair_a]
+        return out + np.where(self.pair_self, L[:, self.pair_b], 0.0)
+
+    def exact(self, frame: Array, pair: int) -> tuple[float, Array, Array]:
+        """The exact signed distance of ``pair`` with the joints at ``frame (dof + 1, 4, 4)``, the
+        nearest point on the link and the unit direction that moves it away (scene frame)."""
+        coal, g = self.coal, self.geometry
+        a = g.shapes[int(self.pair_a[pair])]
+        Ta = frame[a.joint] @ a.T_joint_shape
+        if self.pair_self[pair]:
+            b = g.shapes[int(self.pair_b[pair])]
+            Tb = frame[b.joint] @ b.T_joint_shape
+            other, tf_other = b.shape, coal.Transform3s(Tb[:3, :3], Tb[:3, 3])
+        else:
+            other, tf_other = self._coal_objects[int(self.pair_b[pair])]
+        res = self._result
+        res.clear()
+        d = coal.distance(
+            a.shape, coal.Transform3s(Ta[:3, :3], Ta[:3, 3]), other, tf_other, self._request, res
+        )
+        p_link = np.asarray(res.getNearestPoint1(), dtype=np.float64)
+        normal = np.asarray(res.normal, dtype=np.float64)  # from the link towards the other solid
+        norm = float(np.linalg.norm(normal))
+        away = -normal / norm if norm > 1e-12 else np.zeros(3)
+        return float(d), p_link, away
+
+    # -- the check --------------------------------------------------------------------------------
+    def check(self, q: ArrayLike) -> ArmClearance:
+        """The clearance of the arm along the joint path ``q (N, dof)`` (see the module)."""
+        t0 = time.perf_counter()
+        cfg = self.config
+        qs = np.asarray(q, dtype=np.float64)
+        if qs.ndim != 2 or qs.shape[1] != self.robot.dof or not np.all(np.isfinite(qs)):
+            raise InputError(f"a joint path must be (N, {self.robot.dof}) finite numbers, got {qs.shape}")
+        n, n_pairs = len(qs), len(self.pair_a)
+        frames = self.frames(qs)
+        bound = self.sphere_bounds(frames)  # (N, P)
+        half = 0.5 * self.pair_sweeps(qs) if n > 1 else np.zeros((0, n_pairs))
+        reach = np.zeros((n, n_pairs))
+        if n > 1:
+            reach[:-1] = half
+            reach[1:] = np.maximum(reach[1:], half)
+        best = bound.copy()
+        measured = np.full(n_pairs, np.inf)  # the smallest exact distance sampled, per pair
+        nearest: dict[tuple[int, int, int], tuple[Array, Array, float]] = {}
+        wi, pi = np.nonzero(bound - reach < (self.pair_margin + cfg.exact_within_m)[None, :])
+        queries = 0
+        for w, p in zip(wi.tolist(), pi.tolist(), strict=True):
+            d, point, away = self.exact(frames[w], p)
+            queries += 1
+            best[w, p] = d
+            measured[p] = min(measured[p], d)
+            if not self.pair_self[p]:
+                key = (w, int(self.pair_row[p]), int(self.pair_col[p]))
+                if key not in nearest or d < nearest[key][2]:
+                    nearest[key] = (point, away, d)
+        motion = best.min(axis=0) if n else np.full(n_pairs, np.inf)
+        margin = self.pair_margin
+        between: dict[int, set[int]] = {}  # pair -> segments too close between their waypoints
+        samples = 0
+        if n > 1:
+            ends = np.minimum(best[:-1], best[1:])
+            lb = ends - half
+            clear_ends = ends >= margin[None, :]
+            # segments whose ends are clear: the bound, unless it needs refining (below)
+            seg = np.where(clear_ends, lb, np.inf)
+            si, sp = np.nonzero((lb < margin[None, :]) & clear_ends)
+            refined = {(int(s_), int(p_)): np.inf for s_, p_ in zip(si, sp, strict=True)}
+            work = [
+                (s_, p_, qs[s_], qs[s_ + 1], best[s_, p_], best[s_ + 1, p_], half[s_, p_])
+                for s_, p_ in refined
+            ]
+            while work and samples < cfg.max_samples:
+                q_mid = np.array([0.5 * (w[2] + w[3]) for w in work])
+                f_mid = self.frames(q_mid)
+                nxt = []
+                for k, (s_, p_, qa, qb, da, db, h) in enumerate(work):
+                    dm = self.exact(f_mid[k], p_)[0]
+                    queries += 1
+                    samples += 1
+                    key = (s_, p_)
+                    refined[key] = min(refined[key], dm)
+                    measured[p_] = min(measured[p_], dm)
+                    if dm < margin[p_]:
+                        between.setdefault(p_, set()).add(s_)
+                        continue
+                    h2 = 0.5 * h
+                    for d_lo, d_hi, qa_, qb_ in ((da, dm, qa, q_mid[k]), (dm, db, q_mid[k], qb)):
+                        here = min(d_lo, d_hi) - h2
+                        if here >= margin[p_] or h2 <= cfg.sweep_tolerance_m:
+                            refined[key] = min(refined[key], here)
+                            if here < margin[p_]:
+                                between.setdefault(p_, set()).add(s_)
+                        else:
+                            nxt.append((s_, p_, qa_, qb_, d_lo, d_hi, h2))
+                work = nxt
+            for s_, p_, _qa, _qb, da, db, h in work:  # not resolved within max_samples: the bound stands
+                refined[(s_, p_)] = min(refined[(s_, p_)], min(da, db) - h)
+                between.setdefault(p_, set()).add(s_)
+            for (s_, p_), value in refined.items():
+                seg[s_, p_] = value
+            # a motion with an end already too close is a contact: a few samples inside say how deep
+            ci, cp = np.nonzero(~clear_ends & (lb < margin[None, :]))
+            if len(ci):
+                fractions = np.linspace(0.0, 1.0, 9)[1:-1]
+                q_in = qs[ci][:, None] + fractions[None, :, None] * (qs[ci + 1] - qs[ci])[:, None]
+                f_in = self.frames(q_in.reshape(-1, qs.shape[1])).reshape(
+                    len(ci), len(fractions), *frames.shape[1:]
+                )
+                for k, (s_, p_) in enumerate(zip(ci.tolist(), cp.tolist(), strict=True)):
+                    inner = min(self.exact(f_in[k, j], p_)[0] for j in range(len(fractions)))
+                    queries += len(fractions)
+                    seg[s_, p_] = min(seg[s_, p_], inner)
+                    measured[p_] = min(measured[p_], inner)
+            motion = np.minimum(motion, seg.min(axis=0))
+        return self._result_of(best, motion, measured, between, n, samples, queries, nearest, t0)
+
+    def _result_of(
+        self,
+        best: Array,
+        motion: Array,
+        measured: Array,
+        between: dict[int, set[int]],
+        n: int,
+        samples: int,
+        queries: int,
+        nearest: dict[tuple[int, int, int], tuple[Array, Array, float]],
+        t0: float,
+    ) -> ArmClearance:
+        rows, cols = len(self.links), len(self.partners)
+        waypoint = np.full((n, rows, cols), np.inf)
+        per_pair = np.full((rows, cols), np.inf)
+        np.minimum.at(waypoint, (slice(None), self.pair_row, self.pair_col), best)
+        np.minimum.at(per_pair, (self.pair_row, self.pair_col), motion)
+        sampled = np.full((rows, cols), np.inf)
+        np.minimum.at(sampled, (self.pair_row, self.pair_col), measured)
+        found: dict[tuple[int, int], set[int]] = {}
+        for p in range(len(self.pair_a)):
+            close = set(np.flatnonzero(best[:, p] < self.pair_margin[p]).tolist())
+            for s in between.get(p, ()):
+                close.update((s, s + 1))
+            if close:
+                found.setdefault((int(self.pair_row[p]), int(self.pair_col[p])), set()).update(close)
+        contacts = [
+            Contact(self.links[r], self.partners[c], tuple(sorted(w)), float(per_pair[r, c]))
+            for (r, c), w in found.items()
+        ]
+        contacts.sort(key=lambda c: c.clearance_m)
+        return ArmClearance(
+            links=self.links,
+            objects=self.partners,
+            waypoint_clearance_m=waypoint,
+            motion_clearance_m=per_pair[:, : len(self.objects)] if self.objects else np.zeros((rows, 0)),
+            measured_clearance_m=sampled[:, : len(self.objects)] if self.objects else np.zeros((rows, 0)),
+            contacts=tuple(contacts),
+            margin_m=self.config.margin_m,
+            samples=samples,
+            exact_queries=queries,
+            nearest=nearest,
+            elapsed_s=time.perf_counter() - t0,
+        )
+
+    # -- bad input --------------------------------------------------------------------------------
+    def validate_base(self) -> None:
+        """Refuse, in one sentence, a base that lies inside an object or an object around the base.
+
+        Raises:
+            InputError: the base's origin more than 1 cm inside an object (a base standing on a table
+                touches it: that is its mount), or every vertex of the base link inside one object.
+        """
+        if not self.objects:
+            return
+        g = self.geometry
+        origin = self.T_scene_base[:3, 3]
+        sd = self.scene.signed_distances(origin[None, :])[0]
+        base_shapes = [s for s in g.shapes if s.link == BASE_LINK]
+        verts = np.concatenate([s.vertices_joint for s in base_shapes]) if base_shapes else origin[None, :]
+        verts_scene = verts @ self.T_scene_base[:3, :3].T + origin
+        inside_all = (self.scene.signed_distances(verts_scene) < 0.0).all(axis=0)
+        solids = [o.primitive.solid for o in self.scene]
+        for k, name in enumerate(self.objects):
+            if solids[k] and inside_all[k]:
+                raise InputError(f"the object {name!r} contains the whole base of the {self.robot.name}")
+        for k, name in enumerate(self.objects):
+            if solids[k] and sd[k] < -0.01:
+                raise InputError(
+                    f"the {self.robot.name}'s base at {np.round(origin, 3).tolist()} lies inside the object "
+                    f"{name!r} ({-sd[k] * 100:.1f} cm deep)"
+                )
+
+    # -- steering ---------------------------------------------------------------------------------
+    def distance_gradients(self, q: ArrayLike, within_m: float) -> tuple[Array, Array, list[tuple[int, int]]]:
+        """The pairs closer than ``within_m`` at one configuration ``q (dof,)``: their exact distances
+        ``(K,)``, the gradients ``(K, dof)`` of those distances in the joints (the link Jacobian of the
+        nearest point along the direction that moves it away) and ``(link, partner)`` columns."""
+        frame = self.frames(np.asarray(q, dtype=np.float64)[None, :])[0]
+        bound = self.sphere_bounds(frame[None])[0]
+        g = self.geometry
+        dof = self.robot.dof
+        origins = frame[1:, :3, 3]
+        axes = np.einsum("jab,jb->ja", frame[1:, :3, :3], g.axis_joint)
+        dists, grads, which = [], [], []
+        for p in np.flatnonzero(bound < within_m):
+            d, point, away = self.exact(frame, int(p))
+            if d >= within_m:
+                continue
+            joint = g.shapes[int(self.pair_a[p])].joint
+            J = np.zeros((3, dof))
+            J[:, :joint] = np.cross(axes[:joint], point - origins[:joint]).T
+            grad = away @ J
+            if self.pair_self[p]:  # the other link's point moves too: its motion along −away counts
+                b = g.shapes[int(self.pair_b[p])]
+                J_b = np.zeros((3, dof))
+                J_b[:, : b.joint] = np.cross(axes[: b.joint], point - origins[: b.joint]).T
+                grad = grad - away @ J_b
+            dists.append(d)
+            grads.append(grad)
+            which.append((int(self.pair_row[p]), int(self.pair_col[p])))
+        if not dists:
+            return np.zeros(0), np.zeros((0, dof)), []
+        return np.array(dists), np.array(grads), which
+
+    def repulsion(self, q: ArrayLike, activation_m: float, max_step_rad: float = 0.25) -> Array:
+        """``(dof,)`` a joint motion that moves every link closer than ``margin + activation_m`` away
+        from what it is near: for each such pair the least-squares step ``g (d* − d) / |g|²`` that
+        would bring its distance ``d`` to ``d* = margin + activation_m`` along its gradient ``g``,
+        summed and capped at ``max_step_rad`` (the IK projects it onto the task's null space)."""
+        target = self.config.margin_m + activation_m
+        d, grad, _ = self.distance_gradients(q, target)
+        out = np.zeros(self.robot.dof)
+        for di, gi in zip(d, grad, strict=True):
+            norm2 = float(gi @ gi)
+            if norm2 > 1e-12:
+                out += gi * (target - di) / norm2
+        step = float(np.abs(out).max()) if out.size else 0.0
+        return out * (max_step_rad / step) if step > max_step_rad else out

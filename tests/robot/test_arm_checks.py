@@ -1,0 +1,124 @@
+"""The whole arm in the reshaping loop and in `gelato robot`: the arm_clearance check, the rows that steer
+the certified stage, JOINTS.json's collision keys and exit codes."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("coal")
+
+import gelato
+from gelato.robot import plan_path, robot_checks, robot_from_entry
+from gelato.scene import scene_from_dict
+
+ENTRY = {"model": "panda", "base_position": [0.0, 0.0, 0.0], "base_quaternion_xyzw": [0.0, 0.0, 0.0, 1.0]}
+OBJECTS = [
+    {"name": "table", "shape": "cuboid", "position": [0.55, 0.0, -0.02], "size": [0.8, 1.2, 0.04]},
+    {
+        "name": "red bottle",
+        "shape": "cylinder",
+        "position": [0.5, 0.1, 0.13],
+        "radius": 0.035,
+        "height": 0.26,
+    },
+]
+
+
+def _sample(z: float, n: int = 30) -> dict:
+    x = np.linspace(0.35, 0.65, n)
+    path = np.column_stack([x, np.full(n, 0.03), np.full(n, z), np.full(n, 0.1)])
+    return {"trajectory": path.tolist(), "objects": OBJECTS, "instruction": "slow down", "robot": ENTRY}
+
+
+def test_the_tcp_clear_but_the_hand_in_the_bottle_is_not_safe() -> None:
+    """Adversarial: the TCP passes 3 cm from the bottle (the point check is satisfied), the hand goes
+    through it. Without the arm the observer says safe; with it, arm_clearance fails with the names."""
+    sample = _sample(0.08)
+    scene = scene_from_dict(sample)
+    w = np.array(sample["trajectory"])
+    assert scene.signed_distances(w[:, :3]).min() > 0.02  # the TCP alone is clear
+    checks = robot_checks(ENTRY, scene=scene)
+    record = {r["kind"]: r for r in checks(w, w)}["arm_clearance"]
+    assert not record["passed"] and record["after"] < 0.01
+    assert "red bottle" in record["detail"] and "panda_" in record["detail"]
+    assert "waypoints" in record["detail"]
+    plain = gelato.reshape(w, scene, "slow down")
+    assert plain.success  # what a user got before: "safe"
+    armed = gelato.reshape(w, scene, "slow down", robot=ENTRY)
+    assert not armed.success
+    arm = next(c for c in armed.to_dict()["sanity"] if c["kind"] == "arm_clearance")
+    assert not arm["passed"] and "red bottle" in arm["detail"]
+
+
+def test_a_claimed_success_with_the_robot_has_a_clear_arm() -> None:
+    sample = _sample(0.42)
+    scene = scene_from_dict(sample)
+    w = np.array(sample["trajectory"])
+    result = gelato.reshape(w, scene, "move closer to the red bottle", robot=ENTRY)
+    assert result.success
+    plan = plan_path(robot_from_entry(ENTRY), result.trajectory, scene=scene)
+    assert plan.collision is not None and plan.collision.collision_free
+
+
+def test_the_rows_lift_the_path_where_the_hand_would_hit() -> None:
+    """The certified stage's rows: at a waypoint where the hand is in the bottle, moving the TCP away
+    from the bottle (or up) increases the clearance, and the missing clearance is positive."""
+    sample = _sample(0.08)
+    scene = scene_from_dict(sample)
+    w = np.array(sample["trajectory"])
+    checks = robot_checks(ENTRY, scene=scene)
+    rows = checks.linear_rows(w)
+    assert rows
+    bottle = np.array(OBJECTS[1]["position"][:2])
+    for i, g, lower in rows[:10]:
+        assert np.isfinite(g).all() and np.isfinite(lower)
+    worst = max(rows, key=lambda r: r[2])
+    i, g, lower = worst
+    assert lower > 0.0
+    away = np.append(w[i, :2] - bottle, 0.0)
+    up = np.array([0.0, 0.0, 1.0])
+    assert max(g @ away / np.linalg.norm(away), g @ up) > 0.0
+
+
+def _run(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "gelato", *args], capture_output=True, text=True, timeout=300, check=False
+    )
+
+
+def test_gelato_robot_reports_the_arm(tmp_path: Path) -> None:
+    hit, clear = tmp_path / "hit.json", tmp_path / "clear.json"
+    hit.write_text(json.dumps(_sample(0.08)))
+    clear.write_text(json.dumps(_sample(0.42)))
+    out = tmp_path / "joints.json"
+    run = _run("robot", str(hit), "--out", str(out))
+    assert run.returncode == 3, run.stderr
+    report = json.loads(out.read_text())["report"]
+    assert report["collision_free"] is False and report["min_link_clearance_m"] < 0.01
+    contact = report["contacts"][0]
+    assert contact["object"] == "red bottle" and contact["link"].startswith("panda_") and contact["waypoints"]
+    out2 = tmp_path / "joints2.json"
+    run = _run("robot", str(clear), "--out", str(out2))
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert json.loads(out2.read_text())["report"]["collision_free"] is True
+
+
+def test_a_base_inside_an_object_exits_2(tmp_path: Path) -> None:
+    sample = _sample(0.42)
+    sample["objects"] = [
+        *OBJECTS,
+        {"name": "crate", "shape": "cuboid", "position": [0.0, 0.0, 0.1], "size": [0.6, 0.6, 0.6]},
+    ]
+    path = tmp_path / "s.json"
+    path.write_text(json.dumps(sample))
+    run = _run("robot", str(path), "--out", str(tmp_path / "j.json"))
+    assert run.returncode == 2
+    assert "crate" in run.stderr and "Traceback" not in run.stderr
+    run = _run("reshape", str(path), "--robot", "panda", "--out", str(tmp_path / "o.json"))
+    assert run.returncode == 2 and "crate" in run.stderr and "Traceback" not in run.stderr
