@@ -76,7 +76,7 @@ def test_the_rows_lift_the_path_where_the_hand_would_hit() -> None:
     rows = checks.linear_rows(w)
     assert rows
     bottle = np.array(OBJECTS[1]["position"][:2])
-    for i, g, lower in rows[:10]:
+    for _i, g, lower in rows[:10]:
         assert np.isfinite(g).all() and np.isfinite(lower)
     worst = max(rows, key=lambda r: r[2])
     i, g, lower = worst

@@ -11,9 +11,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-coal = pytest.importorskip("coal")
-pin = pytest.importorskip("pinocchio")
-
 from gelato.errors import InputError
 from gelato.geometry import Pose
 from gelato.geometry.primitives import Capsule, Cone, Cuboid, Cylinder, Plane, Sphere
@@ -21,6 +18,9 @@ from gelato.robot import load_robot, plan_path, solve_path
 from gelato.robot.arm_geometry import arm_geometry
 from gelato.robot.collision import ArmCollision, CollisionConfig, _coal_primitive
 from gelato.scene import scene_from_dict
+
+coal = pytest.importorskip("coal")
+pin = pytest.importorskip("pinocchio")
 
 TABLE = {"name": "table", "shape": "cuboid", "position": [0.5, 0.0, -0.02], "size": [1.2, 1.2, 0.04]}
 
@@ -278,7 +278,7 @@ def test_collision_aware_ik_swings_the_elbow_away() -> None:
     ball = {
         "name": "ball",
         "shape": "sphere",
-        "position": (elbow + [0.0, 0.0, 0.09]).tolist(),
+        "position": (elbow + np.array([0.0, 0.0, 0.09])).tolist(),
         "radius": 0.04,
     }
     scene = scene_from_dict({"objects": [ball]})

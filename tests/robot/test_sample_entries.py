@@ -21,7 +21,10 @@ def sample(**extra: Any) -> dict[str, Any]:
 
 def test_samples_without_the_entries_read_as_before() -> None:
     s = sample_from_dict(sample())
-    assert s.orientations_xyzw is None and s.robot is None and s.carried_over() == {}
+    assert s.orientations_xyzw is None and s.robot is None
+    # only the objects are carried over (so that `gelato robot OUT.json` knows the scene)
+    assert set(s.carried_over()) == {"objects"}
+    assert [o["name"] for o in s.carried_over()["objects"]] == s.scene.names
 
 
 def test_orientations_are_read_normalised_and_carried_over() -> None:

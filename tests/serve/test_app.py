@@ -148,3 +148,34 @@ def test_on_ready_hears_the_warm_up_seconds() -> None:
     with serving(warmup=lambda: 0.25, on_ready=lambda s, e: heard.append((s, e))):
         pass
     assert heard == [(0.25, None)]
+
+
+def test_reshape_with_a_robot_in_the_request_judges_the_whole_arm(client) -> None:
+    pytest.importorskip("coal")
+    n = 30
+    path = [[0.35 + 0.3 * i / (n - 1), 0.03, 0.08, 0.1] for i in range(n)]
+    body = {
+        "trajectory": path,
+        "objects": [
+            {"name": "table", "shape": "cuboid", "position": [0.55, 0.0, -0.02], "size": [0.8, 1.2, 0.04]},
+            {
+                "name": "red bottle",
+                "shape": "cylinder",
+                "position": [0.5, 0.1, 0.13],
+                "radius": 0.035,
+                "height": 0.26,
+            },
+        ],
+        "instruction": "slow down",
+        "robot": {
+            "model": "panda",
+            "base_position": [0.0, 0.0, 0.0],
+            "base_quaternion_xyzw": [0.0, 0.0, 0.0, 1.0],
+        },
+    }
+    response = client.post("/reshape", json=body, params={"agents": "parallel", "rounds": 1})
+    assert response.status_code == 200
+    out = response.json()
+    arm = next(c for c in out["sanity"] if c["kind"] == "arm_clearance")
+    assert out["success"] is False and arm["passed"] is False and "red bottle" in arm["detail"]
+    assert out["objects"][1]["name"] == "red bottle" and out["robot"]["model"] == "panda"

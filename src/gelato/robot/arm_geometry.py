@@ -240,7 +240,7 @@ def arm_geometry(name: str) -> ArmGeometry:
             solid = g
         else:
             g.buildConvexHull(True, "Qt")
-            mesh_pts = np.array([g.vertex(i) for i in range(g.num_vertices)], dtype=np.float64)
+            mesh_pts = np.asarray(g.vertices(), dtype=np.float64).reshape(-1, 3)
             local, edges = _hull(mesh_pts)
             solid = g.convex
         link = reduced.frames[obj.parentFrame].name

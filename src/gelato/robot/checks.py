@@ -74,6 +74,8 @@ class RobotChecks:
     _lock: threading.Lock = field(default_factory=threading.Lock, init=False, repr=False)
 
     def __post_init__(self) -> None:
+        if self.ik_config is None:  # one avoidance pass per candidate: the agents compare many
+            self.ik_config = IKConfig(avoid_passes=1)
         if self.scene is not None and len(self.scene):
             self.collision = ArmCollision(self.robot, self.scene, self.collision_config)
             self.collision.validate_base()

@@ -405,8 +405,8 @@ class ArmCollision:
                     dm = self.exact(f_mid[k], p_)[0]
                     queries += 1
                     samples += 1
-                    key = (s_, p_)
-                    refined[key] = min(refined[key], dm)
+                    seg_key = (s_, p_)
+                    refined[seg_key] = min(refined[seg_key], dm)
                     measured[p_] = min(measured[p_], dm)
                     if dm < margin[p_]:
                         between.setdefault(p_, set()).add(s_)
@@ -415,7 +415,7 @@ class ArmCollision:
                     for d_lo, d_hi, qa_, qb_ in ((da, dm, qa, q_mid[k]), (dm, db, q_mid[k], qb)):
                         here = min(d_lo, d_hi) - h2
                         if here >= margin[p_] or h2 <= cfg.sweep_tolerance_m:
-                            refined[key] = min(refined[key], here)
+                            refined[seg_key] = min(refined[seg_key], here)
                             if here < margin[p_]:
                                 between.setdefault(p_, set()).add(s_)
                         else:
@@ -457,7 +457,7 @@ class ArmCollision:
         rows, cols = len(self.links), len(self.partners)
         waypoint = np.full((n, rows, cols), np.inf)
         per_pair = np.full((rows, cols), np.inf)
-        np.minimum.at(waypoint, (slice(None), self.pair_row, self.pair_col), best)
+        np.minimum.at(waypoint, (slice(None), self.pair_row, self.pair_col), best)  # type: ignore[arg-type]
         np.minimum.at(per_pair, (self.pair_row, self.pair_col), motion)
         sampled = np.full((rows, cols), np.inf)
         np.minimum.at(sampled, (self.pair_row, self.pair_col), measured)

@@ -168,6 +168,9 @@ def reshape_job(
 ) -> Answer:
     """``POST /reshape``: a sample -> the OUT.json ``gelato reshape`` writes for it.
 
+    A sample with a ``robot`` entry is reshaped with that robot in the loop, as ``gelato reshape
+    --robot`` does: reach, joint limits and the whole arm's clearance to the objects are checked.
+
     The agents of a round run one after the other here (``concurrent=False``; the same result as the
     command's threads): the server's concurrency is its worker pool, no more threads than that.
     """
@@ -177,6 +180,9 @@ def reshape_job(
     data = check_limits(decode_json(body), limits)
     sample = sample_from_dict(data, source=SOURCE)
     instruction = instruction_of(data, sample)
+    robot: dict[str, Any] = (
+        {"robot": dict(sample.robot), "orientations_xyzw": sample.orientations_xyzw} if sample.robot else {}
+    )
     with collect_warnings() as caught:
         result = gelato.reshape(
             sample.trajectory,
@@ -185,6 +191,7 @@ def reshape_job(
             agents=agents,
             rounds=rounds,
             concurrent=False,
+            **robot,
             **language,
         )
     out = result.to_dict()
