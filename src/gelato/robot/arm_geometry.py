@@ -202,7 +202,7 @@ def _disabled_pairs(srdf: Path) -> set[frozenset[str]]:
 @functools.cache
 def arm_geometry(name: str) -> ArmGeometry:
     """The collision geometry of the robot ``name`` (see :data:`gelato.robot.ROBOTS`), built once."""
-    from gelato.robot.model import ROBOTS, _pinocchio_model, _urdf_path
+    from gelato.robot.model import ROBOTS, _locked, _pinocchio_model, _urdf_path
 
     pin = require("pinocchio", "the arm's collision geometry")
     coal = require("coal", "the arm's collision geometry")
@@ -213,12 +213,7 @@ def arm_geometry(name: str) -> ArmGeometry:
     # the URDF's mesh paths are package://example-robot-data/...: the share folder holds that package
     share = next(p for p in urdf.parents if p.name == "example-robot-data").parent
     geom_full = pin.buildGeomFromUrdf(full, str(urdf), pin.COLLISION, package_dirs=[str(share)])
-    q_ref = pin.neutral(full)
-    lock = []
-    for joint, value in spec.locked_joints:
-        jid = full.getJointId(joint)
-        q_ref[full.joints[jid].idx_q] = value
-        lock.append(jid)
+    q_ref, lock = _locked(pin, full, spec)
     reduced, geom = pin.buildReducedModel(full, geom_full, lock, q_ref)
     dof = reduced.nq
     if dof != model.nq:

@@ -94,18 +94,24 @@ def _urdf_path(spec: RobotSpec) -> Path:
     )
 
 
-@functools.cache
-def _pinocchio_model(name: str) -> tuple[Any, int]:
-    """The reduced pinocchio model of ``name`` and its TCP frame id (parsed once per process)."""
-    pin = require("pinocchio", "the robot model")
-    spec = ROBOTS[name]
-    full = pin.buildModelFromUrdf(str(_urdf_path(spec)))
+def _locked(pin: Any, full: Any, spec: RobotSpec) -> tuple[Any, list[int]]:
+    """The reference configuration with the locked joints (the fingers) at their values, and their ids."""
     q_ref = pin.neutral(full)
     lock = []
     for joint, value in spec.locked_joints:
         jid = full.getJointId(joint)
         q_ref[full.joints[jid].idx_q] = value
         lock.append(jid)
+    return q_ref, lock
+
+
+@functools.cache
+def _pinocchio_model(name: str) -> tuple[Any, int]:
+    """The reduced pinocchio model of ``name`` and its TCP frame id (parsed once per process)."""
+    pin = require("pinocchio", "the robot model")
+    spec = ROBOTS[name]
+    full = pin.buildModelFromUrdf(str(_urdf_path(spec)))
+    q_ref, lock = _locked(pin, full, spec)
     model = pin.buildReducedModel(full, lock, q_ref)
     names = tuple(model.names[i] for i in range(1, model.njoints))
     if names != spec.limits.names:
