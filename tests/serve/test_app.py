@@ -112,7 +112,7 @@ def test_the_docs_page_works_offline(client) -> None:
     assert set(spec["paths"]) == {"/health", "/schema", "/parse", "/reshape"}
     reshape = spec["paths"]["/reshape"]["post"]
     assert "requestBody" in reshape and {"413", "422", "503", "504"} <= set(reshape["responses"])
-    assert {p["name"] for p in reshape["parameters"]} == {"agents", "rounds"}
+    assert {p["name"] for p in reshape["parameters"]} == {"agents", "rounds", "robot"}
 
 
 def test_while_warming_up_health_and_reshape_say_503_and_parse_works(demo_body) -> None:
@@ -173,9 +173,15 @@ def test_reshape_with_a_robot_in_the_request_judges_the_whole_arm(client) -> Non
             "base_quaternion_xyzw": [0.0, 0.0, 0.0, 1.0],
         },
     }
-    response = client.post("/reshape", json=body, params={"agents": "parallel", "rounds": 1})
+    response = client.post(
+        "/reshape", json=body, params={"agents": "parallel", "rounds": 1, "robot": "panda"}
+    )
     assert response.status_code == 200
     out = response.json()
     arm = next(c for c in out["sanity"] if c["kind"] == "arm_clearance")
     assert out["success"] is False and arm["passed"] is False and "red bottle" in arm["detail"]
     assert out["objects"][1]["name"] == "red bottle" and out["robot"]["model"] == "panda"
+    plain = client.post("/reshape", json=body, params={"agents": "parallel", "rounds": 1}).json()
+    assert plain["success"] is True and not any(c["kind"] == "arm_clearance" for c in plain["sanity"])
+    wrong = client.post("/reshape", json=body, params={"robot": "ur5"})
+    assert wrong.status_code in (400, 422) and "ur5" in wrong.text

@@ -358,6 +358,14 @@ def create_app(
             Query(description="comma-separated agents (default all four)", max_length=200),
         ] = None,
         rounds: Annotated[int, Query(ge=1, le=20, description="rounds of agents and refinement")] = 3,
+        robot: Annotated[
+            str | None,
+            Query(
+                description="judge the result on this arm too (panda), placed by the sample's robot "
+                "entry: reach, joint limits and the whole arm's clearance (as `gelato reshape --robot`)",
+                max_length=40,
+            ),
+        ] = None,
     ) -> Response:
         """Reshape the body's trajectory from its instruction(s) or constraint list."""
         if not service.ready.is_set():
@@ -367,7 +375,9 @@ def create_app(
                 cfg.retry_after_s,
             )
         names = [a.strip() for a in agents.split(",") if a.strip()] if agents else None
-        job = partial(reshape_job, limits=cfg.limits, language=cfg.language, agents=names, rounds=rounds)
+        job = partial(
+            reshape_job, limits=cfg.limits, language=cfg.language, agents=names, rounds=rounds, robot=robot
+        )
         return await service.run(request, job)
 
     return app

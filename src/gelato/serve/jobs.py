@@ -165,11 +165,13 @@ def reshape_job(
     *,
     agents: Sequence[str] | None = None,
     rounds: int = 3,
+    robot: str | None = None,
 ) -> Answer:
     """``POST /reshape``: a sample -> the OUT.json ``gelato reshape`` writes for it.
 
-    A sample with a ``robot`` entry is reshaped with that robot in the loop, as ``gelato reshape
-    --robot`` does: reach, joint limits and the whole arm's clearance to the objects are checked.
+    With ``robot`` (the request's ``?robot=panda``) the result is judged on that arm, placed by the
+    sample's ``robot`` entry, as ``gelato reshape --robot`` does: reach, joint limits and the whole arm's
+    clearance to the objects.
 
     The agents of a round run one after the other here (``concurrent=False``; the same result as the
     command's threads): the server's concurrency is its worker pool, no more threads than that.
@@ -180,9 +182,11 @@ def reshape_job(
     data = check_limits(decode_json(body), limits)
     sample = sample_from_dict(data, source=SOURCE)
     instruction = instruction_of(data, sample)
-    robot: dict[str, Any] = (
-        {"robot": dict(sample.robot), "orientations_xyzw": sample.orientations_xyzw} if sample.robot else {}
-    )
+    arm: dict[str, Any] = {}
+    if robot is not None:
+        from gelato.api import with_robot
+
+        arm["observer"] = with_robot(None, robot, sample.orientations_xyzw, sample.robot, scene=sample.scene)
     with collect_warnings() as caught:
         result = gelato.reshape(
             sample.trajectory,
@@ -191,7 +195,7 @@ def reshape_job(
             agents=agents,
             rounds=rounds,
             concurrent=False,
-            **robot,
+            **arm,
             **language,
         )
     out = result.to_dict()
