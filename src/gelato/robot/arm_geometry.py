@@ -85,6 +85,7 @@ class ArmGeometry:
         T_parent_joint: ``(dof, 4, 4)`` each joint's frame in its parent joint's frame at q = 0.
         axis_joint: ``(dof, 3)`` each joint's rotation axis in its own frame.
         self_pairs: ``(P, 2)`` pairs of solids that may touch (different links, not disabled by the SRDF).
+        ball_joint: ``(G, 4)`` each solid's bounding ball ``[cx, cy, cz, r]`` in its joint's frame.
     """
 
     shapes: tuple[LinkShape, ...]
@@ -96,6 +97,7 @@ class ArmGeometry:
     T_parent_joint: Array
     axis_joint: Array
     self_pairs: NDArray[np.int64]
+    ball_joint: Array
 
     @property
     def links(self) -> tuple[str, ...]:
@@ -127,11 +129,42 @@ class ArmGeometry:
             out[:, j + 1] = out[:, j] @ local
         return out
 
-    def sweep_lengths(self, q: Array) -> Array:
+    def sweep_lengths(self, q: Array, frames: Array | None = None, solids: Array | None = None) -> Array:
         """``(N − 1, G)`` ``L``: the longest path any point of each solid travels between neighbouring
-        configurations of ``q (N, dof)`` (the module's sweep bound), metres."""
-        steps = np.abs(np.diff(np.asarray(q, dtype=np.float64), axis=0))
-        return steps @ self.sweep_radius.T
+        configurations of ``q (N, dof)``, metres.
+
+        With ``frames`` (``joint_frames(q)``, any one base pose) the bound is the tighter one of the
+        module: ``L <= sum_j (min(r_j(a), r_j(b)) + D_j) |Δq_j|``, where ``r_j`` is the distance of the
+        solid's bounding ball from joint j's axis at either end and ``D_j = sum_{i>j} R_{g,i} |Δq_i|``
+        bounds how far the joints after j can carry the solid meanwhile (so the distance from axis j
+        never exceeds ``r_j + D_j`` on the way). Without, ``sum_j R_{g,j} |Δq_j|``. ``solids``: only
+        these columns (with ``frames``).
+        """
+        qs = np.asarray(q, dtype=np.float64)
+        steps = np.abs(np.diff(qs, axis=0))
+        if frames is None:
+            return steps @ self.sweep_radius.T
+        chosen = np.arange(len(self.shapes)) if solids is None else np.asarray(solids, dtype=np.int64)
+        R = self.sweep_radius[chosen]  # (G, dof), zero after each solid's joint
+        carried = steps[:, None, :] * R[None]  # (N-1, G, dof)
+        later = np.cumsum(carried[..., ::-1], axis=-1)[..., ::-1] - carried  # D_j
+        r = self.axis_distances(frames, chosen)  # (N, G, dof)
+        here = np.where(R[None] > 0.0, np.minimum(r[:-1], r[1:]) + later, 0.0)
+        return np.minimum((here * steps[:, None, :]).sum(axis=-1), steps @ R.T)
+
+    def axis_distances(self, frames: Array, solids: Array | None = None) -> Array:
+        """``(N, G, dof)`` the largest distance of each solid's points from each joint's axis, bounded by
+        its bounding ball (``ball_joint``), at the configurations of ``frames (N, dof + 1, 4, 4)``."""
+        chosen = np.arange(len(self.shapes)) if solids is None else np.asarray(solids, dtype=np.int64)
+        ball = self.ball_joint[chosen]
+        F = frames[:, self.shape_joint[chosen]]  # (N, G, 4, 4)
+        centre = (F[..., :3, :3] @ ball[:, :3, None])[..., 0] + F[..., :3, 3]
+        origins = frames[:, 1:, :3, 3]  # (N, dof, 3)
+        axes = (frames[:, 1:, :3, :3] @ self.axis_joint[:, :, None])[..., 0]
+        rel = centre[:, :, None, :] - origins[:, None, :, :]  # (N, G, dof, 3)
+        along = (rel * axes[:, None]).sum(axis=-1)
+        off = np.sqrt(np.maximum((rel * rel).sum(axis=-1) - along * along, 0.0))
+        return off + ball[None, :, None, 3]
 
 
 def _axis_rotations(axis: Array, angles: Array) -> Array:
@@ -272,4 +305,11 @@ def arm_geometry(name: str) -> ArmGeometry:
         T_parent_joint=T_parent_joint,
         axis_joint=np.array(axes),
         self_pairs=np.array(pairs, dtype=np.int64).reshape(-1, 2),
+        ball_joint=np.array([_ball(s.vertices_joint) for s in shapes]),
     )
+
+
+def _ball(points: Array) -> Array:
+    """``[cx, cy, cz, r]`` a ball around ``points (K, 3)`` (its box's centre, the farthest point)."""
+    centre = 0.5 * (points.min(axis=0) + points.max(axis=0))
+    return np.array([*centre, float(np.linalg.norm(points - centre, axis=1).max()) + 1e-9])

@@ -36,6 +36,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from gelato.errors import InputError, ValidationError
+from gelato.geometry import kernels
 from gelato.robot._deps import require
 from gelato.robot.arm_geometry import BASE_LINK, ArmGeometry, arm_geometry
 from gelato.robot.model import Robot
@@ -291,6 +292,16 @@ class ArmCollision:
         self._self_starts = np.searchsorted(owner_a, np.arange(len(self_ab))).astype(np.int64)
         self._request = self.coal.DistanceRequest()
         self._result = self.coal.DistanceResult()
+        self._tf_a, self._tf_b = self.coal.Transform3s(), self.coal.Transform3s()
+        self._T_joint_shape = np.array([s.T_joint_shape for s in g.shapes])
+        self._spheres_of_joint = [
+            (int(j), np.flatnonzero(g.sphere_joint == j)) for j in np.unique(g.sphere_joint)
+        ]
+        self._functors, self._fixed_tf = [], []
+        for a, b, own in zip(self.pair_a, self.pair_b, self.pair_self, strict=True):
+            other, tf = (g.shapes[b].shape, None) if own else self._coal_objects[b]
+            self._functors.append(self.coal.ComputeDistance(g.shapes[a].shape, other))
+            self._fixed_tf.append(tf)
 
     # -- frames -----------------------------------------------------------------------------------
     def frames(self, q: ArrayLike) -> Array:
@@ -300,8 +311,11 @@ class ArmCollision:
     def sphere_centres(self, frames: Array) -> Array:
         """``(N, S, 3)`` the covering spheres' centres in the scene frame."""
         g = self.geometry
-        F = frames[:, g.sphere_joint]
-        return np.einsum("nsij,sj->nsi", F[..., :3, :3], g.sphere_centre_joint) + F[..., :3, 3]
+        out = np.empty((len(frames), len(g.sphere_radius), 3))
+        for j, idx in self._spheres_of_joint:
+            F = frames[:, j]
+            out[:, idx] = np.swapaxes(F[:, :3, :3] @ g.sphere_centre_joint[idx].T, 1, 2) + F[:, None, :3, 3]
+        return out
 
     def sphere_bounds(self, frames: Array) -> Array:
         """``(N, P)`` a lower bound of every pair's distance from the covering spheres."""
@@ -311,45 +325,105 @@ class ArmCollision:
         parts = []
         m = len(self.objects)
         if m:
-            sd = self.scene.signed_distances(centres.reshape(-1, 3)).reshape(n, s, m)
-            sd = sd - g.sphere_radius[None, :, None]
-            per_shape = np.minimum.reduceat(sd, g.sphere_starts, axis=1)  # (N, G, M)
+            points = np.ascontiguousarray(centres.reshape(-1, 3))
+            codes, params, Rs, ts = self.scene.kernel_arrays()
+            sd = np.empty((m, n * s))
+            for k in range(m):  # the distance-only loop of each primitive
+                sd[k] = kernels.query_points(
+                    int(codes[k]), params[k], Rs[k], ts[k], points, mode=kernels.MODE_DISTANCE
+                )[2]
+            sd = sd.reshape(m, n, s) - g.sphere_radius
+            per_shape = np.minimum.reduceat(sd, g.sphere_starts, axis=2)  # (M, N, G)
             moving = np.flatnonzero(self._shape_link >= 0)
-            parts.append(per_shape[:, moving, :].reshape(n, -1))
+            parts.append(per_shape[:, :, moving].transpose(1, 2, 0).reshape(n, -1))
         if len(self._self_sa):
-            gap = np.linalg.norm(centres[:, self._self_sa] - centres[:, self._self_sb], axis=2)
-            gap -= g.sphere_radius[self._self_sa] + g.sphere_radius[self._self_sb]
-            parts.append(np.minimum.reduceat(gap, self._self_starts, axis=1))
+            # the solids' bounding balls first; their spheres only where two balls come near
+            ball = g.ball_joint
+            F = frames[:, g.shape_joint]
+            centre = (F[..., :3, :3] @ ball[:, :3, None])[..., 0] + F[..., :3, 3]
+            a, b = self.pair_a[self.pair_self], self.pair_b[self.pair_self]
+            diff = centre[:, a] - centre[:, b]
+            coarse = np.sqrt((diff * diff).sum(axis=2)) - ball[a, 3] - ball[b, 3]
+            wi, pi = np.nonzero(coarse < self.config.self_margin_m + self.config.exact_within_m)
+            if len(wi):
+                starts = self._self_starts
+                ends = np.append(starts[1:], len(self._self_sa))
+                counts = ends[pi] - starts[pi]
+                flat = np.repeat(starts[pi] - np.cumsum(counts) + counts, counts) + np.arange(counts.sum())
+                rows = np.repeat(wi, counts)
+                sa, sb = self._self_sa[flat], self._self_sb[flat]
+                d = centres[rows, sa] - centres[rows, sb]
+                gap = np.sqrt((d * d).sum(axis=1)) - g.sphere_radius[sa] - g.sphere_radius[sb]
+                fine = np.minimum.reduceat(gap, np.cumsum(counts) - counts)
+                coarse[wi, pi] = np.maximum(coarse[wi, pi], fine)
+            parts.append(coarse)
         return np.concatenate(parts, axis=1) if parts else np.zeros((n, 0))
 
-    def pair_sweeps(self, q: Array) -> Array:
-        """``(N − 1, P)`` the sweep bound ``L`` of every pair between neighbouring configurations."""
-        L = self.geometry.sweep_lengths(q)
+    def pair_sweeps(self, q: Array, frames: Array | None = None, bound: Array | None = None) -> Array:
+        """``(N − 1, P)`` the sweep bound ``L`` of every pair between neighbouring configurations:
+        the tighter one (with the configurations' ``frames``) for the solids that the sphere ``bound``
+        ``(N, P)`` shows near enough to need it (all of them without ``bound``)."""
+        g = self.geometry
+        L = g.sweep_lengths(q)
+        if frames is not None and len(q) > 1:
+            if bound is None:
+                solids = np.arange(len(g.shapes))
+            else:
+                loose = np.minimum(bound[:-1], bound[1:]) - 0.5 * (L[:, self.pair_a] + np.where(
+                    self.pair_self, L[:, self.pair_b], 0.0))  # fmt: skip
+                near = (loose < (self.pair_margin + self.config.exact_within_m)[None, :]).any(axis=0)
+                solids = np.unique(np.concatenate([self.pair_a[near], self.pair_b[near & self.pair_self]]))
+            if len(solids):
+                L[:, solids] = g.sweep_lengths(q, frames, solids)
         out = L[:, self.pair_a]
         return out + np.where(self.pair_self, L[:, self.pair_b], 0.0)
 
     def exact(self, frame: Array, pair: int) -> tuple[float, Array, Array]:
         """The exact signed distance of ``pair`` with the joints at ``frame (dof + 1, 4, 4)``, the
         nearest point on the link and the unit direction that moves it away (scene frame)."""
-        coal, g = self.coal, self.geometry
-        a = g.shapes[int(self.pair_a[pair])]
-        Ta = frame[a.joint] @ a.T_joint_shape
-        if self.pair_self[pair]:
-            b = g.shapes[int(self.pair_b[pair])]
-            Tb = frame[b.joint] @ b.T_joint_shape
-            other, tf_other = b.shape, coal.Transform3s(Tb[:3, :3], Tb[:3, 3])
-        else:
-            other, tf_other = self._coal_objects[int(self.pair_b[pair])]
-        res = self._result
-        res.clear()
-        d = coal.distance(
-            a.shape, coal.Transform3s(Ta[:3, :3], Ta[:3, 3]), other, tf_other, self._request, res
-        )
-        p_link = np.asarray(res.getNearestPoint1(), dtype=np.float64)
-        normal = np.asarray(res.normal, dtype=np.float64)  # from the link towards the other solid
-        norm = float(np.linalg.norm(normal))
-        away = -normal / norm if norm > 1e-12 else np.zeros(3)
-        return float(d), p_link, away
+        d, points, away = self.exact_many(frame[None], np.array([pair]), points=True)
+        return float(d[0]), points[0], away[0]
+
+    def exact_many(
+        self, frames: Array, pairs: NDArray[np.int64], points: bool = False
+    ) -> tuple[Array, Array, Array]:
+        """Exact signed distances ``(K,)`` of ``pairs (K,)`` with the joints at ``frames (K, dof + 1,
+        4, 4)`` (scene frame); with ``points`` also the nearest points on the links ``(K, 3)`` and the
+        unit directions that move them away ``(K, 3)`` (zeros otherwise). The placements are computed
+        for all K at once; coal is called once per pair through a distance functor built once."""
+        g = self.geometry
+        k = len(pairs)
+        a = self.pair_a[pairs]
+        T_a = frames[np.arange(k), g.shape_joint[a]] @ self._T_joint_shape[a]
+        self_rows = self.pair_self[pairs]
+        T_b = np.zeros((k, 4, 4))
+        if self_rows.any():
+            b = self.pair_b[pairs[self_rows]]
+            T_b[self_rows] = frames[np.flatnonzero(self_rows), g.shape_joint[b]] @ self._T_joint_shape[b]
+        d = np.empty(k)
+        near = np.zeros((k, 3))
+        away = np.zeros((k, 3))
+        res, req, tf_a, tf_b = self._result, self._request, self._tf_a, self._tf_b
+        functors, fixed = self._functors, self._fixed_tf
+        for i in range(k):
+            p = int(pairs[i])
+            tf_a.setRotation(T_a[i, :3, :3])
+            tf_a.setTranslation(T_a[i, :3, 3])
+            if self_rows[i]:
+                tf_b.setRotation(T_b[i, :3, :3])
+                tf_b.setTranslation(T_b[i, :3, 3])
+                other = tf_b
+            else:
+                other = fixed[p]
+            res.clear()
+            d[i] = functors[p](tf_a, other, req, res)
+            if points:
+                near[i] = res.getNearestPoint1()
+                away[i] = res.normal
+        if points:  # coal's normal points from the link towards the other solid
+            norm = np.linalg.norm(away, axis=1, keepdims=True)
+            away = np.where(norm > 1e-12, -away / np.maximum(norm, 1e-12), 0.0)
+        return d, near, away
 
     # -- the check --------------------------------------------------------------------------------
     def check(self, q: ArrayLike) -> ArmClearance:
@@ -362,7 +436,7 @@ class ArmCollision:
         n, n_pairs = len(qs), len(self.pair_a)
         frames = self.frames(qs)
         bound = self.sphere_bounds(frames)  # (N, P)
-        half = 0.5 * self.pair_sweeps(qs) if n > 1 else np.zeros((0, n_pairs))
+        half = 0.5 * self.pair_sweeps(qs, frames, bound) if n > 1 else np.zeros((0, n_pairs))
         reach = np.zeros((n, n_pairs))
         if n > 1:
             reach[:-1] = half
@@ -371,16 +445,15 @@ class ArmCollision:
         measured = np.full(n_pairs, np.inf)  # the smallest exact distance sampled, per pair
         nearest: dict[tuple[int, int, int], tuple[Array, Array, float]] = {}
         wi, pi = np.nonzero(bound - reach < (self.pair_margin + cfg.exact_within_m)[None, :])
-        queries = 0
-        for w, p in zip(wi.tolist(), pi.tolist(), strict=True):
-            d, point, away = self.exact(frames[w], p)
-            queries += 1
-            best[w, p] = d
-            measured[p] = min(measured[p], d)
-            if not self.pair_self[p]:
-                key = (w, int(self.pair_row[p]), int(self.pair_col[p]))
-                if key not in nearest or d < nearest[key][2]:
-                    nearest[key] = (point, away, d)
+        queries = len(wi)
+        d_w, point_w, away_w = self.exact_many(frames[wi], pi, points=True)
+        best[wi, pi] = d_w
+        np.minimum.at(measured, pi, d_w)
+        for k in np.flatnonzero(~self.pair_self[pi]):
+            w, p, d = int(wi[k]), int(pi[k]), float(d_w[k])
+            key = (w, int(self.pair_row[p]), int(self.pair_col[p]))
+            if key not in nearest or d < nearest[key][2]:
+                nearest[key] = (point_w[k], away_w[k], d)
         motion = best.min(axis=0) if n else np.full(n_pairs, np.inf)
         margin = self.pair_margin
         between: dict[int, set[int]] = {}  # pair -> segments too close between their waypoints
@@ -400,10 +473,11 @@ class ArmCollision:
             while work and samples < cfg.max_samples:
                 q_mid = np.array([0.5 * (w[2] + w[3]) for w in work])
                 f_mid = self.frames(q_mid)
+                d_mid = self.exact_many(f_mid, np.array([w[1] for w in work], dtype=np.int64))[0]
+                queries += len(work)
                 nxt = []
                 for k, (s_, p_, qa, qb, da, db, h) in enumerate(work):
-                    dm = self.exact(f_mid[k], p_)[0]
-                    queries += 1
+                    dm = float(d_mid[k])
                     samples += 1
                     seg_key = (s_, p_)
                     refined[seg_key] = min(refined[seg_key], dm)
@@ -434,13 +508,45 @@ class ArmCollision:
                 f_in = self.frames(q_in.reshape(-1, qs.shape[1])).reshape(
                     len(ci), len(fractions), *frames.shape[1:]
                 )
-                for k, (s_, p_) in enumerate(zip(ci.tolist(), cp.tolist(), strict=True)):
-                    inner = min(self.exact(f_in[k, j], p_)[0] for j in range(len(fractions)))
-                    queries += len(fractions)
-                    seg[s_, p_] = min(seg[s_, p_], inner)
-                    measured[p_] = min(measured[p_], inner)
+                f_flat = f_in.reshape(-1, *frames.shape[1:])
+                d_in = (
+                    self.exact_many(f_flat, np.repeat(cp, len(fractions)))[0].reshape(len(ci), -1).min(axis=1)
+                )
+                queries += len(ci) * len(fractions)
+                np.minimum.at(seg, (ci, cp), d_in)
+                np.minimum.at(measured, cp, d_in)
             motion = np.minimum(motion, seg.min(axis=0))
+        queries += self._measure_the_nearest(frames, best, half, motion, measured)
         return self._result_of(best, motion, measured, between, n, samples, queries, nearest, t0)
+
+    def _measure_the_nearest(
+        self, frames: Array, best: Array, half: Array, motion: Array, measured: Array, rounds: int = 4
+    ) -> int:
+        """Measure exactly (at every waypoint) the object pairs the spheres alone certified, nearest
+        first, while one may be nearer than what was measured: so that the reported smallest distance
+        is a measured one. Updates ``best``, ``motion`` and ``measured`` in place; returns the queries."""
+        n = len(frames)
+        queries = 0
+        unmeasured = ~np.isfinite(measured) & ~self.pair_self
+        for _ in range(rounds):
+            found = measured[np.isfinite(measured)]
+            current = float(found.min()) if found.size else np.inf
+            candidates = np.flatnonzero(unmeasured & (motion < current))
+            if not len(candidates):
+                break
+            p = int(candidates[np.argmin(motion[candidates])])
+            at = np.flatnonzero(best[:, p] < current)  # elsewhere even its bound is farther
+            if not len(at):  # only a motion's sweep bound was nearer: measure its two ends
+                s_ = int(np.argmin(np.minimum(best[:-1, p], best[1:, p]) - half[:, p]))
+                at = np.array([s_, s_ + 1])
+            d = self.exact_many(frames[at], np.full(len(at), p, dtype=np.int64))[0]
+            queries += len(at)
+            best[at, p] = d
+            measured[p] = float(d.min())
+            ends = np.minimum(best[:-1, p], best[1:, p]) - half[:, p] if n > 1 else np.zeros(0)
+            motion[p] = min(float(best[:, p].min()), float(ends.min()) if ends.size else np.inf)
+            unmeasured[p] = False
+        return queries
 
     def _result_of(
         self,
