@@ -120,42 +120,80 @@ class ArmGeometry:
         """
         q = np.asarray(q, dtype=np.float64).reshape(-1, self.T_parent_joint.shape[0])
         n, dof = q.shape
+        K, K2 = self._axis_matrices
+        s, c = np.sin(q)[..., None, None], np.cos(q)[..., None, None]
+        local = np.broadcast_to(self.T_parent_joint, (n, dof, 4, 4)).copy()
+        local[..., :3, :3] = self.T_parent_joint[None, :, :3, :3] @ (np.eye(3) + s * K + (1.0 - c) * K2)
         out = np.empty((n, dof + 1, 4, 4))
         out[:, 0] = np.eye(4)
         for j in range(dof):
-            rot = _axis_rotations(self.axis_joint[j], q[:, j])
-            local = np.broadcast_to(self.T_parent_joint[j], (n, 4, 4)).copy()
-            local[:, :3, :3] = local[:, :3, :3] @ rot
-            out[:, j + 1] = out[:, j] @ local
+            out[:, j + 1] = out[:, j] @ local[:, j]
         return out
+
+    @functools.cached_property
+    def _axis_matrices(self) -> tuple[Array, Array]:
+        """``(dof, 3, 3)`` each joint axis's cross-product matrix ``K`` and ``K²`` (Rodrigues)."""
+        k = self.axis_joint
+        zero = np.zeros(len(k))
+        K = np.stack(
+            [
+                np.stack([zero, -k[:, 2], k[:, 1]], axis=-1),
+                np.stack([k[:, 2], zero, -k[:, 0]], axis=-1),
+                np.stack([-k[:, 1], k[:, 0], zero], axis=-1),
+            ],
+            axis=1,
+        )
+        return K, K @ K
 
     def sweep_lengths(self, q: Array, frames: Array | None = None, solids: Array | None = None) -> Array:
         """``(N − 1, G)`` ``L``: the longest path any point of each solid travels between neighbouring
         configurations of ``q (N, dof)``, metres.
 
-        With ``frames`` (``joint_frames(q)``, any one base pose) the bound is the tighter one of the
-        module: ``L <= sum_j (min(r_j(a), r_j(b)) + D_j) |Δq_j|``, where ``r_j`` is the distance of the
-        solid's bounding ball from joint j's axis at either end and ``D_j = sum_{i>j} R_{g,i} |Δq_i|``
-        bounds how far the joints after j can carry the solid meanwhile (so the distance from axis j
-        never exceeds ``r_j + D_j`` on the way). Without, ``sum_j R_{g,j} |Δq_j|``. ``solids``: only
-        these columns (with ``frames``).
+        Without ``frames``: ``sum_j R_{g,j} |Δq_j|`` (configuration-free). With ``frames``
+        (``joint_frames(q)``, any one base pose) also the smaller of two tighter bounds, each taken from
+        the better end of the motion (``solids``: only these columns):
+
+        * first order: a point's velocity along the motion is ``J_p(q(t)) Δq``; at an end it is at most
+          ``|v_c| + |ω| r`` over the solid's bounding ball (centre velocity ``v_c``, angular velocity
+          ``ω`` of the solid, ball radius ``r``), and it changes by at most ``2 |Δq|₁ Σ_j R_{g,j}|Δq_j|``
+          per unit of t (``|∂²p/∂q_i∂q_j| <= 2 R_{g,max(i,j)}`` on a revolute chain, ``R`` falling along
+          it), so ``L <= |v_c| + |ω| r + |Δq|₁ Σ_j R_{g,j} |Δq_j|`` — joints that cancel count once;
+        * axis distances: ``L <= sum_j (r_j + D_j) |Δq_j|``, ``r_j`` the ball's distance from joint j's
+          axis and ``D_j = sum_{i>j} R_{g,i} |Δq_i|`` what the later joints can carry it meanwhile.
         """
         qs = np.asarray(q, dtype=np.float64)
-        steps = np.abs(np.diff(qs, axis=0))
+        delta = np.diff(qs, axis=0)
+        steps = np.abs(delta)
         if frames is None:
             return steps @ self.sweep_radius.T
         chosen = np.arange(len(self.shapes)) if solids is None else np.asarray(solids, dtype=np.int64)
         R = self.sweep_radius[chosen]  # (G, dof), zero after each solid's joint
+        loose = steps @ R.T  # (N-1, G)
+        carries = R > 0.0  # (G, dof)
+        # axis distances
         carried = steps[:, None, :] * R[None]  # (N-1, G, dof)
         later = np.cumsum(carried[..., ::-1], axis=-1)[..., ::-1] - carried  # D_j
-        r = self.axis_distances(frames, chosen)  # (N, G, dof)
-        here = np.where(R[None] > 0.0, np.minimum(r[:-1], r[1:]) + later, 0.0)
-        return np.minimum((here * steps[:, None, :]).sum(axis=-1), steps @ R.T)
+        r, rel, axes = self._ball_geometry(frames, chosen)  # (N, G, dof), (N, G, dof, 3), (N, dof, 3)
+        by_axes = (np.where(carries[None], np.minimum(r[:-1], r[1:]) + later, 0.0) * steps[:, None, :]).sum(
+            -1
+        )
+        # first order plus the second-order remainder
+        arms = np.cross(axes[:, None, :, :], rel)  # z_j x (c - o_j): (N, G, dof, 3)
+        radius = self.ball_joint[chosen, 3]
+        first = []
+        for end in (slice(None, -1), slice(1, None)):
+            w = np.where(carries[None], delta[:, None, :], 0.0)  # (N-1, G, dof)
+            v_c = np.einsum("ngjc,ngj->ngc", arms[end], w)
+            omega = np.einsum("njc,ngj->ngc", axes[end], w)
+            first.append(np.linalg.norm(v_c, axis=-1) + np.linalg.norm(omega, axis=-1) * radius)
+        reach = np.where(carries[None], steps[:, None, :], 0.0).sum(-1)  # |Δq|₁ over the carrying joints
+        by_order = np.minimum(first[0], first[1]) + reach * loose
+        return np.minimum(np.minimum(loose, by_axes), by_order)
 
-    def axis_distances(self, frames: Array, solids: Array | None = None) -> Array:
-        """``(N, G, dof)`` the largest distance of each solid's points from each joint's axis, bounded by
-        its bounding ball (``ball_joint``), at the configurations of ``frames (N, dof + 1, 4, 4)``."""
-        chosen = np.arange(len(self.shapes)) if solids is None else np.asarray(solids, dtype=np.int64)
+    def _ball_geometry(self, frames: Array, chosen: NDArray[np.int64]) -> tuple[Array, Array, Array]:
+        """For the solids ``chosen``: the largest distance of their points from each joint's axis
+        ``(N, G, dof)`` (by the bounding ball), the ball centres relative to the joints' origins
+        ``(N, G, dof, 3)`` and the joints' axes ``(N, dof, 3)``."""
         ball = self.ball_joint[chosen]
         F = frames[:, self.shape_joint[chosen]]  # (N, G, 4, 4)
         centre = (F[..., :3, :3] @ ball[:, :3, None])[..., 0] + F[..., :3, 3]
@@ -164,15 +202,7 @@ class ArmGeometry:
         rel = centre[:, :, None, :] - origins[:, None, :, :]  # (N, G, dof, 3)
         along = (rel * axes[:, None]).sum(axis=-1)
         off = np.sqrt(np.maximum((rel * rel).sum(axis=-1) - along * along, 0.0))
-        return off + ball[None, :, None, 3]
-
-
-def _axis_rotations(axis: Array, angles: Array) -> Array:
-    """``(N, 3, 3)`` rotations by ``angles (N,)`` about the unit ``axis (3,)`` (Rodrigues)."""
-    k = np.asarray(axis, dtype=np.float64)
-    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-    s, c = np.sin(angles)[:, None, None], np.cos(angles)[:, None, None]
-    return np.eye(3) + s * K + (1.0 - c) * (K @ K)
+        return off + ball[None, :, None, 3], rel, axes
 
 
 def _covering_spheres(vertices: Array, edges: NDArray[np.int64], max_slabs: int = 10) -> list[Array]:

@@ -56,14 +56,17 @@ class CollisionConfig:
         exact_within_m: pairs whose sphere bound is within ``margin + exact_within_m`` are measured
             exactly by coal (the rest are certified by the spheres alone).
         sweep_tolerance_m: a motion is bisected until its sweep bound ``L/2`` is below this.
+        report_tolerance_m: the reported smallest distance is within this of the smallest over the
+            motion (its pair's motions are bisected until their bounds say so).
         max_samples: at most this many bisection configurations per path (then the bound stays).
         self_collision: judge the link pairs against each other too.
     """
 
     margin_m: float = 0.01
     self_margin_m: float = 0.002
-    exact_within_m: float = 0.03
+    exact_within_m: float = 0.02
     sweep_tolerance_m: float = 0.0005
+    report_tolerance_m: float = 0.002
     max_samples: int = 20000
     self_collision: bool = True
 
@@ -72,8 +75,9 @@ class CollisionConfig:
             value = getattr(self, name)
             if not (np.isfinite(value) and value >= 0.0):
                 raise ValidationError(f"CollisionConfig.{name} must be a number >= 0, got {value!r}")
-        if not (np.isfinite(self.sweep_tolerance_m) and self.sweep_tolerance_m > 0.0):
-            raise ValidationError("CollisionConfig.sweep_tolerance_m must be positive")
+        for name in ("sweep_tolerance_m", "report_tolerance_m"):
+            if not (np.isfinite(getattr(self, name)) and getattr(self, name) > 0.0):
+                raise ValidationError(f"CollisionConfig.{name} must be positive")
         if self.max_samples < 0:
             raise ValidationError("CollisionConfig.max_samples must be >= 0")
 
@@ -448,6 +452,8 @@ class ArmCollision:
         queries = len(wi)
         d_w, point_w, away_w = self.exact_many(frames[wi], pi, points=True)
         best[wi, pi] = d_w
+        exact = np.zeros_like(best, dtype=bool)
+        exact[wi, pi] = True
         np.minimum.at(measured, pi, d_w)
         for k in np.flatnonzero(~self.pair_self[pi]):
             w, p, d = int(wi[k]), int(pi[k]), float(d_w[k])
@@ -516,36 +522,94 @@ class ArmCollision:
                 np.minimum.at(seg, (ci, cp), d_in)
                 np.minimum.at(measured, cp, d_in)
             motion = np.minimum(motion, seg.min(axis=0))
-        queries += self._measure_the_nearest(frames, best, half, motion, measured)
+        queries += self._measure_the_nearest(qs, frames, best, exact, half, motion, measured)
         return self._result_of(best, motion, measured, between, n, samples, queries, nearest, t0)
 
     def _measure_the_nearest(
-        self, frames: Array, best: Array, half: Array, motion: Array, measured: Array, rounds: int = 4
+        self,
+        qs: Array,
+        frames: Array,
+        best: Array,
+        exact: NDArray[np.bool_],
+        half: Array,
+        motion: Array,
+        measured: Array,
     ) -> int:
-        """Measure exactly (at every waypoint) the object pairs the spheres alone certified, nearest
-        first, while one may be nearer than what was measured: so that the reported smallest distance
-        is a measured one. Updates ``best``, ``motion`` and ``measured`` in place; returns the queries."""
-        n = len(frames)
-        queries = 0
-        unmeasured = ~np.isfinite(measured) & ~self.pair_self
-        for _ in range(rounds):
-            found = measured[np.isfinite(measured)]
+        """Make the reported smallest distance a measured one, within ``report_tolerance_m``: while an
+        object pair's certified bound over the motion lies below the smallest distance measured so far
+        (less the tolerance), measure that pair exactly at its waypoints and branch-and-bound its
+        motions (bisect where a motion's bound is below it; the rest is pruned), within a budget of
+        ``2N + 60`` coal queries (past it the bounds stand, and the certified lower bound says how
+        much nearer the motion could come). Updates ``best``,
+        ``exact``, ``motion`` and ``measured`` in place; returns the coal queries made."""
+        n, tol = len(qs), self.config.report_tolerance_m
+        objects = ~self.pair_self
+        queries, budget = 0, 4 * n + 100  # at most this much work for a number (the verdict is done)
+        # first the waypoints of every object pair whose bound there is below the smallest measured
+        for _ in range(8):
+            found = measured[objects & np.isfinite(measured)]
             current = float(found.min()) if found.size else np.inf
-            candidates = np.flatnonzero(unmeasured & (motion < current))
-            if not len(candidates):
+            wi, pi = np.nonzero(~exact & objects[None, :] & (best < current))
+            room = min(budget - queries, max(n // 2, 16))
+            if not len(wi) or room <= 0:
+                break
+            if len(wi) > room:  # the smallest bounds first
+                take = np.argpartition(best[wi, pi], room - 1)[:room]
+                wi, pi = wi[take], pi[take]
+            d = self.exact_many(frames[wi], pi)[0]
+            queries += len(wi)
+            best[wi, pi], exact[wi, pi] = d, True
+            np.minimum.at(measured, pi, d)
+            np.minimum.at(motion, pi, d)
+        done = np.flatnonzero(objects & exact.any(axis=0))  # the waypoints measured: tighter bounds
+        if len(done):
+            tight = best[:, done].min(axis=0)
+            if n > 1:
+                tight = np.minimum(
+                    tight, (np.minimum(best[:-1, done], best[1:, done]) - half[:, done]).min(axis=0)
+                )
+            motion[done] = np.maximum(motion[done], tight)  # two lower bounds: the larger holds too
+        for _ in range(8):
+            found = measured[objects & np.isfinite(measured)]
+            current = float(found.min()) if found.size else np.inf
+            candidates = np.flatnonzero(objects & (motion < current - tol))
+            if not len(candidates) or queries >= budget:
                 break
             p = int(candidates[np.argmin(motion[candidates])])
-            at = np.flatnonzero(best[:, p] < current)  # elsewhere even its bound is farther
-            if not len(at):  # only a motion's sweep bound was nearer: measure its two ends
-                s_ = int(np.argmin(np.minimum(best[:-1, p], best[1:, p]) - half[:, p]))
-                at = np.array([s_, s_ + 1])
-            d = self.exact_many(frames[at], np.full(len(at), p, dtype=np.int64))[0]
-            queries += len(at)
-            best[at, p] = d
-            measured[p] = float(d.min())
-            ends = np.minimum(best[:-1, p], best[1:, p]) - half[:, p] if n > 1 else np.zeros(0)
-            motion[p] = min(float(best[:, p].min()), float(ends.min()) if ends.size else np.inf)
-            unmeasured[p] = False
+            at = np.flatnonzero(~exact[:, p] & (best[:, p] < current))
+            if len(at):
+                d = self.exact_many(frames[at], np.full(len(at), p, dtype=np.int64))[0]
+                queries += len(at)
+                best[at, p], exact[at, p] = d, True
+                measured[p] = min(measured[p], float(d.min()))
+                current = min(current, float(d.min()))
+            lower = float(best[:, p].min())
+            if n > 1:
+                lb = np.minimum(best[:-1, p], best[1:, p]) - half[:, p]
+                refine = lb < current - tol
+                lower = min(lower, float(lb[~refine].min()) if (~refine).any() else np.inf)
+                k = np.flatnonzero(refine)
+                qa, qb, da, db, h = qs[k], qs[k + 1], best[k, p], best[k + 1, p], half[k, p]
+                while len(qa):
+                    if queries >= budget:  # out of budget: the bounds left stand
+                        lower = min(lower, float((np.minimum(da, db) - h).min()))
+                        break
+                    qm = 0.5 * (qa + qb)
+                    dm = self.exact_many(self.frames(qm), np.full(len(qm), p, dtype=np.int64))[0]
+                    queries += len(qm)
+                    current = min(current, float(dm.min()))
+                    measured[p] = min(measured[p], float(dm.min()))
+                    lower = min(lower, float(dm.min()))
+                    # the two halves of every motion, each with half the sweep bound
+                    qa, qb = np.concatenate([qa, qm]), np.concatenate([qm, qb])
+                    da, db = np.concatenate([da, dm]), np.concatenate([dm, db])
+                    h = np.concatenate([h, h]) * 0.5
+                    child = np.minimum(da, db) - h
+                    go = (child < current - tol) & (h > tol)
+                    if (~go).any():
+                        lower = min(lower, float(child[~go].min()))
+                    qa, qb, da, db, h = qa[go], qb[go], da[go], db[go], h[go]
+            motion[p] = lower
         return queries
 
     def _result_of(
@@ -568,8 +632,9 @@ class ArmCollision:
         sampled = np.full((rows, cols), np.inf)
         np.minimum.at(sampled, (self.pair_row, self.pair_col), measured)
         found: dict[tuple[int, int], set[int]] = {}
-        for p in range(len(self.pair_a)):
-            close = set(np.flatnonzero(best[:, p] < self.pair_margin[p]).tolist())
+        too_close = best < self.pair_margin[None, :]
+        for p in sorted(set(np.flatnonzero(too_close.any(axis=0)).tolist()) | set(between)):
+            close = set(np.flatnonzero(too_close[:, p]).tolist())
             for s in between.get(p, ()):
                 close.update((s, s + 1))
             if close:
@@ -622,36 +687,36 @@ class ArmCollision:
                 )
 
     # -- steering ---------------------------------------------------------------------------------
-    def distance_gradients(self, q: ArrayLike, within_m: float) -> tuple[Array, Array, list[tuple[int, int]]]:
+    def distance_gradients(
+        self, q: ArrayLike, within_m: float, frame: Array | None = None
+    ) -> tuple[Array, Array, list[tuple[int, int]]]:
         """The pairs closer than ``within_m`` at one configuration ``q (dof,)``: their exact distances
         ``(K,)``, the gradients ``(K, dof)`` of those distances in the joints (the link Jacobian of the
-        nearest point along the direction that moves it away) and ``(link, partner)`` columns."""
-        frame = self.frames(np.asarray(q, dtype=np.float64)[None, :])[0]
-        bound = self.sphere_bounds(frame[None])[0]
-        g = self.geometry
+        nearest point along the direction that moves it away) and ``(link, partner)`` columns.
+        ``frame``: the joints' frames at ``q`` in the scene frame when the caller has them."""
+        if frame is None:
+            frame = self.frames(np.asarray(q, dtype=np.float64)[None, :])[0]
         dof = self.robot.dof
-        origins = frame[1:, :3, 3]
-        axes = np.einsum("jab,jb->ja", frame[1:, :3, :3], g.axis_joint)
-        dists, grads, which = [], [], []
-        for p in np.flatnonzero(bound < within_m):
-            d, point, away = self.exact(frame, int(p))
-            if d >= within_m:
-                continue
-            joint = g.shapes[int(self.pair_a[p])].joint
-            J = np.zeros((3, dof))
-            J[:, :joint] = np.cross(axes[:joint], point - origins[:joint]).T
-            grad = away @ J
-            if self.pair_self[p]:  # the other link's point moves too: its motion along −away counts
-                b = g.shapes[int(self.pair_b[p])]
-                J_b = np.zeros((3, dof))
-                J_b[:, : b.joint] = np.cross(axes[: b.joint], point - origins[: b.joint]).T
-                grad = grad - away @ J_b
-            dists.append(d)
-            grads.append(grad)
-            which.append((int(self.pair_row[p]), int(self.pair_col[p])))
-        if not dists:
+        bound = self.sphere_bounds(frame[None])[0]
+        pairs = np.flatnonzero(bound < within_m)
+        if not len(pairs):
             return np.zeros(0), np.zeros((0, dof)), []
-        return np.array(dists), np.array(grads), which
+        d, point, away = self.exact_many(np.broadcast_to(frame, (len(pairs), *frame.shape)), pairs, True)
+        keep = d < within_m
+        pairs, d, point, away = pairs[keep], d[keep], point[keep], away[keep]
+        g = self.geometry
+        origins = frame[1:, :3, 3]
+        axes = (frame[1:, :3, :3] @ g.axis_joint[:, :, None])[..., 0]
+        # v_j = axis_j x (p - o_j) for the joints that carry the point; the gradient is away . v_j
+        arms = np.cross(axes[None], point[:, None, :] - origins[None])  # (K, dof, 3)
+        lever = np.einsum("kjc,kc->kj", arms, away)
+        carried = np.arange(1, dof + 1)[None, :] <= g.shape_joint[self.pair_a[pairs]][:, None]
+        grads = np.where(carried, lever, 0.0)
+        if self.pair_self[pairs].any():  # the other link's point moves too: its motion along −away counts
+            other = np.where(self.pair_self[pairs], g.shape_joint[self.pair_b[pairs]], 0)
+            grads -= np.where(np.arange(1, dof + 1)[None, :] <= other[:, None], lever, 0.0)
+        which = [(int(self.pair_row[p]), int(self.pair_col[p])) for p in pairs]
+        return d, grads, which
 
     def repulsion(self, q: ArrayLike, activation_m: float, max_step_rad: float = 0.25) -> Array:
         """``(dof,)`` a joint motion that moves every link closer than ``margin + activation_m`` away

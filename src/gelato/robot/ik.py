@@ -133,6 +133,8 @@ class PathIK:
         start_waypoint: the waypoint it was followed from (0 unless no seed reaches the first one).
         iterations: iterations over the whole path (all seeds tried).
         elapsed_s: wall time.
+        clearance: with a collision model, the arm's :class:`~gelato.robot.collision.ArmClearance` for
+            ``q_rad`` (what the collision-aware passes last measured).
     """
 
     q_rad: NDArray[np.float64]
@@ -145,6 +147,7 @@ class PathIK:
     start_waypoint: int = 0
     iterations: int = 0
     elapsed_s: float = field(default=0.0, compare=False)
+    clearance: Any = field(default=None, compare=False, repr=False)
 
     @property
     def all_reached(self) -> bool:
@@ -433,7 +436,11 @@ def solve_path(
     assert best is not None
     _, seed_index, (qs, ep, er, reached) = best
     if collision is not None and cfg.avoid_passes:
-        qs, ep, er, reached = _avoid(solver, collision, anchor, p_base, rotations, (qs, ep, er, reached))
+        qs, ep, er, reached, clearance = _avoid(
+            solver, collision, anchor, p_base, rotations, (qs, ep, er, reached)
+        )
+    else:
+        clearance = None
     for a in (qs, ep, er, reached):
         a.setflags(write=False)
     margins = robot.limits.margin_rad(qs)
@@ -449,6 +456,7 @@ def solve_path(
         start_waypoint=anchor,
         iterations=solver.iterations,
         elapsed_s=time.perf_counter() - t0,
+        clearance=clearance,
     )
 
 
@@ -459,9 +467,10 @@ def _avoid(
     positions: NDArray[np.float64],
     rotations: NDArray[np.float64] | None,
     found: tuple[Any, Any, Any, Any],
-) -> tuple[Any, Any, Any, Any]:
+) -> tuple[Any, Any, Any, Any, Any]:
     """The collision-aware passes of :func:`solve_path`: follow the path again from its anchor with
-    the avoidance at the waypoints near a contact, keep what has fewer contacts (never fewer reached)."""
+    the avoidance at the waypoints near a contact, keep what has fewer contacts (never fewer reached);
+    returns the path's ``(q, position errors, orientation errors, reached, its clearance)``."""
     cfg = solver.cfg
 
     pin, model, data, frame = solver.pin, solver.model, solver.data, solver.frame
@@ -470,10 +479,13 @@ def _avoid(
     def push(q: NDArray[np.float64]) -> NDArray[np.float64]:
         """For each link nearer than ``target``, the null-space step ``N g (d* − d) / |N g|²`` that
         would bring it to ``d*`` (``N = I − A⁺A`` of the task rows), summed and capped."""
-        d, grads, _ = collision.distance_gradients(q, target)
+        J = pin.computeFrameJacobian(
+            model, data, q, frame, pin.LOCAL_WORLD_ALIGNED
+        )  # also the joints' frames
+        joints = collision.T_scene_base @ np.array([data.oMi[j].homogeneous for j in range(len(q) + 1)])
+        d, grads, _ = collision.distance_gradients(q, target, joints)
         if not len(d):
             return solver.no_extra
-        J = pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL_WORLD_ALIGNED)
         if rotations is None:  # position and the TCP's z axis; the yaw about it is free
             R = data.oMf[frame].rotation
             A = np.vstack([J[:3], R[:, :2].T @ J[3:]])
@@ -490,7 +502,7 @@ def _avoid(
         return out * (0.25 / step) if step > 0.25 else out
 
     qs, ep, er, hit = found
-    clearance = collision.check(qs)
+    clearance = kept = collision.check(qs)
     current = (int((~hit).sum()), len(clearance.waypoints_in_contact()), -clearance.min_link_clearance_m)
     pushed = np.zeros(len(positions), dtype=bool)
     for _ in range(cfg.avoid_passes):
@@ -504,5 +516,5 @@ def _avoid(
         key = (int((~new_hit).sum()), len(clearance.waypoints_in_contact()), -clearance.min_link_clearance_m)
         if key >= current:
             break
-        current, (qs, ep, er, hit) = key, (new_qs, new_ep, new_er, new_hit)
-    return qs, ep, er, hit
+        current, kept, (qs, ep, er, hit) = key, clearance, (new_qs, new_ep, new_er, new_hit)
+    return qs, ep, er, hit, kept

@@ -156,5 +156,7 @@ def plan_path(
         collision.validate_base()
     ik = solve_path(robot, w[:, :3], orientations_xyzw, ik_config, q_start, collision)
     timing = time_parameterise(ik.q_rad, w[:, :3], w[:, 3], robot.limits, timing_config)
-    clearance = collision.check(ik.q_rad) if collision is not None else None
+    clearance = None
+    if collision is not None:
+        clearance = ik.clearance if ik.clearance is not None else collision.check(ik.q_rad)
     return RobotPlan(robot, ik, timing, clearance, time.perf_counter() - t0)
