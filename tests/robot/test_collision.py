@@ -201,7 +201,6 @@ def test_the_motion_bound_is_a_lower_bound_and_tight() -> None:
     np.minimum.at(per_link, (collision.pair_row, collision.pair_col), dense)
     reported = result.motion_clearance_m
     clear = reported >= 0.01
-    close = per_link < 0.06  # near enough to be measured, not only bounded
     assert clear.any() and (~clear).any()
     # "clear" is certified: a lower bound of the sampled truth (refined only until it certifies)
     assert (reported[clear] <= per_link[clear] + 1e-9).all()

@@ -145,7 +145,9 @@ class ArmGeometry:
         )
         return K, K @ K
 
-    def sweep_lengths(self, q: Array, frames: Array | None = None, solids: Array | None = None) -> Array:
+    def sweep_lengths(
+        self, q: Array, frames: Array | None = None, solids: NDArray[np.int64] | None = None
+    ) -> Array:
         """``(N − 1, G)`` ``L``: the longest path any point of each solid travels between neighbouring
         configurations of ``q (N, dof)``, metres.
 

@@ -482,8 +482,8 @@ class ArmCollision:
                 d_mid = self.exact_many(f_mid, np.array([w[1] for w in work], dtype=np.int64))[0]
                 queries += len(work)
                 nxt = []
-                for k, (s_, p_, qa, qb, da, db, h) in enumerate(work):
-                    dm = float(d_mid[k])
+                for i_w, (s_, p_, qa, qb, da, db, h) in enumerate(work):
+                    dm = float(d_mid[i_w])
                     samples += 1
                     seg_key = (s_, p_)
                     refined[seg_key] = min(refined[seg_key], dm)
@@ -492,7 +492,7 @@ class ArmCollision:
                         between.setdefault(p_, set()).add(s_)
                         continue
                     h2 = 0.5 * h
-                    for d_lo, d_hi, qa_, qb_ in ((da, dm, qa, q_mid[k]), (dm, db, q_mid[k], qb)):
+                    for d_lo, d_hi, qa_, qb_ in ((da, dm, qa, q_mid[i_w]), (dm, db, q_mid[i_w], qb)):
                         here = min(d_lo, d_hi) - h2
                         if here >= margin[p_] or h2 <= cfg.sweep_tolerance_m:
                             refined[seg_key] = min(refined[seg_key], here)
