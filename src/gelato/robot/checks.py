@@ -14,8 +14,9 @@ joint_velocity the largest joint speed over its datasheet limit after time param
                (the time is stretched where the path's own speeds would break it, and ``detail`` says
                where; it fails only when even the stretched timing breaks it)
 arm_clearance  with a scene: the smallest distance of any link, the hand or the open fingers to any
-               object over the motion, at least the margin (0.01 m); ``detail`` names the link, the
-               object and the waypoints of each contact
+               object over the motion (the certified lower bound the verdict rests on; JOINTS.json
+               reports the measured value), at least the margin (0.01 m); ``detail`` names the link,
+               the object and the waypoints of each contact
 ============== ======================================================================================
 
 With a scene, :meth:`RobotChecks.linear_rows` also gives the certified stage one row per waypoint
@@ -160,9 +161,9 @@ class RobotChecks:
                     "kind": "arm_clearance",
                     "passed": arm.collision_free,
                     "measure": f"smallest distance of a {name} link, the hand or a finger to any object "
-                    "over the motion (m)",
-                    "before": before.collision.min_link_clearance_m,
-                    "after": arm.min_link_clearance_m,
+                    "over the motion, a certified lower bound (m)",
+                    "before": before.collision.verdict_lower_bound_m,
+                    "after": arm.verdict_lower_bound_m,
                     "threshold": arm.margin_m,
                     "rule": "after >= threshold",
                     "detail": "; ".join(c.sentence() for c in arm.contacts[:4])

@@ -28,8 +28,10 @@ validate_base` refuses a base inside an object or an object around the whole bas
 
 from __future__ import annotations
 
+import functools
 import time
-from dataclasses import dataclass, field
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -162,17 +164,33 @@ class ArmClearance:
         default_factory=dict, repr=False, compare=False
     )
     elapsed_s: float = field(default=0.0, compare=False)
+    refine: Callable[[], tuple[Array, Array]] | None = field(default=None, repr=False, compare=False)
 
     @property
     def collision_free(self) -> bool:
         return not self.contacts
 
+    @functools.cached_property
+    def refined(self) -> tuple[Array, Array]:
+        """``(motion, measured)`` clearances per link and object after the nearest pair's motions were
+        measured (done on the first call that needs a reported number: a verdict needs none)."""
+        if self.refine is None:
+            return self.motion_clearance_m, self.measured_clearance_m
+        return self.refine()
+
+    @property
+    def verdict_lower_bound_m(self) -> float:
+        """The certified lower bound the verdict rested on, before the reported number was refined."""
+        m = self.motion_clearance_m
+        return float(m.min()) if m.size else float("inf")
+
     @property
     def min_link_clearance_m(self) -> float:
         """The smallest distance between any link and any object over the motion, as measured exactly
-        (coal) at the waypoints and the configurations sampled between them; where the spheres alone
-        certified every pair, their bound (+inf: no object)."""
-        m = self.measured_clearance_m
+        (coal) at the waypoints and the configurations sampled between them, within
+        ``report_tolerance_m`` of the smallest over the motion; where the spheres alone certified every
+        pair, their bound (+inf: no object)."""
+        m = self.refined[1]
         if m.size and np.isfinite(m).any():
             return (
                 float(min(m[np.isfinite(m)].min(), self.lower_bound_m))
@@ -184,7 +202,7 @@ class ArmClearance:
     @property
     def lower_bound_m(self) -> float:
         """A certified lower bound of the clearance over the whole motion (+inf: no object)."""
-        m = self.motion_clearance_m
+        m = self.refined[0]
         return float(m.min()) if m.size else float("inf")
 
     def waypoints_in_contact(self) -> list[int]:
@@ -522,8 +540,22 @@ class ArmCollision:
                 np.minimum.at(seg, (ci, cp), d_in)
                 np.minimum.at(measured, cp, d_in)
             motion = np.minimum(motion, seg.min(axis=0))
-        queries += self._measure_the_nearest(qs, frames, best, exact, half, motion, measured)
-        return self._result_of(best, motion, measured, between, n, samples, queries, nearest, t0)
+        result = self._result_of(best, motion, measured, between, n, samples, queries, nearest, t0)
+
+        def refine() -> tuple[Array, Array]:  # on demand: only a reported number needs it
+            b, e, mo, me = best.copy(), exact.copy(), motion.copy(), measured.copy()
+            self._measure_the_nearest(qs, frames, b, e, half, mo, me)
+            return self._tables(mo)[: len(self.links), : len(self.objects)], self._tables(me)[
+                :, : len(self.objects)
+            ]
+
+        return replace(result, refine=refine)
+
+    def _tables(self, per_pair: Array) -> Array:
+        """``(links, partners)`` the smallest of each link's solids per partner."""
+        out = np.full((len(self.links), len(self.partners)), np.inf)
+        np.minimum.at(out, (self.pair_row, self.pair_col), per_pair)
+        return out
 
     def _measure_the_nearest(
         self,
