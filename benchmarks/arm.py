@@ -22,11 +22,11 @@ that end clear and successful, and the median wall time per request. Every claim
 finds colliding is listed (scene, link, object, distance), as is every disagreement between the
 checker's report and the replay on the full configuration's plans.
 
-Then the cost: ``ArmCollision.check`` alone on a plain IK of a tabletop high path resampled to N = 50 and
-N = 1,000 waypoints (goal <= 5 ms and <= 50 ms), against the plain IK (``solve_path`` without a scene,
-the baseline, same run); and ``reshape(robot=...)`` against the plain reshape of the same requests (the
-``TCP only`` configuration's time, same run): the median over the scenes of the per-scene ratio (goal
-<= 3x).
+Then the cost: ``ArmCollision.check`` alone (the verdict; and with its reported number refined) on a
+plain IK of a tabletop high path resampled to N = 50 and N = 1,000 waypoints (goal <= 5 ms and <= 50 ms),
+against the plain IK (``solve_path`` without a scene, the baseline, same run); and ``reshape(robot=...)``
+against the plain reshape of the same requests (the ``TCP only`` configuration's time, same run): the
+median over the scenes of the per-scene ratio (goal <= 3x).
 
 Run: python benchmarks/arm.py [--scenes 40] [--seed 0] [--quick] [--repeats 7]
 """
@@ -301,12 +301,17 @@ def cost_table(scenes: list[dict[str, Any]], repeats: int) -> None:
         q = solve_path(robot, w[:, :3]).q_rad
         t_ik = median_time(lambda w=w: solve_path(robot, w[:, :3]), repeats)
         t_check = median_time(lambda q=q: collision.check(q), repeats)
+        t_report = median_time(lambda q=q: collision.check(q).report(), repeats)
         t_aware = median_time(lambda w=w: solve_path(robot, w[:, :3], collision=collision), repeats)
         ms = t_check * 1e3
         print(f"| {n} | path IK alone (baseline) | {t_ik * 1e3:.1f} | 1.0x | |")
         print(
             f"| {n} | ArmCollision.check | {ms:.2f} | {t_check / t_ik:.2f}x "
             f"| <= {goal:.0f} ms -> {'met' if ms <= goal else 'MISSED'} |"
+        )
+        print(
+            f"| {n} | ... with the reported smallest distance refined (JOINTS.json) | "
+            f"{t_report * 1e3:.2f} | {t_report / t_ik:.2f}x | |"
         )
         print(f"| {n} | collision-aware path IK | {t_aware * 1e3:.1f} | {t_aware / t_ik:.2f}x | |")
 
