@@ -503,7 +503,7 @@ def _avoid(
 
     qs, ep, er, hit = found
     clearance = kept = collision.check(qs)
-    current = (int((~hit).sum()), len(clearance.waypoints_in_contact()), -clearance.min_link_clearance_m)
+    current = (int((~hit).sum()), len(clearance.waypoints_in_contact()), -clearance.verdict_lower_bound_m)
     pushed = np.zeros(len(positions), dtype=bool)
     for _ in range(cfg.avoid_passes):
         if clearance.collision_free:
@@ -513,7 +513,7 @@ def _avoid(
         new_qs, new_ep, new_er = solver.follow(qs[anchor], anchor, positions, rotations, push, pushed)
         new_hit = (new_ep <= cfg.reach_tolerance_m) & (new_er <= cfg.reach_orientation_tolerance_rad)
         clearance = collision.check(new_qs)
-        key = (int((~new_hit).sum()), len(clearance.waypoints_in_contact()), -clearance.min_link_clearance_m)
+        key = (int((~new_hit).sum()), len(clearance.waypoints_in_contact()), -clearance.verdict_lower_bound_m)
         if key >= current:
             break
         current, kept, (qs, ep, er, hit) = key, clearance, (new_qs, new_ep, new_er, new_hit)
