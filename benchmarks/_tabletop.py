@@ -28,6 +28,10 @@ pointing down), at a constant speed.
   keeps at least ``TCP_CLEARANCE_M`` (2 cm) from every object (checked with the scene's exact signed
   distances) while the hand (0.2 m across) or the wrist may well meet a neighbouring bottle.
 
+Every path starts where a robot could be: its first waypoint ``START_ROOM_M`` (0.1 m, half the hand's
+width) horizontally from every object's footprint (a start inside a bottle is no request anyone can
+make; the fixed start could not be repaired).
+
 Instructions: one of :data:`INSTRUCTIONS`, its ``<object>`` the object nearest the path.
 
 API::
@@ -46,6 +50,7 @@ import numpy as np
 
 __all__ = [
     "INSTRUCTIONS",
+    "START_ROOM_M",
     "TCP_CLEARANCE_M",
     "high_only",
     "low_only",
@@ -54,6 +59,9 @@ __all__ = [
 
 #: the smallest distance of the TCP to any object (the table included) on every path
 TCP_CLEARANCE_M = 0.02
+#: the robot is where a path starts: the first waypoint leaves room for the Franka hand (half of its
+#: 0.2 m across, horizontally from every object's footprint), as a real start would
+START_ROOM_M = 0.10
 #: the table: its top at z = 0, its near edge this far in front of the base's link0 (front at x = 0.072)
 LINK0_FRONT_M = 0.072
 TABLE_GAP_M = 0.03
@@ -363,8 +371,10 @@ def _scene(rng: np.random.Generator, index: int, kind: str) -> dict[str, Any]:
             everything = [_table(), *objects]
             sd = _signed_distances(everything, path)
             reach = np.linalg.norm(path[:, :2], axis=1)
+            room = min(float(f.distance(path[:1, :2])[0][0]) for f in feet)
             if (
                 sd.min() < TCP_CLEARANCE_M
+                or room < START_ROOM_M
                 or reach.min() < REACH_M[0] - 1e-3
                 or reach.max() > REACH_M[1] + 1e-3
             ):

@@ -173,12 +173,13 @@ class RobotChecks:
         return records
 
     def linear_rows(
-        self, modified: ArrayLike, activation_m: float = 0.02
+        self, modified: ArrayLike, activation_m: float = 0.02, aim_m: float = 0.01
     ) -> list[tuple[int, NDArray[np.float64], float]]:
         """Rows ``g · Δp_i >= lower`` for the certified stage where a link comes within the margin plus
         ``activation_m`` of an object on the arm's plan of ``modified (N, 4)``: ``(i, g (3,), lower)``
         with ``g`` the clearance's gradient in the TCP position (scene frame) and ``lower`` the
-        clearance still missing (see the module)."""
+        clearance still missing, aimed ``aim_m`` beyond the margin (the linearisation through the IK
+        is rough; see the module)."""
         if self.collision is None:
             return []
         plan = self.plan(modified)
@@ -200,7 +201,7 @@ class RobotChecks:
             for d, grad in zip(d_all, grads, strict=True):
                 g = grad @ to_q
                 if float(g @ g) > 1e-12:
-                    rows.append((i, g, margin - d))
+                    rows.append((i, g, margin + aim_m - d))
         return rows
 
 
