@@ -122,3 +122,27 @@ def test_a_base_inside_an_object_exits_2(tmp_path: Path) -> None:
     assert "crate" in run.stderr and "Traceback" not in run.stderr
     run = _run("reshape", str(path), "--robot", "panda", "--out", str(tmp_path / "o.json"))
     assert run.returncode == 2 and "crate" in run.stderr and "Traceback" not in run.stderr
+
+
+def test_a_session_judges_every_turn_on_the_whole_arm(tmp_path: Path) -> None:
+    from gelato.session import Session
+
+    path = tmp_path / "s.json"
+    path.write_text(json.dumps(_sample(0.08)))
+    session = Session.from_sample(str(path), robot="panda")
+    turn = session.apply("slow down")
+    arm = next(c for c in turn.sanity if c["kind"] == "arm_clearance")
+    assert not turn.success and not arm["passed"] and "red bottle" in arm["detail"]
+
+
+def test_a_contact_where_the_robot_starts_is_said_so() -> None:
+    """The first waypoint is where the robot is: a contact there cannot be reshaped away."""
+    sample = _sample(0.08)
+    path = np.array(sample["trajectory"])
+    start_in = path[path[:, 0] >= 0.5]  # the path from beside the bottle onwards
+    scene = scene_from_dict(sample)
+    checks = robot_checks(ENTRY, scene=scene)
+    record = {r["kind"]: r for r in checks(start_in, start_in)}["arm_clearance"]
+    assert not record["passed"] and "at the start (waypoint 0" in record["detail"]
+    clear_start = {r["kind"]: r for r in checks(path, path)}["arm_clearance"]
+    assert "at the start" not in clear_start["detail"]

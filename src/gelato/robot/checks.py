@@ -167,7 +167,8 @@ class RobotChecks:
                     "threshold": arm.margin_m,
                     "rule": "after >= threshold",
                     "detail": "; ".join(c.sentence() for c in arm.contacts[:4])
-                    + (f"; and {len(arm.contacts) - 4} more" if len(arm.contacts) > 4 else ""),
+                    + (f"; and {len(arm.contacts) - 4} more" if len(arm.contacts) > 4 else "")
+                    + _at_the_start(arm),
                 }
             )
         return records
@@ -203,6 +204,15 @@ class RobotChecks:
                 if float(g @ g) > 1e-12:
                     rows.append((i, g, margin + aim_m - d))
         return rows
+
+
+def _at_the_start(arm: Any) -> str:
+    """A note when a contact is at the first waypoint, where the robot is (a reshaping cannot move it:
+    only the posture could have cleared it)."""
+    first = sorted({c.object for c in arm.contacts if 0 in c.waypoints})
+    if not first:
+        return ""
+    return f"; at the start (waypoint 0, where the robot is) the arm already meets {', '.join(first)}"
 
 
 def robot_checks(
