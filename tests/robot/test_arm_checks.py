@@ -146,3 +146,23 @@ def test_a_contact_where_the_robot_starts_is_said_so() -> None:
     assert not record["passed"] and "at the start (waypoint 0" in record["detail"]
     clear_start = {r["kind"]: r for r in checks(path, path)}["arm_clearance"]
     assert "at the start" not in clear_start["detail"]
+
+
+def test_gelato_robot_takes_the_scene_of_a_csv_path_from_scene(tmp_path: Path) -> None:
+    sample = _sample(0.08)
+    csv = tmp_path / "path.csv"
+    csv.write_text("x,y,z,v\n" + "\n".join(",".join(f"{v:.6f}" for v in row) for row in sample["trajectory"]))
+    scene = tmp_path / "scene.json"
+    scene.write_text(json.dumps({"objects": OBJECTS}))
+    out = tmp_path / "joints.json"
+    alone = _run("robot", str(csv), "--robot", "panda", "--out", str(out))
+    assert alone.returncode == 0, alone.stdout + alone.stderr  # no scene: the TCP path alone, reachable
+    assert "collision_free" not in json.loads(out.read_text())["report"]
+    out2 = tmp_path / "joints2.json"
+    run = _run("robot", str(csv), "--robot", "panda", "--scene", str(scene), "--out", str(out2))
+    assert run.returncode == 3, run.stdout + run.stderr
+    assert json.loads(out2.read_text())["report"]["collision_free"] is False
+    missing = _run(
+        "robot", str(csv), "--robot", "panda", "--scene", str(tmp_path / "nope.json"), "--out", str(out2)
+    )
+    assert missing.returncode == 2 and "Traceback" not in missing.stderr

@@ -80,6 +80,13 @@ def _read_input(path: Path, topic: str | None) -> tuple[Any, Any, dict[str, Any]
     help="down: gripper pointing down, yaw free; given: follow the input's orientations; "
     "auto: given where the input has them.",
 )
+@click.option(
+    "--scene",
+    "scene_file",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="A scene or sample JSON whose objects the whole arm must keep clear of (default: the input's "
+    "own objects; a CSV or a bag has none).",
+)
 @click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors.")
 def robot(
     path: Path,
@@ -89,6 +96,7 @@ def robot(
     bag_storage: str,
     topic: str | None,
     orientation: str,
+    scene_file: Path | None,
     quiet: bool,
 ) -> int:
     """Turn the path of SAMPLE_OR_OUT (a sample, an OUT.json, a CSV or a ROS 2 bag) into joint positions
@@ -103,10 +111,14 @@ def robot(
     from gelato.robot import load_robot, plan_path, robot_from_entry
     from gelato.robot.export import joint_trajectory_dict
 
-    guard_outputs([path], [out, bag])
+    guard_outputs([path] + ([scene_file] if scene_file is not None else []), [out, bag])
     if bag is not None and bag.exists():
         raise InputError(f"{bag} already exists; a bag is written to a new folder")
     waypoints, orientations, entry, given, scene = _read_input(path, topic)
+    if scene_file is not None:
+        from gelato.scene import load_scene
+
+        scene = load_scene(scene_file)
     if orientation == "given" and orientations is None:
         raise InputError(f"{path}: --orientation given, but the input holds no orientations")
     follow = orientation == "given" or (orientation == "auto" and given)
