@@ -111,7 +111,7 @@ def robot(
     from gelato.robot import load_robot, plan_path, robot_from_entry
     from gelato.robot.export import joint_trajectory_dict
 
-    guard_outputs([path] + ([scene_file] if scene_file is not None else []), [out, bag])
+    guard_outputs([path] if scene_file is None else [path, scene_file], [out, bag])
     if bag is not None and bag.exists():
         raise InputError(f"{bag} already exists; a bag is written to a new folder")
     waypoints, orientations, entry, given, scene = _read_input(path, topic)

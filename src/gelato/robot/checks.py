@@ -31,6 +31,7 @@ above :mod:`gelato.robot`.
 from __future__ import annotations
 
 import threading
+import time
 from collections import OrderedDict
 from dataclasses import dataclass, field
 from typing import Any
@@ -43,7 +44,7 @@ from gelato.robot.collision import ArmCollision, CollisionConfig
 from gelato.robot.ik import IKConfig
 from gelato.robot.model import Robot
 from gelato.robot.plan import RobotPlan, plan_path
-from gelato.robot.timing import TimingConfig
+from gelato.robot.timing import TimingConfig, time_parameterise
 
 __all__ = ["RobotChecks", "robot_checks"]
 
@@ -72,6 +73,7 @@ class RobotChecks:
     collision_config: CollisionConfig | None = None
     collision: ArmCollision | None = field(default=None, init=False, repr=False)
     _plans: OrderedDict[bytes, RobotPlan] = field(default_factory=OrderedDict, init=False, repr=False)
+    _joints: OrderedDict[bytes, RobotPlan] = field(default_factory=OrderedDict, init=False, repr=False)
     _lock: threading.Lock = field(default_factory=threading.Lock, init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -82,12 +84,26 @@ class RobotChecks:
             self.collision.validate_base()
 
     def plan(self, waypoints: ArrayLike, q_start: ArrayLike | None = None) -> RobotPlan:
-        """The arm's plan for ``waypoints`` (cached: the agents judge the same path several times)."""
+        """The arm's plan for ``waypoints`` (cached: the agents judge the same path several times; a
+        path whose positions an earlier one had — a speed-only change — reuses its joints and clearance,
+        which depend on the positions alone, and is only timed anew)."""
         w = np.ascontiguousarray(waypoints, dtype=np.float64)
         key = w.tobytes()
+        seed = b"" if q_start is None else np.ascontiguousarray(q_start, dtype=np.float64).tobytes()
+        where = np.ascontiguousarray(w[:, :3]).tobytes() + seed
         with self._lock:  # one plan at a time: TOPP-RA's log guard is not thread-safe
             plan = self._plans.get(key)
-            if plan is None:
+            if plan is not None:
+                self._plans.move_to_end(key)
+                return plan
+            known = self._joints.get(where)
+            if known is not None:
+                t0 = time.perf_counter()
+                timing = time_parameterise(
+                    known.ik.q_rad, w[:, :3], w[:, 3], self.robot.limits, self.timing_config
+                )
+                plan = RobotPlan(self.robot, known.ik, timing, known.collision, time.perf_counter() - t0)
+            else:
                 plan = plan_path(
                     self.robot,
                     w,
@@ -97,11 +113,12 @@ class RobotChecks:
                     q_start=q_start,
                     collision=self.collision,
                 )
-                self._plans[key] = plan
-                if len(self._plans) > _CACHE_SIZE:
-                    self._plans.popitem(last=False)
-            else:
-                self._plans.move_to_end(key)
+                self._joints[where] = plan
+                if len(self._joints) > _CACHE_SIZE:
+                    self._joints.popitem(last=False)
+            self._plans[key] = plan
+            if len(self._plans) > _CACHE_SIZE:
+                self._plans.popitem(last=False)
             return plan
 
     def __call__(self, original: ArrayLike, modified: ArrayLike) -> list[dict[str, Any]]:
