@@ -166,3 +166,15 @@ def test_gelato_robot_takes_the_scene_of_a_csv_path_from_scene(tmp_path: Path) -
         "robot", str(csv), "--robot", "panda", "--scene", str(tmp_path / "nope.json"), "--out", str(out2)
     )
     assert missing.returncode == 2 and "Traceback" not in missing.stderr
+
+
+def test_a_plan_seeded_otherwise_is_not_taken_from_the_cache() -> None:
+    sample = _sample(0.42)
+    checks = robot_checks(ENTRY, scene=scene_from_dict(sample))
+    w = np.array(sample["trajectory"])
+    plain = checks.plan(w)
+    other = plain.ik.q_rad[0].copy()
+    other[6] = -other[6]  # the other end of the wrist's range: another posture for the first waypoint
+    seeded = checks.plan(w, q_start=other)
+    assert seeded is not plain
+    assert checks.plan(w) is plain and checks.plan(w, q_start=other) is seeded

@@ -26,6 +26,8 @@ def test_the_check_agrees_with_an_independent_replay(sample: dict) -> None:
     robot = robot_from_entry(sample["robot"])
     plan = plan_path(robot, np.array(sample["trajectory"]), scene=scene)
     report = plan.report()
+    names = {o["name"] for o in sample["objects"]}  # the oracle models no self-collision
+    report["contacts"] = [c for c in report["contacts"] if c["object"] in names]
     replay = arm_replay.replay_sample(sample, plan.ik.q_rad, model="example-robot-data")
     verdict = replay.compare(report, ignore_links=["panda_link0"])
     assert verdict["agree"], verdict

@@ -204,9 +204,11 @@ def test_the_motion_bound_is_a_lower_bound_and_tight() -> None:
     assert clear.any() and (~clear).any()
     # "clear" is certified: a lower bound of the sampled truth (refined only until it certifies)
     assert (reported[clear] <= per_link[clear] + 1e-9).all()
-    # a contact is a contact for the dense samples too, and its depth is near theirs
+    # a contact is a contact for the dense samples too: bounded below, and its measured depth near theirs
     assert (per_link[~clear] < 0.01).all()
-    assert (np.abs(per_link[~clear] - reported[~clear]) <= 0.01).all()
+    assert (reported[~clear] <= per_link[~clear] + 1e-9).all()
+    measured = result.measured_clearance_m
+    assert (np.abs(per_link[~clear] - measured[~clear]) <= 0.01).all()
 
 
 def test_clear_high_path_and_colliding_low_path() -> None:
@@ -313,3 +315,61 @@ def test_distance_gradients_match_finite_differences() -> None:
             if which[k] in plus and which[k] in minus and which.count(which[k]) == 1:
                 numeric = (plus[which[k]] - minus[which[k]]) / 2e-6
                 assert abs(numeric - grads[k, j]) < 2e-3, (which[k], j, numeric, grads[k, j])
+
+
+def test_a_self_contact_with_the_fixed_base_is_filed_under_the_moving_link() -> None:
+    panda = load_robot("panda")
+    collision = ArmCollision(panda, scene_from_dict({"objects": []}))
+    q = np.array([[0.794, -0.812, -2.66, -3.022, 1.815, 3.424, 0.618]])
+    result = collision.check(q)
+    pairs = {(c.link, c.object) for c in result.contacts}
+    assert ("panda_hand", "panda_link0") in pairs
+    assert all(link != partner and link != "panda_link0" for link, partner in pairs)
+
+
+def test_a_contact_motion_is_bounded_below_and_names_both_ends() -> None:
+    """A motion whose first end touches a ball and whose middle goes deeper: the bound holds the dense
+    truth from below, the reported depth is a sample near it, and both waypoints are named."""
+    panda = load_robot("panda")
+    qa = np.array(panda.home_rad)
+    qb = qa.copy()
+    qb[0] += 0.8
+    at = panda.fk(qa + 0.06 * (qb - qa))[0]
+    ball = {"name": "ball", "shape": "sphere", "position": at.tolist(), "radius": 0.12}
+    collision = ArmCollision(
+        panda, scene_from_dict({"objects": [ball]}), CollisionConfig(self_collision=False)
+    )
+    result = collision.check(np.stack([qa, qb]))
+    dense = _dense_min(collision, qa, qb, 801)
+    truth = float(dense.min())
+    assert truth < -0.05 and not result.collision_free
+    assert result.lower_bound_m <= truth + 1e-9
+    assert result.min_link_clearance_m >= truth - 1e-9
+    deepest = result.contacts[0]
+    assert deepest.waypoints == (0, 1) and deepest.clearance_m - truth < 0.03
+
+
+def test_exact_distances_are_the_same_from_two_threads() -> None:
+    import threading
+
+    panda = load_robot("panda")
+    scene = _scene(
+        {"name": "bottle", "shape": "cylinder", "position": [0.5, 0.1, 0.12], "radius": 0.035, "height": 0.24}
+    )
+    collision = ArmCollision(panda, scene)
+    q = solve_path(panda, _line(40, 0.1, y=0.05)).q_rad
+    frames = collision.frames(q)
+    pairs = np.arange(len(q)) % len(collision.pair_a)
+    serial = collision.exact_many(frames, pairs)[0]
+    results: list[np.ndarray] = []
+
+    def work() -> None:
+        for _ in range(30):
+            results.append(collision.exact_many(frames, pairs)[0])
+
+    threads = [threading.Thread(target=work) for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert all(np.array_equal(r, serial) for r in results)

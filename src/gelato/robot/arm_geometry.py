@@ -158,8 +158,13 @@ class ArmGeometry:
         * first order: a point's velocity along the motion is ``J_p(q(t)) Δq``; at an end it is at most
           ``|v_c| + |ω| r`` over the solid's bounding ball (centre velocity ``v_c``, angular velocity
           ``ω`` of the solid, ball radius ``r``), and it changes by at most ``2 |Δq|₁ Σ_j R_{g,j}|Δq_j|``
-          per unit of t (``|∂²p/∂q_i∂q_j| <= 2 R_{g,max(i,j)}`` on a revolute chain, ``R`` falling along
-          it), so ``L <= |v_c| + |ω| r + |Δq|₁ Σ_j R_{g,j} |Δq_j|`` — joints that cancel count once;
+          per unit of t (taking ``|∂²p/∂q_i∂q_j| <= 2 R_{g,max(i,j)}`` on a revolute chain, ``R`` falling
+          along it), so ``L <= |v_c| + |ω| r + |Δq|₁ Σ_j R_{g,j} |Δq_j|`` — joints that cancel count once;
+          (The second derivative is in fact at most ``R_{g,max(i,j)}`` — by the Jacobi identity the two
+          terms of ``∂/∂q_i (z_j × (p − o_j))`` fold into ``z_i × (z_j × (p − o_j))`` — and that slack is
+          what lets a bisection halve this bound: the later half of a motion is at most
+          ``|v_0|/2 + 3A/8 <= L/2`` with ``A = |Δq|₁ Σ R|Δq|``. Keep the 2 if this is ever tightened, or
+          recompute the bound for each half.)
         * axis distances: ``L <= sum_j (r_j + D_j) |Δq_j|``, ``r_j`` the ball's distance from joint j's
           axis and ``D_j = sum_{i>j} R_{g,i} |Δq_i|`` what the later joints can carry it meanwhile.
         """

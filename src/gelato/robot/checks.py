@@ -33,7 +33,7 @@ from __future__ import annotations
 import threading
 import time
 from collections import OrderedDict
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -88,8 +88,8 @@ class RobotChecks:
         path whose positions an earlier one had — a speed-only change — reuses its joints and clearance,
         which depend on the positions alone, and is only timed anew)."""
         w = np.ascontiguousarray(waypoints, dtype=np.float64)
-        key = w.tobytes()
         seed = b"" if q_start is None else np.ascontiguousarray(q_start, dtype=np.float64).tobytes()
+        key = w.tobytes() + seed  # the first waypoint's seed can choose another posture
         where = np.ascontiguousarray(w[:, :3]).tobytes() + seed
         with self._lock:  # one plan at a time: TOPP-RA's log guard is not thread-safe
             plan = self._plans.get(key)
@@ -113,6 +113,9 @@ class RobotChecks:
                     q_start=q_start,
                     collision=self.collision,
                 )
+                if plan.collision is not None:  # no reported number is asked of a candidate: keep no
+                    # arrays for refining one (they are tens of MB on a dense path)
+                    plan = replace(plan, collision=replace(plan.collision, refine=None))
                 self._joints[where] = plan
                 if len(self._joints) > _CACHE_SIZE:
                     self._joints.popitem(last=False)
@@ -253,7 +256,7 @@ def robot_checks(
     from gelato.robot.model import load_robot, robot_from_entry
 
     if isinstance(robot, RobotChecks):
-        if scene is not None and robot.scene is None:
+        if scene is not None and robot.scene is not scene:
             return RobotChecks(
                 robot.robot, robot.orientations_xyzw, robot.ik_config, robot.timing_config, scene,
                 robot.collision_config,

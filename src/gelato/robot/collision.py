@@ -187,16 +187,13 @@ class ArmClearance:
     @property
     def min_link_clearance_m(self) -> float:
         """The smallest distance between any link and any object over the motion, as measured exactly
-        (coal) at the waypoints and the configurations sampled between them, within
-        ``report_tolerance_m`` of the smallest over the motion; where the spheres alone certified every
-        pair, their bound (+inf: no object)."""
+        (coal) at the waypoints and the configurations sampled between them: for a clear motion within
+        ``report_tolerance_m`` of the smallest over it, for a contact the deepest sample (``lower_bound_m``
+        bounds the truth from below); where the spheres alone certified every pair, their bound (+inf:
+        no object)."""
         m = self.refined[1]
         if m.size and np.isfinite(m).any():
-            return (
-                float(min(m[np.isfinite(m)].min(), self.lower_bound_m))
-                if not self.collision_free
-                else float(m[np.isfinite(m)].min())
-            )
+            return float(m[np.isfinite(m)].min())
         return self.lower_bound_m
 
     @property
@@ -286,6 +283,9 @@ class ArmCollision:
         obj_a = np.repeat(moving, m)
         obj_b = np.tile(np.arange(m), len(moving))
         self_ab = g.self_pairs if self.config.self_collision else np.zeros((0, 2), dtype=np.int64)
+        # the moving solid first: a pair with the fixed base is filed under the link that moves
+        base_first = self._shape_link[self_ab[:, 0]] < 0
+        self_ab = np.where(base_first[:, None], self_ab[:, ::-1], self_ab)
         self.pair_a = np.concatenate([obj_a, self_ab[:, 0]]).astype(np.int64)
         self.pair_b = np.concatenate([obj_b, self_ab[:, 1]]).astype(np.int64)
         self.pair_self = np.concatenate([np.zeros(len(obj_a), bool), np.ones(len(self_ab), bool)])
@@ -313,8 +313,6 @@ class ArmCollision:
         owner_a = np.concatenate(owner).astype(np.int64) if owner else np.zeros(0, np.int64)
         self._self_starts = np.searchsorted(owner_a, np.arange(len(self_ab))).astype(np.int64)
         self._request = self.coal.DistanceRequest()
-        self._result = self.coal.DistanceResult()
-        self._tf_a, self._tf_b = self.coal.Transform3s(), self.coal.Transform3s()
         self._T_joint_shape = np.array([s.T_joint_shape for s in g.shapes])
         self._spheres_of_joint = [
             (int(j), np.flatnonzero(g.sphere_joint == j)) for j in np.unique(g.sphere_joint)
@@ -425,7 +423,8 @@ class ArmCollision:
         d = np.empty(k)
         near = np.zeros((k, 3))
         away = np.zeros((k, 3))
-        res, req, tf_a, tf_b = self._result, self._request, self._tf_a, self._tf_b
+        coal = self.coal  # buffers of this call's own: several threads may measure at once
+        res, req, tf_a, tf_b = coal.DistanceResult(), self._request, coal.Transform3s(), coal.Transform3s()
         functors, fixed = self._functors, self._fixed_tf
         for i in range(k):
             p = int(pairs[i])
@@ -527,24 +526,30 @@ class ArmCollision:
             # a motion with an end already too close is a contact: a few samples inside say how deep
             ci, cp = np.nonzero(~clear_ends & (lb < margin[None, :]))
             if len(ci):
-                fractions = np.linspace(0.0, 1.0, 9)[1:-1]
+                # a motion with an end already too close is a contact: 7 inner samples say how deep,
+                # and the 8 sub-motions between them (each with an eighth of the sweep) bound it below
+                parts = 8
+                fractions = np.linspace(0.0, 1.0, parts + 1)[1:-1]
                 q_in = qs[ci][:, None] + fractions[None, :, None] * (qs[ci + 1] - qs[ci])[:, None]
-                f_in = self.frames(q_in.reshape(-1, qs.shape[1])).reshape(
-                    len(ci), len(fractions), *frames.shape[1:]
-                )
-                f_flat = f_in.reshape(-1, *frames.shape[1:])
-                d_in = (
-                    self.exact_many(f_flat, np.repeat(cp, len(fractions)))[0].reshape(len(ci), -1).min(axis=1)
-                )
-                queries += len(ci) * len(fractions)
-                np.minimum.at(seg, (ci, cp), d_in)
-                np.minimum.at(measured, cp, d_in)
+                f_flat = self.frames(q_in.reshape(-1, qs.shape[1]))
+                d_in = self.exact_many(f_flat, np.repeat(cp, len(fractions)))[0].reshape(len(ci), -1)
+                queries += d_in.size
+                along = np.column_stack([best[ci, cp], d_in, best[ci + 1, cp]])
+                bound_in = (np.minimum(along[:, :-1], along[:, 1:]).min(axis=1)) - half[ci, cp] / parts
+                np.minimum.at(seg, (ci, cp), bound_in)
+                np.minimum.at(measured, cp, d_in.min(axis=1))
+                for s_, p_ in zip(
+                    ci[(d_in < margin[cp, None]).any(axis=1)],
+                    cp[(d_in < margin[cp, None]).any(axis=1)],
+                    strict=True,
+                ):
+                    between.setdefault(int(p_), set()).add(int(s_))
             motion = np.minimum(motion, seg.min(axis=0))
         result = self._result_of(best, motion, measured, between, n, samples, queries, nearest, t0)
 
         def refine() -> tuple[Array, Array]:  # on demand: only a reported number needs it
             b, e, mo, me = best.copy(), exact.copy(), motion.copy(), measured.copy()
-            self._measure_the_nearest(qs, frames, b, e, half, mo, me)
+            self._measure_the_nearest(qs, self.frames(qs), b, e, half, mo, me)
             return self._tables(mo)[: len(self.links), : len(self.objects)], self._tables(me)[
                 :, : len(self.objects)
             ]
@@ -671,8 +676,15 @@ class ArmCollision:
                 close.update((s, s + 1))
             if close:
                 found.setdefault((int(self.pair_row[p]), int(self.pair_col[p])), set()).update(close)
+        # a contact's depth is the deepest measured; only an unresolved motion (out of max_samples)
+        # has no measurement inside the margin, and then its bound is what is known
         contacts = [
-            Contact(self.links[r], self.partners[c], tuple(sorted(w)), float(per_pair[r, c]))
+            Contact(
+                self.links[r],
+                self.partners[c],
+                tuple(sorted(w)),
+                float(sampled[r, c] if sampled[r, c] < self.config.margin_m else per_pair[r, c]),
+            )
             for (r, c), w in found.items()
         ]
         contacts.sort(key=lambda c: c.clearance_m)
