@@ -8,6 +8,7 @@ import sys
 import numpy as np
 
 import gelato
+from gelato.demo import bottle_sample
 from gelato.sample import sample_from_dict
 
 if any(importlib.util.find_spec(m) is None for m in ("pinocchio", "coal", "toppra")):
@@ -16,25 +17,9 @@ if any(importlib.util.find_spec(m) is None for m in ("pinocchio", "coal", "toppr
 
 from gelato.robot import plan_path, robot_from_entry
 
-# a Panda at the edge of a table; the path passes 3 cm beside a bottle, 8 cm above the table
-n = 30
-path = np.column_stack([np.linspace(0.35, 0.65, n), np.full(n, 0.03), np.full(n, 0.08), np.full(n, 0.1)])
-sample = sample_from_dict(
-    {
-        "objects": [
-            {"name": "table", "shape": "cuboid", "position": [0.55, 0.0, -0.02], "size": [0.8, 1.2, 0.04]},
-            {
-                "name": "red bottle",
-                "shape": "cylinder",
-                "position": [0.5, 0.1, 0.13],
-                "radius": 0.035,
-                "height": 0.26,
-            },
-        ],
-        "trajectory": path.tolist(),
-        "robot": {"model": "panda", "base_position": [0, 0, 0], "base_quaternion_xyzw": [0, 0, 0, 1]},
-    }
-)
+# a Panda at the edge of a table; the path passes 3.5 cm beside a bottle, 8 cm above the table
+sample = sample_from_dict(bottle_sample(0.08))
+path = sample.trajectory.waypoints
 robot = robot_from_entry(sample.robot or {})
 tcp = sample.scene.signed_distances(path[:, :3]).min()
 print(f"the TCP keeps {tcp * 100:.1f} cm from everything")

@@ -10,7 +10,7 @@ import numpy as np
 from gelato.sample import Sample, sample_from_dict
 from gelato.trajectory import Trajectory
 
-__all__ = ["DEMO_INSTRUCTION", "demo_sample", "demo_trajectory"]
+__all__ = ["DEMO_INSTRUCTION", "bottle_sample", "demo_sample", "demo_trajectory"]
 
 DEMO_INSTRUCTION = "move closer to the red bowl but stay above the table, and slow down near the vase"
 
@@ -31,3 +31,32 @@ def demo_sample() -> Sample:
     data = json.loads(resources.files("gelato.data").joinpath("dinner_table.json").read_text("utf-8"))
     data["trajectory"] = demo_trajectory().to_list()
     return sample_from_dict(data, source="the built-in dinner-table scene")
+
+
+def bottle_sample(height_m: float = 0.08, n_waypoints: int = 30, instruction: str = "slow down") -> dict:
+    """A Panda at a table's edge and a path passing 3.5 cm beside a bottle ``height_m`` above the table:
+    at 8 cm the TCP is clear but the hand, wrist and forearm go through the bottle; at 0.42 m all is
+    clear. The sample's JSON (``shared/contracts.md``), with its ``robot`` entry."""
+    x = np.linspace(0.35, 0.65, n_waypoints)
+    path = np.column_stack(
+        [x, np.full(n_waypoints, 0.03), np.full(n_waypoints, height_m), np.full(n_waypoints, 0.1)]
+    )
+    return {
+        "trajectory": path.tolist(),
+        "objects": [
+            {"name": "table", "shape": "cuboid", "position": [0.55, 0.0, -0.02], "size": [0.8, 1.2, 0.04]},
+            {
+                "name": "red bottle",
+                "shape": "cylinder",
+                "position": [0.5, 0.1, 0.13],
+                "radius": 0.035,
+                "height": 0.26,
+            },
+        ],
+        "instruction": instruction,
+        "robot": {
+            "model": "panda",
+            "base_position": [0.0, 0.0, 0.0],
+            "base_quaternion_xyzw": [0.0, 0.0, 0.0, 1.0],
+        },
+    }

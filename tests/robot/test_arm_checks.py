@@ -14,26 +14,16 @@ import pytest
 pytest.importorskip("coal")
 
 import gelato
+from gelato.demo import bottle_sample
 from gelato.robot import plan_path, robot_checks, robot_from_entry
 from gelato.scene import scene_from_dict
 
-ENTRY = {"model": "panda", "base_position": [0.0, 0.0, 0.0], "base_quaternion_xyzw": [0.0, 0.0, 0.0, 1.0]}
-OBJECTS = [
-    {"name": "table", "shape": "cuboid", "position": [0.55, 0.0, -0.02], "size": [0.8, 1.2, 0.04]},
-    {
-        "name": "red bottle",
-        "shape": "cylinder",
-        "position": [0.5, 0.1, 0.13],
-        "radius": 0.035,
-        "height": 0.26,
-    },
-]
+ENTRY = bottle_sample()["robot"]
+OBJECTS = bottle_sample()["objects"]
 
 
 def _sample(z: float, n: int = 30) -> dict:
-    x = np.linspace(0.35, 0.65, n)
-    path = np.column_stack([x, np.full(n, 0.03), np.full(n, z), np.full(n, 0.1)])
-    return {"trajectory": path.tolist(), "objects": OBJECTS, "instruction": "slow down", "robot": ENTRY}
+    return bottle_sample(z, n)
 
 
 def test_the_tcp_clear_but_the_hand_in_the_bottle_is_not_safe() -> None:

@@ -152,27 +152,9 @@ def test_on_ready_hears_the_warm_up_seconds() -> None:
 
 def test_reshape_with_a_robot_in_the_request_judges_the_whole_arm(client) -> None:
     pytest.importorskip("coal")
-    n = 30
-    path = [[0.35 + 0.3 * i / (n - 1), 0.03, 0.08, 0.1] for i in range(n)]
-    body = {
-        "trajectory": path,
-        "objects": [
-            {"name": "table", "shape": "cuboid", "position": [0.55, 0.0, -0.02], "size": [0.8, 1.2, 0.04]},
-            {
-                "name": "red bottle",
-                "shape": "cylinder",
-                "position": [0.5, 0.1, 0.13],
-                "radius": 0.035,
-                "height": 0.26,
-            },
-        ],
-        "instruction": "slow down",
-        "robot": {
-            "model": "panda",
-            "base_position": [0.0, 0.0, 0.0],
-            "base_quaternion_xyzw": [0.0, 0.0, 0.0, 1.0],
-        },
-    }
+    from gelato.demo import bottle_sample
+
+    body = bottle_sample(0.08)
     response = client.post(
         "/reshape", json=body, params={"agents": "parallel", "rounds": 1, "robot": "panda"}
     )
