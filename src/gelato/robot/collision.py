@@ -202,6 +202,18 @@ class ArmClearance:
         m = self.refined[0]
         return float(m.min()) if m.size else float("inf")
 
+    def measured_contacts(self) -> tuple[Contact, ...]:
+        """The contacts with their depths refined (the deepest sample after the branch and bound of
+        :attr:`refined`), deepest first."""
+        measured = self.refined[1]
+        out = []
+        for c in self.contacts:
+            depth = c.clearance_m
+            if c.object in self.objects[: measured.shape[1]]:
+                depth = min(depth, float(measured[self.links.index(c.link), self.objects.index(c.object)]))
+            out.append(replace(c, clearance_m=depth))
+        return tuple(sorted(out, key=lambda c: c.clearance_m))
+
     def waypoints_in_contact(self) -> list[int]:
         return sorted({i for c in self.contacts for i in c.waypoints})
 
@@ -211,7 +223,7 @@ class ArmClearance:
         return {
             "collision_free": self.collision_free,
             "min_link_clearance_m": round(value, 6) if np.isfinite(value) else None,
-            "contacts": [c.to_dict() for c in self.contacts],
+            "contacts": [c.to_dict() for c in self.measured_contacts()],
             "min_link_clearance_lower_bound_m": round(self.lower_bound_m, 6)
             if np.isfinite(self.lower_bound_m)
             else None,
@@ -224,8 +236,9 @@ class ArmClearance:
             v = self.min_link_clearance_m
             shown = f"{v * 1e3:.1f} mm" if np.isfinite(v) else "no object"
             return f"the arm keeps {self.margin_m * 1e3:g} mm from every object (closest {shown})"
-        head = "; ".join(c.sentence() for c in self.contacts[:3])
-        more = f" and {len(self.contacts) - 3} more" if len(self.contacts) > 3 else ""
+        contacts = self.measured_contacts()
+        head = "; ".join(c.sentence() for c in contacts[:3])
+        more = f" and {len(contacts) - 3} more" if len(contacts) > 3 else ""
         return f"the arm collides: {head}{more}"
 
 
@@ -606,6 +619,14 @@ class ArmCollision:
                     tight, (np.minimum(best[:-1, done], best[1:, done]) - half[:, done]).min(axis=0)
                 )
             motion[done] = np.maximum(motion[done], tight)  # two lower bounds: the larger holds too
+        # each contact's depth first (its own deepest sample is the target), then the nearest pair
+        contacts = np.flatnonzero(objects & (measured < self.pair_margin))
+        for p in contacts[np.argsort(motion[contacts])]:
+            if queries >= budget:
+                break
+            queries += self._branch_and_bound(
+                int(p), qs, frames, best, exact, half, motion, measured, float(measured[p]), budget - queries
+            )
         for _ in range(8):
             found = measured[objects & np.isfinite(measured)]
             current = float(found.min()) if found.size else np.inf
@@ -613,40 +634,63 @@ class ArmCollision:
             if not len(candidates) or queries >= budget:
                 break
             p = int(candidates[np.argmin(motion[candidates])])
-            at = np.flatnonzero(~exact[:, p] & (best[:, p] < current))
-            if len(at):
-                d = self.exact_many(frames[at], np.full(len(at), p, dtype=np.int64))[0]
-                queries += len(at)
-                best[at, p], exact[at, p] = d, True
-                measured[p] = min(measured[p], float(d.min()))
-                current = min(current, float(d.min()))
-            lower = float(best[:, p].min())
-            if n > 1:
-                lb = np.minimum(best[:-1, p], best[1:, p]) - half[:, p]
-                refine = lb < current - tol
-                lower = min(lower, float(lb[~refine].min()) if (~refine).any() else np.inf)
-                k = np.flatnonzero(refine)
-                qa, qb, da, db, h = qs[k], qs[k + 1], best[k, p], best[k + 1, p], half[k, p]
-                while len(qa):
-                    if queries >= budget:  # out of budget: the bounds left stand
-                        lower = min(lower, float((np.minimum(da, db) - h).min()))
-                        break
-                    qm = 0.5 * (qa + qb)
-                    dm = self.exact_many(self.frames(qm), np.full(len(qm), p, dtype=np.int64))[0]
-                    queries += len(qm)
-                    current = min(current, float(dm.min()))
-                    measured[p] = min(measured[p], float(dm.min()))
-                    lower = min(lower, float(dm.min()))
-                    # the two halves of every motion, each with half the sweep bound
-                    qa, qb = np.concatenate([qa, qm]), np.concatenate([qm, qb])
-                    da, db = np.concatenate([da, dm]), np.concatenate([dm, db])
-                    h = np.concatenate([h, h]) * 0.5
-                    child = np.minimum(da, db) - h
-                    go = (child < current - tol) & (h > tol)
-                    if (~go).any():
-                        lower = min(lower, float(child[~go].min()))
-                    qa, qb, da, db, h = qa[go], qb[go], da[go], db[go], h[go]
-            motion[p] = lower
+            queries += self._branch_and_bound(
+                p, qs, frames, best, exact, half, motion, measured, current, budget - queries
+            )
+        return queries
+
+    def _branch_and_bound(
+        self,
+        p: int,
+        qs: Array,
+        frames: Array,
+        best: Array,
+        exact: NDArray[np.bool_],
+        half: Array,
+        motion: Array,
+        measured: Array,
+        current: float,
+        budget: int,
+    ) -> int:
+        """Pair ``p``'s smallest distance over the motion, to ``report_tolerance_m``: its waypoints
+        measured where their bound is below ``current`` (the smallest known), then its motions bisected
+        where their bound is, the rest pruned. Updates the arrays in place; returns the queries made."""
+        n, tol = len(qs), self.config.report_tolerance_m
+        queries = 0
+        at = np.flatnonzero(~exact[:, p] & (best[:, p] < current))
+        if len(at):
+            d = self.exact_many(frames[at], np.full(len(at), p, dtype=np.int64))[0]
+            queries += len(at)
+            best[at, p], exact[at, p] = d, True
+            measured[p] = min(measured[p], float(d.min()))
+            current = min(current, float(d.min()))
+        lower = float(best[:, p].min())
+        if n > 1:
+            lb = np.minimum(best[:-1, p], best[1:, p]) - half[:, p]
+            refine = lb < current - tol
+            lower = min(lower, float(lb[~refine].min()) if (~refine).any() else np.inf)
+            k = np.flatnonzero(refine)
+            qa, qb, da, db, h = qs[k], qs[k + 1], best[k, p], best[k + 1, p], half[k, p]
+            while len(qa):
+                if queries >= budget:  # out of budget: the bounds left stand
+                    lower = min(lower, float((np.minimum(da, db) - h).min()))
+                    break
+                qm = 0.5 * (qa + qb)
+                dm = self.exact_many(self.frames(qm), np.full(len(qm), p, dtype=np.int64))[0]
+                queries += len(qm)
+                current = min(current, float(dm.min()))
+                measured[p] = min(measured[p], float(dm.min()))
+                lower = min(lower, float(dm.min()))
+                # the two halves of every motion, each with half the sweep bound
+                qa, qb = np.concatenate([qa, qm]), np.concatenate([qm, qb])
+                da, db = np.concatenate([da, dm]), np.concatenate([dm, db])
+                h = np.concatenate([h, h]) * 0.5
+                child = np.minimum(da, db) - h
+                go = (child < current - tol) & (h > tol)
+                if (~go).any():
+                    lower = min(lower, float(child[~go].min()))
+                qa, qb, da, db, h = qa[go], qb[go], da[go], db[go], h[go]
+        motion[p] = max(motion[p], lower) if np.isfinite(motion[p]) else lower
         return queries
 
     def _result_of(
