@@ -55,6 +55,8 @@ class CollisionConfig:
     Attributes:
         margin_m: every link keeps at least this from every object (the TCP's margin, 0.01 m).
         self_margin_m: the link pairs the SRDF leaves to each other keep at least this.
+        self_exact_within_m: ... and link pairs within ``self_margin + self_exact_within_m`` (their
+            spheres are tight enough that a self-collision is rarely near; measuring less there is faster).
         exact_within_m: pairs whose sphere bound is within ``margin + exact_within_m`` are measured
             exactly by coal (the rest are certified by the spheres alone).
         sweep_tolerance_m: a motion is bisected until its sweep bound ``L/2`` is below this.
@@ -67,13 +69,14 @@ class CollisionConfig:
     margin_m: float = 0.01
     self_margin_m: float = 0.002
     exact_within_m: float = 0.02
+    self_exact_within_m: float = 0.005
     sweep_tolerance_m: float = 0.0005
     report_tolerance_m: float = 0.002
     max_samples: int = 20000
     self_collision: bool = True
 
     def __post_init__(self) -> None:
-        for name in ("margin_m", "self_margin_m", "exact_within_m"):
+        for name in ("margin_m", "self_margin_m", "exact_within_m", "self_exact_within_m"):
             value = getattr(self, name)
             if not (np.isfinite(value) and value >= 0.0):
                 raise ValidationError(f"CollisionConfig.{name} must be a number >= 0, got {value!r}")
@@ -303,6 +306,10 @@ class ArmCollision:
         self.pair_b = np.concatenate([obj_b, self_ab[:, 1]]).astype(np.int64)
         self.pair_self = np.concatenate([np.zeros(len(obj_a), bool), np.ones(len(self_ab), bool)])
         self.pair_margin = np.where(self.pair_self, self.config.self_margin_m, self.config.margin_m)
+        #: below this sphere bound (less the sweep) a pair is measured exactly
+        self._exact_below = self.pair_margin + np.where(
+            self.pair_self, self.config.self_exact_within_m, self.config.exact_within_m
+        )
         # the partner's column in the report: an object, or the other link (after the objects)
         partners = list(self.objects)
         for b in self_ab[:, 1]:
@@ -377,7 +384,7 @@ class ArmCollision:
             a, b = self.pair_a[self.pair_self], self.pair_b[self.pair_self]
             diff = centre[:, a] - centre[:, b]
             coarse = np.sqrt((diff * diff).sum(axis=2)) - ball[a, 3] - ball[b, 3]
-            wi, pi = np.nonzero(coarse < self.config.self_margin_m + self.config.exact_within_m)
+            wi, pi = np.nonzero(coarse < self.config.self_margin_m + self.config.self_exact_within_m)
             if len(wi):
                 starts = self._self_starts
                 ends = np.append(starts[1:], len(self._self_sa))
@@ -404,7 +411,7 @@ class ArmCollision:
             else:
                 loose = np.minimum(bound[:-1], bound[1:]) - 0.5 * (L[:, self.pair_a] + np.where(
                     self.pair_self, L[:, self.pair_b], 0.0))  # fmt: skip
-                near = (loose < (self.pair_margin + self.config.exact_within_m)[None, :]).any(axis=0)
+                near = (loose < self._exact_below[None, :]).any(axis=0)
                 solids = np.unique(np.concatenate([self.pair_a[near], self.pair_b[near & self.pair_self]]))
             if len(solids):
                 L[:, solids] = g.sweep_lengths(q, frames, solids)
@@ -478,7 +485,7 @@ class ArmCollision:
         best = bound.copy()
         measured = np.full(n_pairs, np.inf)  # the smallest exact distance sampled, per pair
         nearest: dict[tuple[int, int, int], tuple[Array, Array, float]] = {}
-        wi, pi = np.nonzero(bound - reach < (self.pair_margin + cfg.exact_within_m)[None, :])
+        wi, pi = np.nonzero(bound - reach < self._exact_below[None, :])
         queries = len(wi)
         d_w, point_w, away_w = self.exact_many(frames[wi], pi, points=True)
         best[wi, pi] = d_w
