@@ -83,12 +83,15 @@ class RobotChecks:
             self.collision = ArmCollision(self.robot, self.scene, self.collision_config)
             self.collision.validate_base()
 
-    def plan(self, waypoints: ArrayLike, q_start: ArrayLike | None = None) -> RobotPlan:
+    def plan(
+        self, waypoints: ArrayLike, q_start: ArrayLike | None = None, start_only: bool = False
+    ) -> RobotPlan:
         """The arm's plan for ``waypoints`` (cached: the agents judge the same path several times; a
         path whose positions an earlier one had — a speed-only change — reuses its joints and clearance,
         which depend on the positions alone, and is only timed anew)."""
         w = np.ascontiguousarray(waypoints, dtype=np.float64)
         seed = b"" if q_start is None else np.ascontiguousarray(q_start, dtype=np.float64).tobytes()
+        seed += b"1" if start_only else b""
         key = w.tobytes() + seed  # the first waypoint's seed can choose another posture
         where = np.ascontiguousarray(w[:, :3]).tobytes() + seed
         with self._lock:  # one plan at a time: TOPP-RA's log guard is not thread-safe
@@ -112,6 +115,7 @@ class RobotChecks:
                     timing_config=self.timing_config,
                     q_start=q_start,
                     collision=self.collision,
+                    start_only=start_only,
                 )
                 if plan.collision is not None:  # no reported number is asked of a candidate: keep no
                     # arrays for refining one (they are tens of MB on a dense path)
@@ -126,7 +130,9 @@ class RobotChecks:
 
     def __call__(self, original: ArrayLike, modified: ArrayLike) -> list[dict[str, Any]]:
         before = self.plan(original)
-        after = self.plan(modified, q_start=before.ik.q_rad[0])
+        w0, w1 = np.asarray(original, dtype=np.float64), np.asarray(modified, dtype=np.float64)
+        same_start = bool(np.array_equal(w0[0, :3], w1[0, :3]))  # the fixed start: its posture holds
+        after = self.plan(modified, q_start=before.ik.q_rad[0], start_only=same_start)
         name = self.robot.name
         tolerance = (self.ik_config or IKConfig()).reach_tolerance_m
         missed = after.ik.unreachable_waypoints

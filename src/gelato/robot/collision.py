@@ -269,6 +269,34 @@ def _coal_primitive(coal: Any, primitive: Any) -> tuple[Any, Any]:
     return solid, coal.Transform3s(R, t)
 
 
+#: robot name, self pairs -> (sphere pairs a, b, their starts per pair, coal functors): built once
+_SELF_TABLES: dict[tuple[str, bytes], tuple[Any, Any, Any, tuple[Any, ...]]] = {}
+
+
+def _self_tables(
+    name: str, g: ArmGeometry, self_ab: NDArray[np.int64], coal: Any
+) -> tuple[Any, Any, Any, tuple[Any, ...]]:
+    """The self pairs' sphere pairs (for their lower bound) and distance functors, cached per robot."""
+    key = (name, np.ascontiguousarray(self_ab).tobytes())
+    if key not in _SELF_TABLES:
+        sa, sb, owner = [], [], []
+        for p, (a, b) in enumerate(self_ab):
+            ia = np.flatnonzero(g.sphere_shape == a)
+            ib = np.flatnonzero(g.sphere_shape == b)
+            sa.append(np.repeat(ia, len(ib)))
+            sb.append(np.tile(ib, len(ia)))
+            owner.append(np.full(len(ia) * len(ib), p))
+        empty = np.zeros(0, np.int64)
+        owner_a = np.concatenate(owner).astype(np.int64) if owner else empty
+        _SELF_TABLES[key] = (
+            np.concatenate(sa).astype(np.int64) if sa else empty,
+            np.concatenate(sb).astype(np.int64) if sb else empty,
+            np.searchsorted(owner_a, np.arange(len(self_ab))).astype(np.int64),
+            tuple(coal.ComputeDistance(g.shapes[a].shape, g.shapes[b].shape) for a, b in self_ab),
+        )
+    return _SELF_TABLES[key]
+
+
 class ArmCollision:
     """An arm placed in a scene, ready to judge joint paths (build once, :meth:`check` many times).
 
@@ -320,28 +348,20 @@ class ArmCollision:
         col = [int(b) for b in obj_b] + [partners.index(g.shapes[b].link) for b in self_ab[:, 1]]
         self.pair_col = np.array(col, dtype=np.int64)
         self.pair_row = self._shape_link[self.pair_a]
-        # sphere pairs for the self pairs' lower bound
-        sa, sb, owner = [], [], []
-        for p, (a, b) in enumerate(self_ab):
-            ia = np.flatnonzero(g.sphere_shape == a)
-            ib = np.flatnonzero(g.sphere_shape == b)
-            sa.append(np.repeat(ia, len(ib)))
-            sb.append(np.tile(ib, len(ia)))
-            owner.append(np.full(len(ia) * len(ib), p))
-        self._self_sa = np.concatenate(sa).astype(np.int64) if sa else np.zeros(0, np.int64)
-        self._self_sb = np.concatenate(sb).astype(np.int64) if sb else np.zeros(0, np.int64)
-        owner_a = np.concatenate(owner).astype(np.int64) if owner else np.zeros(0, np.int64)
-        self._self_starts = np.searchsorted(owner_a, np.arange(len(self_ab))).astype(np.int64)
+        # sphere pairs for the self pairs' lower bound (built once per robot: _SELF_TABLES)
+        self._self_sa, self._self_sb, self._self_starts, self_functors = _self_tables(
+            robot.name, g, self_ab, self.coal
+        )
         self._request = self.coal.DistanceRequest()
         self._T_joint_shape = np.array([s.T_joint_shape for s in g.shapes])
         self._spheres_of_joint = [
             (int(j), np.flatnonzero(g.sphere_joint == j)) for j in np.unique(g.sphere_joint)
         ]
-        self._functors, self._fixed_tf = [], []
-        for a, b, own in zip(self.pair_a, self.pair_b, self.pair_self, strict=True):
-            other, tf = (g.shapes[b].shape, None) if own else self._coal_objects[b]
-            self._functors.append(self.coal.ComputeDistance(g.shapes[a].shape, other))
-            self._fixed_tf.append(tf)
+        self._functors = [
+            self.coal.ComputeDistance(g.shapes[a].shape, self._coal_objects[b][0])
+            for a, b in zip(obj_a, obj_b, strict=True)
+        ] + list(self_functors)
+        self._fixed_tf = [self._coal_objects[b][1] for b in obj_b] + [None] * len(self_ab)
 
     # -- frames -----------------------------------------------------------------------------------
     def frames(self, q: ArrayLike) -> Array:

@@ -369,6 +369,7 @@ def solve_path(
     config: IKConfig | None = None,
     q_start: ArrayLike | None = None,
     collision: Any = None,
+    start_only: bool = False,
 ) -> PathIK:
     """Inverse kinematics for every waypoint of a path, in order.
 
@@ -380,6 +381,9 @@ def solve_path(
         config: solver options.
         q_start: ``(dof,)`` a configuration to try first for the first waypoint (e.g. the previous
             solution of a nearby path), radians.
+        start_only: with ``q_start``: when it reaches the first waypoint, follow from it without trying
+            the other seeds (``q_start`` is then the solution a nearby path found at the same first
+            waypoint, which is what the seeds would choose again).
         collision: an :class:`gelato.robot.collision.ArmCollision` of the arm in its scene: the IK is
             then collision-aware — where the arm comes closer to an object than the margin, the path
             is followed again with the links pushed away in the task's null space (the elbow, and the
@@ -413,7 +417,13 @@ def solve_path(
         seeds = [np.clip(start, solver.lower, solver.upper), *seeds]
     # the anchor: the first waypoint, or, when no seed reaches it, the first of a few evenly spaced
     # waypoints that one reaches (the path is then followed backwards to its start as well)
-    anchor, firsts = 0, solver.starts(seeds, p_base, rotations, 0)
+    anchor, firsts = 0, []
+    if start_only and q_start is not None:
+        firsts = solver.starts(seeds[:1], p_base, rotations, 0)
+        if firsts[0][0]:  # it does not reach the first waypoint: every seed after all
+            firsts = []
+    if not firsts:
+        firsts = solver.starts(seeds, p_base, rotations, 0)
     if firsts[0][0]:
         for i in np.unique(np.linspace(0, len(p_base) - 1, cfg.anchors + 1).round().astype(int))[1:]:
             tried = solver.starts(seeds, p_base, rotations, int(i))

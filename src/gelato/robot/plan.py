@@ -132,6 +132,7 @@ def plan_path(
     q_start: ArrayLike | None = None,
     scene: Any = None,
     collision: ArmCollision | None = None,
+    start_only: bool = False,
 ) -> RobotPlan:
     """IK and time stamps for a path.
 
@@ -146,6 +147,7 @@ def plan_path(
             then collision-aware and the plan carries the arm's clearance (``collision``).
         collision: an :class:`ArmCollision` already built for this robot and scene (instead of
             ``scene``; the checks reuse one across many paths).
+        start_only: see :func:`~gelato.robot.ik.solve_path`.
     """
     t0 = time.perf_counter()
     w = np.asarray(waypoints, dtype=np.float64)
@@ -154,7 +156,7 @@ def plan_path(
     if collision is None and scene is not None:
         collision = ArmCollision(robot, scene)
         collision.validate_base()
-    ik = solve_path(robot, w[:, :3], orientations_xyzw, ik_config, q_start, collision)
+    ik = solve_path(robot, w[:, :3], orientations_xyzw, ik_config, q_start, collision, start_only)
     timing = time_parameterise(ik.q_rad, w[:, :3], w[:, 3], robot.limits, timing_config)
     clearance = None
     if collision is not None:
