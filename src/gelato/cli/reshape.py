@@ -51,7 +51,7 @@ def run_and_report(
         click.echo(f"gelato: warning: {warning.message}", err=True)
     if out is not None:
         data = result.to_dict()
-        # OUT.json carries over its sample's robot entry and tool orientations (shared/contracts.md)
+        # OUT.json carries over its sample's objects, robot entry and tool orientations (shared/contracts.md)
         carried = getattr(sample, "carried_over", None)
         data.update(carried() if callable(carried) else {})
         write_json(out, data)
