@@ -479,7 +479,8 @@ def _avoid(
     found: tuple[Any, Any, Any, Any],
 ) -> tuple[Any, Any, Any, Any, Any]:
     """The collision-aware passes of :func:`solve_path`: follow the path again from its anchor with
-    the avoidance at the waypoints near a contact, keep what has fewer contacts (never fewer reached);
+    the avoidance at the waypoints near a contact, keep what has fewer contacts (never fewer reached;
+    none for a path the arm does not reach everywhere, which fails on that already);
     returns the path's ``(q, position errors, orientation errors, reached, its clearance)``."""
     cfg = solver.cfg
 
@@ -516,7 +517,7 @@ def _avoid(
     current = (int((~hit).sum()), len(clearance.waypoints_in_contact()), -clearance.verdict_lower_bound_m)
     pushed = np.zeros(len(positions), dtype=bool)
     for _ in range(cfg.avoid_passes):
-        if clearance.collision_free:
+        if clearance.collision_free or not hit.all():  # a path out of reach fails on that already
             break
         for i in clearance.waypoints_in_contact():
             pushed[max(0, i - cfg.avoid_window) : i + cfg.avoid_window + 1] = True
