@@ -168,3 +168,18 @@ def test_a_plan_seeded_otherwise_is_not_taken_from_the_cache() -> None:
     seeded = checks.plan(w, q_start=other)
     assert seeded is not plain
     assert checks.plan(w) is plain and checks.plan(w, q_start=other) is seeded
+
+
+def test_the_verdict_in_the_loop_is_the_one_gelato_robot_gives() -> None:
+    """The observer plans a candidate exactly as `gelato robot OUT.json` plans the result: the same joints,
+    so a claimed success is collision-free there too."""
+    sample = _sample(0.08)
+    scene = scene_from_dict(sample)
+    w = np.array(sample["trajectory"])
+    moved = w.copy()
+    moved[5:, 1] -= 0.05
+    checks = robot_checks(ENTRY, scene=scene)
+    checks(w, moved)
+    fresh = plan_path(robot_from_entry(ENTRY), moved, scene=scene)
+    np.testing.assert_array_equal(checks.plan(moved).ik.q_rad, fresh.ik.q_rad)
+    assert checks.plan(moved).collision.collision_free == fresh.collision.collision_free

@@ -77,8 +77,6 @@ class RobotChecks:
     _lock: threading.Lock = field(default_factory=threading.Lock, init=False, repr=False)
 
     def __post_init__(self) -> None:
-        if self.ik_config is None:  # one avoidance pass per candidate: the agents compare many
-            self.ik_config = IKConfig(avoid_passes=1)
         if self.scene is not None and len(self.scene):
             self.collision = ArmCollision(self.robot, self.scene, self.collision_config)
             self.collision.validate_base()
@@ -130,9 +128,9 @@ class RobotChecks:
 
     def __call__(self, original: ArrayLike, modified: ArrayLike) -> list[dict[str, Any]]:
         before = self.plan(original)
-        w0, w1 = np.asarray(original, dtype=np.float64), np.asarray(modified, dtype=np.float64)
-        same_start = bool(np.array_equal(w0[0, :3], w1[0, :3]))  # the fixed start: its posture holds
-        after = self.plan(modified, q_start=before.ik.q_rad[0], start_only=same_start)
+        # planned exactly as `gelato robot OUT.json` plans the result (no seed from another path), so
+        # that the verdict here is the one the user gets there
+        after = self.plan(modified)
         name = self.robot.name
         tolerance = (self.ik_config or IKConfig()).reach_tolerance_m
         missed = after.ik.unreachable_waypoints

@@ -87,7 +87,7 @@ class IKConfig:
     limit_gain: float = 0.1
     restarts: int = 3
     anchors: int = 8
-    avoid_passes: int = 2
+    avoid_passes: int = 1
     avoid_iterations: int = 6
     avoid_activation_m: float = 0.02
     avoid_window: int = 3
