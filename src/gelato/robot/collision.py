@@ -32,7 +32,7 @@ import functools
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -267,6 +267,20 @@ def _coal_primitive(coal: Any, primitive: Any) -> tuple[Any, Any]:
     else:  # pragma: no cover - SHAPES is the table of shapes
         raise ValidationError(f"no collision shape for a {shape!r}")
     return solid, coal.Transform3s(R, t)
+
+
+class _Refining(NamedTuple):
+    """The arrays a check leaves for refining its reported numbers (updated in place): the joint path
+    ``(N, dof)``, its frames, per-waypoint-and-pair distances, which of them are exact, the motions'
+    half sweeps ``(N - 1, P)``, and per pair the motion's lower bound and the smallest measured."""
+
+    qs: Array
+    frames: Array
+    best: Array
+    exact: NDArray[np.bool_]
+    half: Array
+    motion: Array
+    measured: Array
 
 
 #: robot name, self pairs -> (sphere pairs a, b, their starts per pair, coal functors): built once
@@ -589,7 +603,7 @@ class ArmCollision:
 
         def refine() -> tuple[Array, Array]:  # on demand: only a reported number needs it
             b, e, mo, me = best.copy(), exact.copy(), motion.copy(), measured.copy()
-            self._measure_the_nearest(qs, self.frames(qs), b, e, half, mo, me)
+            self._measure_the_nearest(_Refining(qs, self.frames(qs), b, e, half, mo, me))
             return self._tables(mo)[: len(self.links), : len(self.objects)], self._tables(me)[
                 :, : len(self.objects)
             ]
@@ -602,16 +616,7 @@ class ArmCollision:
         np.minimum.at(out, (self.pair_row, self.pair_col), per_pair)
         return out
 
-    def _measure_the_nearest(
-        self,
-        qs: Array,
-        frames: Array,
-        best: Array,
-        exact: NDArray[np.bool_],
-        half: Array,
-        motion: Array,
-        measured: Array,
-    ) -> int:
+    def _measure_the_nearest(self, r: _Refining) -> int:
         """Make the reported smallest distance a measured one, within ``report_tolerance_m``: while an
         object pair's certified bound over the motion lies below the smallest distance measured so far
         (less the tolerance), measure that pair exactly at its waypoints and branch-and-bound its
@@ -619,6 +624,7 @@ class ArmCollision:
         ``2N + 60`` coal queries (past it the bounds stand, and the certified lower bound says how
         much nearer the motion could come). Updates ``best``,
         ``exact``, ``motion`` and ``measured`` in place; returns the coal queries made."""
+        qs, frames, best, exact, half, motion, measured = r
         n, tol = len(qs), self.config.report_tolerance_m
         objects = ~self.pair_self
         queries, budget = 0, 4 * n + 100  # at most this much work for a number (the verdict is done)
@@ -651,9 +657,7 @@ class ArmCollision:
         for p in contacts[np.argsort(motion[contacts])]:
             if queries >= budget:
                 break
-            queries += self._branch_and_bound(
-                int(p), qs, frames, best, exact, half, motion, measured, float(measured[p]), budget - queries
-            )
+            queries += self._branch_and_bound(int(p), r, float(measured[p]), budget - queries)
         for _ in range(8):
             found = measured[objects & np.isfinite(measured)]
             current = float(found.min()) if found.size else np.inf
@@ -661,27 +665,14 @@ class ArmCollision:
             if not len(candidates) or queries >= budget:
                 break
             p = int(candidates[np.argmin(motion[candidates])])
-            queries += self._branch_and_bound(
-                p, qs, frames, best, exact, half, motion, measured, current, budget - queries
-            )
+            queries += self._branch_and_bound(p, r, current, budget - queries)
         return queries
 
-    def _branch_and_bound(
-        self,
-        p: int,
-        qs: Array,
-        frames: Array,
-        best: Array,
-        exact: NDArray[np.bool_],
-        half: Array,
-        motion: Array,
-        measured: Array,
-        current: float,
-        budget: int,
-    ) -> int:
+    def _branch_and_bound(self, p: int, r: _Refining, current: float, budget: int) -> int:
         """Pair ``p``'s smallest distance over the motion, to ``report_tolerance_m``: its waypoints
         measured where their bound is below ``current`` (the smallest known), then its motions bisected
         where their bound is, the rest pruned. Updates the arrays in place; returns the queries made."""
+        qs, frames, best, exact, half, motion, measured = r
         n, tol = len(qs), self.config.report_tolerance_m
         queries = 0
         at = np.flatnonzero(~exact[:, p] & (best[:, p] < current))
