@@ -141,7 +141,24 @@ def test_cartesian_amount_is_checked_exactly() -> None:
     for amount, ok in ((0.1, True), (0.095, True), (0.05, False), (0.2, False)):
         verdict = observe1(displaced(PATH, [0.0, 0.0, amount], ramp(PATH)), constraint)
         assert check(verdict, "amount").passed is ok, amount
-        assert check(verdict, "amount").after == pytest.approx(amount)
+        assert check(verdict, "amount").after > 0.6 if ok else True  # the share moved by the amount
+
+
+def test_a_dip_of_a_few_waypoints_is_not_a_shift() -> None:
+    """Issue #19: "shift the path 20 cm down" passed with four waypoints dipping 20 cm and the rest moving
+    3 mm — the old amount check wanted only the largest displacement near the amount."""
+    constraint = {"type": "cartesian", "direction": "down", "amount": 0.2}
+    profile = np.zeros(len(PATH))
+    profile[1:5] = 1.0  # the first four waypoints after the start dip the whole amount
+    profile[5:] = 0.015  # the rest moves 3 mm
+    dip = displaced(PATH, [0.0, 0.0, -0.2], profile)
+    verdict = observe1(dip, constraint)
+    assert not check(verdict, "amount").passed
+    assert not check(verdict, "cartesian").passed  # nor is it "down" by the direction's share
+    assert check(observe1(displaced(PATH, [0.0, 0.0, -0.2], ramp(PATH)), constraint), "amount").passed
+    overshoot = displaced(PATH, [0.0, 0.0, -0.2], ramp(PATH))
+    overshoot[-3:, 2] -= 0.1  # the end goes 10 cm farther than asked
+    assert not check(observe1(overshoot, constraint), "amount").passed
 
 
 def test_small_amount_is_not_blocked_by_the_default_change() -> None:
@@ -216,13 +233,19 @@ def test_within_leaves_the_speed_alone_farther_away() -> None:
     assert not check(verdict, "within").passed and check(verdict, "factor").passed
 
 
-def test_within_beyond_the_path_is_judged_at_the_nearest_waypoints() -> None:
+def test_an_empty_zone_fails_with_the_nearest_approach() -> None:
+    """Issue #19: a speed change within a range the path never enters is not met by doing nothing (nor by
+    changing the speed where the path comes closest): it fails and says how near the path comes."""
     constraint = {**SLOWER_VASE, "factor": 0.5, "within": 0.1}  # the path passes 0.11 m from the vase
-    slowed = rescaled_speed(PATH, 0.55, bump(PATH, -0.25, 0.05))
-    verdict = observe1(slowed, constraint)
-    assert verdict.success, verdict.failures()
-    assert "none within 0.1 m" in check(verdict, "speed").measure
-    assert not observe1(PATH, constraint).success  # it must still slow down where it comes closest
+    slowed = rescaled_speed(PATH, 0.5, bump(PATH, -0.25, 0.05))
+    for candidate in (PATH, slowed):
+        verdict = observe1(candidate, constraint)
+        assert not verdict.success
+        speed = check(verdict, "speed")
+        assert not speed.passed and not check(verdict, "factor").passed
+        assert "no waypoint within 0.1 m" in speed.detail and "nearest approach is 0.11" in speed.detail
+    inside = observe1(slowed, {**constraint, "within": 0.12})  # a range the path enters
+    assert check(inside, "speed").passed, inside.failures()
 
 
 def test_within_ignores_the_zone_of_another_speed_constraint() -> None:

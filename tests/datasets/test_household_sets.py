@@ -50,7 +50,7 @@ def test_share_flags_and_families(samples):
             assert c["constraints"] == sorted(set(c["constraints"])) and all(
                 0 <= i < n for i in c["constraints"]
             )
-            assert len(c["constraints"]) == (1 if c.get("with") == "fixed_start" else 2)
+            assert len(c["constraints"]) == (1 if c.get("with") else 2)
         for item in s["meta"]["interactions"]:
             assert item["feasible"] == s["expected"]["feasible"]
             if not item["feasible"]:  # the family's own commands are one proved group
@@ -91,6 +91,22 @@ def _holds(conflict: dict, sample: dict) -> bool:
         (r,) = group
         d0 = float(scene.object(r["target"]).primitive.signed_distance(path[:1, :3])[0])
         return d0 + CFG.position_tolerance_m < r["min_distance"] - tol
+    if conflict.get("with") == "positions":  # a speed range the path never enters
+        (r,) = group
+        d = scene.object(r["target"]).primitive.signed_distance(path[:, :3])
+        return float(d.min()) - CFG.position_tolerance_m > r["within"] + tol
+    if conflict.get("with") == "obstacles":  # a shift blocked on more than 1 - share of the path
+        (r,) = group
+        need = r["amount"] - max(CFG.amount_tolerance_m, CFG.amount_tolerance_fraction * r["amount"])
+        ts = np.linspace(0.0, need, 200)
+        seg = np.linalg.norm(np.diff(path[:, :3], axis=0), axis=1)
+        weight = np.r_[0.0, seg] / 2 + np.r_[seg, 0.0] / 2
+        free = 0.0
+        for p, w in zip(path[1:, :3], weight[1:], strict=True):
+            sweep = p[None, :] + ts[:, None] * np.asarray(_UNIT[r["direction"]], dtype=float)[None, :]
+            d = np.stack([o.primitive.signed_distance(sweep) for o in scene.objects], axis=1)
+            free += w * (not ((d < CFG.margin_m) & (d < d[:1] - 1e-9)).any())
+        return free / weight[1:].sum() < CFG.cartesian_share
     a, b = group
     kinds = {a["type"], b["type"]}
     if kinds == {"cartesian"} and not a.get("target") and not b.get("target"):

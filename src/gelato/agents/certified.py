@@ -71,6 +71,8 @@ class CertifyConfig:
         max_trust_m: the largest trust region, metres.
         buffer_m: metric bounds are aimed at from this far inside, metres.
         buffer_fraction: ratio bounds (speed change, factor) are aimed at from this far inside.
+        share_margin: a share condition (the part of the path a shift must move) is put on this much more
+            of the path than the observer asks for.
         activation_m: safety rows are written for waypoints and segment samples closer than
             ``margin + activation_m + trust_m`` to an object.
         penalty: cost per unit of violation of a constraint's row (the l1 penalty; metres or m/s),
@@ -86,6 +88,7 @@ class CertifyConfig:
     max_trust_m: float = 0.32
     buffer_m: float = 0.002
     buffer_fraction: float = 0.01
+    share_margin: float = 0.1
     activation_m: float = 0.01
     penalty: float = 10000.0
     enabled: bool = True
@@ -106,7 +109,7 @@ class CertifyConfig:
             value = getattr(self, name)
             if not (np.isfinite(value) and value > 0.0):
                 raise ValidationError(f"CertifyConfig.{name} must be a positive number, got {value!r}")
-        for name in ("buffer_m", "buffer_fraction", "activation_m"):
+        for name in ("buffer_m", "buffer_fraction", "share_margin", "activation_m"):
             value = getattr(self, name)
             if not (np.isfinite(value) and value >= 0.0):
                 raise ValidationError(f"CertifyConfig.{name} must be a number >= 0, got {value!r}")

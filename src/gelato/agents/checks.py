@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -53,6 +54,11 @@ class Observation:
     constraints: tuple[ConstraintRecord, ...]
     sd_original: Array = field(repr=False)
     sd_modified: Array = field(repr=False)
+
+    @cached_property
+    def arc_weights(self) -> Array:
+        """``(N,)`` the length of the original path each waypoint stands for (m)."""
+        return arc_weights(self.original[:, :3])
 
     def distance_to(self, target: str, which: str) -> Array:
         """``(N,)`` signed distance (m) of the ``which`` ("original"/"modified") waypoints to ``target``."""
@@ -166,7 +172,29 @@ def check_distance(c: DistanceConstraint, index: int, obs: Observation) -> list[
 
 
 # -- cartesian --------------------------------------------------------------------------------------
+def arc_weights(points: Array) -> Array:
+    """``(N,)`` the length of path each waypoint stands for: half of each segment beside it (m).
+
+    Shares of a path measured with these weights do not depend on how densely it is sampled.
+    """
+    seg = np.linalg.norm(np.diff(points, axis=0), axis=1) if len(points) > 1 else np.zeros(0)
+    w = np.zeros(len(points))
+    w[:-1] += 0.5 * seg
+    w[1:] += 0.5 * seg
+    return w
+
+
+def weighted_share(weights: Array, mask: NDArray[np.bool_]) -> float:
+    """The share of ``weights`` where ``mask`` holds (a plain count share when all weights are 0)."""
+    total = float(weights.sum())
+    if len(mask) == 0:
+        return 0.0
+    return float(weights[mask].sum() / total) if total > 0.0 else float(mask.mean())
+
+
 def _cartesian_affected(c: CartesianConstraint, obs: Observation) -> tuple[NDArray[np.int64], str]:
+    """The part of the path a Cartesian constraint names: all but the fixed start without a target,
+    else the original's waypoints within ``cartesian_influence_m`` of the target (at least the nearest)."""
     n = len(obs.original)
     if not c.target:
         start = 1 if obs.config.fixed_start and n > 1 else 0
@@ -180,99 +208,195 @@ def _cartesian_affected(c: CartesianConstraint, obs: Observation) -> tuple[NDArr
     )
 
 
-def check_cartesian(c: CartesianConstraint, index: int, obs: Observation) -> list[Check]:
-    """Displacement along the direction word ``u`` over the affected waypoints, plus ``amount``.
+def cartesian_far(c: CartesianConstraint, obs: Observation) -> NDArray[np.bool_]:
+    """``(N,)`` the waypoints a targeted Cartesian change must leave on their course (``local``).
 
-    direction: ``mean(p_mod . u) - mean(p_orig . u) >= I * c_change`` (capped at half the amount);
-    amount:    ``|max_i (p_mod_i - p_orig_i) . u - amount| <= max(tol, f * amount)``.
+    Beyond ``cartesian_influence_m + cartesian_transition_m`` of the target (and at least the transition
+    beyond the path's nearest approach). None when another constraint of the command changes positions:
+    which change moved a waypoint cannot then be told apart (a path pulled 18 cm towards a bowl moves a
+    wide stretch with it).
+    """
+    cfg = obs.config
+    assert c.target is not None
+    d0 = obs.distance_to(c.target, "original")
+    if any(o is not c and CHECKS[o.type].changes == "positions" for o in obs.constraints):
+        return np.zeros(len(d0), dtype=bool)
+    reach = cfg.cartesian_influence_m + cfg.cartesian_transition_m
+    return d0 > max(reach, float(d0.min()) + cfg.cartesian_transition_m)
+
+
+def check_cartesian(c: CartesianConstraint, index: int, obs: Observation) -> list[Check]:
+    """Displacement ``s_i = (p_mod_i - p_orig_i) . u`` of the named part ``P``, plus ``amount`` and ``local``.
+
+    Shares are taken by the original's arc length (:func:`arc_weights`); ``rho = cartesian_share``.
+    direction: ``mean_P(s) >= t`` and ``share_P(s_i >= t) >= rho``, ``t = I * c_change`` (at most half
+               the amount): a few waypoints dipping is not a shift of the path;
+    amount:    ``share_P(|s_i - amount| <= tol) >= rho`` and ``max_i s_i <= amount + tol`` on the whole path;
+    local:     (with a target) beyond the transition, ``|s_i| <= max(local_tol, f * A)``.
     """
     cfg = obs.config
     u = obs.scene.axes.direction(c.direction)
     idx, which = _cartesian_affected(c, obs)
+    shift_all = (obs.modified[:, :3] - obs.original[:, :3]) @ u
     s0, s1 = obs.original[idx, :3] @ u, obs.modified[idx, :3] @ u
+    shift = shift_all[idx]
+    weights = obs.arc_weights[idx]
     before, after = _mean(s0), _mean(s1)
     threshold = c.intensity * cfg.cartesian_change_m
     if c.amount is not None:
         threshold = min(threshold, 0.5 * c.amount)
+    share = weighted_share(weights, shift >= threshold - 1e-12)
     checks = [
         Check(
             index,
             "cartesian",
-            bool(after - before >= threshold - 1e-12),
+            bool(after - before >= threshold - 1e-12 and share >= cfg.cartesian_share - 1e-12),
             f"mean position along {c.direction!r} of the affected waypoints (m)",
             before,
             after,
             threshold,
-            "after - before >= threshold",
-            which,
+            f"after - before >= threshold, on at least {cfg.cartesian_share:.0%} of the part (by length)",
+            f"{which}; {share:.0%} of it moved at least the threshold",
         )
     ]
     if c.amount is not None:
-        shift = s1 - s0
-        i = int(np.argmax(shift))
-        tol = max(cfg.amount_tolerance_m, cfg.amount_tolerance_fraction * c.amount)
+        tol = cfg.amount_tolerance(c.amount)
+        moved = weighted_share(weights, np.abs(shift - c.amount) <= tol)
+        top = int(np.argmax(shift_all))
+        over = float(shift_all[top]) > c.amount + tol
         checks.append(
             Check(
                 index,
                 "amount",
-                bool(abs(shift[i] - c.amount) <= tol),
-                f"largest displacement along {c.direction!r} (m)",
+                bool(moved >= cfg.cartesian_share - 1e-12 and not over),
+                f"share of the named part (by length) moved {c.amount:g} m +- {tol:g} along {c.direction!r}",
                 0.0,
-                float(shift[i]),
-                c.amount,
-                f"|after - threshold| <= {tol:g}",
-                f"waypoint {int(idx[i])}; {which}",
+                moved,
+                cfg.cartesian_share,
+                f"after >= threshold and no waypoint moved more than {c.amount + tol:g} m",
+                f"{which}; largest displacement {float(shift_all[top]):.3g} m at waypoint {top}",
             )
         )
+    if c.target:
+        checks.append(_local(c, index, obs, float(shift.max()) if len(shift) else 0.0))
     return checks
+
+
+def distance_to_polyline(points: Array, polyline: Array, chunk: int = 256) -> Array:
+    """``(K,)`` distance (m) of each point ``(K, 3)`` from the polyline through ``(N, 3)`` vertices."""
+    if len(polyline) == 1:
+        return np.linalg.norm(points - polyline[0], axis=1)
+    a, ab = polyline[:-1], np.diff(polyline, axis=0)
+    length2 = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
+    out = np.empty(len(points))
+    for k in range(0, len(points), chunk):
+        q = points[k : k + chunk, None, :] - a[None, :, :]  # (K', N-1, 3)
+        t = np.clip(np.einsum("kij,ij->ki", q, ab) / length2, 0.0, 1.0)
+        gap = q - t[:, :, None] * ab[None, :, :]
+        out[k : k + chunk] = np.sqrt(np.einsum("kij,kij->ki", gap, gap).min(axis=1))
+    return out
+
+
+def _local(c: CartesianConstraint, index: int, obs: Observation, peak: float) -> Check:
+    """Far from the target the path keeps its course: each far waypoint of the result lies within the
+    allowance of the original *path* (a waypoint sliding along its own course has not moved the path)."""
+    cfg = obs.config
+    far = cartesian_far(c, obs)
+    scale = c.amount if c.amount is not None else max(peak, 0.0)
+    allowed = max(cfg.cartesian_local_tolerance_m, cfg.cartesian_local_fraction * scale)
+    reach = cfg.cartesian_influence_m + cfg.cartesian_transition_m
+    measure = f"largest distance from the original path farther than {reach:g} m from {c.target!r} (m)"
+    if not far.any():
+        detail = "not judged: no waypoint is far from it, or another constraint moves the path too"
+        return Check(index, "local", True, measure, 0.0, 0.0, allowed, "after <= threshold", detail)
+    idx = np.flatnonzero(far)
+    gap = distance_to_polyline(obs.modified[idx, :3], obs.original[:, :3])
+    worst = int(np.argmax(gap))
+    return Check(
+        index, "local", bool(gap[worst] <= allowed + 1e-12), measure, 0.0, float(gap[worst]), allowed,
+        "after <= threshold", f"{len(idx)} waypoints far from it; worst waypoint {int(idx[worst])}",
+    )  # fmt: skip
 
 
 # -- speed ------------------------------------------------------------------------------------------
 def _speed_waypoints(c: SpeedConstraint, obs: Observation) -> tuple[NDArray[np.int64], str, bool]:
-    """Indices of the waypoints a speed constraint is judged on, their description, and whether the
-    nearest waypoints stand in because none lies within ``within``."""
+    """Indices of the waypoints a speed constraint is judged on, their description, and whether its zone
+    is empty (``within`` given and no waypoint of the modified path within it: nothing to judge on).
+
+    A global change is judged outside the zones of the command's speed constraints with a target: the
+    more specific words win there (the whole path when those zones cover it).
+    """
     if not c.target:
-        return np.arange(len(obs.modified), dtype=np.int64), "the whole path", False
+        n = len(obs.modified)
+        rest = np.ones(n, dtype=bool)
+        for other in obs.constraints:
+            if isinstance(other, SpeedConstraint) and other.target:
+                rest &= ~obs.speed_zone(other)
+        if rest.all() or not rest.any():
+            return np.arange(n, dtype=np.int64), "the whole path", False
+        return (
+            np.flatnonzero(rest).astype(np.int64),
+            (f"the {int(rest.sum())} waypoints outside the zones of the targeted speed changes"),
+            False,
+        )
     d = obs.distance_to(c.target, "modified")
     if c.within is not None:
-        idx = np.flatnonzero(d <= c.within).astype(np.int64)
+        reach = c.within + obs.config.metric_tolerance_m
+        idx = np.flatnonzero(d <= reach).astype(np.int64)
         if len(idx):
             return idx, f"the {len(idx)} waypoints within {c.within:g} m of {c.target!r}", False
+        i = int(np.argmin(d))
+        return (
+            idx,
+            (
+                f"no waypoint within {c.within:g} m of {c.target!r}: the nearest approach is "
+                f"{float(d[i]):.3g} m (waypoint {i})"
+            ),
+            True,
+        )
     near = obs.nearest(d)
-    which = f"the {len(near)} waypoints nearest {c.target!r}"
-    if c.within is not None:
-        which += f" (none within {c.within:g} m; the nearest is {float(d.min()):.3g} m away)"
-    return near, which, c.within is not None
+    return near, f"the {len(near)} waypoints nearest {c.target!r}", False
 
 
 def check_speed(c: SpeedConstraint, index: int, obs: Observation) -> list[Check]:
     """Speed change near the target (or along the whole path), plus ``factor`` and ``within``.
 
     The waypoints are those within ``within`` of the target's surface when given, else the nearest
-    ones, else (no target) all; zones use the modified positions, where the robot really is.
+    ones, else (no target) the path outside the other speed constraints' zones; zones use the modified
+    positions, where the robot really is.
     direction: ``mean(v_mod) / mean(v_orig)`` at most ``1 - I * f`` (slower) or at least ``1 + I * f``;
-    factor:    every waypoint's ``v_mod / v_orig`` within ``tol * factor`` of ``factor`` (vacuous when
-               no waypoint lies within ``within``: the direction is then checked at the nearest ones);
+    factor:    every waypoint's ``v_mod / v_orig`` within ``tol * factor`` of ``factor``;
     within:    beyond ``within + transition`` (and outside every other speed zone) speeds unchanged.
+    An empty zone (no waypoint within ``within``) fails the direction and the factor: doing nothing is
+    not going faster there; the detail says the nearest approach.
     """
     cfg = obs.config
     v0, v1 = obs.original[:, 3], obs.modified[:, 3]
-    idx, which, stand_in = _speed_waypoints(c, obs)
-    before, after = _mean(v0[idx]), _mean(v1[idx])
-    ratio = after / max(before, cfg.speed_floor_mps)
+    idx, which, empty = _speed_waypoints(c, obs)
     threshold = c.intensity * cfg.speed_change_fraction
     if c.factor is not None:  # an exact factor closer to 1 than the default change still counts
         threshold = min(threshold, 0.5 * abs(1.0 - c.factor))
-    if c.direction == "slower":
-        passed, rule = ratio <= 1.0 - threshold + 1e-12, "after / before <= 1 - threshold"
-    else:
-        passed, rule = ratio >= 1.0 + threshold - 1e-12, "after / before >= 1 + threshold"
+    rule = "after / before <= 1 - threshold" if c.direction == "slower" else "after / before >= 1 + threshold"
+    if empty:
+        nan = float("nan")
+        measure = "mean speed in the zone (m/s)"
+        checks = [Check(index, "speed", False, measure, nan, nan, threshold, rule, which)]
+        if c.factor is not None:
+            checks.append(
+                Check(index, "factor", False, "speed ratio in the zone", 1.0, nan, c.factor,
+                      "a waypoint in the zone", which)
+            )  # fmt: skip
+        return checks
+    before, after = _mean(v0[idx]), _mean(v1[idx])
+    ratio = after / max(before, cfg.speed_floor_mps)
+    slower = c.direction == "slower"
+    passed = ratio <= 1.0 - threshold + 1e-12 if slower else ratio >= 1.0 + threshold - 1e-12
     measure = f"mean speed over {which} (m/s)"
     checks = [
         Check(index, "speed", bool(passed), measure, before, after, threshold, rule, f"ratio {ratio:.3f}")
     ]
     if c.factor is not None:
-        checks.append(_factor(c, index, obs, np.zeros(0, np.int64) if stand_in else idx, which))
+        checks.append(_factor(c, index, obs, idx, which))
     if c.target and c.within is not None:
         checks.append(_outside_unchanged(c, index, obs, idx))
     return checks

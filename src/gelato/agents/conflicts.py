@@ -19,11 +19,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from gelato.agents.checks import CHECKS, _cartesian_affected, weighted_share
 from gelato.agents.strategies import AgentContext
-from gelato.constraints import AboveBelowConstraint, CartesianConstraint, DistanceConstraint
+from gelato.constraints import AboveBelowConstraint, CartesianConstraint, DistanceConstraint, SpeedConstraint
 from gelato.geometry.mesh import tessellate, tessellation_error
+from gelato.scene import Scene
 
-__all__ = ["RULES", "farthest_surface_distance", "find_conflicts"]
+__all__ = ["RULES", "farthest_surface_distance", "find_conflicts", "sweep_room"]
 
 Array = NDArray[np.float64]
 Conflict = dict[str, Any]
@@ -185,16 +187,113 @@ def two_amounts(ctx: AgentContext) -> list[Conflict]:
     for (i, a), (j, b) in _pairs(ctx, CartesianConstraint):
         if a.target or b.target or a.amount is None or b.amount is None or a.direction != b.direction:
             continue
-        ta = max(cfg.amount_tolerance_m, cfg.amount_tolerance_fraction * a.amount)
-        tb = max(cfg.amount_tolerance_m, cfg.amount_tolerance_fraction * b.amount)
+        ta = cfg.amount_tolerance(a.amount)
+        tb = cfg.amount_tolerance(b.amount)
         lo, hi = sorted([(a.amount, ta), (b.amount, tb)])
         if hi[0] - hi[1] > lo[0] + lo[1]:
             out.append(
                 {
                     "constraints": [i, j],
                     "rule": "two_amounts",
-                    "reason": f"{_words(a)} and {_words(b)} ask the largest shift along {a.direction!r} "
-                    f"to be {a.amount:g} m (+- {ta:.3g}) and {b.amount:g} m (+- {tb:.3g})",
+                    "reason": f"{_words(a)} and {_words(b)} ask more than half of the path to move "
+                    f"{a.amount:g} m (+- {ta:.3g}) and {b.amount:g} m (+- {tb:.3g}) along {a.direction!r}",
+                }
+            )
+    return out
+
+
+#: spacing (m) of the points a shift's straight sweep is sampled at
+_SWEEP_STEP_M = 0.002
+
+
+def sweep_room(
+    scene: Scene, margin: float, start: Array, u: Array, length: float
+) -> tuple[Array, NDArray[np.int64]]:
+    """How far each point of ``start (K, 3)`` can move along ``u`` (up to ``length``) before it comes
+    nearer an object than the margin, *and* nearer than it started (a point beside an object may move
+    away from it); ``(room (K,), object index (K,), -1 where nothing is met)``.
+
+    The sweep is sampled every :data:`_SWEEP_STEP_M`; ``room`` is the last clear sample (a lower bound of
+    the true room by at most one step).
+    """
+    steps = np.arange(0.0, length + _SWEEP_STEP_M, _SWEEP_STEP_M)
+    points = start[:, None, :] + steps[None, :, None] * u[None, None, :]
+    sd = scene.signed_distances(points.reshape(-1, 3)).reshape(len(start), len(steps), -1)
+    bad = (sd < margin) & (sd < sd[:, :1, :] - 1e-9)  # (K, T, M)
+    hit = bad.any(axis=1)  # (K, M)
+    first = np.where(hit, bad.argmax(axis=1), len(steps))  # (K, M)
+    which = first.argmin(axis=1)
+    t_first = first[np.arange(len(start)), which]
+    room = np.where(t_first < len(steps), steps[np.maximum(t_first - 1, 0)], np.inf)
+    return room, np.where(np.isfinite(room), which, -1).astype(np.int64)
+
+
+def blocked_shift(ctx: AgentContext) -> list[Conflict]:
+    """A Cartesian amount whose straight sweep is blocked on too much of the part it names.
+
+    The observer wants ``cartesian_share`` of the named part (by length) moved by the amount; a waypoint
+    whose straight way ``p + t u``, ``0 <= t <= amount - tol``, comes nearer an object than the margin
+    cannot be shifted so: the part would have to pass through the object (the table under a path told to
+    go 20 cm down). The rule speaks when the unblocked share is below ``cartesian_share``.
+    """
+    cfg = ctx.observer
+    obs = ctx.judge.observation(ctx.trajectory.waypoints)
+    out = []
+    for i, rec in enumerate(ctx.constraints):
+        if not isinstance(rec, CartesianConstraint) or rec.amount is None:
+            continue
+        idx, which = _cartesian_affected(rec, obs)
+        need = rec.amount - cfg.amount_tolerance(rec.amount)
+        if len(idx) == 0 or need <= 0.0:
+            continue
+        u = ctx.scene.axes.direction(rec.direction)
+        room, blocker = sweep_room(ctx.scene, cfg.margin_m, obs.original[idx, :3], u, need)
+        blocked = room < need
+        free = weighted_share(obs.arc_weights[idx], ~blocked)
+        if free >= cfg.cartesian_share:
+            continue
+        names = ctx.scene.names
+        counts = np.bincount(blocker[blocked], weights=obs.arc_weights[idx][blocked], minlength=len(names))
+        m = int(np.argmax(counts)) if counts.any() else int(blocker[blocked][0])
+        left = float(np.max(room[blocked & (blocker == m)]))
+        out.append(
+            {
+                "constraints": [i],
+                "rule": "blocked_shift",
+                "object": names[m],
+                "room_m": round(left, 4),
+                "reason": f"{names[m]!r} blocks {_words(rec)}: moving {rec.direction} leaves at most "
+                f"{left:.3f} m of room (with the {cfg.margin_m:g} m margin) on {1.0 - free:.0%} of "
+                f"{which}, and at least {cfg.cartesian_share:.0%} of it must move {rec.amount:g} m",
+            }
+        )
+    return out
+
+
+def empty_zone(ctx: AgentContext) -> list[Conflict]:
+    """A speed change ``within`` d of X where the path never comes that near and nothing may move it."""
+    if any(CHECKS[r.type].changes == "positions" for r in ctx.constraints):
+        return []
+    cfg = ctx.observer
+    start = ctx.trajectory.waypoints[:, :3]
+    out = []
+    for i, rec in enumerate(ctx.constraints):
+        if not isinstance(rec, SpeedConstraint) or not rec.target or rec.within is None:
+            continue
+        d = ctx.scene.signed_distances(start)[:, ctx.scene.index(rec.target)]
+        # positions may move by the observer's position tolerance, the zone has its own slack
+        nearest = float(d.min())
+        if nearest - cfg.position_tolerance_m > rec.within + cfg.metric_tolerance_m:
+            out.append(
+                {
+                    "constraints": [i],
+                    "with": ["positions_unchanged"],
+                    "rule": "empty_zone",
+                    "object": rec.target,
+                    "nearest_m": round(nearest, 4),
+                    "reason": f"the path comes no nearer than {nearest:.3f} m to {rec.target!r} "
+                    f"(waypoint {int(np.argmin(d))}), so no waypoint lies within {rec.within:g} m of it "
+                    f"for {_words(rec)}, and a speed command may not move the path",
                 }
             )
     return out
@@ -213,6 +312,8 @@ RULES: dict[str, Callable[[AgentContext], list[Conflict]]] = {
     "closer_and_farther": closer_and_farther,
     "two_amounts": two_amounts,
     "end_at_and_away": end_at_and_away,
+    "blocked_shift": blocked_shift,
+    "empty_zone": empty_zone,
 }
 
 

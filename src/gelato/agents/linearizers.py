@@ -15,7 +15,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from gelato.agents.checks import Observation, _cartesian_affected, _speed_waypoints
+from gelato.agents.checks import (
+    Observation,
+    _cartesian_affected,
+    _speed_waypoints,
+    cartesian_far,
+    distance_to_polyline,
+)
 from gelato.agents.footprint import line_interval
 from gelato.agents.linear_system import Array, LinearSystem, RowGroup, pos_cols
 from gelato.agents.verdict import Check, Verdict
@@ -128,13 +134,44 @@ def linearize_distance(c: Any, index: int, lin: Linearization, system: LinearSys
 
 
 # -- cartesian --------------------------------------------------------------------------------------
+def _share_set(lin: Linearization, key: Any, idx: NDArray[np.int64], score: Array) -> NDArray[np.int64]:
+    """The waypoints of ``idx`` a share condition is put on: the best ``score`` first, until they stand for
+    ``cartesian_share`` of the part's length and a margin; kept from step to step."""
+    chosen = lin.memory.get(key)
+    if chosen is None:
+        w = lin.obs.arc_weights[idx]
+        order = np.argsort(-score, kind="stable")
+        total = max(float(w.sum()), 1e-12)
+        need = min(lin.obs.config.cartesian_share + lin.cfg.share_margin, 1.0)
+        covered = np.cumsum(w[order]) / total if w.sum() > 0 else np.arange(1, len(idx) + 1) / len(idx)
+        k = int(np.searchsorted(covered, need - 1e-12)) + 1
+        chosen = lin.memory[key] = np.sort(idx[order[: min(k, len(idx))]])
+    return np.asarray(chosen, dtype=np.int64)
+
+
+def _room(c: Any, lin: Linearization, idx: NDArray[np.int64]) -> Array:
+    """A tie-break below a millimetre: among waypoints that serve a share condition equally well, those
+    far from the other constraints' targets and from the fixed start (a shift there costs no kink)."""
+    obs = lin.obs
+    away = np.full(len(idx), 0.3)
+    for other in obs.constraints:
+        target = getattr(other, "target", None)
+        if other is not c and target and target in obs.scene.names:
+            away = np.minimum(away, np.clip(obs.distance_to(target, "original")[idx], 0.0, 0.3))
+    arc = obs.arc_weights.cumsum()[idx]
+    return 1e-3 * away / 0.3 + 1e-4 * arc / max(float(arc[-1]), 1e-12)
+
+
 def linearize_cartesian(c: Any, index: int, lin: Linearization, system: LinearSystem) -> None:
+    """Mean shift; the share of the part at the threshold (at the amount); no overshoot; far waypoints on
+    their course."""
     obs, cfg = lin.obs, lin.cfg
     u = obs.scene.axes.direction(c.direction)
     idx, which = _cartesian_affected(c, obs)
     if len(idx) == 0:
         return
-    shift = (obs.modified[idx, :3] - obs.original[idx, :3]) @ u
+    shift_all = (obs.modified[:, :3] - obs.original[:, :3]) @ u
+    shift = shift_all[idx]
     main = lin.check(index, "cartesian")
     if main is not None:
         need = main.threshold + cfg.buffer_m
@@ -143,24 +180,75 @@ def linearize_cartesian(c: Any, index: int, lin: Linearization, system: LinearSy
             _group(index, lin, f"mean shift along {c.direction!r} of {which} >= {main.threshold:.4g} m",
                    True),
         )  # fmt: skip
+        if c.amount is None:
+            score = np.minimum(shift, need) + _room(c, lin, idx)
+            for i in _share_set(lin, (index, "share"), idx, score):
+                if lin.movable[i]:
+                    system.add(
+                        pos_cols(i), u, need - shift_all[i], _INF,
+                        _group(index, lin, f"{obs.config.cartesian_share:.0%} of {which} shifted at least "
+                               f"{main.threshold:.4g} m along {c.direction!r}", True),
+                    )  # fmt: skip
     amount = lin.check(index, "amount")
     if c.amount is not None and amount is not None:
-        tol = max(obs.config.amount_tolerance_m, obs.config.amount_tolerance_fraction * c.amount)
-        top = c.amount + tol - cfg.buffer_m
-        for j, i in enumerate(idx):
-            if not lin.movable[i]:
-                continue
+        tol = obs.config.amount_tolerance(c.amount)
+        top, bottom = c.amount + tol - cfg.buffer_m, c.amount - tol + cfg.buffer_m
+        for i in np.flatnonzero(lin.movable & (shift_all > top - lin.step_m)):
             system.add(
-                pos_cols(i), u, -_INF, top - shift[j],
+                pos_cols(int(i)), u, -_INF, top - shift_all[i],
                 _group(index, lin, f"no waypoint shifted more than {c.amount + tol:.4g} m along "
                        f"{c.direction!r}", True),
             )  # fmt: skip
-        j = int(np.argmax(np.where(lin.movable[idx], shift, -_INF)))
-        if np.isfinite(shift[j]):
-            system.add(
-                pos_cols(idx[j]), u, c.amount - tol + cfg.buffer_m - shift[j], _INF,
-                _group(index, lin, f"some waypoint shifted {c.amount:g} m along {c.direction!r}", False),
-            )  # fmt: skip
+        miss = np.maximum(np.abs(shift - c.amount) - 0.5 * tol, 0.0)
+        for i in _share_set(lin, (index, "amount"), idx, _room(c, lin, idx) - miss):
+            if lin.movable[i]:
+                system.add(
+                    pos_cols(i), u, bottom - shift_all[i], top - shift_all[i],
+                    _group(index, lin, f"{obs.config.cartesian_share:.0%} of {which} shifted {c.amount:g} m "
+                           f"along {c.direction!r}", True),
+                )  # fmt: skip
+    local = lin.check(index, "local")
+    if local is not None and c.target:
+        _keep_course(c, index, lin, system, local.threshold)
+
+
+def _keep_course(c: Any, index: int, lin: Linearization, system: LinearSystem, allowed: float) -> None:
+    """Far waypoints that stray near the allowance from the original path are held within it:
+    ``n . delta <= 0.9 allowance - gap``, ``n`` pointing from the closest point of the original path."""
+    obs = lin.obs
+    far = np.flatnonzero(cartesian_far(c, obs) & lin.movable)
+    if len(far) == 0:
+        return
+    p = obs.modified[far, :3]
+    gap = distance_to_polyline(p, obs.original[:, :3])
+    cap = 0.9 * allowed
+    for j in np.flatnonzero(gap > cap - lin.step_m):
+        i = int(far[j])
+        # the closest point of the original path: the nearest vertex's two segments
+        k = int(np.argmin(np.linalg.norm(obs.original[:, :3] - p[j], axis=1)))
+        lo, hi = max(k - 1, 0), min(k + 1, len(obs.original) - 1)
+        near = _closest_on(p[j], obs.original[lo : hi + 1, :3])
+        n = p[j] - near
+        norm = float(np.linalg.norm(n))
+        if norm < 1e-9:
+            continue
+        system.add(
+            pos_cols(i), n / norm, -_INF, cap - norm,
+            _group(index, lin, f"waypoints farther than the transition from {c.target!r} within "
+                   f"{allowed:.3g} m of the original path", False),
+        )  # fmt: skip
+
+
+def _closest_on(q: Array, vertices: Array) -> Array:
+    best, best_d = vertices[0], np.inf
+    for a, b in itertools.pairwise(vertices):
+        ab = b - a
+        t = float(np.clip((q - a) @ ab / max(float(ab @ ab), 1e-300), 0.0, 1.0))
+        x = a + t * ab
+        d = float(np.linalg.norm(q - x))
+        if d < best_d:
+            best, best_d = x, d
+    return best
 
 
 # -- speed ------------------------------------------------------------------------------------------
@@ -168,8 +256,9 @@ def linearize_speed(c: Any, index: int, lin: Linearization, system: LinearSystem
     obs, cfg = lin.obs, lin.cfg
     ocfg = obs.config
     v0, v1 = obs.original[:, 3], obs.modified[:, 3]
-    idx, which, stand_in = _speed_waypoints(c, obs)
-    exact = not c.target or not lin.moves_positions  # the zone moves with the path otherwise
+    idx, which, empty = _speed_waypoints(c, obs)
+    zoned = c.target or any(isinstance(o, SpeedConstraint) and o.target for o in obs.constraints)
+    exact = not zoned or not lin.moves_positions  # the zones move with the path otherwise
     main = lin.check(index, "speed")
     if main is not None and len(idx):
         base = max(float(v0[idx].mean()), ocfg.speed_floor_mps) * len(idx)
@@ -181,7 +270,7 @@ def linearize_speed(c: Any, index: int, lin: Linearization, system: LinearSystem
             lo, hi = (1.0 + main.threshold + cfg.buffer_fraction) * base - now, _INF
             words = f"mean speed over {which} at least {1.0 + main.threshold:.3g} of the original"
         system.add(4 * idx + 3, np.ones(len(idx)), lo, hi, _group(index, lin, words, exact))
-    if c.factor is not None and not stand_in:
+    if c.factor is not None and not empty:
         tol = ocfg.factor_tolerance_fraction * c.factor
         slack = min(cfg.buffer_fraction * c.factor, 0.5 * tol)
         for i in idx[v0[idx] >= ocfg.speed_floor_mps]:
@@ -303,10 +392,7 @@ def linearize_endpoint(c: Any, index: int, lin: Linearization, system: LinearSys
             words = f"the {c.end} moved at least {main.threshold:.3g} m {c.direction}"
             system.add(pos_cols(e), u, need - float(moved @ u), _INF, _group(index, lin, words, True))
         if c.amount is not None:
-            tol = (
-                max(obs.config.amount_tolerance_m, obs.config.amount_tolerance_fraction * c.amount)
-                - cfg.buffer_m
-            )
+            tol = obs.config.amount_tolerance(c.amount) - cfg.buffer_m
             words = f"the {c.end} moved {c.amount:g} m {c.direction}"
             lo, hi = c.amount - tol - float(moved @ u), c.amount + tol - float(moved @ u)
             system.add(pos_cols(e), u, lo, hi, _group(index, lin, words, True))

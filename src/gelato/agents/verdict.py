@@ -29,9 +29,17 @@ class ObserverConfig:
         cartesian_change_m: mean displacement along the direction word needed at intensity 1.
         cartesian_influence_m: a targeted Cartesian change is measured over the waypoints of the
             original path within this distance of the target's surface (at least the nearest ones).
-        amount_tolerance_m: ``amount`` is met when the largest displacement is within
-            ``max(amount_tolerance_m, amount_tolerance_fraction * amount)`` of it.
+        amount_tolerance_m: a waypoint has moved by ``amount`` when its displacement along the direction
+            word is within ``max(amount_tolerance_m, amount_tolerance_fraction * amount)`` of it.
         amount_tolerance_fraction: see ``amount_tolerance_m``.
+        cartesian_share: the share of the named part (by the original's arc length) that must move by
+            the amount (or by the direction's threshold): a dip of a few waypoints is not a shift.
+        cartesian_transition_m: a targeted Cartesian change fades out over this distance beyond
+            ``cartesian_influence_m``; farther waypoints must stay (``local``).
+        cartesian_local_tolerance_m: the displacement along the direction word a waypoint beyond the
+            transition may keep, at least (a smooth band pulls its neighbours a little).
+        cartesian_local_fraction: ... or this fraction of the amount (of the largest displacement near
+            the target when no amount is given), when larger.
         speed_change_fraction: relative speed change needed at intensity 1 (0.15 = 15 % slower/faster).
         factor_tolerance_fraction: every affected waypoint's speed ratio must lie within this fraction
             of ``factor``.
@@ -76,6 +84,10 @@ class ObserverConfig:
     cartesian_influence_m: float = 0.15
     amount_tolerance_m: float = 0.01
     amount_tolerance_fraction: float = 0.1
+    cartesian_share: float = 0.6
+    cartesian_transition_m: float = 0.15
+    cartesian_local_tolerance_m: float = 0.01
+    cartesian_local_fraction: float = 0.2
     speed_change_fraction: float = 0.15
     factor_tolerance_fraction: float = 0.1
     speed_floor_mps: float = 1e-3
@@ -97,6 +109,10 @@ class ObserverConfig:
     speed_tolerance_fraction: float = 0.05
     fixed_start: bool = True
     extra_checks: tuple[Callable[[Any, Any], Sequence[Mapping[str, Any]]], ...] = ()
+
+    def amount_tolerance(self, amount: float) -> float:
+        """How far a displacement may be from a Cartesian ``amount`` and still count as it (m)."""
+        return max(self.amount_tolerance_m, self.amount_tolerance_fraction * amount)
 
     def __post_init__(self) -> None:
         if isinstance(self.nearest_waypoints, bool) or int(self.nearest_waypoints) < 1:

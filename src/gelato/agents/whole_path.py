@@ -69,7 +69,7 @@ def check_endpoint(c: Any, index: int, obs: Any) -> list[Check]:
             )
         )  # fmt: skip
         if c.amount is not None:
-            tol = max(cfg.amount_tolerance_m, cfg.amount_tolerance_fraction * c.amount)
+            tol = cfg.amount_tolerance(c.amount)
             checks.append(
                 Check(
                     index, "amount", abs(shift - c.amount) <= tol,

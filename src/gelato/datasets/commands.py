@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from gelato.agents.verdict import ObserverConfig
+from gelato.datasets import household_proofs as proofs
 from gelato.datasets.household import HouseholdScene
 
 __all__ = ["CommandConfig", "SceneContext", "draw_record", "refer"]
@@ -30,6 +31,7 @@ _AMOUNTS_M = (0.03, 0.05, 0.1, 0.15, 0.2)
 _SLOWER_FACTORS = (0.25, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8)
 _FASTER_FACTORS = (1.2, 1.3, 1.5, 2.0, 3.0)
 _WITHIN_M = (0.05, 0.1, 0.15, 0.2)
+_ZONE_ROOM_M = 0.005  #: a drawn ``within`` reaches at least this far past the path's nearest approach
 _CLEARANCES_M = (0.03, 0.05, 0.08, 0.1, 0.15)
 _DIRECTIONS = ("left", "right", "front", "back", "up", "down")
 
@@ -137,7 +139,11 @@ def draw_record(
     if kind == "cartesian":
         record = {"type": "cartesian", "direction": str(_choice(rng, _DIRECTIONS))}
         if metric:
-            record.update(intensity=1.0, amount=float(_choice(rng, _AMOUNTS_M)))
+            # an amount the path has room for along the way (a table under a path told to go 20 cm down
+            # blocks it): proofs.blocked_shift would make a DS.1 command be drawn again
+            free = lambda a: proofs.free_shift_share(record["direction"], a, ctx, cfg.observer)  # noqa: E731
+            amount = _prefer(rng, _AMOUNTS_M, lambda a: free(a) >= cfg.observer.cartesian_share + 0.1)
+            record.update(intensity=1.0, amount=amount)
         else:
             if rng.random() < cfg.cartesian_target_probability:
                 record["target"] = _target(rng, ctx, tabletop, cfg)
@@ -148,10 +154,15 @@ def draw_record(
         record = {"type": "speed", "direction": "slower" if slower else "faster"}
         if rng.random() >= cfg.global_speed_probability:
             record["target"] = _target(rng, ctx, tabletop + list(hs.overhead), cfg)
+
+        def enters(within: float) -> bool:
+            return ctx.clearance_m[record["target"]] + _ZONE_ROOM_M < within
+
         if not metric:
             record["intensity"] = _intensity(rng, cfg)
-        elif "target" in record and rng.random() < 0.4:
-            record.update(intensity=1.0, within=float(_choice(rng, _WITHIN_M)))
+        elif "target" in record and rng.random() < 0.4 and any(enters(v) for v in _WITHIN_M):
+            # a range the path enters: "within 5 cm of the vase" 20 cm from the path has nothing to act on
+            record.update(intensity=1.0, within=_prefer(rng, _WITHIN_M, enters))
         else:
             record.update(
                 intensity=1.0, factor=float(_choice(rng, _SLOWER_FACTORS if slower else _FASTER_FACTORS))

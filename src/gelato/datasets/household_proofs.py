@@ -36,6 +36,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from gelato.agents.checks import arc_weights, weighted_share
+from gelato.agents.conflicts import sweep_room
 from gelato.agents.footprint import line_interval
 from gelato.agents.verdict import ObserverConfig
 
@@ -46,7 +48,10 @@ __all__ = [
     "PAIR_PROOFS",
     "adds_conflict",
     "amount_tolerance",
+    "blocked_shift",
+    "empty_zone",
     "find_conflicts",
+    "free_shift_share",
     "pair_conflict",
     "reach_bound",
     "room_above_and_down",
@@ -92,7 +97,7 @@ def _cartesian_threshold(r: Record, cfg: ObserverConfig) -> float:
 
 def amount_tolerance(amount: float, cfg: ObserverConfig) -> float:
     """How far the largest shift may miss ``amount`` (m): ``max(tol, fraction * amount)``."""
-    return max(cfg.amount_tolerance_m, cfg.amount_tolerance_fraction * amount)
+    return cfg.amount_tolerance(amount)
 
 
 def _speed_threshold(r: Record, cfg: ObserverConfig) -> float:
@@ -239,7 +244,16 @@ PAIR_PROOFS: tuple[Callable[[Record, Record, SceneContext, ObserverConfig], str 
 
 
 def start_conflict(r: Record, ctx: SceneContext, cfg: ObserverConfig) -> str | None:
-    """Why ``r`` cannot hold with the fixed first waypoint, or None."""
+    """Why ``r`` cannot hold on its own (with the fixed first waypoint, the path's own geometry), or None.
+
+    ``min_distance`` against the fixed start; a shift ``amount`` whose straight way is blocked on more
+    than ``1 - cartesian_share`` of the path (:func:`gelato.agents.conflicts.sweep_room`); a speed change
+    ``within`` a range the path never enters (a speed command may not move the path there).
+    """
+    return _start_min_distance(r, ctx, cfg) or blocked_shift(r, ctx, cfg) or empty_zone(r, ctx, cfg)
+
+
+def _start_min_distance(r: Record, ctx: SceneContext, cfg: ObserverConfig) -> str | None:
     if not cfg.fixed_start or r.get("type") != "distance" or r.get("min_distance") is None:
         return None
     target = str(r["target"])
@@ -253,6 +267,44 @@ def start_conflict(r: Record, ctx: SceneContext, cfg: ObserverConfig) -> str | N
     )
 
 
+def free_shift_share(direction: str, amount: float, ctx: SceneContext, cfg: ObserverConfig) -> float:
+    """The share (by length) of the waypoints after the start that can move ``amount`` along ``direction``
+    in a straight line, keeping the margin from every object."""
+    scene = ctx.household.scene
+    need = amount - amount_tolerance(amount, cfg)
+    part = np.asarray(ctx.path, dtype=np.float64)[:, :3]
+    w = arc_weights(part)[1 if cfg.fixed_start else 0 :]
+    part = part[1 if cfg.fixed_start else 0 :]
+    if need <= 0.0 or len(part) == 0:
+        return 1.0
+    room, _ = sweep_room(scene, cfg.margin_m, part, scene.axes.direction(direction), need)
+    return weighted_share(w, room >= need)
+
+
+def blocked_shift(r: Record, ctx: SceneContext, cfg: ObserverConfig) -> str | None:
+    """Why an untargeted shift ``amount`` cannot move enough of the path, or None."""
+    if not _untargeted(r, "cartesian") or r.get("amount") is None:
+        return None
+    free = free_shift_share(str(r["direction"]), float(r["amount"]), ctx, cfg)
+    if free >= cfg.cartesian_share:
+        return None
+    return (
+        f"only {_pct(free)} of the path has room to move {_cm(float(r['amount']))} "
+        f"{_WORDS[r['direction']]} without meeting an object, and {_pct(cfg.cartesian_share)} must"
+    )
+
+
+def empty_zone(r: Record, ctx: SceneContext, cfg: ObserverConfig) -> str | None:
+    """Why a speed change ``within`` a range of X has no waypoint to act on, or None."""
+    if r.get("type") != "speed" or not r.get("target") or r.get("within") is None:
+        return None
+    target = str(r["target"])
+    nearest = float(ctx.distances[:, ctx.household.scene.index(target)].min())
+    if not nearest - cfg.position_tolerance_m > float(r["within"]) + cfg.metric_tolerance_m:
+        return None
+    return f"the path comes no nearer than {_cm(nearest)} to the {target}, beyond {_cm(float(r['within']))}"
+
+
 def pair_conflict(a: Record, b: Record, ctx: SceneContext, cfg: ObserverConfig) -> str | None:
     """Why ``a`` and ``b`` cannot hold together, or None (every family of :data:`PAIR_PROOFS`)."""
     for proof in PAIR_PROOFS:
@@ -264,12 +316,18 @@ def pair_conflict(a: Record, b: Record, ctx: SceneContext, cfg: ObserverConfig) 
 
 def find_conflicts(records: Sequence[Record], ctx: SceneContext, cfg: ObserverConfig) -> list[dict[str, Any]]:
     """Every provable conflict of ``records``: ``{"constraints": [i, j], "reason"}`` for a pair, and
-    ``{"constraints": [i], "with": "fixed_start", "reason"}`` for one record against the fixed start."""
+    ``{"constraints": [i], "with": ..., "reason"}`` for one record against a fixed part of the problem:
+    ``"fixed_start"`` (``min_distance``), ``"obstacles"`` (a blocked shift) or ``"positions"`` (a speed range
+    the path never enters)."""
     out: list[dict[str, Any]] = []
     for i, r in enumerate(records):
-        reason = start_conflict(r, ctx, cfg)
-        if reason:
-            out.append({"constraints": [i], "with": "fixed_start", "reason": reason})
+        for proof, fixed in (
+            (_start_min_distance, "fixed_start"), (blocked_shift, "obstacles"), (empty_zone, "positions")
+        ):  # fmt: skip
+            reason = proof(r, ctx, cfg)
+            if reason:
+                out.append({"constraints": [i], "with": fixed, "reason": reason})
+                break
     for i in range(len(records)):
         for j in range(i + 1, len(records)):
             reason = pair_conflict(records[i], records[j], ctx, cfg)

@@ -124,7 +124,7 @@ class EngineConfig:
     margin_m: float = 0.01
     repulsion_range_m: float = 0.03
     distance_range_m: float = 0.3
-    cartesian_range_m: float = 0.3
+    cartesian_range_m: float = 0.15
     speed_range_m: float = 0.3
     above_range_m: float = 0.3
     blend_fraction: float = 0.5

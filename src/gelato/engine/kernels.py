@@ -340,7 +340,9 @@ def external_pass(
     for i in range(P.shape[0]):
         x, y, z = P[i, 0], P[i, 1], P[i, 2]
         fx = fy = fz = 0.0
-        logv = 0.0
+        logv = 0.0  # targeted speed fields: the more specific words
+        logv_global = 0.0  # speed fields without a target, which give way to them (1 - sum of weights)
+        zoned = 0.0
         # column n_obj of skip: until when no object at all needs this waypoint (one test, not M)
         quiet = skip[i, n_obj] > it
         until = np.iinfo(np.int64).max
@@ -400,7 +402,7 @@ def external_pass(
             m = int(fields[f, COL_TARGET])
             if m < 0:  # a global speed change
                 if kind == KIND_SPEED:
-                    logv += fields[f, COL_EXPONENT] * fields[f, COL_LOG_FACTOR]
+                    logv_global += fields[f, COL_EXPONENT] * fields[f, COL_LOG_FACTOR]
                 continue
             if quiet or not near[m]:
                 continue
@@ -419,7 +421,9 @@ def external_pass(
             sd = sdm[m]
             rng, blend = fields[f, COL_RANGE], fields[f, COL_BLEND]
             if kind == KIND_SPEED:
-                logv += fields[f, COL_EXPONENT] * falloff(sd, rng, blend) * fields[f, COL_LOG_FACTOR]
+                weight = falloff(sd, rng, blend)
+                logv += fields[f, COL_EXPONENT] * weight * fields[f, COL_LOG_FACTOR]
+                zoned += weight
                 continue
             if kind == KIND_CLOSER:  # pull along -n towards the goal, weight s_i from the initial path
                 mag = -g * locality[f, i] * (sd - goal)
@@ -429,7 +433,7 @@ def external_pass(
             fy += mag * nrm[m, 1]
             fz += mag * nrm[m, 2]
         out[i, 0], out[i, 1], out[i, 2] = fx, fy, fz
-        out_logv[i] = logv
+        out_logv[i] = logv + max(0.0, 1.0 - zoned) * logv_global
 
 
 @njit(cache=True, export="external_forces")
