@@ -24,6 +24,7 @@ from fastapi import FastAPI, Query, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse, Response
 from starlette.exceptions import HTTPException as StarletteHTTPException
+from starlette.requests import ClientDisconnect
 
 from gelato._version import __version__
 from gelato.errors import GelatoError, LLMError
@@ -32,7 +33,7 @@ from gelato.serve.limits import Limits, RequestError
 from gelato.serve.spec import PARSE_BODY, RESHAPE_BODY, error_responses
 from gelato.serve.workers import WorkerPool
 
-__all__ = ["ENDPOINTS", "STATUS_OF_ERROR", "ServeConfig", "create_app", "one_sentence"]
+__all__ = ["DRAIN_BYTES", "ENDPOINTS", "STATUS_OF_ERROR", "ServeConfig", "create_app", "one_sentence"]
 
 logger = logging.getLogger(__name__)
 
@@ -46,6 +47,10 @@ STATUS_OF_ERROR: tuple[tuple[type[BaseException], int], ...] = (
 ENDPOINTS = ("GET /health", "GET /schema", "POST /parse", "POST /reshape", "GET /docs")
 
 _MAX_SENTENCE = 600  # characters: an error message echoes input (names), never a whole body
+
+#: bytes past ``max_body_bytes`` read and discarded before a 413, so that a client still sending its
+#: body can read the answer (:func:`_read_body`); a body declared larger than that gets the 413 at once
+DRAIN_BYTES = 64 * 1024 * 1024
 
 
 @dataclass(frozen=True)
@@ -213,28 +218,49 @@ def _server_timing(marks: dict[str, float], now: float) -> str:
 
 
 async def _read_body(request: Request, limits: Limits, timeout_s: float) -> bytes:
-    too_large = RequestError(
-        413, f"the request body is larger than this server takes ({limits.max_body_bytes} bytes)"
-    )
-    declared = request.headers.get("content-length", "")
-    if declared.isdigit() and int(declared) > limits.max_body_bytes:
+    """The request body, read within the size and time limits (413 and 408 past them).
+
+    A body over the size limit is read to its end and discarded (up to :data:`DRAIN_BYTES` past the
+    limit, within the time left) before the 413 goes out. Left unread, it would make the 413 undeliverable:
+    the answer closes the connection, and closing a socket that holds unread data makes the kernel
+    reset the connection, so a client still sending its body gets ECONNRESET or EPIPE from its send
+    instead of reading the answer. Read to its end, the connection closes cleanly after the 413.
+    """
+    limit = limits.max_body_bytes
+    too_large = RequestError(413, f"the request body is larger than this server takes ({limit} bytes)")
+    text = request.headers.get("content-length", "")
+    declared = int(text) if text.isdigit() else None
+    waiting = "100-continue" in request.headers.get("expect", "").lower()
+    # the 413 at once, nothing read: for a client that waits for "100 Continue" (it has sent no body
+    # and sends none unless asked, which the first read would do), and for a body too large to read
+    if declared is not None and declared > limit and (waiting or declared > limit + DRAIN_BYTES):
         raise too_large
     chunks: list[bytes] = []
+    size = 0
 
     async def read() -> None:
-        size = 0
+        nonlocal size
         async for chunk in request.stream():
             size += len(chunk)
-            if size > limits.max_body_bytes:
-                raise too_large
-            chunks.append(chunk)
+            if size <= limit:
+                chunks.append(chunk)
+            elif size > limit + DRAIN_BYTES:  # enough: answer, whatever the kernel does to the rest
+                return
+            elif chunks:
+                chunks.clear()  # over the limit: the rest is read only to be discarded
 
     try:
         await asyncio.wait_for(read(), max(timeout_s, 0))
     except asyncio.TimeoutError:
+        if size > limit:
+            raise too_large from None
         raise RequestError(
             408, f"the request body did not arrive within this server's limit of {limits.timeout_s:g} s"
         ) from None
+    except ClientDisconnect:  # nobody reads the answer; this keeps it out of the log as a 500
+        raise RequestError(400, "the client closed the connection before its body had arrived") from None
+    if size > limit:
+        raise too_large
     return b"".join(chunks)
 
 

@@ -2,7 +2,8 @@
 
 Every limit is checked before any work starts, on counts that are cheap to take from the parsed body
 (list lengths, string lengths), so a request over a limit costs the server no solve. The body size is
-enforced while the body is read (:func:`gelato.serve.app.create_app` stops reading past it).
+enforced while the body is read: past it nothing more is kept, and the rest is read only to be discarded
+(up to :data:`gelato.serve.app.DRAIN_BYTES`), so that a client still sending gets its 413.
 """
 
 from __future__ import annotations
