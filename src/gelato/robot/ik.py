@@ -26,6 +26,12 @@ elbow-high and an elbow-low variant); the path is followed from the best, and wh
 reached the next seeds are tried too, keeping the path that reaches the most waypoints. When no seed
 reaches the first waypoint (a path that starts out of reach), the path is anchored at the first of a
 few evenly spaced waypoints that one reaches and followed from there to both ends.
+
+Where that path still misses waypoints, :func:`_recover` re-seeds there (following on from a
+stretched-out arm after a stretch out of reach left reachable waypoints missed): each missed run is
+followed backwards from the reached waypoint after it, and each waypoint still missed is solved afresh
+from the seeds and followed from there both ways; a waypoint reached stays reached, and the joint-step
+bound holds between all neighbours. A path reached everywhere never runs it.
 """
 
 from __future__ import annotations
@@ -210,6 +216,26 @@ def rotations_from_quaternions_xyzw(quaternions_xyzw: ArrayLike, what: str = "or
     )
 
 
+def _wrist_reach(model: Any, frame: int) -> tuple[NDArray[np.float64], float, NDArray[np.float64]]:
+    """What no configuration can get past: ``(o (3,), radius m, v (3,))``.
+
+    Every joint after the first turns the rest of the chain rigidly and the first joint's origin ``o``
+    (base frame) does not move, so by the triangle inequality the origin of the TCP's own joint (the
+    wrist) is never farther from ``o`` than the lengths of the joint offsets in between, added up
+    (0.879 m for the Panda). The TCP at ``p`` with orientation ``R`` has that joint at ``p − R v``, ``v``
+    the TCP's offset from it in the TCP's axes, so a waypoint whose wrist would lie beyond the radius
+    (with room for the reach tolerances) cannot be reached from any seed.
+    """
+    placement = model.frames[frame].placement
+    v = np.asarray(placement.rotation.T @ placement.translation, dtype=np.float64)
+    radius = 0.0
+    joint = int(model.frames[frame].parentJoint)
+    while int(model.parents[joint]) > 0:
+        radius += float(np.linalg.norm(model.jointPlacements[joint].translation))
+        joint = int(model.parents[joint])
+    return np.array(model.jointPlacements[joint].translation, dtype=np.float64), radius, v
+
+
 class _Solver:
     """The per-waypoint loop; holds the model, a pinocchio Data and the constant arrays."""
 
@@ -230,6 +256,7 @@ class _Solver:
         self.eye3 = np.eye(3)
         self.no_extra = np.zeros(robot.dof)
         self.iterations = 0
+        self.reach_origin, self.reach_radius_m, self.tcp_offset = _wrist_reach(self.model, self.frame)
 
     def solve(
         self,
@@ -301,6 +328,42 @@ class _Solver:
         low = turned.copy()
         low[[1, 3, 5]] = [0.4, -1.6, 2.2]
         return [np.clip(s, self.lower, self.upper) for s in (turned, home, high, low)]
+
+    def out_of_reach(self, p_goal: NDArray[np.float64], R_goal: NDArray[np.float64] | None) -> bool:
+        """No configuration reaches ``p_goal`` (base frame) within the reach tolerances (see
+        :func:`_wrist_reach`); pointing down the yaw is free, so the offset across the TCP's z axis
+        counts as room."""
+        cfg, v = self.cfg, self.tcp_offset
+        if R_goal is None:  # TCP z along the base's -z
+            wrist = p_goal + np.array([0.0, 0.0, v[2]])
+            room = float(np.hypot(v[0], v[1])) + abs(float(v[2])) * cfg.reach_orientation_tolerance_rad
+        else:
+            wrist = p_goal - R_goal @ v
+            room = float(np.linalg.norm(v)) * cfg.reach_orientation_tolerance_rad
+        far = float(np.linalg.norm(wrist - self.reach_origin))
+        return far > self.reach_radius_m + room + cfg.reach_tolerance_m
+
+    def hit(self, err_p: float, err_r: float) -> bool:
+        return err_p <= self.cfg.reach_tolerance_m and err_r <= self.cfg.reach_orientation_tolerance_rad
+
+    def toward(
+        self,
+        q_prev: NDArray[np.float64],
+        i: int,
+        positions: NDArray[np.float64],
+        rotations: NDArray[np.float64] | None,
+        lower: NDArray[np.float64] | None = None,
+        upper: NDArray[np.float64] | None = None,
+    ) -> tuple[NDArray[np.float64], float, float]:
+        """Waypoint ``i`` solved from its neighbour's ``q_prev`` inside the joint limits' margins and the
+        joint-step box (and ``[lower, upper]`` when given), as :meth:`follow` solves each waypoint."""
+        step = self.cfg.max_joint_step_rad
+        lo = np.maximum(self.lower, q_prev - step)
+        hi = np.minimum(self.upper, q_prev + step)
+        if lower is not None and upper is not None:
+            lo, hi = np.maximum(lo, lower), np.minimum(hi, upper)
+        R_goal = None if rotations is None else rotations[i]
+        return self.solve(q_prev, positions[i], R_goal, np.minimum(lo, hi), hi, self.cfg.iterations)
 
     def follow(
         self,
@@ -445,9 +508,12 @@ def solve_path(
             break
     assert best is not None
     _, seed_index, (qs, ep, er, reached) = best
+    home = np.asarray(robot.home_rad, dtype=np.float64)
+    if not reached.all():  # only then: a path reached everywhere costs what it did
+        qs, ep, er, reached = _recover(solver, home, p_base, rotations, (qs, ep, er, reached))
     if collision is not None and cfg.avoid_passes:
         qs, ep, er, reached, clearance = _avoid(
-            solver, collision, anchor, p_base, rotations, (qs, ep, er, reached)
+            solver, collision, anchor, p_base, rotations, (qs, ep, er, reached), home
         )
     else:
         clearance = None
@@ -470,6 +536,147 @@ def solve_path(
     )
 
 
+#: one waypoint of a chain: (index, configuration, position error, orientation error)
+_Entry = tuple[int, NDArray[np.float64], float, float]
+
+
+def _recover(
+    solver: _Solver,
+    home: NDArray[np.float64],
+    positions: NDArray[np.float64],
+    rotations: NDArray[np.float64] | None,
+    found: tuple[Any, Any, Any, Any],
+) -> tuple[Any, Any, Any, Any]:
+    """Reach again what a path followed from one start missed: ``(q, position errors, orientation
+    errors, reached)`` with every waypoint that is reached kept reached and the joint-step bound kept
+    between every pair of neighbours.
+
+    Following from the previous waypoint carries a bad configuration on: after a stretch out of reach
+    the arm comes back stretched out, or on a branch from which the next waypoints cannot be reached
+    within the joint-step box. So, for each run of missed waypoints,
+
+    1. it is followed backwards from the reached waypoint after it (cheap: one solve per waypoint);
+    2. every waypoint still missed (unless :meth:`_Solver.out_of_reach` rules it out) is solved
+       afresh — from the reached neighbours' configurations, the home pose turned towards it and the
+       other seeds of the first waypoint — and, where that reaches it, followed from there both ways:
+       over the missed waypoints while they are reached, and on into a reached run while the step to
+       it is too large (a run on another branch is replaced where the new one reaches it too, never
+       where it does not);
+    3. a new chain is kept only where the missed waypoints between it and the next reached one can
+       bridge the two within the joint-step bound (``|q_b − q_a| ≤ (b − a) · max_joint_step_rad``),
+       shortened until they can; the missed waypoints next to a change are then solved again inside
+       the band that keeps both bridges (the closest configurations, continuous everywhere).
+
+    Each missed waypoint is solved afresh at most once (4-6 seeds), so the cost grows with the missed
+    waypoints only; a path that reaches every waypoint never gets here.
+    """
+    cfg = solver.cfg
+    qs, ep, er, hit = (np.array(a, copy=True) for a in found)
+    n = len(positions)
+    step = cfg.max_joint_step_rad
+    changed = np.zeros(n, dtype=bool)
+
+    def inside(j: int) -> bool:
+        return 0 <= j < n
+
+    def bridges(q_a: NDArray[np.float64], a: int, b: int) -> bool:
+        """The missed waypoints between ``a`` and the reached ``b`` can join ``q_a`` to ``qs[b]``."""
+        return not inside(b) or float(np.abs(qs[b] - q_a).max()) <= abs(b - a) * step + 1e-12
+
+    def grow(k: int, q_k: NDArray[np.float64], d: int) -> list[_Entry] | None:
+        """The chain from ``k`` (at ``q_k``, itself excluded) in direction ``d``; None when not even
+        ``k`` alone bridges to the next reached waypoint (a reached waypoint is never given up)."""
+        out: list[_Entry] = []
+        q_end, j = q_k, k + d
+        while inside(j) and not hit[j]:  # over the missed waypoints
+            q, a, b = solver.toward(q_end, j, positions, rotations)
+            if not solver.hit(a, b):
+                break
+            out.append((j, q, a, b))
+            q_end, j = q, j + d
+        if inside(j) and hit[j]:  # up against a reached run: into it while the step is too large
+            over: list[_Entry] | None = []
+            while inside(j) and hit[j] and float(np.abs(qs[j] - q_end).max()) > step + 1e-12:
+                q, a, b = solver.toward(q_end, j, positions, rotations)
+                if not solver.hit(a, b):
+                    over = None  # the old run reaches where the new one does not: keep it
+                    break
+                assert over is not None
+                over.append((j, q, a, b))
+                q_end, j = q, j + d
+            if over is not None:
+                out += over
+                if not inside(j) or hit[j]:
+                    return out  # joined within one step, or replaced to the path's end
+        # shorten the chain until the missed waypoints between its end and the next reached waypoint
+        # can bridge the two (a chain end replaced into a reached run leaves that run's waypoint next)
+        while True:
+            end, q_end = (out[-1][0], out[-1][1]) if out else (k, q_k)
+            r = end + d
+            while inside(r) and not hit[r]:
+                r += d
+            if bridges(q_end, end, r):
+                return out
+            if not out:
+                return None
+            out.pop()
+
+    def keep(entries: list[_Entry]) -> None:
+        for j, q, a, b in entries:
+            qs[j], ep[j], er[j], hit[j], changed[j] = q, a, b, True, True
+
+    # 1. backwards from the reached waypoint after each missed run
+    j = n - 2
+    while j >= 0:
+        if not hit[j] and hit[j + 1]:
+            keep(grow(j + 1, qs[j + 1], -1) or [])
+        j -= 1
+    # 2. fresh solves where still missed
+    for k in range(n):
+        R_k = None if rotations is None else rotations[k]
+        if hit[k] or solver.out_of_reach(positions[k], R_k):
+            continue
+        near = [qs[j] for j in (k - 1, k + 1) if inside(j) and hit[j]]
+        fresh = []
+        for seed in (*near, *solver.seeds(home, positions[k])):
+            q, a, b = solver.solve(seed, positions[k], R_k, solver.lower, solver.upper, cfg.first_iterations)
+            if solver.hit(a, b):
+                # within one step of a reached neighbour first (nothing to replace), then the most margin
+                joins = any(float(np.abs(q - q_n).max()) <= step for q_n in near)
+                fresh.append(((not joins, -float(solver.margin(q))), q, a, b))
+        fresh.sort(key=lambda item: item[0])
+        for _, q_k, a, b in fresh:
+            after, before = grow(k, q_k, 1), grow(k, q_k, -1)
+            if after is not None and before is not None:
+                keep([(k, q_k, a, b), *after, *before])
+                break
+    # 3. the missed waypoints next to a change: the closest configurations that bridge their neighbours
+    j = 0
+    while j < n:
+        if hit[j]:
+            j += 1
+            continue
+        a = j
+        while j < n and not hit[j]:
+            j += 1
+        b = j - 1  # missed run [a, b]
+        if not ((a > 0 and changed[a - 1]) or (b + 1 < n and changed[b + 1]) or changed[a : b + 1].any()):
+            continue
+        if a == 0 and b + 1 < n:  # no left neighbour: from the right, backwards
+            order, link = range(b, a - 1, -1), 1
+        else:
+            order, link = range(a, b + 1), -1
+        for i in order:
+            lower = upper = None
+            if link == -1 and b + 1 < n:  # keep the way open to the right neighbour
+                room = (b + 1 - i) * step
+                lower, upper = qs[b + 1] - room, qs[b + 1] + room
+            if inside(i + link):
+                qs[i], ep[i], er[i] = solver.toward(qs[i + link], i, positions, rotations, lower, upper)
+                hit[i] = solver.hit(ep[i], er[i])
+    return qs, ep, er, hit
+
+
 def _avoid(
     solver: _Solver,
     collision: Any,
@@ -477,6 +684,7 @@ def _avoid(
     positions: NDArray[np.float64],
     rotations: NDArray[np.float64] | None,
     found: tuple[Any, Any, Any, Any],
+    home: NDArray[np.float64],
 ) -> tuple[Any, Any, Any, Any, Any]:
     """The collision-aware passes of :func:`solve_path`: follow the path again from its anchor with
     the avoidance at the waypoints near a contact, keep what has fewer contacts (never fewer reached;
@@ -523,6 +731,10 @@ def _avoid(
             pushed[max(0, i - cfg.avoid_window) : i + cfg.avoid_window + 1] = True
         new_qs, new_ep, new_er = solver.follow(qs[anchor], anchor, positions, rotations, push, pushed)
         new_hit = (new_ep <= cfg.reach_tolerance_m) & (new_er <= cfg.reach_orientation_tolerance_rad)
+        if not new_hit.all():
+            new_qs, new_ep, new_er, new_hit = _recover(
+                solver, home, positions, rotations, (new_qs, new_ep, new_er, new_hit)
+            )
         clearance = collision.check(new_qs)
         key = (int((~new_hit).sum()), len(clearance.waypoints_in_contact()), -clearance.verdict_lower_bound_m)
         if key >= current:

@@ -16,6 +16,14 @@ enough from the parts that are not to brake in time) it keeps them exactly, so t
 only where the joints need it. The report says by how much (durations before and after, the largest
 stretch of one segment) and where (waypoint ranges).
 
+TOPP-RA plans for the limits times ``planning_margin`` (0.995), and the asked speeds are capped by
+the velocity limits at every waypoint first (it takes the end speed as given, unchecked against the
+last waypoint's own limits: an arc at 2.5 m/s ended 0.4 % over them). Its profile is then verified
+against the limits themselves, with the very numbers the report gives (``q̇`` and ``q̈`` above from the
+final path speeds, ``u`` their finite difference); where something still exceeds, those waypoints are
+slowed and the check repeated (:func:`_verified`), and the whole timing is slowed by the worst ratio
+if a few passes do not do it. So ``velocity_ratio`` and ``acceleration_ratio`` are at most 1.
+
 Constraints are imposed at the waypoints (TOPP-RA's collocation); between waypoints the spline may
 exceed a limit by a discretisation error, which is small when waypoints are a few centimetres apart.
 """
@@ -47,19 +55,27 @@ class TimingConfig:
         acceleration_scale: fraction of the datasheet acceleration limits to plan for.
         stretch_tolerance: a segment counts as stretched when it takes this much longer than asked.
         limit_tolerance: a velocity or acceleration within this relative excess still counts as inside.
+        planning_margin: TOPP-RA plans for this fraction of the (scaled) limits, so that its solver's
+            tolerances land inside them; the result is then verified against the limits themselves.
+        restretch_passes: local re-stretching passes of the verification before the whole timing is
+            slowed by one factor.
     """
 
     velocity_scale: float = 1.0
     acceleration_scale: float = 1.0
     stretch_tolerance: float = 1e-3
     limit_tolerance: float = 1e-3
+    planning_margin: float = 0.995
+    restretch_passes: int = 8
 
     def __post_init__(self) -> None:
-        for name in ("velocity_scale", "acceleration_scale"):
+        for name in ("velocity_scale", "acceleration_scale", "planning_margin"):
             if not 0.0 < getattr(self, name) <= 1.0:
                 raise ValidationError(f"TimingConfig.{name} must be in (0, 1]")
         if self.stretch_tolerance < 0 or self.limit_tolerance < 0:
             raise ValidationError("TimingConfig tolerances must not be negative")
+        if self.restretch_passes < 0:
+            raise ValidationError("TimingConfig.restretch_passes must not be negative")
 
 
 @dataclass(frozen=True)
@@ -83,6 +99,8 @@ class Timing:
             tolerance).
         method: ``"asked"`` (no rescaling needed), ``"toppra"`` or ``"uniform"`` (TOPP-RA failed; every
             time stamp stretched by one factor).
+        restretch_passes: slowing passes the verification needed after TOPP-RA (0: its profile kept
+            every limit as it was).
     """
 
     times_s: NDArray[np.float64]
@@ -98,6 +116,7 @@ class Timing:
     within_velocity_limits: bool
     within_acceleration_limits: bool
     method: str
+    restretch_passes: int = 0
 
     @property
     def duration_s(self) -> float:
@@ -219,6 +238,57 @@ def _toppra_speeds(
     return None
 
 
+def _worst(rates: NDArray[np.float64], limit: NDArray[np.float64]) -> float:
+    """The largest ``|rate_j| / limit_j`` of ``rates (N, dof)``."""
+    return float(np.max(np.abs(rates) / limit))
+
+
+def _velocity_caps(d1: NDArray[np.float64], vmax: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``(N,)`` the largest ``ṡ²`` the joint velocity limits allow at each waypoint (inf: none binds)."""
+    speed = np.abs(d1)
+    with np.errstate(divide="ignore"):
+        caps = np.where(speed > 0, vmax / np.maximum(speed, 1e-300), np.inf)
+    return np.min(caps, axis=1) ** 2
+
+
+def _verified(
+    sd: NDArray[np.float64],
+    d1: NDArray[np.float64],
+    d2: NDArray[np.float64],
+    s: NDArray[np.float64],
+    vmax: NDArray[np.float64],
+    amax: NDArray[np.float64],
+    passes: int,
+) -> tuple[NDArray[np.float64], int]:
+    """Path speeds ``(N,)`` no faster than ``sd`` whose joint rates — the very numbers the report gives,
+    from :func:`_joint_rates` — keep ``vmax`` and ``amax``; and how many slowing passes that took.
+
+    Where a waypoint's velocity exceeds by ``r_v`` its speed is divided by ``r_v`` (``q̇`` is linear in
+    ``ṡ``); where a segment's acceleration exceeds by ``r_a`` both its ends are divided by ``√r_a`` (``q̈``
+    is linear in ``ṡ²`` when both ends scale alike). Slowing one waypoint changes its neighbours'
+    accelerations, so this is repeated; after ``passes`` passes every speed is divided by the worst
+    remaining ratio, which keeps every limit by that same homogeneity.
+    """
+    slack = 1.0 + 1e-9  # rounding: land strictly inside
+    for k in range(passes + 2):
+        qd, qdd = _joint_rates(d1, d2, s, sd)
+        r_v = np.max(np.abs(qd) / vmax, axis=1)
+        r_a = np.max(np.abs(qdd) / amax, axis=1)
+        if r_v.max() <= 1.0 and r_a.max() <= 1.0:
+            return sd, k
+        if k < passes:
+            # acceleration row i is segment i's (the last row repeats the last segment's)
+            seg = np.sqrt(r_a[:-1])
+            seg[-1] = max(seg[-1], float(np.sqrt(r_a[-1])))
+            f = np.maximum(r_v, 1.0)
+            f[:-1] = np.maximum(f[:-1], seg)
+            f[1:] = np.maximum(f[1:], seg)
+            sd = np.where(f > 1.0, sd / (f * slack), sd)
+        else:
+            sd = sd / (max(float(r_v.max()), float(np.sqrt(r_a.max()))) * slack)
+    return sd, passes + 2
+
+
 def time_parameterise(
     q_rad: ArrayLike,
     positions: ArrayLike,
@@ -267,21 +337,23 @@ def time_parameterise(
     asked_dt = _segment_times(s, v)
     asked_t = np.concatenate([[0.0], np.cumsum(asked_dt)])
 
-    def ratios(sd: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float]:
-        qd, qdd = _joint_rates(d1, d2, s, sd)
-        return qd, qdd, float(np.max(np.abs(qd) / vmax)), float(np.max(np.abs(qdd) / amax))
-
     tol = 1.0 + cfg.limit_tolerance
-    qd, qdd, vr, ar = ratios(v)
-    method = "asked"
-    sd = v.copy()
-    if vr > tol or ar > tol:
-        found = _toppra_speeds(toppra, path, s, v**2, vmax, amax)
+    qd, qdd = _joint_rates(d1, d2, s, v)
+    method, sd = "asked", v.copy()
+    if _worst(qd, vmax) > 1.0 or _worst(qdd, amax) > 1.0:
+        # plan inside the limits by the margin: TOPP-RA's solver keeps them only to its tolerances
+        v_plan, a_plan = vmax * cfg.planning_margin, amax * cfg.planning_margin
+        # TOPP-RA takes the end speed as given, unchecked against the last waypoint's own velocity
+        # limits: cap the asked speeds by them (inside, its velocity constraint already does)
+        x_cap = np.minimum(v**2, _velocity_caps(d1, v_plan))
+        found = _toppra_speeds(toppra, path, s, x_cap, v_plan, a_plan)
         if found is not None:
             sd, method = found, "toppra"
         else:  # one factor for the whole path: velocities scale with it, accelerations with its square
-            sd, method = v / max(vr, np.sqrt(ar), 1.0), "uniform"
-        qd, qdd, vr, ar = ratios(sd)
+            qd, qdd = _joint_rates(d1, d2, s, v)
+            sd, method = v / max(_worst(qd, v_plan), np.sqrt(_worst(qdd, a_plan)), 1.0), "uniform"
+    sd, passes = _verified(sd, d1, d2, s, vmax, amax, cfg.restretch_passes)
+    qd, qdd = _joint_rates(d1, d2, s, sd)
     dt = _segment_times(s, sd)
     times = np.concatenate([[0.0], np.cumsum(dt)])
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -306,4 +378,5 @@ def time_parameterise(
         within_velocity_limits=vr_limit <= tol,
         within_acceleration_limits=ar_limit <= tol,
         method=method,
+        restretch_passes=passes,
     )
