@@ -139,6 +139,19 @@ _SPEED = {
     "leisurely pace": ("slower", "strong"), "gentle pace": ("slower", "strong"),
     "careful pace": ("slower", "strong"), "brisk pace": ("faster", "strong"), "brisk": ("faster", "strong"),
     "briskly": ("faster", "adverb"), "in a hurry": ("faster", "strong"), "in a rush": ("faster", "strong"),
+    # participles and third persons ("go to the front decelerating to 0 speed", "... while braking")
+    "accelerating": ("faster", "strong"), "accelerates": ("faster", "strong"),
+    "speeds up": ("faster", "strong"), "hurrying": ("faster", "strong"), "rushing": ("faster", "strong"),
+    "increasing the speed": ("faster", "strong"), "increasing speed": ("faster", "strong"),
+    "increasing your speed": ("faster", "strong"), "raising the speed": ("faster", "strong"),
+    "picking up the pace": ("faster", "strong"), "picking up speed": ("faster", "strong"),
+    "decelerating": ("slower", "strong"), "decelerates": ("slower", "strong"),
+    "slowing": ("slower", "strong"), "slows": ("slower", "strong"), "slows down": ("slower", "strong"),
+    "braking": ("slower", "strong"), "easing off": ("slower", "strong"), "easing up": ("slower", "strong"),
+    "reducing the speed": ("slower", "strong"), "reducing speed": ("slower", "strong"),
+    "reducing your speed": ("slower", "strong"), "decreasing the speed": ("slower", "strong"),
+    "decreasing speed": ("slower", "strong"), "lowering the speed": ("slower", "strong"),
+    "crawling": ("slower", "strong"), "creeping": ("slower", "strong"),
 }
 
 #: phrases that state a speed multiplier; the direction follows from the factor.

@@ -14,6 +14,10 @@ phrases read by :mod:`gelato.language.noun_phrases`. Reading the tags:
 - **whole-path words**: the ends of the path ("the goal", "end", "towards the end"), a time on it
   ("after", "before"), a speed profile ("constant", "gradually"), coming to rest ("to a stop") and
   durations ("for a few seconds") are collected apart; they are never objects.
+- **participle clauses** ("go to the front *decelerating to 0 speed*", "go left *accelerating all
+  the way*") are clauses of their own (:func:`split_participles`): each states its own change, and
+  one whose verb no table knows is reported, never dropped. "accelerating" / "decelerating" with no
+  object are a speed profile over the path; a zero speed ("to 0 speed", "to 0 m/s") is coming to rest.
 - **no noun is an object by accident**: a region noun before its object ("in close *vicinity* of
   the mug", "the *area* around the vase") is skipped, a noun before a speed word ("at a *moderate*
   speed") is content, and a noun after "with", "for" or "about" that names no object is reported
@@ -27,12 +31,12 @@ from dataclasses import dataclass, field
 
 from gelato.language.amounts import Amount
 from gelato.language.grounding import Grounder
-from gelato.language.lexicon import SUBORDINATORS, Action
+from gelato.language.lexicon import SUBORDINATORS, UNSUPPORTED, Action
 from gelato.language.noun_phrases import _SPEED_WORDS, Mention, _noun_phrase, _word_before
 from gelato.language.tagging import Item, find_names, tag
 from gelato.language.tokens import Segment, Token
 
-__all__ = ["Clause", "Item", "Mention", "analyse_segment", "find_names", "tag"]
+__all__ = ["Clause", "Item", "Mention", "analyse_segment", "find_names", "split_participles", "tag"]
 
 #: an action phrase ending in one of these opens a noun phrase ("away from the vase")
 _PREPOSITIONS = frozenset(["from", "of", "to", "into", "with", "toward", "towards"])
@@ -83,6 +87,14 @@ class Clause:
     halt: bool = False  #: "to a stop", "come to rest"
     duration: bool = False  #: "for a few seconds", "3 s"
     speed_word: bool = False  #: "speed", "velocity" or "pace" is named
+    unknown_head: str | None = None  #: a participle clause's verb that no table knows ("frobnicating")
+    head: str = ""  #: a participle clause's -ing form ("decelerating")
+    ends_from: int | None = None  #: where a clause naming its end of the path began ("At the end, ...")
+
+    @property
+    def participle(self) -> bool:
+        """Split off the clause before it at a participle ("... decelerating to 0 speed")."""
+        return self.segment.participle
 
     @property
     def inverted(self) -> bool:
@@ -183,7 +195,7 @@ def _resolve_actions(
 #: prepositions whose noun phrase is often no object at all ("with the gripper open", "for now")
 _SOFT_CUES = frozenset(["with", "for", "about"])
 #: a start verb before "to" or an "-ing" form only says a change begins ("start moving left")
-_ASPECT_VERBS = frozenset(["start", "starts", "begin", "begins", "start off", "starting off"])
+_ASPECT_VERBS = frozenset(["start", "starts", "starting", "begin", "begins", "start off", "starting off"])
 
 
 def _end(clause: Clause, items: Sequence[Item], k: int) -> None:
@@ -239,10 +251,17 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
     clause = Clause(segment=segment, connective=segment.connective)
     found: list[tuple[Action, str, int, bool]] = []  # action, phrase, item index, object follows
     intensities: list[tuple[int, float]] = []
+    zeros: list[int] = []  # indices into clause.amounts of zero speeds ("to 0 speed")
     k = 0
     while k < len(items):
         item = items[k]
         cat = item.category
+        if segment.participle and cat == "word" and (k == 0 or (k == 1 and _is_adverb(items[0]))):
+            # "frobnicating the zibble": a verb no table knows; what follows is about it
+            clause.unknown_head = item.text
+            clause.content.append(item.text)
+            k += 1
+            continue
         if cat == "action":
             assert isinstance(item.value, Action)
             clause.has_verb |= item.text.split()[0] in _VERBS  # "come to within 5 cm of": not a place
@@ -294,6 +313,8 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
                 b -= 1
             bound = str(items[b].value) if b >= 0 and items[b].category == "bound" else None
             bound = bound or item.value.bound  # "30 cm or more"
+            if _zero_speed(items, k):
+                zeros.append(len(clause.amounts))
             clause.amounts.append(
                 (item.value, bound, before.text if before else "", after.text if after else "")
             )
@@ -327,7 +348,16 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
         elif cat == "filler" and item.text in _SPEED_WORDS:
             clause.speed_word = True
         k += 1
+    if segment.participle:
+        clause.head = next((w for w in words[:2] if w.endswith("ing")), words[0])
     _speed_from_amounts(items, found)
+    if zeros and (clause.speed_word or any(f[0].type == "speed" for f in found)):
+        # "decelerating to 0 speed", "slow down to 0 m/s": coming to rest, not a speed of 0
+        clause.halt = True
+        clause.amounts = [a for i, a in enumerate(clause.amounts) if i not in zeros]
+    if any(f[1] in _GRADUAL_PARTICIPLES for f in found) and not clause.mentions:
+        # "go right accelerating all the way": the speed changes along the path, a profile
+        clause.profile.append("gradual")
     _resolve_actions(clause, found, intensities)
     clause.action_starts = [items[k].start for k in clause.action_starts]
     _drop_repeated_anaphors(clause)
@@ -341,6 +371,144 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
         clause.action_intensity.append(clause.intensity)
         clause.action_starts.append(0)
     return clause
+
+
+#: participles that say where the change before them applies ("slow down *approaching* the vase",
+#: "go faster *leaving* the mug"): with an object and an open change, a place like "when ..."
+PLACE_PARTICIPLES = frozenset(["approaching", "nearing", "reaching", "leaving", "passing", "crossing",
+                               "arriving", "getting", "coming", "going", "moving"])  # fmt: skip
+#: participles of verbs that say the speed keeps changing: without an object, a speed profile
+_GRADUAL_PARTICIPLES = frozenset(["accelerating", "decelerating"])
+#: words before a zero that make it the speed reached ("to 0 speed", "until 0 m/s")
+_TO_ZERO = frozenset(["to", "until", "till"])
+
+
+def _zero_speed(items: Sequence[Item], k: int) -> bool:
+    """Is the amount ``items[k]`` a zero speed reached ("to 0 speed", "to 0 m/s", "a speed of 0")?"""
+    amount = items[k].value
+    if not isinstance(amount, Amount) or amount.kind not in ("bare", "speed") or amount.value != 0:
+        return False
+    before = items[k - 1].text if k > 0 else ""
+    nxt = items[k + 1].text if k + 1 < len(items) else ""
+    of_speed = before == "of" and k > 1 and items[k - 2].text in _SPEED_WORDS  # "a speed of 0"
+    return before in _TO_ZERO or of_speed or (nxt in _SPEED_WORDS and before != "by")
+
+
+# -- participle clauses ------------------------------------------------------------------------
+#: words in -ing that never open a participle clause: nouns and prepositions
+_ING_NOUNS = frozenset(
+    ["thing", "something", "anything", "nothing", "everything", "during", "according", "including",
+     "excluding", "regarding", "concerning", "considering", "following", "notwithstanding", "pending",
+     "barring", "morning", "evening", "ceiling", "building", "string", "spring", "railing", "painting",
+     "drawing", "clothing", "bedding", "pudding", "icing", "topping", "lighting", "seating", "shelving",
+     "flooring", "packaging", "wedding", "sibling", "darling", "duckling", "sapling", "awning", "opening",
+     "landing", "housing", "setting", "settings", "bearing", "fitting", "casing", "tubing", "wiring",
+     "ring", "king", "wing", "sing", "sling", "bring", "swing"]
+)  # fmt: skip
+#: item categories after which an -ing word cannot open a clause ("the cutting board", "after
+#: reaching", "without touching", "at least ...")
+_NO_BREAK_BEFORE = frozenset(["determiner", "cue", "negation", "bound", "too", "time"])
+#: fillers that take an -ing form or an object ("keep going", "be careful", "try slowing down")
+_GOVERNING = _VERBS | frozenset(
+    ["try", "trying", "like", "being", "do", "does", "doing", "have", "has", "having", "need", "needs",
+     "want", "wants", "make", "can", "could", "would", "will", "should", "must", "ensure", "i'd", "i'm",
+     "it's", "we're", "you'll", "you'd", "remember to", "sure", "in", "as", "than", "so"]
+)  # fmt: skip
+#: verbs of the ends of the path that take an -ing form ("start moving left", "finish slowing down")
+_END_VERBS = _ASPECT_VERBS | frozenset(
+    ["end", "ends", "finish", "finishes", "end up", "ends up", "finish up", "wind up", "winds up",
+     "terminate", "terminates"]
+)  # fmt: skip
+#: item categories that state something (a part before a participle must hold one)
+_STATING = frozenset(["action", "object", "anaphor", "amount", "unsupported", "profile", "halt"])
+_HOLDING = frozenset([UNSUPPORTED["stop"], UNSUPPORTED["linger"]])  #: "stop accelerating"
+
+
+def _is_head(item: Item) -> bool:
+    """Can ``item`` be the -ing form that opens a participle clause?"""
+    head = item.text.split()[0]
+    if len(head) < 6 or not head.endswith("ing") or head in _ING_NOUNS:
+        return False
+    verb = item.category == "filler" and item.text in _VERBS  # "..., keeping a greater distance from"
+    return item.category in ("action", "profile", "halt", "unsupported", "end", "word") or verb
+    # (cues such as "passing the vase" are read inside their clause)
+
+
+def _is_adverb(item: Item) -> bool:
+    """ "slowly", "gradually": before an -ing form, its adverb ("gradually accelerating")."""
+    if item.category == "profile":
+        return item.value == "gradual"
+    return item.category == "action" and isinstance(item.value, Action) and item.value.kind == "adverb"
+
+
+def _breaks_after(items: Sequence[Item], j: int) -> bool:
+    """May a participle clause start right after ``items[j]`` ("go left | decelerating")?"""
+    before = items[j]
+    if before.category in _NO_BREAK_BEFORE or _is_adverb(before):
+        return False
+    if before.category == "word":  # after a noun phrase ("the mug avoiding ..."), not a verb ("quit ...")
+        while j > 0 and items[j].category in ("word", "object"):
+            j -= 1
+        opener = items[j]
+        return opener.category in ("determiner", "cue") or (
+            opener.category == "action"
+            and isinstance(opener.value, Action)
+            and opener.value.kind in ("direct", "weak")
+        )
+    if before.category == "action":
+        assert isinstance(before.value, Action)
+        # "avoid hitting", "approach ...", "close to ...": the -ing form is the verb's object
+        return not (
+            before.value.kind in ("direct", "weak")
+            or before.value.negator
+            or before.text.split()[-1] in _PREPOSITIONS
+        )
+    if before.category == "filler":
+        return before.text not in _GOVERNING
+    if before.category == "end":
+        return before.text not in _END_VERBS
+    if before.category == "unsupported":
+        return before.value not in _HOLDING
+    return True
+
+
+def _participle_cut(items: Sequence[Item], first: int, k: int) -> int | None:
+    """Where a participle clause headed by ``items[k]`` starts (``k``, or ``k - 1`` for its adverb:
+    "go left | slowly decelerating"), if the part from ``first`` before it states something."""
+    if not _is_head(items[k]):
+        return None
+    cut = k - 1 if k - 1 > first and _is_adverb(items[k - 1]) else k
+    if not any(it.category in _STATING for it in items[first:cut]) or not _breaks_after(items, cut - 1):
+        return None
+    return cut
+
+
+def split_participles(segment: Segment, grounder: Grounder) -> list[Segment]:
+    """Split a clause at participles that open clauses of their own: "go to the front | decelerating
+    to 0 speed", "go left | frobnicating the zibble". The part before each must state something; the
+    parts after carry ``participle=True`` and no connective."""
+    tokens = [t for t in segment.tokens if t.kind != "punct" or t.text == "%"]
+    if not any(len(t.text) >= 6 and t.text.endswith("ing") for t in tokens[1:]):
+        return [segment]
+    items = tag([t.text for t in tokens], grounder)
+    cuts = []
+    first = 0
+    for k in range(1, len(items)):
+        cut = _participle_cut(items, first, k)
+        if cut is not None:
+            cuts.append(tokens[items[cut].start])
+            first = cut
+    if not cuts:
+        return [segment]
+    out = []
+    rest = list(segment.tokens)
+    connective, participle = segment.connective, segment.participle
+    for token in cuts:
+        i = rest.index(token)
+        out.append(Segment(tuple(rest[:i]), connective, participle))
+        rest, connective, participle = rest[i:], "", True
+    out.append(Segment(tuple(rest), connective, participle))
+    return out
 
 
 def _drop_repeated_anaphors(clause: Clause) -> None:

@@ -27,6 +27,9 @@ from gelato.language.path_edits import (
     unused_amounts,
 )
 
+#: a direction word right after one of these is about the speed ("keep the pace up"), not a place
+_PACE = frozenset(["speed", "pace", "velocity", "tempo"])
+
 
 class PathEnds(DiscourseRules):
     """The discourse's rules for the ends of the path; its state and helpers are the discourse's."""
@@ -85,7 +88,9 @@ class PathEnds(DiscourseRules):
             return clause  # "At the start ... . At the end, ...": each end its own
         self.pending = [p for p in self.pending if not p.ends]
         return replace(
-            clause, ends=list(dict.fromkeys([*(e for p in waiting for e in p.ends), *clause.ends]))
+            clause,
+            ends=list(dict.fromkeys([*(e for p in waiting for e in p.ends), *clause.ends])),
+            ends_from=min(p.start for p in waiting),  # the edit's text starts there ("At the end, ...")
         )
 
     def _path_edits(self, clause: Clause) -> bool:
@@ -103,9 +108,13 @@ class PathEnds(DiscourseRules):
         if not edits:
             return False
         seg = clause.segment
-        for note in unused_amounts(clause, edits):
+        local = self._local_part(clause, edits)
+        lengths = [a for a in clause.amounts if a[0].kind == "length"] if local else []
+        rest = replace(clause, amounts=[a for a in clause.amounts if all(a is not x for x in lengths)])
+        for note in unused_amounts(rest, edits):
             self._skip(seg, note)
-        start = min([seg.start, *(p.start for p in self.pending if not p.targets)])
+        froms = [] if clause.ends_from is None else [clause.ends_from]
+        start = min([seg.start, *froms, *(p.start for p in self.pending if not p.targets)])
         emphasis = clause.emphasis or any(p.emphasis for p in self.pending if not p.targets)
         hedge = clause.hedge or any(p.hedge for p in self.pending if not p.targets)
         self.pending = [p for p in self.pending if p.targets]
@@ -122,11 +131,43 @@ class PathEnds(DiscourseRules):
                       fields=dict(edit.fields), emphasis=emphasis, hedge=hedge)  # fmt: skip
             if not self._merge_profile(d):
                 drafts.append(d)
+        changed: list[Draft] = []
+        if local is not None:  # "go left at 0.2 m/s": the change of place as well as the profile
+            self._changes(replace(local, amounts=lengths))
+            changed = list(self.frames)
         self.drafts.extend(drafts)
-        self.frames, self.last_unsupported = drafts, False
+        self.frames, self.last_unsupported = changed + drafts, False
         if any(d.target for d in drafts):
             self.last_targets = [d.target for d in drafts if d.target]
         return True
+
+    @staticmethod
+    def _local_part(clause: Clause, edits: list[PathEdit]) -> Clause | None:
+        """The clause's changes of place that its profile edits leave out ("go left at 0.2 m/s", "go
+        to the front at a constant speed"), as a clause of their own; None when there are none. With
+        an end of the path they are its moves instead ("end higher")."""
+        if any(e.type != "profile" for e in edits) or clause.ends:
+            return None
+        words = [t.text for t in clause.segment.tokens if t.kind != "punct" or t.text == "%"]
+        keep = [
+            i
+            for i, a in enumerate(clause.actions)
+            if a.type in ("cartesian", "above", "below")
+            and not (
+                0 < clause.action_starts[i] <= len(words) and words[clause.action_starts[i] - 1] in _PACE
+            )
+        ]  # "keep the speed up": no direction
+        if not keep:
+            return None
+        return replace(
+            clause,
+            actions=[clause.actions[i] for i in keep],
+            action_phrases=[clause.action_phrases[i] for i in keep],
+            action_intensity=[clause.action_intensity[i] for i in keep],
+            action_starts=[clause.action_starts[i] for i in keep],
+            profile=[],
+            halt=False,
+        )
 
     def _merge_profile(self, d: Draft) -> bool:
         """ "ease off towards the end and stop at the goal": one decelerate profile (to a stop)."""

@@ -8,7 +8,7 @@ each inherits this declaration of the state they read and write and of the disco
 
 from __future__ import annotations
 
-from gelato.language.clauses import Mention
+from gelato.language.clauses import Clause, Mention
 from gelato.language.drafts import Draft, _Pending
 from gelato.language.tokens import Segment
 
@@ -29,6 +29,9 @@ class DiscourseRules:
         raise NotImplementedError
 
     def _resolve(self, mention: Mention) -> list[str] | None:
+        raise NotImplementedError
+
+    def _changes(self, clause: Clause) -> None:
         raise NotImplementedError
 
     def _span_text(self, start: int, end: int) -> str:

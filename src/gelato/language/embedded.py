@@ -19,6 +19,8 @@ An instruction is split into clauses (:func:`~gelato.language.tokens.split_claus
 - coordination shares what one side leaves out: "move left and up by 10 cm" moves both by 10 cm;
   two changes in one clause each keep their own object ("closer to the bow keeping a greater
   distance from the briard");
+- a participle clause ("go to the front decelerating to 0 speed") is a clause of its own
+  (:func:`~gelato.language.clauses.split_participles`): its change, or its reason in ``unsupported``;
 - anything no constraint type expresses goes to ``unsupported`` with a reason, and the rest is kept.
 """
 
@@ -31,7 +33,14 @@ from typing import Any
 
 from gelato.errors import GelatoError, InputError
 from gelato.language.amounts import find_amounts
-from gelato.language.clauses import Clause, Mention, analyse_segment, find_names
+from gelato.language.clauses import (
+    PLACE_PARTICIPLES,
+    Clause,
+    Mention,
+    analyse_segment,
+    find_names,
+    split_participles,
+)
 from gelato.language.discourse_changes import Changes
 from gelato.language.discourse_ends import PathEnds
 from gelato.language.drafts import (
@@ -60,6 +69,11 @@ __all__ = ["OPPOSITE", "Draft", "parse_embedded"]
 
 _NO_TYPE = (
     "no constraint type expresses this "
+    "(supported: distance, cartesian, speed, above/below, endpoint, profile)"
+)
+
+_NO_PARTICIPLE = (
+    "'{head}' says how to move, but no constraint type expresses it "
     "(supported: distance, cartesian, speed, above/below, endpoint, profile)"
 )
 
@@ -96,7 +110,8 @@ class _Discourse(PathEnds, Changes):
         protected += _lexicon_spans(words)
         protected += [(a.start, a.end - 1) for a in find_amounts(words)]  # "30 cm or more"
         for segment in split_clauses(tokens, protected):
-            self._take(analyse_segment(segment, self.grounder))
+            for part in split_participles(segment, self.grounder):
+                self._take(analyse_segment(part, self.grounder))
         self._flush_pending()
         for d in self.drafts[first_new:]:
             d.text = self._span_text(d.start, d.end)
@@ -162,6 +177,15 @@ class _Discourse(PathEnds, Changes):
             self._skip(seg, _DURATION)
             self.frames, self.last_unsupported = [], True
             return
+        if clause.participle and self._participle_place(clause):
+            return
+        unknown = clause.unknown_head or not (clause.actions or clause.whole_path or clause.duration)
+        if clause.participle and not clause.unsupported and unknown:
+            # "go left frobnicating the zibble": a participle clause of its own, never a place or a
+            # second object of the change before it, and never dropped
+            self._skip(seg, _NO_PARTICIPLE.format(head=clause.head))
+            self.frames, self.last_unsupported = [], True
+            return
         if clause.unsupported:  # the whole clause: "pick it up" is no "up"
             if self.last_unsupported and clause.connective and not clause.content and not clause.mentions:
                 return
@@ -185,6 +209,27 @@ class _Discourse(PathEnds, Changes):
         except _Skip as skip:
             self._skip(seg, skip.reason)
             self.frames, self.last_unsupported = [], True
+
+    def _participle_place(self, clause: Clause) -> bool:
+        """ "slow down approaching the vase", "go faster leaving the mug": a participle of moving
+        relative to an object, after a change with no object, says where that change applies (as
+        "when approaching the vase" does). True when the clause was read so."""
+        if clause.head not in PLACE_PARTICIPLES or not clause.mentions or clause.whole_path:
+            return False
+        if clause.unsupported or any(
+            not (a.type == "distance" and a.kind in ("direct", "weak")) for a in clause.actions
+        ):
+            return False  # "... moving away from the vase", "... getting closer to it": a change of its own
+        if not any(d.target is None and d.type in ("speed", "cartesian") for d in self.frames):
+            return False
+        place = replace(clause, connective="when", actions=[], action_phrases=[], action_intensity=[],
+                        action_starts=[], content=[], unknown_head=None)  # fmt: skip
+        try:
+            self._verbless(place)
+        except _Skip as skip:
+            self._skip(clause.segment, skip.reason)
+            self.frames, self.last_unsupported = [], True
+        return True
 
     # -- the whole path ----------------------------------------------------------------------------
     def _sentence(self, clause: Clause) -> None:

@@ -86,10 +86,15 @@ def words_of(text: str) -> tuple[str, ...]:
 
 @dataclass(frozen=True)
 class Segment:
-    """One clause: its tokens and the connective that introduced it ("" at the start or after "." )."""
+    """One clause: its tokens and the connective that introduced it ("" at the start or after "." ).
+
+    ``participle`` marks a clause split off the one before it at a participle ("go to the front |
+    decelerating to 0 speed"; :func:`gelato.language.clauses.split_participles`).
+    """
 
     tokens: tuple[Token, ...]
     connective: str = ""
+    participle: bool = False
 
     @property
     def start(self) -> int:
