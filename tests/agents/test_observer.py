@@ -316,7 +316,7 @@ def test_mixed_command_may_change_both() -> None:
         PATH, both, SCENE, [CLOSER, {"type": "speed", "direction": "slower", "target": "red bowl"}]
     )
     assert verdict.success, verdict.failures()
-    assert {c.kind for c in verdict.sanity} == {"smoothness", "fixed_start"}
+    assert {c.kind for c in verdict.sanity} == {"smoothness", "sharp_turns", "fixed_start"}
 
 
 def test_the_start_must_not_move() -> None:

@@ -272,12 +272,19 @@ def test_every_successful_turn_keeps_the_margin_to_every_object(
             assert t.safety["min_clearance"] == pytest.approx(clearance(s.scene, t.trajectory), abs=1e-3)
 
 
-def test_a_turn_towards_the_table_stops_at_the_margin() -> None:
+def test_a_turn_the_table_blocks_fails_and_names_it() -> None:
+    """30 cm down would cross the table top 23 cm below: not a success that stops at the margin (issue
+    #19), but a failure whose conflict names the table and the room left; 15 cm down is done."""
     s = demo_session()
-    turn = s.apply("go lower by 30 cm")  # 30 cm down would cross the table top
-    assert turn.success
-    assert clearance(s.scene, turn.trajectory) >= MARGIN_M - 1e-4
-    assert turn.trajectory[1:, 2].mean() < s.original[1:, 2].mean() - 0.02
+    turn = s.apply("go lower by 30 cm")
+    assert not turn.success
+    (conflict,) = [c for c in turn.conflicts if c["rule"] == "blocked_shift"]
+    assert conflict["object"] == "table" and 0.1 < conflict["room_m"] < 0.3
+    s = demo_session()
+    done = s.apply("go lower by 15 cm")
+    assert done.success, done.failures()
+    assert clearance(s.scene, done.trajectory) >= MARGIN_M - 1e-4
+    assert done.trajectory[1:, 2].mean() < s.original[1:, 2].mean() - 0.1
 
 
 def test_a_failed_turn_is_shown_says_why_and_is_never_carried() -> None:

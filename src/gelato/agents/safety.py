@@ -29,6 +29,7 @@ __all__ = [
     "safety_report",
     "sample_segments",
     "sanity_checks",
+    "turning_angles",
 ]
 
 Array = NDArray[np.float64]
@@ -162,6 +163,34 @@ def bending_energy(positions: Array) -> float:
     return float(np.sum(theta**2 / (0.5 * (length[:-1] + length[1:]))))
 
 
+def turning_angles(positions: Array) -> Array:
+    """``(N,)`` the turning angle (rad) at each waypoint: 0 at the ends and beside a zero-length segment."""
+    seg = np.diff(positions, axis=0)
+    length = np.linalg.norm(seg, axis=1)
+    out = np.zeros(len(positions))
+    if len(seg) < 2:
+        return out
+    ok = (length[:-1] > 1e-12) & (length[1:] > 1e-12)
+    cos = np.sum(seg[:-1] * seg[1:], axis=1) / np.where(ok, length[:-1] * length[1:], 1.0)
+    out[1:-1] = np.where(ok, np.arccos(np.clip(cos, -1.0, 1.0)), 0.0)
+    return out
+
+
+def _sharp_turns(original: Array, modified: Array, cfg: ObserverConfig) -> Check:
+    """No new turn sharper than ``sharp_turn_rad``: a waypoint thrown out and back (a spike towards an
+    object) turns almost 180 degrees at its tip, whatever the spacing, while its bending energy
+    ``theta^2 / l`` over long segments stays small."""
+    a0, a1 = turning_angles(original[:, :3]), turning_angles(modified[:, :3])
+    allowed = np.maximum(cfg.sharp_turn_rad, a0 + cfg.sharp_turn_slack_rad)
+    excess = a1 - allowed
+    i = int(np.argmax(excess))
+    return Check(
+        None, "sharp_turns", bool(excess[i] <= 0.0), "sharpest new turning angle (deg)",
+        float(np.degrees(a0[i])), float(np.degrees(a1[i])), float(np.degrees(allowed[i])),
+        "after <= threshold", f"waypoint {i}",
+    )  # fmt: skip
+
+
 def sanity_checks(
     original: Array,
     modified: Array,
@@ -202,7 +231,9 @@ def sanity_checks(
                 "after <= threshold",
             )
         )
-    if "positions" not in changes:
+    if "positions" in changes:
+        checks.append(_sharp_turns(original, modified, cfg))
+    else:
         shift = np.linalg.norm(modified[:, :3] - original[:, :3], axis=1)
         i = int(np.argmax(shift))
         checks.append(

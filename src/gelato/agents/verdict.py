@@ -60,6 +60,9 @@ class ObserverConfig:
             path) any reshaping may add: a Gaussian bump 10 cm high with a 10 cm standard deviation
             adds about 11, one 20 cm high with 5 cm about 115; a 2 cm one-waypoint spike at 1 cm
             spacing about 370.
+        sharp_turn_rad: a reshaped path may turn by at most this angle at a waypoint (120 degrees: the
+            tip of a spike turns more, a tent over an object less) ...
+        sharp_turn_slack_rad: ... or by this much more than the original turned there, when larger.
         position_tolerance_m: a speed-only command may move no waypoint farther than this (nor the
             first waypoint, nor the end an endpoint edit keeps).
         endpoint_change_m: how far a moved end must move along its direction word at intensity 1.
@@ -100,6 +103,8 @@ class ObserverConfig:
     inherit_original_violations: bool = True
     smoothness_ratio: float = 3.0
     smoothness_allowance_per_m: float = 200.0
+    sharp_turn_rad: float = 2.0 * math.pi / 3.0
+    sharp_turn_slack_rad: float = 0.2
     position_tolerance_m: float = 0.005
     endpoint_change_m: float = 0.02
     endpoint_at_m: float = 0.04
