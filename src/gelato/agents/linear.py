@@ -10,9 +10,12 @@ closer              ``mean_S (d_i + n_i . delta_i) <= before - threshold`` over 
 farther             ``d_i + n_i . delta_i >= before + threshold`` at every movable waypoint near enough
 min_distance        ``d_i + n_i . delta_i >= min_distance`` at every movable waypoint near enough
 max_distance        ``d_i + n_i . delta_i <= max_distance`` over S
-cartesian           ``mean_idx (P_i + delta_i - O_i) . u >= threshold`` (exact)
-amount              ``(P_i + delta_i - O_i) . u <= amount + tol`` (exact), and ``>= amount - tol`` at
-                    the waypoint of the largest shift
+cartesian           ``mean_idx (P_i + delta_i - O_i) . u >= threshold`` (exact), and ``>= threshold`` at
+                    each waypoint of a chosen set standing for the share (+ a margin) of the part
+amount              ``(P_i + delta_i - O_i) . u <= amount + tol`` everywhere (exact), and within
+                    ``amount +- tol`` on a chosen set standing for the share (+ a margin) of the part
+local               far waypoints that stray near the allowance: ``n . delta <= 0.9 allowance - gap``
+                    towards the closest point of the original path
 speed               ``sum_idx v_i <= (1 - t) sum_idx v0_i`` (``>= (1 + t)`` faster)
 factor / within     ``v0_i (f - tol) <= v_i <= v0_i (f + tol)``; ``|v_i - v0_i| <= allowed`` outside
 above / below       ``gap_i + u . delta_i >= clearance`` over the footprint; with no waypoint over it,

@@ -136,7 +136,8 @@ def linearize_distance(c: Any, index: int, lin: Linearization, system: LinearSys
 # -- cartesian --------------------------------------------------------------------------------------
 def _share_set(lin: Linearization, key: Any, idx: NDArray[np.int64], score: Array) -> NDArray[np.int64]:
     """The waypoints of ``idx`` a share condition is put on: the best ``score`` first, until they stand for
-    ``cartesian_share`` of the part's length and a margin; kept from step to step."""
+    ``cartesian_share`` of the part's length and a margin; kept from step to step. Rows on a chosen set
+    are not exact (another set might do): they never prove a conflict."""
     chosen = lin.memory.get(key)
     if chosen is None:
         w = lin.obs.arc_weights[idx]
@@ -187,7 +188,7 @@ def linearize_cartesian(c: Any, index: int, lin: Linearization, system: LinearSy
                     system.add(
                         pos_cols(i), u, need - shift_all[i], _INF,
                         _group(index, lin, f"{obs.config.cartesian_share:.0%} of {which} shifted at least "
-                               f"{main.threshold:.4g} m along {c.direction!r}", True),
+                               f"{main.threshold:.4g} m along {c.direction!r}", False),
                     )  # fmt: skip
     amount = lin.check(index, "amount")
     if c.amount is not None and amount is not None:
@@ -205,7 +206,7 @@ def linearize_cartesian(c: Any, index: int, lin: Linearization, system: LinearSy
                 system.add(
                     pos_cols(i), u, bottom - shift_all[i], top - shift_all[i],
                     _group(index, lin, f"{obs.config.cartesian_share:.0%} of {which} shifted {c.amount:g} m "
-                           f"along {c.direction!r}", True),
+                           f"along {c.direction!r}", False),
                 )  # fmt: skip
     local = lin.check(index, "local")
     if local is not None and c.target:
