@@ -6,6 +6,32 @@ point-membership inequalities written from the shape table of ``shared/contracts
 re-implemented from ``docs/observer.md`` with its documented thresholds. It shares no code with
 ``gelato.agents`` (observer, checks, footprint) nor with gelato's analytic closest-point kernels.
 
+The semantics of issue #19 ("no loophole between the words and the checks"), restated from its
+specification (``/tmp/s19/spec.md`` of the session) as ``docs/observer.md`` settled them (a share of
+0.6, "local" measured from the original path and not judged beside another position change):
+
+* **Cartesian** — the named part P (without a target every waypoint but the start, leaving out those
+  of the original within ``max(15 cm, nearest approach + 15 cm)`` of another position change's target,
+  unless nothing would be left; with one, the original's waypoints within 15 cm of it plus the 5
+  nearest) must move: the mean displacement ``s``
+  along the direction reaches the threshold *and* a share of at least 0.6 of P (by the original's arc
+  length, ``w_i = (l_{i-1} + l_i) / 2``) moves that far. An ``amount`` holds on a share of at least 0.6
+  of P (``|s - amount| <= max(1 cm, 10 %)``) and no waypoint of the path overshoots it. With a target,
+  **local**: the waypoints farther than ``max(30 cm, nearest + 15 cm)`` from it stay within
+  ``max(1 cm, 20 % of the amount)`` (of the largest move over P without an amount) of the original
+  path, the polyline (a waypoint sliding along its own course has not moved the path); not judged when
+  another constraint of the command changes positions.
+* **Speed with `within`** — the zone is the modified path's waypoints within ``within + 5 mm``; an
+  empty zone fails (speed and factor), with the nearest approach in the detail.
+* **Specific beats general** — a global speed constraint is judged outside the zones of the
+  command's targeted speed constraints (``within + 5 cm``, else 15 cm, always the 5 nearest), on the
+  whole path when nothing is left; a targeted factor is relative to the original speeds in its zone.
+* **Sharp turns** — when a constraint may change positions, no waypoint of the result turns (angle
+  between the segments beside it) by more than ``max(120 deg, the original's turn there + 0.2 rad)``.
+
+Where the sampling error leaves a waypoint's membership of a set open, every rule takes the reading
+most favourable to the result (a rule fails only when it fails for every reading).
+
 Discretisation error, and how the tolerances cover it
 -----------------------------------------------------
 * **Surface distance.** Every surface is sampled on a grid whose steps are at most ``SPACING`` (2 mm) of
@@ -56,11 +82,19 @@ HEADROOM_FRACTION = 0.25
 CARTESIAN_CHANGE = 0.02
 CARTESIAN_INFLUENCE = 0.15
 AMOUNT_TOL, AMOUNT_FRACTION = 0.01, 0.1
+SHARE = 0.6  # issue #19: the share (by original arc length) of the named part that must move
+LOCAL_REACH = 0.30  # "local": far means beyond max(30 cm, nearest + 15 cm) of the target
+LOCAL_TRANSITION = 0.15  # ... the 15 cm; also how far past another target's nearest approach a global
+# shift leaves the path to that target
+LOCAL_TOL, LOCAL_FRACTION = 0.01, 0.2  # "local": a far waypoint stays within max(1 cm, 20 % of the amount)
+SHARP_TURN, SHARP_TURN_SLACK = 2.0 * math.pi / 3.0, 0.2  # rad: no new turn over max(120 deg, original + 0.2)
+SHORT_SEGMENT = 1e-6  # m: a turn beside a shorter segment has no direction and is not judged
 SPEED_CHANGE = 0.15
 FACTOR_FRACTION = 0.1
 SPEED_FLOOR = 0.001
 SPEED_INFLUENCE = 0.15
 WITHIN_TRANSITION = 0.05
+WITHIN_SLACK = 0.005  # issue #19: the zone of `within` is d1 <= within + 5 mm
 METRIC_TOL = 0.005
 ABOVE_CLEARANCE = 0.02
 MARGIN = 0.01
@@ -377,6 +411,30 @@ class Solid:
             hit[i] = True
         return hit, t_in, t_out
 
+    def grazing_lines(
+        self, points: np.ndarray, up: np.ndarray, candidates: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Lines ``p + t * up`` the march may have missed: a chord through the solid shorter than
+        ``LINE_STEP`` (a line through a cone's base just inside its rim). ``possible (N,)`` marks the
+        ``candidates`` whose line comes within ``LINE_STEP / 2`` (plus the sampling error) of the solid,
+        with the first and last ``t`` where it does (NaN elsewhere)."""
+        pts = np.asarray(points, dtype=float).reshape(-1, 3)
+        n = len(pts)
+        possible, t_lo, t_hi = np.zeros(n, dtype=bool), np.full(n, np.nan), np.full(n, np.nan)
+        if self.shape == "plane":
+            return possible, t_lo, t_hi
+        radius = self.bounding_radius()
+        t_c = (self.position - pts) @ up
+        lateral = np.linalg.norm((pts + t_c[:, None] * up) - self.position, axis=1)
+        steps = np.arange(-radius, radius + LINE_STEP, LINE_STEP)
+        for i in np.flatnonzero(np.asarray(candidates, dtype=bool) & (lateral <= radius + LINE_STEP)):
+            ts = t_c[i] + steps
+            d = self.signed_distance(pts[i] + ts[:, None] * up)
+            near = d <= 0.5 * LINE_STEP + distance_error(d)
+            if near.any():
+                possible[i], t_lo[i], t_hi[i] = True, ts[near].min(), ts[near].max()
+        return possible, t_lo, t_hi
+
     def _bisect(self, p: np.ndarray, up: np.ndarray, t_inside: float, t_outside: float) -> float:
         a, b = t_inside, t_outside
         for _ in range(30):
@@ -439,6 +497,37 @@ class Finding:
 
 def _nearest(d: np.ndarray) -> np.ndarray:
     return np.argsort(d, kind="stable")[: min(NEAREST, len(d))]
+
+
+def polyline_distance(points: np.ndarray, path: np.ndarray) -> np.ndarray:
+    """``(M,)`` Euclidean distance of each point to the polyline through ``path`` ``(N, 3)`` (exact)."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 3)
+    a, b = path[:-1], path[1:]
+    if len(a) == 0:
+        return np.linalg.norm(pts - path[0], axis=1)
+    ab = b - a
+    length2 = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
+    best = np.full(len(pts), np.inf)
+    for k0 in range(0, len(pts), 256):  # blocks of points: (256, N - 1, 3) at most
+        q = pts[k0 : k0 + 256, None, :]
+        t = np.clip(np.einsum("mij,ij->mi", q - a, ab) / length2, 0.0, 1.0)
+        d = np.linalg.norm(q - (a + t[..., None] * ab), axis=2)
+        best[k0 : k0 + 256] = d.min(axis=1)
+    return best
+
+
+def turning_angles(p: np.ndarray) -> np.ndarray:
+    """``(N,)`` angle (rad) between the segments beside each interior waypoint; NaN at the ends and beside
+    a segment shorter than ``SHORT_SEGMENT``."""
+    out = np.full(len(p), np.nan)
+    if len(p) < 3:
+        return out
+    d1, d2 = p[1:-1] - p[:-2], p[2:] - p[1:-1]
+    n1, n2 = np.linalg.norm(d1, axis=1), np.linalg.norm(d2, axis=1)
+    ok = (n1 > SHORT_SEGMENT) & (n2 > SHORT_SEGMENT)
+    cos = np.einsum("ij,ij->i", d1, d2) / np.where(ok, n1 * n2, 1.0)
+    out[1:-1] = np.where(ok, np.arccos(np.clip(cos, -1.0, 1.0)), np.nan)
+    return out
 
 
 def _segment_points(p: np.ndarray, step: float = SEGMENT_STEP) -> tuple[np.ndarray, np.ndarray]:
@@ -586,77 +675,194 @@ class Checker:
         return zones
 
     # -- cartesian ------------------------------------------------------------------------------------
+    def _global_part(self, i: int) -> list[np.ndarray]:
+        """The part a shift without a target is judged on: every waypoint after the start, except those
+        near another position change's target (the original within ``max(15 cm, nearest + 15 cm)`` of
+        it; the more specific words win there), or all of them when nothing would be left. Two readings
+        when sampling leaves membership open: near surely / near possibly."""
+        n = len(self.o)
+        start = 1 if n > 1 else 0
+        readings = []
+        for sign in (-1.0, 1.0):  # d - e: "possibly near" leaves the most out; d + e the least
+            keep = np.zeros(n, dtype=bool)
+            keep[start:] = True
+            for j, other in enumerate(self.constraints):
+                target = other.get("target")
+                if j == i or not target or other.get("type") not in POSITION_TYPES:
+                    continue
+                d = self.dist(target, "original")
+                d = d + sign * distance_error(d)
+                keep &= d > max(CARTESIAN_INFLUENCE, float(d.min()) + LOCAL_TRANSITION)
+            if not keep.any():
+                keep[start:] = True
+            readings.append(np.flatnonzero(keep))
+        return readings
+
+    def weights(self) -> np.ndarray:
+        """Arc-length weights of the ORIGINAL path, ``w_i = (l_{i-1} + l_i) / 2`` (none beyond the ends)."""
+        steps = np.linalg.norm(np.diff(self.o[:, :3], axis=0), axis=1)
+        w = np.zeros(len(self.o))
+        w[:-1] += 0.5 * steps
+        w[1:] += 0.5 * steps
+        return w
+
+    def share(self, idx: np.ndarray, holds: np.ndarray) -> float:
+        """Arc-length share of the waypoints ``idx`` for which ``holds`` (a count share if they weigh 0)."""
+        if len(idx) == 0:
+            return 0.0
+        w, ok = self.weights()[idx], np.asarray(holds, dtype=bool)
+        total = float(w.sum())
+        if total <= 0.0:
+            return float(ok.mean())
+        return float(w[ok].sum() / total)
+
+    def _other_position_change(self, i: int) -> bool:
+        """Whether another constraint of the command may change positions (then "local" is not judged)."""
+        return any(k != i and o.get("type") in POSITION_TYPES for k, o in enumerate(self.constraints))
+
     def cartesian(self, i: int, c: dict) -> list[Finding]:
+        """Direction (mean and share), amount (share and no overshoot), and with a target "local"."""
         intensity = float(c.get("intensity", 1.0))
         u = self.scene.direction(c["direction"])
         amount = c.get("amount")
         if c.get("target"):
             zones = self._zones(c["target"], "original", CARTESIAN_INFLUENCE)
         else:
-            zones = [np.arange(1 if len(self.o) > 1 else 0, len(self.o))]
+            zones = self._global_part(i)
         thr = intensity * CARTESIAN_CHANGE
         if amount is not None:
             thr = min(thr, 0.5 * amount)
-        rises, peaks = [], []
-        for idx in zones:  # a rule holds if it holds for one of the zones the sampling cannot tell apart
-            s0, s1 = self.o[idx, :3] @ u, self.m[idx, :3] @ u
-            rises.append(float(s1.mean() - s0.mean()))
-            peaks.append(float((s1 - s0).max()))
-        k = int(np.argmax(rises))
+        s = (self.m[:, :3] - self.o[:, :3]) @ u  # displacement of every waypoint along the direction
+        # a rule holds if it holds for one of the zones the sampling cannot tell apart
+        rises = [float(s[idx].mean()) for idx in zones]
+        moved = [self.share(idx, s[idx] >= thr - EPS) for idx in zones]
+        k, m = int(np.argmax(rises)), int(np.argmax(moved))
+        word = c["direction"]
         out = [
             Finding(
                 i,
-                f"cartesian {c['direction']}: mean rise along the direction",
+                f"cartesian {word}: mean rise along the direction",
                 rises[k] >= thr - EPS,
                 rises[k],
                 thr,
                 0.0,
                 f"{len(zones[k])} waypoints",
-            )
+            ),
+            Finding(
+                i,
+                f"cartesian {word}: share of the part moved by the threshold",
+                moved[m] >= SHARE - EPS,
+                moved[m],
+                SHARE,
+                0.0,
+                f"share (by original arc length) of {len(zones[m])} waypoints with s >= {thr:.4g} m",
+            ),
         ]
         if amount is not None:
             tol = max(AMOUNT_TOL, AMOUNT_FRACTION * amount)
-            k = int(np.argmin([abs(p - amount) for p in peaks]))
+            hits = [self.share(idx, np.abs(s[idx] - amount) <= tol + EPS) for idx in zones]
+            k = int(np.argmax(hits))
             out.append(
                 Finding(
                     i,
-                    "amount: largest displacement along the direction",
-                    abs(peaks[k] - amount) <= tol + EPS,
-                    peaks[k],
-                    amount,
-                    tol,
+                    "amount: share of the part moved by the amount",
+                    hits[k] >= SHARE - EPS,
+                    hits[k],
+                    SHARE,
+                    0.0,
+                    f"share of {len(zones[k])} waypoints with |s - {amount:.4g}| <= {tol:.3g} m",
                 )
             )
+            j = int(np.argmax(s))
+            out.append(
+                Finding(
+                    i,
+                    "amount: no waypoint beyond the amount",
+                    s[j] <= amount + tol + EPS,
+                    float(s[j]),
+                    amount,
+                    tol,
+                    f"waypoint {j}",
+                )
+            )
+        if c.get("target"):
+            out.append(self._local(i, c, s, zones))
         return out
 
+    def _local(self, i: int, c: dict, s: np.ndarray, zones: list[np.ndarray]) -> Finding:
+        """The rule "local": waypoints surely far from the target stay near the original path (polyline)."""
+        amount = c.get("amount")
+        size = float(amount) if amount is not None else float(max(s[idx].max() for idx in zones))
+        bound = max(LOCAL_TOL, LOCAL_FRACTION * size)
+        name = "local: farthest waypoint from the original path, far from the target"
+        if self._other_position_change(i):
+            why = "not judged: another constraint of the command changes positions"
+            return Finding(i, name, True, 0.0, bound, 0.0, why)
+        d0 = self.dist(c["target"], "original")
+        e0 = distance_error(d0)
+        j0 = int(np.argmin(d0))
+        reach = max(LOCAL_REACH, float(d0[j0] + e0[j0]) + CARTESIAN_INFLUENCE)
+        far = np.flatnonzero(d0 - e0 > reach)  # surely far, whatever the sampling error
+        if not len(far):
+            return Finding(i, name, True, 0.0, bound, 0.0, "no waypoint is surely far from the target")
+        off = polyline_distance(self.m[far, :3], self.o[:, :3])
+        j = int(np.argmax(off))
+        return Finding(
+            i,
+            name,
+            off[j] <= bound + EPS,
+            float(off[j]),
+            bound,
+            0.0,
+            f"waypoint {int(far[j])} of {len(far)} farther than {reach:.3f} m from {c['target']!r}",
+        )
+
     # -- speed ----------------------------------------------------------------------------------------
-    def _speed_sets(self, c: dict) -> list[tuple[np.ndarray, bool]]:
-        """Candidate judged sets ``(indices, stand_in)``: the zone (surely / possibly) or the nearest."""
+    def _targeted_zone(self, c: dict, surely: bool) -> np.ndarray:
+        """The zone of a targeted speed constraint (modified path): ``d1 <= within + 5 cm`` with `within`,
+        else ``d1 <= 15 cm``, always the 5 nearest; ``surely`` / possibly under the sampling error."""
+        d = self.dist(c["target"], "modified")
+        e = distance_error(d)
+        reach = c["within"] + WITHIN_TRANSITION if c.get("within") is not None else SPEED_INFLUENCE
+        zone = (d + e <= reach) if surely else (d - e <= reach)
+        zone[_nearest(d)] = True
+        return zone
+
+    def _speed_sets(self, c: dict) -> list[np.ndarray | None]:
+        """Candidate judged sets (None: an empty zone), one per reading the sampling cannot tell apart.
+
+        * global (no target): the waypoints outside the zones of the command's targeted speed
+          constraints ("specific beats general"; surely outside, possibly outside), the whole path when
+          nothing is left or there is no targeted one;
+        * target without `within`: the 5 nearest waypoints of the modified path;
+        * `within`: the zone ``d1 <= within + 5 mm`` (surely, possibly), None where it is empty.
+        """
         n = len(self.m)
         if not c.get("target"):
-            return [(np.arange(n), False)]
+            targeted = [k for k in self.constraints if k.get("type") == "speed" and k.get("target")]
+            if not targeted:
+                return [np.arange(n)]
+            sets: list[np.ndarray | None] = []
+            for surely_in in (False, True):  # outside the possible zones (surely outside), then the sure ones
+                inside = np.zeros(n, dtype=bool)
+                for k in targeted:
+                    inside |= self._targeted_zone(k, surely_in)
+                idx = np.flatnonzero(~inside)
+                sets.append(idx if len(idx) else np.arange(n))
+            return sets
         d = self.dist(c["target"], "modified")
-        near = _nearest(d)
         within = c.get("within")
         if within is None:
-            return [(near, False)]
+            return [_nearest(d)]
         e = distance_error(d)
-        sets = []
-        for mask in (d + e <= within, d - e <= within):
-            idx = np.flatnonzero(mask)
-            sets.append((idx, False) if len(idx) else (near, True))
-        return sets
+        reach = within + WITHIN_SLACK
+        return [np.flatnonzero(mask) if mask.any() else None for mask in (d + e <= reach, d - e <= reach)]
 
     def _speed_zone_possible(self, c: dict) -> np.ndarray:
         """Every waypoint that speed constraint ``c`` may possibly change (for the other `within` rules)."""
-        n = len(self.m)
         if not c.get("target"):
-            return np.ones(n, dtype=bool)
-        d = self.dist(c["target"], "modified")
-        reach = c["within"] + WITHIN_TRANSITION if c.get("within") is not None else SPEED_INFLUENCE
-        zone = d - distance_error(d) <= reach
-        zone[_nearest(d)] = True
-        return zone
+            return np.ones(len(self.m), dtype=bool)
+        return self._targeted_zone(c, surely=False)
 
     def speed(self, i: int, c: dict) -> list[Finding]:
         intensity = float(c.get("intensity", 1.0))
@@ -665,12 +871,23 @@ class Checker:
         thr = intensity * SPEED_CHANGE
         if factor is not None:
             thr = min(thr, 0.5 * abs(1.0 - factor))
-        sets = self._speed_sets(c)
-        ratios = [float(v1[idx].mean() / max(v0[idx].mean(), SPEED_FLOOR)) for idx, _ in sets]
         slower = c["direction"] == "slower"
+        bound = 1 - thr if slower else 1 + thr
+        sets = self._speed_sets(c)
+        found = [idx for idx in sets if idx is not None]
+        if not found:  # an empty zone: doing nothing (or anything) there never passes
+            d = self.dist(c["target"], "modified")
+            j = int(np.argmin(d))
+            why = f"empty zone: the path comes no nearer than {d[j]:.4f} m to {c['target']!r} (waypoint {j})"
+            out = [Finding(i, f"speed {c['direction']}: mean speed ratio", False, float(d[j]),
+                           c["within"] + WITHIN_SLACK, float(distance_error(d[j])), why)]  # fmt: skip
+            if factor is not None:
+                out.append(Finding(i, "factor: speed ratio farthest from the factor", False, float(d[j]),
+                                   c["within"] + WITHIN_SLACK, float(distance_error(d[j])), why))  # fmt: skip
+            return out
+        ratios = [float(v1[idx].mean() / max(v0[idx].mean(), SPEED_FLOOR)) for idx in found]
         k = int(np.argmin(ratios) if slower else np.argmax(ratios))
         ok = ratios[k] <= 1 - thr + EPS if slower else ratios[k] >= 1 + thr - EPS
-        bound = 1 - thr if slower else 1 + thr
         out = [
             Finding(
                 i,
@@ -679,33 +896,41 @@ class Checker:
                 ratios[k],
                 bound,
                 0.0,
-                f"{len(sets[k][0])} waypoints",
+                f"{len(found[k])} waypoints",
             )
         ]
         if factor is not None:
-            # "every waypoint of the zone": judged on the waypoints surely in it (the first set)
-            idx, stand_in = sets[0]
-            idx = np.zeros(0, dtype=int) if stand_in else idx
-            moving = idx[v0[idx] >= SPEED_FLOOR]
+            # "every waypoint of the zone": with `within`, judged on the waypoints surely in it (none
+            # surely in, some possibly: not judged); a global one passes if it holds on one reading
+            if c.get("target") and c.get("within") is not None:
+                candidates = [sets[0]] if sets[0] is not None else []
+            else:
+                candidates = found
             tol = FACTOR_FRACTION * factor
-            if len(moving):
+            best: Finding | None = None
+            for idx in candidates:
+                moving = idx[v0[idx] >= SPEED_FLOOR]
+                if not len(moving):
+                    continue
                 r = v1[moving] / v0[moving]
                 j = int(np.argmax(np.abs(r - factor)))
-                out.append(
-                    Finding(
-                        i,
-                        "factor: speed ratio farthest from the factor",
-                        abs(r[j] - factor) <= tol + EPS,
-                        float(r[j]),
-                        factor,
-                        tol,
-                        f"waypoint {int(moving[j])}",
-                    )
+                f = Finding(
+                    i,
+                    "factor: speed ratio farthest from the factor",
+                    abs(r[j] - factor) <= tol + EPS,
+                    float(r[j]),
+                    factor,
+                    tol,
+                    f"waypoint {int(moving[j])} of {len(moving)}",
                 )
+                if best is None or (f.passed and not best.passed):
+                    best = f
+            if best is not None:
+                out.append(best)
         if c.get("target") and c.get("within") is not None:
             d = self.dist(c["target"], "modified")
             outside = d - distance_error(d) > c["within"] + WITHIN_TRANSITION  # surely outside
-            for idx, _ in sets:
+            for idx in found:
                 outside[idx] = False
             for other in self.constraints:
                 if other is not c and other.get("type") == "speed":
@@ -740,15 +965,34 @@ class Checker:
         tol = (METRIC_TOL if clearance is not None else 0.0) + 1e-5  # bisection ends ~1e-6 m
         idx = np.flatnonzero(hit)
         if not len(idx):
+            # no line surely meets the solid; one may still graze it (a chord shorter than the march's
+            # step): judged on those, with the step and the sampling error as tolerance
+            graze, t_lo, t_hi = solid.grazing_lines(self.m[:, :3], up, ~hit)
+            gidx = np.flatnonzero(graze)
+            if not len(gidx):
+                return [
+                    Finding(
+                        i,
+                        f"{c['type']}: a waypoint over the footprint",
+                        False,
+                        0.0,
+                        1.0,
+                        0.0,
+                        f"no waypoint passes {'over' if above else 'under'} {c['target']!r}",
+                    )
+                ]
+            g_gap = -t_hi if above else t_lo
+            tol += LINE_STEP + 2 * R_COV
+            j = int(gidx[np.argmax(g_gap[gidx])])  # the most favourable reading: any grazing line
             return [
                 Finding(
                     i,
-                    f"{c['type']}: a waypoint over the footprint",
-                    False,
-                    0.0,
-                    1.0,
-                    0.0,
-                    f"no waypoint passes {'over' if above else 'under'} {c['target']!r}",
+                    f"{c['type']}: height over the footprint (grazing lines only)",
+                    g_gap[j] >= required - tol,
+                    float(g_gap[j]),
+                    required,
+                    tol,
+                    f"{len(gidx)} waypoints whose line may graze {c['target']!r}; best at waypoint {j}",
                 )
             ]
         j = int(idx[np.argmin(gap[idx])])
@@ -899,6 +1143,23 @@ class Checker:
                 )
             )
         types = {c.get("type") for c in self.constraints}
+        if types & POSITION_TYPES:  # sharp_turns: no new turn over max(120 deg, the original's + 0.2 rad)
+            a0, a1 = turning_angles(p0), turning_angles(p1)
+            allowed = np.maximum(SHARP_TURN, np.nan_to_num(a0, nan=0.0) + SHARP_TURN_SLACK)
+            excess = np.where(np.isnan(a1), -np.inf, a1 - allowed)
+            j = int(np.argmax(excess))
+            if np.isfinite(excess[j]):
+                out.append(
+                    Finding(
+                        None,
+                        "sharp turns: largest turn over its allowance",
+                        excess[j] <= EPS,
+                        float(a1[j]),
+                        float(allowed[j]),
+                        0.0,
+                        f"waypoint {j} turns {math.degrees(a1[j]):.1f} deg",
+                    )
+                )
         if types and types <= SPEED_TYPES:
             shift = np.linalg.norm(p1 - p0, axis=1)
             j = int(np.argmax(shift))

@@ -99,7 +99,7 @@ def test_certify_from_the_original_meets_a_max_distance() -> None:
                 {"type": "cartesian", "direction": "up", "intensity": 1.0},
                 {"type": "speed", "direction": "slower", "intensity": 1.0},
             ],
-            "linear_infeasibility",
+            "two_global_speeds",
             [0, 2],
         ),
         (
@@ -107,7 +107,7 @@ def test_certify_from_the_original_meets_a_max_distance() -> None:
                 {"type": "speed", "direction": "slower", "factor": 0.5, "intensity": 1.0},
                 {"type": "speed", "direction": "faster", "factor": 2.0, "intensity": 1.0},
             ],
-            "linear_infeasibility",
+            "two_global_speeds",
             [0, 1],
         ),
         (

@@ -4,8 +4,10 @@ The checker (``tests/agents/independent.py``) shares no code with the observer: 
 the sample's JSON, measures distances to dense surface samples, casts vertical lines through the solids
 with its own membership tests and restates the documented thresholds of ``docs/observer.md``. Fresh
 DS.1 / DS.2 samples are reshaped from their expected constraints (no parsing involved) and every success
-is re-judged; the hand-made cases below show that each rule of the checker can fail, and the calibration
-tests that its sampling error stays inside the bound its tolerances are built on.
+is re-judged; the hand-made cases below show that each rule of the checker can fail (with the rules of
+issue #19: the share moved by a Cartesian shift and its amount, "local", an empty `within` zone,
+specific beats general), and the calibration tests that its sampling error stays inside the bound its
+tolerances are built on. ``benchmarks/loopholes.py`` runs the same re-judging on parsed instructions.
 """
 
 from __future__ import annotations
@@ -198,6 +200,25 @@ def test_vertical_line_meets_the_top_exactly() -> None:
     assert hit[0] and -t_out[0] == pytest.approx(1.0 - 0.80, abs=1e-6)
 
 
+def test_a_line_grazing_a_cone_rim_is_judged() -> None:
+    """A waypoint 0.1 mm inside the rim of a lamp's base: its chord (0.16 mm) is shorter than the march's
+    step, so the march misses it; the grazing lines are judged instead (DS.1 seed 4051, ds1-000000)."""
+    scene = {"objects": [{"name": "lamp", "shape": "cone", "position": [0.0, 0.0, 1.2], "radius": 0.08,
+                          "height": 0.14}]}  # fmt: skip
+    below = [{"type": "below", "direction": "down", "target": "lamp", "intensity": 1.0, "clearance": 0.03}]
+    n = 21
+    x = np.linspace(-0.3, 0.3, n)
+    x[10] = 0.0799  # x = 0: over the apex; 0.0799: just inside the rim (waypoint 10)
+    original = np.column_stack([x, np.full(n, 0.3), np.full(n, 1.0), np.full(n, 0.1)])
+    for depth, ok in ((0.07, True), (0.015, False)):  # 7 cm / 1.5 cm below the base at z = 1.13
+        path = original.copy()
+        path[10, 1:3] = [0.0, 1.13 - depth]
+        path[9, 1] = path[11, 1] = 0.15
+        found = [f for f in check(scene, original, path, below) if f.constraint == 0]
+        assert [f.passed for f in found] == [ok], found
+        assert "grazing" in found[0].rule
+
+
 # -- hand-made cases: every rule of the checker can fail ---------------------------------------------
 SCENE: dict[str, Any] = {
     "objects": [
@@ -207,6 +228,8 @@ SCENE: dict[str, Any] = {
         {"name": "cone", "shape": "cone", "position": [-0.3, 0.0, 0.78], "radius": 0.05, "height": 0.12,
          "quaternion_xyzw": [0.0, 0.0, 0.3826834, 0.9238795]},
         {"name": "shelf", "shape": "cuboid", "position": [0.3, 0.0, 1.25], "size": [0.3, 0.3, 0.02]},
+        # 20 cm behind the path (y = 0.4 - 0.05 - 0.15): "within 5 cm of the vase" has an empty zone
+        {"name": "vase", "shape": "sphere", "position": [0.0, 0.40, 0.90], "radius": 0.05},
     ]
 }  # fmt: skip
 N = 61
@@ -221,6 +244,31 @@ def bump(at_x: float, offset: list[float], sigma: float = 0.08) -> np.ndarray:
     out = PATH.copy()
     out[:, :3] += np.exp(-0.5 * ((X - at_x) / sigma) ** 2)[:, None] * np.asarray(offset)
     out[0] = PATH[0]
+    return out
+
+
+def shift(offset: list[float], ramp: float = 0.1) -> np.ndarray:
+    """The whole path displaced by ``offset`` (m), ramping in (cosine) over the first ``ramp`` metres of x."""
+    t = np.clip((X - X[0]) / ramp, 0.0, 1.0)
+    out = PATH.copy()
+    out[:, :3] += (0.5 - 0.5 * np.cos(np.pi * t))[:, None] * np.asarray(offset)
+    return out
+
+
+def plateau(at_x: float, offset: list[float], half: float = 0.1, ramp: float = 0.1) -> np.ndarray:
+    """The path displaced by ``offset`` (m) within ``half`` of ``x = at_x``, fading out over ``ramp``."""
+    t = np.clip((np.abs(X - at_x) - half) / ramp, 0.0, 1.0)
+    out = PATH.copy()
+    out[:, :3] += (0.5 + 0.5 * np.cos(np.pi * t))[:, None] * np.asarray(offset)
+    out[0] = PATH[0]
+    return out
+
+
+def dip(count: int, offset: list[float], rest: list[float]) -> np.ndarray:
+    """Waypoints 1..count displaced by ``offset``, the rest of the path (not the start) by ``rest``."""
+    out = PATH.copy()
+    out[1 : count + 1, :3] += np.asarray(offset)
+    out[count + 1 :, :3] += np.asarray(rest)
     return out
 
 
@@ -242,6 +290,18 @@ def _near(target: str, radius: float) -> np.ndarray:
 CLOSER = {"type": "distance", "direction": "closer", "target": "ball", "intensity": 1.0}
 FARTHER = {"type": "distance", "direction": "farther", "target": "ball", "intensity": 1.0}
 ABOVE_CUP = {"type": "above", "direction": "up", "target": "cup", "intensity": 1.0}
+LEFT_CUP = {"type": "cartesian", "direction": "left", "target": "cup", "intensity": 1.0, "amount": 0.1}
+UP_CUP = {**LEFT_CUP, "direction": "up"}  # across the path's course (x): a far move leaves the path
+SLOWER = {"type": "speed", "direction": "slower", "intensity": 1.0}
+BALL_80 = {"type": "speed", "direction": "slower", "target": "ball", "factor": 0.8, "intensity": 1.0}
+FASTER_NEAR_VASE = {
+    "type": "speed",
+    "direction": "faster",
+    "target": "vase",
+    "within": 0.05,
+    "intensity": 1.0,
+}
+DOWN_20 = {"type": "cartesian", "direction": "down", "intensity": 1.0, "amount": 0.2}
 
 GOOD: list[tuple[str, np.ndarray, list[dict[str, Any]]]] = [
     ("closer", bump(BALL_X, [0, -0.06, -0.02]), [CLOSER]),
@@ -249,12 +309,22 @@ GOOD: list[tuple[str, np.ndarray, list[dict[str, Any]]]] = [
     ("min_distance", bump(BALL_X, [0, 0.07, 0.04], 0.12), [{**FARTHER, "min_distance": 0.2}]),
     ("max_distance", bump(BALL_X, [0, -0.09, -0.07], 0.1), [{**CLOSER, "max_distance": 0.06}]),
     ("left", bump(0.0, [-0.04, 0, 0], 0.3), [{"type": "cartesian", "direction": "left", "intensity": 1.0}]),
-    ("amount", bump(0.0, [0, 0, 0.05], 0.3),
+    # issue #19: an amount moves the part it names (at least half of it by arc length), not one peak
+    ("amount", shift([0, 0, 0.05]),
      [{"type": "cartesian", "direction": "up", "intensity": 1.0, "amount": 0.05}]),
+    ("amount near the cup, local", plateau(CUP_X, [0, 0, 0.1]), [UP_CUP]),
+    # the path runs along x: "left" slides its far waypoints along their own course, not off the path
+    ("left near the cup, the far part slides along the path", shift([-0.1, 0, 0], 0.2), [LEFT_CUP]),
+    ("amount beside a global change", shift([0, 0.03, 0]) + plateau(CUP_X, [0, 0, 0.1]) - PATH,
+     [UP_CUP, {"type": "cartesian", "direction": "front", "intensity": 1.0}]),
     ("slower", speeds(0.7), [{"type": "speed", "direction": "slower", "intensity": 1.0}]),
     ("factor", speeds(0.5), [{"type": "speed", "direction": "slower", "intensity": 1.0, "factor": 0.5}]),
     ("within", speeds(np.where(_near("cup", 0.2), 1.4, 1.0)),
      [{"type": "speed", "direction": "faster", "target": "cup", "within": 0.15, "intensity": 1.0}]),
+    # issue #19, specific beats general: the ball's 80 % holds there, the global change elsewhere
+    ("80 % near the ball + slower", speeds(np.where(_near("ball", 0.152), 0.8, 0.62)), [BALL_80, SLOWER]),
+    ("80 % near the ball + 60 % elsewhere", speeds(np.where(_near("ball", 0.152), 0.8, 0.6)),
+     [BALL_80, {**SLOWER, "factor": 0.6}]),
     ("above", bump(CUP_X, [0, -0.15, 0], 0.06), [ABOVE_CUP]),
     ("below", bump(CUP_X, [0, -0.15, 0.15], 0.06),
      [{"type": "below", "target": "shelf", "intensity": 1.0, "clearance": 0.1}]),
@@ -295,6 +365,29 @@ BAD: list[tuple[str, np.ndarray, list[dict[str, Any]], str]] = [
     ("through the ball", bump(BALL_X, [0, -0.15, -0.13], 0.06), [CLOSER], "no penetration of 'ball'"),
     ("5 mm from the ball", bump(BALL_X, [0, -0.15 + 0.055, -0.13], 0.03), [CLOSER], "clearance to 'ball'"),
     ("first waypoint moved", PATH + np.array([0, 0.02, 0, 0]), [FARTHER], "first waypoint unchanged"),
+    # issue #19: "shift the path 20 cm down" answered by 6 waypoints dipping 20 cm, the rest 3 mm (the
+    # mean, 2.3 cm, passes: the share moved does not); the dip also goes into the table, not the point here
+    ("20 cm down, a dip of 6 waypoints", dip(6, [0, 0, -0.2], [0, 0, -0.003]), [DOWN_20], "amount"),
+    ("20 cm down, a dip of 6 waypoints (direction)", dip(6, [0, 0, -0.2], [0, 0, -0.003]),
+     [{**DOWN_20, "amount": None}], "cartesian down"),
+    ("20 cm down, the rest overshoots", shift([0, 0, -0.2]) + dip(4, [0, 0, -0.1], [0, 0, 0]) - PATH,
+     [DOWN_20], "amount"),
+    # "10 cm to the left near the mug" answered by shifting the whole path (here: up, across its course)
+    ("10 cm up near the cup, whole path", shift([0, 0, 0.1]), [UP_CUP], "local"),
+    ("up near the cup (no amount), whole path", shift([0, 0, 0.05]), [{**UP_CUP, "amount": None}], "local"),
+    # a spike: one waypoint thrown 13 cm towards the ball and back; the 5 nearest come 2.5 cm closer on
+    # the mean, so "closer" passes, but its tip turns 165 degrees
+    ("a spike towards the ball", PATH + np.where(np.arange(N)[:, None] == 30, [0, -0.1, -0.08, 0], 0.0),
+     [CLOSER], "sharp turns"),
+    # "go faster within 5 cm of the vase" where the path stays 20 cm away: no zone, never a success
+    ("faster within 5 cm of a vase 20 cm away", speeds(np.where(_near("vase", 0.3), 1.5, 1.0)),
+     [FASTER_NEAR_VASE], "speed faster"),
+    ("factor within 5 cm of a vase 20 cm away", speeds(np.where(_near("vase", 0.3), 1.5, 1.0)),
+     [{**FASTER_NEAR_VASE, "factor": 1.5}], "factor"),
+    # "80 % of the speed when passing the ball" with "move more slowly": 0.62x at the ball
+    ("80 % near the ball + slower, 0.62x there", speeds(0.62), [BALL_80, SLOWER], "factor"),
+    ("80 % near the ball + slower, global not slowed", speeds(np.where(_near("ball", 0.152), 0.8, 1.0)),
+     [BALL_80, SLOWER], "speed slower"),
 ]  # fmt: skip
 
 

@@ -106,8 +106,15 @@ def test_checks_measure_before_on_the_path_the_turn_started_from(played: Session
         assert first["after"] == pytest.approx(near(scene, BOWL, t.trajectory), abs=1e-12)
     higher = turns[4].checks[0]
     assert higher["kind"] == "cartesian"
-    assert higher["before"] == pytest.approx(turns[3].trajectory[1:, 2].mean(), abs=1e-12)
-    assert higher["after"] == pytest.approx(turns[4].trajectory[1:, 2].mean(), abs=1e-12)
+    # "go higher" is judged away from the bowl the carried hold keeps (the more specific words win
+    # there): the waypoints after the start beyond 0.15 m of it, or 0.15 m past the nearest approach
+    start = turns[3].trajectory
+    d = scene.signed_distances(start[:, :3])[:, scene.index(BOWL)]
+    part = d > max(0.15, d.min() + 0.15)
+    part[0] = False
+    assert part.sum() >= 10
+    assert higher["before"] == pytest.approx(start[part, 2].mean(), abs=1e-12)
+    assert higher["after"] == pytest.approx(turns[4].trajectory[part, 2].mean(), abs=1e-12)
 
 
 def test_a_turns_checks_pass_against_the_path_before_it(played: Session) -> None:

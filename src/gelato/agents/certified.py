@@ -28,6 +28,7 @@ from __future__ import annotations
 import functools
 import logging
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -71,6 +72,8 @@ class CertifyConfig:
         max_trust_m: the largest trust region, metres.
         buffer_m: metric bounds are aimed at from this far inside, metres.
         buffer_fraction: ratio bounds (speed change, factor) are aimed at from this far inside.
+        other_starts: how many of the agents' other attempts the stage also starts from when the best one
+            and the original both fail (and no conflict is proved).
         share_margin: a share condition (the part of the path a shift must move) is put on this much more
             of the path than the observer asks for.
         activation_m: safety rows are written for waypoints and segment samples closer than
@@ -89,11 +92,16 @@ class CertifyConfig:
     buffer_m: float = 0.002
     buffer_fraction: float = 0.01
     share_margin: float = 0.1
+    other_starts: int = 2
     activation_m: float = 0.01
     penalty: float = 10000.0
     enabled: bool = True
 
     def __post_init__(self) -> None:
+        if not isinstance(self.other_starts, int) or self.other_starts < 0:
+            raise ValidationError(
+                f"CertifyConfig.other_starts must be a whole number >= 0, got {self.other_starts!r}"
+            )
         if not isinstance(self.iterations, int) or self.iterations < 0:
             raise ValidationError(
                 f"CertifyConfig.iterations must be a whole number >= 0, got {self.iterations!r}"
@@ -321,7 +329,11 @@ def _rows_of(system: LinearSystem, keys: set[str]) -> LinearSystem:
 
 
 def certify(
-    ctx: AgentContext, attempt: Attempt, config: CertifyConfig | None = None, round_no: int = 0
+    ctx: AgentContext,
+    attempt: Attempt,
+    config: CertifyConfig | None = None,
+    round_no: int = 0,
+    others: Sequence[Attempt] = (),
 ) -> CertifyOutcome:
     """Change ``attempt`` as little and as smoothly as possible until the observer accepts it.
 
@@ -330,6 +342,9 @@ def certify(
         attempt: the path to start from (the agents' best).
         config: the stage's options.
         round_no: the round number its attempt is reported under.
+        others: further starts, tried (best first, ``config.other_starts`` at most) when neither the
+            attempt nor the original leads to an accepted path and no conflict is proved: the descent
+            is local, and the agents' best by checks passed is not always the best place to start.
 
     Returns:
         The best path found (the first the observer accepts, else the one passing most checks) and,
@@ -350,12 +365,27 @@ def certify(
     if not found[2].success:
         # a path the observer accepts proves there is no conflict; without one, look for a proof first
         conflicts = prove_linear_conflicts(ctx, attempt.trajectory.waypoints)
+        if not conflicts:
+            # the exact rows mean the same from any path, but the solver's infeasibility test is numerical:
+            # from an attempt far from the original (speeds tripled by two factors multiplied) it can miss
+            # the certificate it finds from the original
+            conflicts = prove_linear_conflicts(ctx, original)
     if not found[2].success and not conflicts:
         # the attempt may be a poor start (kinked, or pushed the wrong way): descend from the original
         again = _descend(ctx, original, judge.observe(original), cfg, q_change, q_bend)
         steps += again[3]
         if again[0] > found[0]:
             found = again
+        ranked = sorted(
+            (o for o in others if o is not attempt), key=lambda o: _merit(o.verdict), reverse=True
+        )
+        for other in ranked[: cfg.other_starts]:
+            if found[2].success:
+                break
+            more = _descend(ctx, other.trajectory.waypoints, other.verdict, cfg, q_change, q_bend)
+            steps += more[3]
+            if more[0] > found[0]:
+                found = more
     elapsed = time.perf_counter() - t0
     _, path, verdict, _ = found
     if path is None:
@@ -415,9 +445,15 @@ def _descend(
     return (*best, steps)
 
 
+#: sanity checks the descent does not steer by: it has no rows for them, and a path on its way (a
+#: detour growing towards a ball) may turn sharply for a few steps and end smooth; they still decide
+#: success
+_NOT_STEERED = frozenset({"sharp_turns"})
+
+
 def _merit(verdict: Verdict) -> tuple[int, float]:
     """Steps are compared by checks passed, then by the smaller total violation of the rest."""
-    checks = (*verdict.checks, *verdict.sanity)
+    checks = (*verdict.checks, *(c for c in verdict.sanity if c.kind not in _NOT_STEERED))
     safety = 0.0 if verdict.safety.passed else max(verdict.safety.margin - verdict.safety.min_clearance, 0.0)
     return _passed(verdict), -(sum(c.violation for c in checks) + 10.0 * safety)
 
@@ -425,6 +461,6 @@ def _merit(verdict: Verdict) -> tuple[int, float]:
 def _passed(verdict: Verdict) -> int:
     return (
         sum(c.passed for c in verdict.checks)
-        + sum(c.passed for c in verdict.sanity)
+        + sum(c.passed for c in verdict.sanity if c.kind not in _NOT_STEERED)
         + int(verdict.safety.passed)
     )

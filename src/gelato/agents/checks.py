@@ -193,11 +193,32 @@ def weighted_share(weights: Array, mask: NDArray[np.bool_]) -> float:
 
 
 def _cartesian_affected(c: CartesianConstraint, obs: Observation) -> tuple[NDArray[np.int64], str]:
-    """The part of the path a Cartesian constraint names: all but the fixed start without a target,
-    else the original's waypoints within ``cartesian_influence_m`` of the target (at least the nearest)."""
+    """The part of the path a Cartesian constraint names.
+
+    Without a target: all but the fixed start, except near the targets of the command's other
+    position-changing constraints (the original's waypoints within ``cartesian_influence_m`` of them, or
+    ``cartesian_transition_m`` beyond the path's nearest approach to a far one):
+    there the more specific words win ("move to the front" beside "go over the bowl" behind the path);
+    the whole path when they would leave nothing. With a target: the original's waypoints within
+    ``cartesian_influence_m`` of it (at least the nearest)."""
     n = len(obs.original)
+    cfg = obs.config
     if not c.target:
-        start = 1 if obs.config.fixed_start and n > 1 else 0
+        start = 1 if cfg.fixed_start and n > 1 else 0
+        part = np.zeros(n, dtype=bool)
+        part[start:] = True
+        rest = part.copy()
+        for other in obs.constraints:
+            target = getattr(other, "target", None)
+            if other is c or not target or CHECKS[other.type].changes != "positions":
+                continue
+            if target in obs.scene.names:  # near it: within the influence, or the transition beyond
+                d0 = obs.distance_to(target, "original")  # the nearest approach of a far target
+                rest &= d0 > max(cfg.cartesian_influence_m, float(d0.min()) + cfg.cartesian_transition_m)
+        if rest.any() and not rest[start:].all():
+            return np.flatnonzero(rest).astype(np.int64), (
+                f"the {int(rest.sum())} waypoints after the start away from the other constraints' targets"
+            )
         return np.arange(start, n, dtype=np.int64), "all waypoints after the start"
     d0 = obs.distance_to(c.target, "original")
     zone = d0 <= obs.config.cartesian_influence_m

@@ -32,7 +32,12 @@ Conflict = dict[str, Any]
 
 
 def _words(rec: Any) -> str:
-    return f"'{rec.text}'" if getattr(rec, "text", None) else f"{rec.type} {getattr(rec, 'target', '') or ''}"
+    if getattr(rec, "text", None):
+        return f"'{rec.text}'"
+    parts = [rec.type, getattr(rec, "direction", None) or getattr(rec, "kind", None)]
+    if getattr(rec, "target", None):
+        parts += ["near" if rec.type in ("cartesian", "speed") else "", rec.target]
+    return "'" + " ".join(p for p in parts if p) + "'"
 
 
 def farthest_surface_distance(ctx: AgentContext, source: str, target: str) -> float:
@@ -299,6 +304,50 @@ def empty_zone(ctx: AgentContext) -> list[Conflict]:
     return out
 
 
+def _ratio_words(rec: Any, threshold: float) -> str:
+    return f"at most {1 - threshold:.3g}" if rec.direction == "slower" else f"at least {1 + threshold:.3g}"
+
+
+def two_global_speeds(ctx: AgentContext) -> list[Conflict]:
+    """Two speed changes of the whole path that no ratio meets at once: slower and faster, or two factors
+    whose tolerance bands do not meet.
+
+    Both are judged on the same waypoints (the whole path outside the zones of the targeted speed
+    changes, or all of it), whatever the path does, so the proof needs no solver — which cannot make
+    the rows exact when those zones move with the path.
+    """
+    cfg = ctx.observer
+    moving = bool((ctx.trajectory.waypoints[:, 3] >= cfg.speed_floor_mps).any())
+    verdict = ctx.judge.observe(ctx.trajectory)
+    out = []
+    for (i, a), (j, b) in _pairs(ctx, SpeedConstraint):
+        if a.target or b.target:
+            continue
+        ta = next(c.threshold for c in verdict.checks_for(i) if c.kind == "speed")
+        tb = next(c.threshold for c in verdict.checks_for(j) if c.kind == "speed")
+        if a.direction != b.direction and ta > 0.0 and tb > 0.0:
+            why = f"one ratio of mean speeds would be {_ratio_words(a, ta)} and {_ratio_words(b, tb)}"
+        elif a.factor is not None and b.factor is not None and moving:
+            phi = cfg.factor_tolerance_fraction
+            lo, hi = sorted([a.factor, b.factor])
+            if lo * (1 + phi) >= hi * (1 - phi):
+                continue
+            why = (
+                f"no waypoint's speed can be {lo * (1 - phi):.3g}–{lo * (1 + phi):.3g} and "
+                f"{hi * (1 - phi):.3g}–{hi * (1 + phi):.3g} times the original at once"
+            )
+        else:
+            continue
+        out.append(
+            {
+                "constraints": [i, j],
+                "rule": "two_global_speeds",
+                "reason": f"{_words(a)} and {_words(b)} are judged on the same waypoints: {why}",
+            }
+        )
+    return out
+
+
 def _pairs(ctx: AgentContext, kind: type) -> list[tuple[tuple[int, Any], tuple[int, Any]]]:
     recs = [(i, r) for i, r in enumerate(ctx.constraints) if isinstance(r, kind)]
     return list(combinations(recs, 2))
@@ -311,6 +360,7 @@ RULES: dict[str, Callable[[AgentContext], list[Conflict]]] = {
     "near_and_far": near_and_far,
     "closer_and_farther": closer_and_farther,
     "two_amounts": two_amounts,
+    "two_global_speeds": two_global_speeds,
     "end_at_and_away": end_at_and_away,
     "blocked_shift": blocked_shift,
     "empty_zone": empty_zone,

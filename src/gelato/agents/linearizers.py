@@ -150,9 +150,10 @@ def _share_set(lin: Linearization, key: Any, idx: NDArray[np.int64], score: Arra
     return np.asarray(chosen, dtype=np.int64)
 
 
-def _room(c: Any, lin: Linearization, idx: NDArray[np.int64]) -> Array:
-    """A tie-break below a millimetre: among waypoints that serve a share condition equally well, those
-    far from the other constraints' targets and from the fixed start (a shift there costs no kink)."""
+def _share_score(c: Any, lin: Linearization, idx: NDArray[np.int64], fit: Array) -> Array:
+    """Which waypoints a share condition goes on, best first: away from the other constraints' targets
+    (they need the rest of the path: a waypoint brought over a bowl, a detour to a ball), then away from
+    the fixed start (a shift there costs a kink), then those that already fit (``fit`` in [0, 1])."""
     obs = lin.obs
     away = np.full(len(idx), 0.3)
     for other in obs.constraints:
@@ -160,7 +161,8 @@ def _room(c: Any, lin: Linearization, idx: NDArray[np.int64]) -> Array:
         if other is not c and target and target in obs.scene.names:
             away = np.minimum(away, np.clip(obs.distance_to(target, "original")[idx], 0.0, 0.3))
     arc = obs.arc_weights.cumsum()[idx]
-    return 1e-3 * away / 0.3 + 1e-4 * arc / max(float(arc[-1]), 1e-12)
+    start = np.clip(arc / max(0.1 * float(arc[-1]), 1e-12), 0.0, 1.0)
+    return np.round(away / 0.3, 1) + 0.1 * np.round(start, 1) + 0.01 * np.clip(fit, 0.0, 1.0)
 
 
 def linearize_cartesian(c: Any, index: int, lin: Linearization, system: LinearSystem) -> None:
@@ -182,7 +184,7 @@ def linearize_cartesian(c: Any, index: int, lin: Linearization, system: LinearSy
                    True),
         )  # fmt: skip
         if c.amount is None:
-            score = np.minimum(shift, need) + _room(c, lin, idx)
+            score = _share_score(c, lin, idx, shift / max(need, 1e-12))
             for i in _share_set(lin, (index, "share"), idx, score):
                 if lin.movable[i]:
                     system.add(
@@ -200,8 +202,8 @@ def linearize_cartesian(c: Any, index: int, lin: Linearization, system: LinearSy
                 _group(index, lin, f"no waypoint shifted more than {c.amount + tol:.4g} m along "
                        f"{c.direction!r}", True),
             )  # fmt: skip
-        miss = np.maximum(np.abs(shift - c.amount) - 0.5 * tol, 0.0)
-        for i in _share_set(lin, (index, "amount"), idx, _room(c, lin, idx) - miss):
+        fit = 1.0 - np.abs(shift - c.amount) / max(tol, 1e-12)
+        for i in _share_set(lin, (index, "amount"), idx, _share_score(c, lin, idx, fit)):
             if lin.movable[i]:
                 system.add(
                     pos_cols(i), u, bottom - shift_all[i], top - shift_all[i],

@@ -178,7 +178,9 @@ def orchestrate(
     # waypoints was lost when it started from a lifted attempt)
     if not stage.enabled:
         return Outcome(chosen, tuple(attempts), last_round, tuple(steps), coarse_s=coarse_s)
-    done = certify(ctx, chosen, stage, last_round)  # the last level of the last round's refinement
+    # the last level of the last round's refinement; the agents' other attempts are further starts
+    others = [a for a in attempts if a is not chosen]
+    done = certify(ctx, chosen, stage, last_round, others)
     if done.attempt is not None:
         attempts.append(done.attempt)
         if done.attempt.success or done.attempt.passed_checks > chosen.passed_checks:

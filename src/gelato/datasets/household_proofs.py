@@ -267,25 +267,46 @@ def _start_min_distance(r: Record, ctx: SceneContext, cfg: ObserverConfig) -> st
     )
 
 
-def free_shift_share(direction: str, amount: float, ctx: SceneContext, cfg: ObserverConfig) -> float:
-    """The share (by length) of the waypoints after the start that can move ``amount`` along ``direction``
-    in a straight line, keeping the margin from every object."""
+_MOVES_POSITIONS = ("distance", "cartesian", "above", "below", "endpoint")
+
+
+def _named_part(ctx: SceneContext, cfg: ObserverConfig, others: Sequence[Record]) -> NDArray[np.bool_]:
+    """The waypoints an untargeted shift is judged on: after the start, away from the targets of the
+    other position-changing records (the observer's ``_cartesian_affected``)."""
+    n = len(ctx.path)
+    part = np.zeros(n, dtype=bool)
+    part[1 if cfg.fixed_start else 0 :] = True
+    rest = part.copy()
+    names = ctx.household.scene.names
+    for o in others:
+        if o.get("type") in _MOVES_POSITIONS and o.get("target") in names:
+            d0 = ctx.distances[:, ctx.household.scene.index(str(o["target"]))]
+            rest &= d0 > max(cfg.cartesian_influence_m, float(d0.min()) + cfg.cartesian_transition_m)
+    return rest if rest.any() else part
+
+
+def free_shift_share(
+    direction: str, amount: float, ctx: SceneContext, cfg: ObserverConfig, others: Sequence[Record] = ()
+) -> float:
+    """The share (by length) of the waypoints an untargeted shift is judged on that can move ``amount``
+    along ``direction`` in a straight line, keeping the margin from every object."""
     scene = ctx.household.scene
     need = amount - amount_tolerance(amount, cfg)
-    part = np.asarray(ctx.path, dtype=np.float64)[:, :3]
-    w = arc_weights(part)[1 if cfg.fixed_start else 0 :]
-    part = part[1 if cfg.fixed_start else 0 :]
-    if need <= 0.0 or len(part) == 0:
+    path = np.asarray(ctx.path, dtype=np.float64)[:, :3]
+    part = _named_part(ctx, cfg, others)
+    if need <= 0.0 or not part.any():
         return 1.0
-    room, _ = sweep_room(scene, cfg.margin_m, part, scene.axes.direction(direction), need)
-    return weighted_share(w, room >= need)
+    room, _ = sweep_room(scene, cfg.margin_m, path[part], scene.axes.direction(direction), need)
+    return weighted_share(arc_weights(path)[part], room >= need)
 
 
-def blocked_shift(r: Record, ctx: SceneContext, cfg: ObserverConfig) -> str | None:
+def blocked_shift(
+    r: Record, ctx: SceneContext, cfg: ObserverConfig, others: Sequence[Record] = ()
+) -> str | None:
     """Why an untargeted shift ``amount`` cannot move enough of the path, or None."""
     if not _untargeted(r, "cartesian") or r.get("amount") is None:
         return None
-    free = free_shift_share(str(r["direction"]), float(r["amount"]), ctx, cfg)
+    free = free_shift_share(str(r["direction"]), float(r["amount"]), ctx, cfg, others)
     if free >= cfg.cartesian_share:
         return None
     return (
@@ -321,10 +342,12 @@ def find_conflicts(records: Sequence[Record], ctx: SceneContext, cfg: ObserverCo
     the path never enters)."""
     out: list[dict[str, Any]] = []
     for i, r in enumerate(records):
-        for proof, fixed in (
-            (_start_min_distance, "fixed_start"), (blocked_shift, "obstacles"), (empty_zone, "positions")
-        ):  # fmt: skip
-            reason = proof(r, ctx, cfg)
+        rest = [o for j, o in enumerate(records) if j != i]
+        for reason, fixed in (
+            (_start_min_distance(r, ctx, cfg), "fixed_start"),
+            (blocked_shift(r, ctx, cfg, rest), "obstacles"),
+            (empty_zone(r, ctx, cfg), "positions"),
+        ):
             if reason:
                 out.append({"constraints": [i], "with": fixed, "reason": reason})
                 break
@@ -337,8 +360,12 @@ def find_conflicts(records: Sequence[Record], ctx: SceneContext, cfg: ObserverCo
 
 
 def adds_conflict(r: Record, others: Sequence[Record], ctx: SceneContext, cfg: ObserverConfig) -> bool:
-    """Whether ``r`` conflicts with the fixed start or with any of ``others``."""
-    return start_conflict(r, ctx, cfg) is not None or any(pair_conflict(r, o, ctx, cfg) for o in others)
+    """Whether ``r`` conflicts with the fixed start or with any of ``others`` (or, beside them, makes a
+    shift among them blocked: it takes its stretch of the path from the shift's named part)."""
+    if start_conflict(r, ctx, cfg) is not None or any(pair_conflict(r, o, ctx, cfg) for o in others):
+        return True
+    group = [r, *others]
+    return any(blocked_shift(o, ctx, cfg, [x for x in group if x is not o]) is not None for o in group)
 
 
 # -- witnesses of room ------------------------------------------------------------------------------
