@@ -42,7 +42,7 @@ import numpy as np
 from gelato.agents.checks import CHECKS, Observation
 from gelato.agents.linear_system import LinearSystem, RowGroup, pos_cols, subset
 from gelato.agents.linearizers import _INF, LINEARIZERS, Linearization
-from gelato.agents.safety import sample_segments
+from gelato.agents.safety import sample_segments, turning_angles
 from gelato.agents.verdict import Verdict
 from gelato.agents.whole_path import moves_start
 
@@ -54,6 +54,32 @@ __all__ = ["LINEARIZERS", "LinearSystem", "RowGroup", "build_system", "subset"]
 
 
 # -- what every path must keep ------------------------------------------------------------------------
+def _turn_rows(lin: Linearization, system: LinearSystem) -> None:
+    """Turns near the sharp-turn bound (``sharp_turns``) are opened up: with ``b_i = p_{i-1} - 2 p_i +
+    p_{i+1}`` (``|b| = 2 l sin(theta / 2)`` for two segments of length ``l``), ``n . (b_i + Δb_i) <= cap``
+    along ``n = b_i / |b_i|``, ``cap`` the bend of 90 % of the allowed angle at the mean length beside it."""
+    obs = lin.obs
+    ocfg = obs.config
+    if not lin.moves_positions:
+        return
+    p = obs.modified[:, :3]
+    now = turning_angles(p)
+    allowed = np.maximum(ocfg.sharp_turn_rad, turning_angles(obs.original[:, :3]) + ocfg.sharp_turn_slack_rad)
+    group = RowGroup("sharp_turns", None, "no turn sharper than the allowed angle", False)
+    for i in np.flatnonzero(now > allowed - 0.35):
+        if i == 0 or i == len(p) - 1:
+            continue
+        bend = p[i - 1] - 2.0 * p[i] + p[i + 1]
+        size = float(np.linalg.norm(bend))
+        if size < 1e-9:
+            continue
+        n = bend / size
+        mean = 0.5 * (np.linalg.norm(p[i] - p[i - 1]) + np.linalg.norm(p[i + 1] - p[i]))
+        cap = 2.0 * mean * np.sin(0.45 * allowed[i])
+        cols = np.concatenate([pos_cols(i - 1), pos_cols(i), pos_cols(i + 1)])
+        system.add(cols, np.concatenate([n, -2.0 * n, n]), -_INF, cap - size, group)
+
+
 def _safety_rows(lin: Linearization, system: LinearSystem) -> None:
     ctx, obs, cfg = lin.ctx, lin.obs, lin.cfg
     scene = obs.scene
@@ -175,6 +201,7 @@ def build_system(
         LINEARIZERS[rec.type](rec, i, lin, system)
     if not exact_only:
         _safety_rows(lin, system)
+        _turn_rows(lin, system)
         _outside_rows(lin, system)
     # a proof may not lean on pinning the start harder than the observer does: it allows a move of
     # position_tolerance_m, and the box of that half-width holds every such move
