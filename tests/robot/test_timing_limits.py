@@ -63,19 +63,24 @@ def test_a_fast_arc_ends_inside_the_velocity_limit(panda: Robot, n: int, speed: 
     assert_inside(plan.ik.q_rad, w[:, :3], w[:, 3], plan.timing)
 
 
-def test_random_fast_paths_keep_every_limit(panda: Robot) -> None:
-    rng = np.random.default_rng(0)
-    checked = 0
-    for _ in range(16):
+def fast_paths(panda: Robot, count: int = 16, seed: int = 0):  # type: ignore[no-untyped-def]
+    """Random reachable paths with fast, varying requested speeds: ``(q, positions, speeds)``."""
+    rng = np.random.default_rng(seed)
+    for _ in range(count):
         n = int(rng.integers(20, 120))
         positions = bezier_path(rng, n)
         s = np.linspace(0.0, 1.0, n)
         speeds = rng.uniform(0.5, 4.0) * (1 + 0.5 * np.sin(rng.uniform(0, 6) + 5 * s))
         ik = solve_path(panda, positions)
-        if not ik.all_reached:
-            continue
-        timing = time_parameterise(ik.q_rad, positions, speeds, PANDA_LIMITS)
-        assert_inside(ik.q_rad, positions, speeds, timing)
+        if ik.all_reached:
+            yield ik.q_rad, positions, speeds
+
+
+def test_random_fast_paths_keep_every_limit(panda: Robot) -> None:
+    checked = 0
+    for q, positions, speeds in fast_paths(panda):
+        timing = time_parameterise(q, positions, speeds, PANDA_LIMITS)
+        assert_inside(q, positions, speeds, timing)
         checked += 1
     assert checked >= 12
 
@@ -83,19 +88,11 @@ def test_random_fast_paths_keep_every_limit(panda: Robot) -> None:
 def test_the_verification_slows_what_the_solver_leaves_over(panda: Robot) -> None:
     # without the planning margin TOPP-RA's output breaks the limits by its solver's tolerance here and
     # there; the verification finds it and slows those waypoints (locally: most of the path is unchanged)
-    rng = np.random.default_rng(0)
     config = TimingConfig(planning_margin=1.0)
     passes = []
-    for _ in range(16):
-        n = int(rng.integers(20, 120))
-        positions = bezier_path(rng, n)
-        s = np.linspace(0.0, 1.0, n)
-        speeds = rng.uniform(0.5, 4.0) * (1 + 0.5 * np.sin(rng.uniform(0, 6) + 5 * s))
-        ik = solve_path(panda, positions)
-        if not ik.all_reached:
-            continue
-        timing = time_parameterise(ik.q_rad, positions, speeds, PANDA_LIMITS, config)
-        assert_inside(ik.q_rad, positions, speeds, timing)
+    for q, positions, speeds in fast_paths(panda):
+        timing = time_parameterise(q, positions, speeds, PANDA_LIMITS, config)
+        assert_inside(q, positions, speeds, timing)
         passes.append(timing.restretch_passes)
     assert max(passes) > 0  # the verification had something to do
 

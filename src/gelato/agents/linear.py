@@ -66,7 +66,7 @@ def _turn_rows(lin: Linearization, system: LinearSystem) -> None:
     now = turning_angles(p)
     allowed = np.maximum(ocfg.sharp_turn_rad, turning_angles(obs.original[:, :3]) + ocfg.sharp_turn_slack_rad)
     group = RowGroup("sharp_turns", None, "no turn sharper than the allowed angle", False)
-    for i in np.flatnonzero(now > allowed - 0.35):
+    for i in (int(k) for k in np.flatnonzero(now > allowed - 0.35)):
         if i == 0 or i == len(p) - 1:
             continue
         bend = p[i - 1] - 2.0 * p[i] + p[i + 1]
