@@ -316,7 +316,7 @@ def test_mixed_command_may_change_both() -> None:
         PATH, both, SCENE, [CLOSER, {"type": "speed", "direction": "slower", "target": "red bowl"}]
     )
     assert verdict.success, verdict.failures()
-    assert {c.kind for c in verdict.sanity} == {"smoothness", "sharp_turns", "fixed_start"}
+    assert {c.kind for c in verdict.sanity} == {"smoothness", "sharp_turns", "kinks", "fixed_start"}
 
 
 def test_the_start_must_not_move() -> None:
@@ -324,7 +324,10 @@ def test_the_start_must_not_move() -> None:
     moved[0, :3] += [0.0, 0.02, 0.0]
     verdict = observe1(moved, CLOSER)
     assert not sanity(verdict, "fixed_start").passed and not verdict.success
-    assert observe(PATH, moved, SCENE, [CLOSER], ObserverConfig(fixed_start=False)).success
+    eased = closer_to_bowl()  # a start moved 2 cm, eased in over ten waypoints (no kink of its own)
+    eased[:10, 1] += np.linspace(0.02, 0.0, 10)
+    assert not observe1(eased, CLOSER).success
+    assert observe(PATH, eased, SCENE, [CLOSER], ObserverConfig(fixed_start=False)).success
 
 
 def test_a_jagged_path_fails_smoothness() -> None:
@@ -470,7 +473,10 @@ def test_observer_object_gives_the_same_verdicts_as_observe() -> None:
 def test_a_single_kinked_waypoint_fails_smoothness_but_a_sharp_smooth_detour_passes() -> None:
     kinked = closer_to_bowl()
     kinked[70, :3] += [0.0, 0.02, 0.0]
-    assert not sanity(observe1(kinked, CLOSER), "smoothness").passed
+    # at 1 cm spacing the smoothness check measures the course (2 cm runs averaged): the kink is
+    # caught by `kinks`, the change's bend between waypoints
+    verdict = observe1(kinked, CLOSER)
+    assert not sanity(verdict, "kinks").passed and not verdict.success
     detour = displaced(PATH, [0.0, 0.2, 0.0], bump(PATH, BOWL_X, 0.05 * np.sqrt(2.0)))  # sigma 5 cm
     assert sanity(observe1(detour, CLOSER), "smoothness").passed
 

@@ -23,7 +23,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from gelato.agents.checks import CHECKS, Observation
-from gelato.agents.safety import bending_energy, compute_safety, object_clearances, sanity_checks
+from gelato.agents.safety import (
+    bending_energy,
+    compute_safety,
+    measured_course,
+    object_clearances,
+    sanity_checks,
+)
 from gelato.agents.verdict import Check, ObserverConfig, Verdict
 from gelato.agents.whole_path import moves_start
 from gelato.constraints import ConstraintRecord, parse_constraints
@@ -93,7 +99,7 @@ class Observer:
         self._clearance = (
             object_clearances(positions, scene, self.config.segment_spacing_m) if len(scene) else None
         )
-        self._energy = bending_energy(positions)
+        self._energy = bending_energy(measured_course(positions))
 
     def observation(self, modified: ArrayLike) -> Observation:
         """What every check reads for one modified trajectory (``(N, 4)``, the same N as the original)."""

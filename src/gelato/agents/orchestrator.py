@@ -141,6 +141,20 @@ def orchestrate(
     steps: list[RefinementStep] = []
     _ = ctx.judge  # build the shared observer before any thread needs it
     threads = threads_help() if concurrent is None else concurrent
+    stage = certified or CertifyConfig()
+    coarse_s, coarse_done = 0.0, False
+    if (
+        cfg.coarse_first
+        and ctx.constraints
+        and cfg.coarse_waypoints
+        and len(ctx.trajectory) > cfg.coarse_above
+    ):
+        # a long path: solved on its coarse copy first, lifted, judged at full resolution
+        lifted, coarse_s = _coarse_stage(ctx, agents, cfg, concurrent, stage, 1)
+        coarse_done = True
+        attempts.extend(lifted)
+        if any(a.success for a in lifted):
+            return Outcome(_choose(ctx, lifted), tuple(attempts), 1, (), coarse_s=coarse_s)
     pool = ThreadPoolExecutor(max_workers=len(strategies)) if threads and len(strategies) > 1 else None
     try:
         for round_no in range(1, cfg.max_rounds + 1):
@@ -163,16 +177,16 @@ def orchestrate(
     chosen = _choose(
         ctx, [a for a in attempts if a.round == last_round] if any(a.success for a in attempts) else attempts
     )
-    stage = certified or CertifyConfig()
     if chosen.success or not ctx.constraints:
-        return Outcome(chosen, tuple(attempts), last_round, tuple(steps))
+        return Outcome(chosen, tuple(attempts), last_round, tuple(steps), coarse_s=coarse_s)
     proved = find_conflicts(ctx)
     if proved:  # no path can pass: the later stages have nothing to find
-        return Outcome(chosen, tuple(attempts), last_round, tuple(steps), proved)
-    lifted, coarse_s = _coarse_stage(ctx, agents, cfg, concurrent, stage, last_round)
-    attempts.extend(lifted)
-    if any(a.success for a in lifted):
-        return Outcome(_choose(ctx, lifted), tuple(attempts), last_round, tuple(steps), coarse_s=coarse_s)
+        return Outcome(chosen, tuple(attempts), last_round, tuple(steps), proved, coarse_s=coarse_s)
+    if not coarse_done:
+        lifted, coarse_s = _coarse_stage(ctx, agents, cfg, concurrent, stage, last_round)
+        attempts.extend(lifted)
+        if any(a.success for a in lifted):
+            return Outcome(_choose(ctx, lifted), tuple(attempts), last_round, tuple(steps), coarse_s=coarse_s)
     # a lifted path that failed is recorded, not certified from: the certified stage starts where it
     # would without the coarse stage, so the stage can only add successes (one DS.1 sample at 1,000
     # waypoints was lost when it started from a lifted attempt)

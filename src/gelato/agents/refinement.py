@@ -40,6 +40,10 @@ class RefinementConfig:
         coarse_waypoints: waypoints of the coarse copy on which a long path is reshaped again when its
             rounds fail (:mod:`gelato.agents.coarse`); 0 turns the coarse stage off.
         coarse_above: the stage runs for paths of more waypoints than this only.
+        coarse_first: on such a path, the coarse stage runs *first* (a solve on the ~100-waypoint copy,
+            lifted and judged at full resolution) and the full-resolution rounds only when no lifted
+            path passes there: the same request then reshapes the same way at 50 or 5,000 waypoints, in
+            about the time of the short path. False: only after the rounds failed.
     """
 
     max_rounds: int = 3
@@ -50,6 +54,7 @@ class RefinementConfig:
     max_scale: float = 8.0
     coarse_waypoints: int = 100
     coarse_above: int = 250
+    coarse_first: bool = True
 
     def __post_init__(self) -> None:
         if not isinstance(self.max_rounds, int) or self.max_rounds < 1:

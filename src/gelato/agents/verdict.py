@@ -63,6 +63,8 @@ class ObserverConfig:
         sharp_turn_rad: a reshaped path may turn by at most this angle at a waypoint (120 degrees: the
             tip of a spike turns more, a tent over an object less) ...
         sharp_turn_slack_rad: ... or by this much more than the original turned there, when larger.
+        kink_tolerance_m: on a path denser than the course the smoothness checks measure, no waypoint's
+            change may depart further from the midpoint of its neighbours' changes (``kinks``).
         position_tolerance_m: a speed-only command may move no waypoint farther than this (nor the
             first waypoint, nor the end an endpoint edit keeps).
         endpoint_change_m: how far a moved end must move along its direction word at intensity 1.
@@ -105,6 +107,7 @@ class ObserverConfig:
     smoothness_allowance_per_m: float = 200.0
     sharp_turn_rad: float = 2.0 * math.pi / 3.0
     sharp_turn_slack_rad: float = 0.2
+    kink_tolerance_m: float = 0.002
     position_tolerance_m: float = 0.005
     endpoint_change_m: float = 0.02
     endpoint_at_m: float = 0.04
