@@ -170,11 +170,11 @@ def test_bag_problems_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str])
         ["robot", str(bag), "--robot", "panda", "--topic", "/plan", "-o", str(tmp_path / "k.json")], capsys
     )
     assert code == 2 and "no topic '/plan' in the bag; topics:" in err
+    # joint topics are paths too (shared/contracts.md, "Paths from recordings"): without a robot, one sentence
     code, _, err = run(
-        ["robot", str(bag), "--robot", "panda", "--topic", "/joint_states", "-o", str(tmp_path / "k.json")],
-        capsys,
+        ["robot", str(bag), "--topic", "/joint_states", "-o", str(tmp_path / "k.json")], capsys
     )
-    assert code == 2 and "is a sensor_msgs/msg/JointState" in err
+    assert code == 2 and "no robot entry in the file; name the arm with --robot panda" in err
     code, _, err = run(["robot", str(sample), "-o", str(tmp_path / "j2.json"), "--bag", str(bag)], capsys)
     assert code == 2 and "already exists" in err
     code, _, err = run(["robot", str(tmp_path), "--robot", "panda", "-o", str(tmp_path / "k.json")], capsys)

@@ -209,4 +209,5 @@ def open_session(
     data = read_json(sample)
     if isinstance(data, dict) and "turns" in data and "sample" in data:
         return Session.from_dict(data, source=str(sample), **options)
-    return Session.from_sample(sample_from_dict(data, str(sample)), **options)
+    loaded = sample_from_dict(data, str(sample), robot=robot, base_dir=Path(sample).parent)
+    return Session.from_sample(loaded, **options)

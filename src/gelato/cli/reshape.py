@@ -81,27 +81,9 @@ def run_and_report(
     return (0 if ok else 3), result
 
 
-def _with_trajectory(sample: Any, path: Path, topic: str | None) -> Any:
-    """The sample with its path taken from ``path``; a bag's orientations come along unless all identity."""
-    import dataclasses
-
-    import numpy as np
-
-    from gelato.trajectory.io import is_bag, load_trajectory, read_path_from_bag
-
-    orientations = None
-    if is_bag(path):
-        bag = read_path_from_bag(path, topic)
-        trajectory = bag.trajectory
-        if not np.allclose(np.abs(bag.orientations_xyzw), [0.0, 0.0, 0.0, 1.0]):
-            orientations = bag.orientations_xyzw
-    else:
-        trajectory = load_trajectory(path, topic)
-    return dataclasses.replace(sample, trajectory=trajectory, orientations_xyzw=orientations)
-
-
 @click.command()
 @click.argument("sample", type=click.Path(dir_okay=False, path_type=Path))
+@click.argument("instruction_text", metavar="[INSTRUCTION]", required=False)
 @click.option(
     "-i",
     "--instruction",
@@ -141,18 +123,25 @@ def _with_trajectory(sample: Any, path: Path, topic: str | None) -> Any:
     "--trajectory",
     "trajectory_file",
     type=click.Path(path_type=Path),
-    help="Take the path from this file instead of the sample's: JSON, CSV x,y,z,v or a ROS 2 bag folder.",
+    help="Take the path from this file instead of the sample's (which then needs none): a sample or "
+    "JointTrajectory JSON (JOINTS.json), a CSV x,y,z,v or t,x,y,z, or a ROS 2 bag folder (Path, PoseStamped, "
+    "JointState, JointTrajectory). Joint positions need a robot: --robot or the sample's robot entry.",
 )
-@click.option("--topic", help="The path topic of the --trajectory bag (nav_msgs/Path or PoseStamped).")
+@click.option(
+    "--topic",
+    help="The topic of the --trajectory bag (nav_msgs/Path, PoseStamped, JointState or JointTrajectory).",
+)
 @click.option(
     "--robot",
     "robot_name",
     help="Judge every candidate on this arm too (panda): reachability, joint limits and joint speeds "
-    "join the checks; the base is the sample's robot entry, else the scene origin. Needs gelato[robot].",
+    "join the checks; the base is the sample's robot entry, else the scene origin. It also reads a "
+    "--trajectory of joint positions (the TCP by forward kinematics). Needs gelato[robot].",
 )
 @llm_options
 def reshape(
     sample: Path,
+    instruction_text: str | None,
     instructions: tuple[str, ...],
     constraints_file: Path | None,
     out: Path,
@@ -165,10 +154,12 @@ def reshape(
     robot_name: str | None,
     **llm: Any,
 ) -> int:
-    """Reshape the trajectory of SAMPLE from its instruction and write the result to OUT.
+    """Reshape the trajectory of SAMPLE from its instruction (or INSTRUCTION, or --instruction) and write
+    the result to OUT.
 
-    Exit status 0 when every constraint is satisfied, 3 when some is not or part of the instruction is
-    unsupported, 2 for bad input.
+    A path from joint positions keeps them: OUT.json carries them as original_joints, and
+    `gelato robot OUT.json` starts its IK from them. Exit status 0 when every constraint is satisfied,
+    3 when some is not or part of the instruction is unsupported, 2 for bad input.
     """
     from gelato.sample import load_sample
 
@@ -176,11 +167,9 @@ def reshape(
         p for p in (sample, constraints_file, trajectory_file) if p is not None
     ]
     guard_outputs(inputs, [out, plot])
-    loaded = load_sample(sample)
-    if trajectory_file is not None:
-        loaded = _with_trajectory(loaded, trajectory_file, topic)
-    elif topic is not None:
-        raise InputError("--topic chooses the topic of a --trajectory bag; give --trajectory BAG_DIR too")
+    loaded = load_sample(sample, trajectory=trajectory_file, topic=topic, robot=robot_name)
+    if instruction_text is not None:
+        instructions = (instruction_text, *instructions)
     instruction: Any
     if constraints_file is not None:
         raw = read_json(constraints_file)

@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import click
-import numpy as np
 
 from gelato._jsonio import read_json, write_json
 from gelato.cli._common import console, guard_outputs
@@ -16,41 +16,72 @@ __all__ = ["robot"]
 
 ORIENTATION_MODES = ("auto", "down", "given")
 
+#: a waypoint keeps the demonstrated posture when no joint is farther than this from it, radians.
+POSTURE_TOLERANCE_RAD = 0.05
 
-def _read_input(path: Path, topic: str | None) -> tuple[Any, Any, dict[str, Any] | None, bool, Any]:
-    """``(waypoints (N, 4), orientations (N, 4) or None, robot entry or None, orientations are real,
-    the scene or None)``: a JSON file with ``objects`` (a sample, an OUT.json) brings its scene.
 
-    A JSON file is a sample or an OUT.json (its ``trajectory`` is the result); a CSV holds ``x,y,z,v``;
-    a folder with ``metadata.yaml`` is a ROS 2 bag. A bag's orientations count as given unless every
-    one is the identity (what a planner that sets none writes).
-    """
-    from gelato.trajectory.io import is_bag, load_trajectory, read_path_from_bag
+@dataclass(frozen=True)
+class _Input:
+    """What ``gelato robot`` plans: the path, its orientations (``given``: real ones to follow), the
+    arm, the scene (a JSON file with ``objects``) and the demonstrated joints to seed the IK from."""
 
-    if is_bag(path):
-        bag = read_path_from_bag(path, topic)
-        identity = np.allclose(np.abs(bag.orientations_xyzw), [0.0, 0.0, 0.0, 1.0])
-        return bag.trajectory.waypoints, bag.orientations_xyzw, None, not identity, None
-    if topic is not None:
-        raise InputError(f"{path}: --topic is for a ROS 2 bag (a folder with metadata.yaml)")
-    if path.is_dir():
-        raise InputError(f"{path}: a folder without metadata.yaml is no ROS 2 bag")
-    if path.suffix.lower() == ".csv":
-        return load_trajectory(path).waypoints, None, None, False, None
-    from gelato.sample import orientations_from_data
+    waypoints: Any
+    orientations: Any
+    given: bool
+    arm: Any
+    scene: Any = None
+    seeds: Any = None
+
+
+def _arm(robot_name: str | None, entry: dict[str, Any] | None, path: Path) -> Any:
+    from gelato.sample import robot_for
+
+    arm = robot_for(robot_name, entry, str(path))
+    if arm is None:
+        raise InputError(f"{path}: no robot entry in the file; name the arm with --robot panda")
+    return arm
+
+
+def _read_input(path: Path, topic: str | None, robot_name: str | None) -> _Input:
+    """The path of a sample or an OUT.json (its ``trajectory`` is the result; its ``original_joints``,
+    the seeds; its ``objects``, the scene), a JointTrajectory JSON (JOINTS.json), a CSV
+    (``x,y,z,v`` or ``t,x,y,z``) or a ROS 2 bag folder (TCP poses or joints). Joint input is the TCP
+    path by forward kinematics, with the demonstrated orientations, seeded from its own joints. A
+    bag's orientations count as given unless every one is the identity (what a planner that sets none
+    writes)."""
+    from gelato.sample import orientations_from_data, original_joints_from_data
     from gelato.scene.io import robot_entry_from_dict, scene_from_dict
     from gelato.trajectory import trajectory_from_data
+    from gelato.trajectory.io import is_bag, read_recording
+    from gelato.trajectory.joints import is_joint_trajectory
 
-    data = read_json(path)
+    data = None
+    if not is_bag(path) and not path.is_dir() and path.suffix.lower() != ".csv":
+        if topic is not None:
+            raise InputError(f"{path}: --topic is for a ROS 2 bag (a folder with metadata.yaml)")
+        data = read_json(path)
+    own = data.get("trajectory") if isinstance(data, dict) else None
+    if data is None or is_joint_trajectory(data) or isinstance(own, str) or is_joint_trajectory(own):
+        # a recording: a bag, a CSV, a JOINTS.json, or a sample whose path is one (inline or a file by it)
+        entry = robot_entry_from_dict(data, str(path)) if isinstance(data, dict) else None
+        robot = _arm(robot_name, entry, path)
+        source = path.parent / own if isinstance(own, str) else path
+        recording = read_recording(source, topic, robot=robot)
+        seeds = recording.joints.positions_rad if recording.joints is not None else None
+        scene = scene_from_dict(data, str(path)) if isinstance(data, dict) and data.get("objects") else None
+        return _Input(
+            recording.trajectory.waypoints, recording.orientations_xyzw, recording.orientations_given, robot,
+            scene, seeds,
+        )  # fmt: skip
     trajectory = trajectory_from_data(data, str(path))
     orientations = orientations_from_data(data, len(trajectory), str(path))
-    return (
-        trajectory.waypoints,
-        orientations,
-        robot_entry_from_dict(data, str(path)),
-        orientations is not None,
-        scene_from_dict(data, str(path)) if isinstance(data, dict) and data.get("objects") else None,
-    )
+    robot = _arm(robot_name, robot_entry_from_dict(data, str(path)), path)
+    joints = original_joints_from_data(data, len(trajectory), str(path))
+    seeds = None
+    if joints is not None:
+        seeds = joints.for_robot(robot.joint_names, f"{path}: original_joints").positions_rad
+    scene = scene_from_dict(data, str(path)) if isinstance(data, dict) and data.get("objects") else None
+    return _Input(trajectory.waypoints, orientations, orientations is not None, robot, scene, seeds)
 
 
 @click.command()
@@ -71,7 +102,11 @@ def _read_input(path: Path, topic: str | None) -> tuple[Any, Any, dict[str, Any]
     show_default=True,
     help="The bag's storage format.",
 )
-@click.option("--topic", help="When the input is a ROS 2 bag: its nav_msgs/Path or PoseStamped topic.")
+@click.option(
+    "--topic",
+    help="When the input is a ROS 2 bag: its nav_msgs/Path, PoseStamped, JointState or JointTrajectory "
+    "topic.",
+)
 @click.option(
     "--orientation",
     type=click.Choice(ORIENTATION_MODES),
@@ -99,8 +134,12 @@ def robot(
     scene_file: Path | None,
     quiet: bool,
 ) -> int:
-    """Turn the path of SAMPLE_OR_OUT (a sample, an OUT.json, a CSV or a ROS 2 bag) into joint positions
-    and velocities for the robot, inside its joint limits, and write JOINTS.json.
+    """Turn the path of SAMPLE_OR_OUT (a sample, an OUT.json, a JOINTS.json, a CSV or a ROS 2 bag) into
+    joint positions and velocities for the robot, inside its joint limits, and write JOINTS.json.
+
+    A path from joints (an OUT.json's original_joints, a JOINTS.json, a bag of joint states) seeds the
+    IK at every waypoint with the demonstrated joints, so where the path did not move the arm keeps
+    the demonstrated posture.
 
     The base is the file's robot entry (default: the scene origin). Exit status 0 when every waypoint is
     reached within 1 mm inside the joint position and velocity limits (time stretched where the asked
@@ -108,31 +147,28 @@ def robot(
     keeps 1 cm from every one of them over the motion; 3 when not (JOINTS.json is still written, with
     the closest configurations and the contacts), 2 for bad input.
     """
-    from gelato.robot import load_robot, plan_path, robot_from_entry
+    from gelato.robot import plan_path
     from gelato.robot.export import joint_trajectory_dict
 
     guard_outputs([path] if scene_file is None else [path, scene_file], [out, bag])
     if bag is not None and bag.exists():
         raise InputError(f"{bag} already exists; a bag is written to a new folder")
-    waypoints, orientations, entry, given, scene = _read_input(path, topic)
+    given = _read_input(path, topic, robot_name)
+    scene = given.scene
     if scene_file is not None:
         from gelato.scene import load_scene
 
         scene = load_scene(scene_file)
-    if orientation == "given" and orientations is None:
+    if orientation == "given" and given.orientations is None:
         raise InputError(f"{path}: --orientation given, but the input holds no orientations")
-    follow = orientation == "given" or (orientation == "auto" and given)
-    if entry is not None:
-        if robot_name is not None and robot_name.strip().lower() != entry["model"].lower():
-            raise InputError(
-                f"{path}: its robot entry is a {entry['model']!r} but --robot asks for {robot_name!r}"
-            )
-        arm = robot_from_entry(entry)
-    elif robot_name is not None:
-        arm = load_robot(robot_name)
-    else:
-        raise InputError(f"{path}: no robot entry in the file; name the arm with --robot panda")
-    plan = plan_path(arm, waypoints, orientations if follow else None, scene=scene)
+    follow = orientation == "given" or (orientation == "auto" and given.given)
+    plan = plan_path(
+        given.arm,
+        given.waypoints,
+        given.orientations if follow else None,
+        scene=scene,
+        q_seeds=given.seeds,
+    )
     write_json(out, joint_trajectory_dict(plan))
     if bag is not None:
         from gelato.robot.bag import write_bag
@@ -141,5 +177,12 @@ def robot(
     if not quiet:
         colour = "green" if plan.success else "red"
         console.print(f"[{colour}]{'ok' if plan.success else 'not feasible'}[/]: {plan.sentence()}")
+        deviation = plan.ik.seed_deviation_rad
+        if deviation is not None:
+            kept = int((deviation <= POSTURE_TOLERANCE_RAD).sum())
+            console.print(
+                f"started from the demonstrated joints: {kept} of {len(deviation)} waypoints within "
+                f"{POSTURE_TOLERANCE_RAD:g} rad of them (largest deviation {deviation.max():.3g} rad)"
+            )
         console.print(f"wrote {out}" + (f" and the bag {bag}" if bag is not None else ""))
     return 0 if plan.success else 3

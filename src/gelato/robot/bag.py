@@ -10,8 +10,9 @@ A bag folder holds ``metadata.yaml`` (rosbag2 metadata version 8) and one storag
 - ``/tcp_path`` (``nav_msgs/msg/Path``): one message, the TCP poses the plan reaches (forward
   kinematics) in frame ``world`` (= the scene frame), each pose stamped at its time.
 
-``/tcp_path`` reads back as a path (:func:`gelato.trajectory.read_path_from_bag`), so a bag written
-here can be fed to ``gelato reshape`` or ``gelato robot`` again.
+``/tcp_path`` reads back as a path (:func:`gelato.trajectory.bags.read_path_from_bag`), so a bag written
+here can be fed to ``gelato reshape`` or ``gelato robot`` again; with a robot, ``/joint_states`` and
+``/joint_trajectory`` read back as the same path from its joints, which then seed the IK.
 """
 
 from __future__ import annotations

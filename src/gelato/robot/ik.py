@@ -32,13 +32,21 @@ stretched-out arm after a stretch out of reach left reachable waypoints missed):
 followed backwards from the reached waypoint after it, and each waypoint still missed is solved afresh
 from the seeds and followed from there both ways; a waypoint reached stays reached, and the joint-step
 bound holds between all neighbours. A path reached everywhere never runs it.
+
+With ``q_seeds`` (one configuration per waypoint: the demonstrated joints of a path recorded in joint
+space), each waypoint starts from its own seed and the null-space term pulls towards the seed instead
+of the middle of the ranges (:func:`_follow_seeds`): where the path is where the demonstration had it,
+the seed reaches it at once and is kept as it is; where the path moved, the solution is the least joint
+motion from the seed that reaches it, so the arm leaves the demonstrated posture smoothly and comes back
+to it. The seeded path is kept unless the path solved without seeds misses fewer waypoints, or as many
+with fewer in contact — so seeding never makes a plan fail that succeeds without it.
 """
 
 from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -141,6 +149,8 @@ class PathIK:
         elapsed_s: wall time.
         clearance: with a collision model, the arm's :class:`~gelato.robot.collision.ArmClearance` for
             ``q_rad`` (what the collision-aware passes last measured).
+        seeds_rad: ``(N, dof)`` the per-waypoint seeds it was solved from (``q_seeds``: a demonstrated
+            posture), or None; ``seed`` is then −1 where the seeded path was kept.
     """
 
     q_rad: NDArray[np.float64]
@@ -154,6 +164,7 @@ class PathIK:
     iterations: int = 0
     elapsed_s: float = field(default=0.0, compare=False)
     clearance: Any = field(default=None, compare=False, repr=False)
+    seeds_rad: NDArray[np.float64] | None = field(default=None, compare=False, repr=False)
 
     @property
     def all_reached(self) -> bool:
@@ -179,6 +190,14 @@ class PathIK:
     def joint_steps_rad(self) -> NDArray[np.float64]:
         """``(N-1,)`` the largest change of any joint between neighbouring waypoints, radians."""
         return np.abs(np.diff(self.q_rad, axis=0)).max(axis=1) if len(self.q_rad) > 1 else np.zeros(0)
+
+    @property
+    def seed_deviation_rad(self) -> NDArray[np.float64] | None:
+        """``(N,)`` the largest distance of any joint from its seed at each waypoint, radians (None
+        without ``q_seeds``)."""
+        if self.seeds_rad is None:
+            return None
+        return np.abs(self.q_rad - self.seeds_rad).max(axis=1)
 
     @property
     def max_joint_step_rad(self) -> float:
@@ -267,11 +286,14 @@ class _Solver:
         upper: NDArray[np.float64],
         iterations: int,
         push: Callable[[NDArray[np.float64]], NDArray[np.float64]] | None = None,
+        attractor: NDArray[np.float64] | None = None,
     ) -> tuple[NDArray[np.float64], float, float]:
         """The configuration nearest the goal inside ``[lower, upper]``, from ``q0``; and its errors.
 
         With ``push`` (a joint motion wanted at ``q``: the collision avoidance), the first
         ``avoid_iterations`` iterations add it in the task's null space, then the task is converged.
+        ``attractor`` replaces the middle of the joint ranges as what the null-space term pulls
+        towards (a demonstrated posture: ``−k (q − q_demo) / h²``).
         """
         pin, model, data, frame, cfg = self.pin, self.model, self.data, self.frame, self.cfg
         pushing = cfg.avoid_iterations if push is not None else 0
@@ -295,7 +317,7 @@ class _Solver:
                 q,
                 lower,
                 upper,
-                self.mid,
+                self.mid if attractor is None else attractor,
                 self.inv_half_sq,
                 cfg.orientation_weight_m_per_rad,
                 cfg.damping,
@@ -433,6 +455,7 @@ def solve_path(
     q_start: ArrayLike | None = None,
     collision: Any = None,
     start_only: bool = False,
+    q_seeds: ArrayLike | None = None,
 ) -> PathIK:
     """Inverse kinematics for every waypoint of a path, in order.
 
@@ -451,6 +474,11 @@ def solve_path(
             then collision-aware — where the arm comes closer to an object than the margin, the path
             is followed again with the links pushed away in the task's null space (the elbow, and the
             gripper's free yaw when pointing down), and the result with fewer contacts is kept.
+        q_seeds: ``(N, dof)`` one configuration per waypoint to start from (a demonstrated posture,
+            radians): see :func:`_follow_seeds`. The path is solved as without them too wherever the
+            seeded one misses a waypoint or the arm comes too close to an object, and the one with
+            fewer waypoints missed, then fewer in contact, is kept (the seeded one on a tie).
+            ``q_start`` and ``start_only`` are then not used.
 
     Returns:
         A :class:`PathIK`; waypoints that cannot be reached keep the closest configuration found.
@@ -472,6 +500,16 @@ def solve_path(
             )
         rotations = np.einsum("ji,njk->nik", robot.base.R_world_local, R_scene)
     solver = _Solver(robot, cfg)
+    if q_seeds is not None:
+        seeded = np.asarray(q_seeds, dtype=np.float64)
+        if seeded.shape != (len(p_base), robot.dof) or not np.all(np.isfinite(seeded)):
+            raise InputError(
+                f"q_seeds must be {len(p_base)} rows of {robot.dof} finite joint positions (one per "
+                f"waypoint), got shape {seeded.shape}"
+            )
+        return _solve_seeded(
+            robot, solver, seeded, p_scene, p_base, rotations, orientations_xyzw, collision, t0
+        )
     seeds: Sequence[NDArray[np.float64]] = solver.seeds(np.asarray(robot.home_rad), p_base[0])
     if q_start is not None:
         start = np.asarray(q_start, dtype=np.float64)
@@ -517,6 +555,23 @@ def solve_path(
         )
     else:
         clearance = None
+    return _path_ik(
+        robot, solver, (qs, ep, er, reached), rotations is None, seed_index, anchor, clearance, t0
+    )
+
+
+def _path_ik(
+    robot: Robot,
+    solver: _Solver,
+    found: tuple[Any, Any, Any, Any],
+    pointing_down: bool,
+    seed_index: int,
+    anchor: int,
+    clearance: Any,
+    t0: float,
+    seeds_rad: NDArray[np.float64] | None = None,
+) -> PathIK:
+    qs, ep, er, reached = found
     for a in (qs, ep, er, reached):
         a.setflags(write=False)
     margins = robot.limits.margin_rad(qs)
@@ -527,13 +582,78 @@ def solve_path(
         orientation_error_rad=er,
         joint_margin_rad=margins,
         reached=reached,
-        pointing_down=rotations is None,
+        pointing_down=pointing_down,
         seed=seed_index,
         start_waypoint=anchor,
         iterations=solver.iterations,
         elapsed_s=time.perf_counter() - t0,
         clearance=clearance,
+        seeds_rad=seeds_rad,
     )
+
+
+def _follow_seeds(
+    solver: _Solver,
+    seeds: NDArray[np.float64],
+    positions: NDArray[np.float64],
+    rotations: NDArray[np.float64] | None,
+) -> tuple[Any, Any, Any, Any]:
+    """The path solved waypoint by waypoint from its own seed (a demonstrated posture).
+
+    Waypoint ``i`` starts from ``seeds[i]`` (inside the margins and the joint-step box around the
+    previous solution) and the null-space term pulls towards it instead of the middle of the ranges:
+    where the waypoint is where the demonstration had it, the seed already reaches it and is kept as it
+    is; where the path moved, the solution is the seed moved by the damped least-squares steps — the
+    least joint motion that reaches the new waypoint, which changes smoothly with it — with the
+    redundancy (the elbow) held at the demonstrated one. A waypoint the seed does not lead to is
+    solved again from the previous solution (the ordinary warm start), and the better kept.
+    """
+    cfg = solver.cfg
+    n = len(positions)
+    qs = np.empty_like(seeds)
+    ep, er = np.empty(n), np.empty(n)
+    for i in range(n):
+        R_goal = None if rotations is None else rotations[i]
+        lo, hi = solver.lower, solver.upper
+        if i > 0:
+            lo = np.maximum(lo, qs[i - 1] - cfg.max_joint_step_rad)
+            hi = np.minimum(hi, qs[i - 1] + cfg.max_joint_step_rad)
+            lo = np.minimum(lo, hi)
+        iterations = cfg.first_iterations if i == 0 else cfg.iterations
+        seed = np.clip(seeds[i], lo, hi)
+        q, a, b = solver.solve(seed, positions[i], R_goal, lo, hi, iterations, attractor=seed)
+        if i > 0 and not solver.hit(a, b):
+            q2, a2, b2 = solver.solve(qs[i - 1], positions[i], R_goal, lo, hi, iterations, attractor=seed)
+            if solver.hit(a2, b2) or a2 < a:
+                q, a, b = q2, a2, b2
+        qs[i], ep[i], er[i] = q, a, b
+    hit = (ep <= cfg.reach_tolerance_m) & (er <= cfg.reach_orientation_tolerance_rad)
+    return qs, ep, er, hit
+
+
+def _solve_seeded(
+    robot: Robot,
+    solver: _Solver,
+    seeds: NDArray[np.float64],
+    p_scene: NDArray[np.float64],
+    p_base: NDArray[np.float64],
+    rotations: NDArray[np.float64] | None,
+    orientations_xyzw: ArrayLike | None,
+    collision: Any,
+    t0: float,
+) -> PathIK:
+    """:func:`solve_path` with ``q_seeds``: the seeded path, unless the path solved without seeds
+    misses fewer waypoints or, as many, has fewer in contact."""
+    found = _follow_seeds(solver, seeds, p_base, rotations)
+    clearance = collision.check(found[0]) if collision is not None else None
+    contacts = len(clearance.waypoints_in_contact()) if clearance is not None else 0
+    if found[3].all() and contacts == 0:
+        return _path_ik(robot, solver, found, rotations is None, -1, 0, clearance, t0, seeds)
+    plain = solve_path(robot, p_scene, orientations_xyzw, solver.cfg, seeds[0], collision)
+    plain_contacts = len(plain.clearance.waypoints_in_contact()) if plain.clearance is not None else 0
+    if (int((~plain.reached).sum()), plain_contacts) < (int((~found[3]).sum()), contacts):
+        return replace(plain, seeds_rad=seeds, elapsed_s=time.perf_counter() - t0)
+    return _path_ik(robot, solver, found, rotations is None, -1, 0, clearance, t0, seeds)
 
 
 #: one waypoint of a chain: (index, configuration, position error, orientation error)

@@ -90,6 +90,10 @@ class RobotPlan:
             "max_joint_step_rad": ik.max_joint_step_rad,
             "within_position_limits": self.within_position_limits,
         }
+        deviation = ik.seed_deviation_rad
+        if deviation is not None:  # seeded from demonstrated joints: how far the posture moved from them
+            out["seeded_from_joints"] = True
+            out["max_seed_deviation_rad"] = float(deviation.max())
         out.update(timing.to_dict())
         out["limits_source"] = self.robot.limits.source
         out["elapsed_s"] = round(self.elapsed_s, 6)
@@ -133,6 +137,7 @@ def plan_path(
     scene: Any = None,
     collision: ArmCollision | None = None,
     start_only: bool = False,
+    q_seeds: ArrayLike | None = None,
 ) -> RobotPlan:
     """IK and time stamps for a path.
 
@@ -148,6 +153,9 @@ def plan_path(
         collision: an :class:`ArmCollision` already built for this robot and scene (instead of
             ``scene``; the checks reuse one across many paths).
         start_only: see :func:`~gelato.robot.ik.solve_path`.
+        q_seeds: ``(N, dof)`` a configuration per waypoint to start the IK from — the demonstrated
+            joints of a path recorded in joint space (``original_joints``), so that where the path
+            did not move the arm keeps the demonstrated posture (see :func:`~gelato.robot.ik.solve_path`).
     """
     t0 = time.perf_counter()
     w = np.asarray(waypoints, dtype=np.float64)
@@ -156,7 +164,7 @@ def plan_path(
     if collision is None and scene is not None:
         collision = ArmCollision(robot, scene)
         collision.validate_base()
-    ik = solve_path(robot, w[:, :3], orientations_xyzw, ik_config, q_start, collision, start_only)
+    ik = solve_path(robot, w[:, :3], orientations_xyzw, ik_config, q_start, collision, start_only, q_seeds)
     timing = time_parameterise(ik.q_rad, w[:, :3], w[:, 3], robot.limits, timing_config)
     clearance = None
     if collision is not None:

@@ -1,13 +1,16 @@
-"""Trajectory files: a sample JSON's ``trajectory`` rows, a bare JSON list of rows, a CSV ``x,y,z,v``,
-or a ROS 2 bag (a folder with ``metadata.yaml``) holding a ``nav_msgs/msg/Path`` or a
-``geometry_msgs/msg/PoseStamped`` topic.
+"""Trajectory files: wherever a path is read (``gelato.load_trajectory``, ``gelato reshape --trajectory``,
+``gelato robot``), one of
 
-Bags are read with the optional ``rosbags`` package (``pip install gelato[robot]``). A Path topic's
-last message is the path (its poses in order); a PoseStamped topic is one waypoint per message. The
-speeds come from the time stamps (the poses' header stamps; for a PoseStamped topic whose header stamps
-do not increase, the times the bag recorded): segment ``k`` moves at ``L_k / Δt_k`` and a waypoint's
-speed is the mean of its two segments'. A path whose stamps do not increase (common for planners'
-``nav_msgs/Path``) has no timing: it gets :data:`UNTIMED_SPEED_MPS` with a warning.
+- a sample JSON's ``trajectory`` rows ``[x, y, z, v]``, or a bare JSON list of them;
+- a JointTrajectory JSON (JOINTS.json as ``gelato robot`` writes it: ``joint_names``, ``points`` with
+  ``positions`` and ``time_from_start``), with a robot (:mod:`gelato.trajectory.joints`);
+- a CSV whose header names ``x,y,z,v``, or ``t,x,y,z`` (seconds, metres; ``v`` optional: without it
+  the speeds come from the stamps, :mod:`gelato.trajectory.stamps`); columns in any order, others ignored;
+- a ROS 2 bag folder holding ``nav_msgs/msg/Path``, ``geometry_msgs/msg/PoseStamped``,
+  ``sensor_msgs/msg/JointState`` or ``trajectory_msgs/msg/JointTrajectory`` (:mod:`gelato.trajectory.bags`).
+
+Joint input becomes the robot's TCP path by forward kinematics, with the demonstrated orientations and
+the joints themselves kept (:class:`Recording`), so that the reshaped path can be run from them again.
 """
 
 from __future__ import annotations
@@ -15,37 +18,56 @@ from __future__ import annotations
 import csv
 import io
 import os
-import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from gelato._jsonio import read_json, write_json
 from gelato.errors import GelatoError, InputError
+from gelato.trajectory.bags import (
+    BAG_JOINT_TYPES,
+    BAG_PATH_TYPES,
+    UNTIMED_SPEED_MPS,
+    BagPath,
+    is_bag,
+    read_path_from_bag,
+)
+from gelato.trajectory.joints import (
+    NEEDS_A_ROBOT,
+    JointPath,
+    is_joint_trajectory,
+    joint_path_from_dict,
+    tcp_path_from_joints,
+)
 from gelato.trajectory.model import Trajectory
+from gelato.trajectory.stamps import check_stamps, speeds_from_stamps
 
 __all__ = [
+    "BAG_JOINT_TYPES",
     "BAG_PATH_TYPES",
     "CSV_HEADER",
+    "CSV_TIMED_HEADER",
     "UNTIMED_SPEED_MPS",
     "BagPath",
+    "Recording",
     "is_bag",
     "load_trajectory",
     "read_path_from_bag",
+    "read_recording",
+    "resolve_robot",
     "save_trajectory_csv",
+    "save_trajectory_json",
     "trajectory_from_data",
 ]
 
 CSV_HEADER = ("x", "y", "z", "v")
 
-#: message types a bag's path topic may have.
-BAG_PATH_TYPES = ("nav_msgs/msg/Path", "geometry_msgs/msg/PoseStamped")
-
-#: speed given to every waypoint of a bag path whose time stamps do not increase, m/s.
-UNTIMED_SPEED_MPS = 0.1
+#: the header :func:`save_trajectory_csv` writes with ``with_time=True``.
+CSV_TIMED_HEADER = ("t", "x", "y", "z", "v")
 
 
 def trajectory_from_data(data: Any, source: str = "trajectory") -> Trajectory:
@@ -66,6 +88,17 @@ def trajectory_from_data(data: Any, source: str = "trajectory") -> Trajectory:
         raise InputError(f"{source}: every trajectory row must have 4 numbers [x, y, z, v]") from None
 
 
+def _csv_columns(header: list[str], path: Path) -> dict[str, int]:
+    """Column of each of ``t, x, y, z, v`` the header names; x, y, z and one of t, v are required."""
+    columns: dict[str, int] = {n: header.index(n) for n in ("t", "x", "y", "z", "v") if n in header}
+    if not {"x", "y", "z"} <= columns.keys() or not {"t", "v"} & columns.keys():
+        raise InputError(
+            f"{path}: the CSV header must start with x,y,z,v or name t,x,y,z (seconds, metres; v optional), "
+            f"got {','.join(header)}"
+        )
+    return columns
+
+
 def _read_csv(path: Path) -> Trajectory:
     try:
         text = path.read_text(encoding="utf-8")
@@ -77,177 +110,141 @@ def _read_csv(path: Path) -> Trajectory:
     try:
         header = [h.strip().lower() for h in next(reader)]
     except StopIteration:
-        raise InputError(f"{path}: empty CSV; expected a header x,y,z,v") from None
-    if tuple(header[:4]) != CSV_HEADER:
-        raise InputError(f"{path}: the CSV header must start with x,y,z,v, got {','.join(header)}")
+        raise InputError(f"{path}: empty CSV; expected a header x,y,z,v or t,x,y,z") from None
+    columns = _csv_columns(header, path)
+    names = ",".join(columns)
+    need = max(columns.values()) + 1
     rows = []
     for line_no, row in enumerate(reader, start=2):
         if not row or all(not c.strip() for c in row):
             continue
+        if len(row) < need:
+            raise InputError(f"{path}: line {line_no} has {len(row)} values; expected {names}")
         try:
-            rows.append([float(c) for c in row[:4]])
+            rows.append([float(row[columns[name]]) for name in columns])
         except ValueError:
-            raise InputError(f"{path}: line {line_no} is not four numbers: {','.join(row)}") from None
-        if len(row) < 4:
-            raise InputError(f"{path}: line {line_no} has {len(row)} values; expected x,y,z,v")
+            raise InputError(
+                f"{path}: line {line_no} is not {len(columns)} numbers: {','.join(row)}"
+            ) from None
+    table = np.asarray(rows, dtype=np.float64).reshape(-1, len(columns))
+    column = {name: table[:, k] for k, name in enumerate(columns)}
+    positions = np.column_stack([column["x"], column["y"], column["z"]])
+    if "t" in column and len(table) >= 2:
+        bad = ~np.isfinite(table).all(axis=1)
+        if bad.any():
+            raise InputError(f"{path}: line {int(np.argmax(bad)) + 2} has a NaN or infinite value")
+        times = check_stamps(column["t"], str(path), "row")
+        speeds = column["v"] if "v" in column else speeds_from_stamps(positions, times)
+    else:
+        speeds = column["v"] if "v" in column else np.zeros(len(table))
     try:
-        return Trajectory(np.asarray(rows, dtype=np.float64) if rows else np.zeros((0, 4)))
+        return Trajectory(np.column_stack([positions, speeds]))
     except GelatoError as exc:
         raise InputError(f"{path}: {exc}") from None
 
 
+def resolve_robot(robot: Any) -> Any:
+    """The :class:`gelato.robot.Robot` that ``robot`` names: a Robot as it is, a model name
+    (``"panda"``), a sample's ``robot`` entry, a callable without arguments that returns one of
+    these, or None."""
+    if callable(robot) and not hasattr(robot, "fk"):
+        robot = robot()
+    if robot is None or hasattr(robot, "fk"):
+        return robot
+    if isinstance(robot, str):
+        from gelato.robot import load_robot
+
+        return load_robot(robot)
+    if isinstance(robot, Mapping):
+        from gelato.robot import robot_from_entry
+
+        return robot_from_entry(robot)
+    raise InputError(f"a robot is a model name such as 'panda', a robot entry or a Robot, not {robot!r}")
+
+
 @dataclass(frozen=True)
-class BagPath:
-    """A path read from a ROS 2 bag.
+class Recording:
+    """A path read from a file, with what the file said beyond ``[x, y, z, v]``.
 
     Attributes:
-        trajectory: the waypoints ``[x, y, z, v]`` in the messages' frame.
-        orientations_xyzw: ``(N, 4)`` the poses' orientations ``[x, y, z, w]``.
-        topic, msgtype: where it came from.
-        frame_id: the frame the poses are given in (their header's).
-        timed: the speeds come from time stamps (else :data:`UNTIMED_SPEED_MPS`).
+        trajectory: the waypoints, scene frame.
+        orientations_xyzw: ``(N, 4)`` the TCP's orientations ``[x, y, z, w]`` the file gives (a bag's
+            poses, the forward kinematics of joints), or None.
+        orientations_given: the orientations are real, to be followed (False for a bag whose poses
+            are all the identity, what a planner that sets none writes).
+        joints: the demonstrated joints in the robot's order (joint input only), else None.
+        source: the file (and topic).
     """
 
     trajectory: Trajectory
-    orientations_xyzw: np.ndarray
-    topic: str
-    msgtype: str
-    frame_id: str
-    timed: bool
+    orientations_xyzw: NDArray[np.float64] | None = None
+    orientations_given: bool = False
+    joints: JointPath | None = None
+    source: str = ""
 
 
-def is_bag(path: str | os.PathLike[str]) -> bool:
-    """A ROS 2 bag: a folder that holds ``metadata.yaml``."""
-    p = Path(path)
-    return p.is_dir() and (p / "metadata.yaml").is_file()
+def _from_joints(joints: JointPath, robot: Any, source: str) -> Recording:
+    arm = resolve_robot(robot)
+    if arm is None:
+        raise InputError(f"{source} holds joint positions (a JointTrajectory); {NEEDS_A_ROBOT}")
+    trajectory, quaternions, ordered = tcp_path_from_joints(joints, arm, source)
+    return Recording(trajectory, quaternions, True, ordered, source)
 
 
-def _speeds_from_times(positions: np.ndarray, times_s: np.ndarray) -> np.ndarray:
-    segment = np.linalg.norm(np.diff(positions, axis=0), axis=1) / np.diff(times_s)
-    return np.concatenate([segment[:1], 0.5 * (segment[:-1] + segment[1:]), segment[-1:]])
-
-
-def _stamp_s(header: Any) -> float:
-    return float(header.stamp.sec) + 1e-9 * float(header.stamp.nanosec)
-
-
-def _pick_topic(connections: list[Any], topic: str | None, source: str) -> Any:
-    listing = ", ".join(f"{c.topic} ({c.msgtype})" for c in connections) or "(none)"
-    if topic is not None:
-        chosen = [c for c in connections if c.topic == topic]
-        if not chosen:
-            raise InputError(f"{source}: no topic {topic!r} in the bag; topics: {listing}")
-        if chosen[0].msgtype not in BAG_PATH_TYPES:
-            raise InputError(
-                f"{source}: topic {topic!r} is a {chosen[0].msgtype}, not one of {', '.join(BAG_PATH_TYPES)}"
-            )
-        return chosen
-    paths = [c for c in connections if c.msgtype in BAG_PATH_TYPES]
-    names = sorted({c.topic for c in paths})
-    if not names:
-        raise InputError(f"{source}: no {' or '.join(BAG_PATH_TYPES)} topic in the bag; topics: {listing}")
-    if len(names) > 1:
-        raise InputError(f"{source}: several path topics ({', '.join(names)}); choose one with --topic")
-    return [c for c in paths if c.topic == names[0]]
-
-
-def read_path_from_bag(path: str | os.PathLike[str], topic: str | None = None) -> BagPath:
-    """Read a path from a ROS 2 bag folder.
+def read_recording(path: str | os.PathLike[str], topic: str | None = None, robot: Any = None) -> Recording:
+    """Read a path from any file format gelato accepts (see the module's docstring).
 
     Args:
-        path: the bag folder (with ``metadata.yaml``).
-        topic: the topic to read; by default the bag's only ``nav_msgs/msg/Path`` or
-            ``geometry_msgs/msg/PoseStamped`` topic.
+        path: the file, or the bag folder.
+        topic: a bag's topic (default: its only path topic, else its only joint topic).
+        robot: for joint input, the robot whose forward kinematics gives the TCP path (anything
+            :func:`resolve_robot` takes; a callable is called only when the file holds joints).
 
     Raises:
-        InputError: not a bag, an unreadable bag, no such topic (the message lists the bag's topics),
-            a topic of another type, several candidates without ``topic``, fewer than two poses.
+        InputError: the file cannot be read, or holds no valid path; joint input without a robot or
+            with other joints; time stamps that go backwards or leave a gap; NaN values.
     """
     p = Path(path)
-    source = str(p)
-    if not is_bag(p):
-        raise InputError(f"{source}: not a ROS 2 bag (a folder with metadata.yaml)")
-    try:
-        from rosbags.highlevel import AnyReader
-        from rosbags.typesys import Stores, get_typestore
-    except ImportError:
-        raise InputError(
-            f"{source}: reading a ROS 2 bag needs the package 'rosbags', which is not installed: "
-            "install gelato[robot]"
-        ) from None
-    rows: list[list[float]] = []
-    quats: list[list[float]] = []
-    times: list[float] = []
-    recorded: list[float] = []
-    try:
-        with AnyReader([p], default_typestore=get_typestore(Stores.ROS2_HUMBLE)) as reader:
-            conns = _pick_topic(list(reader.connections), topic, source)
-            msgtype = conns[0].msgtype
-            chosen = conns[0].topic
-            messages: list[tuple[int, Any]] = [
-                (t_ns, reader.deserialize(raw, conn.msgtype)) for conn, t_ns, raw in reader.messages(conns)
-            ]
-    except InputError:
-        raise
-    except Exception as exc:  # rosbags raises its own errors for a broken metadata.yaml or storage file
-        raise InputError(f"{source}: cannot be read as a ROS 2 bag ({exc})") from None
-    if msgtype == "nav_msgs/msg/Path":
-        if not messages:
-            raise InputError(f"{source}: topic {chosen!r} has no message")
-        msg = messages[-1][1]
-        stamped = [(ps.pose, _stamp_s(ps.header)) for ps in msg.poses]
-        frame = msg.header.frame_id
-    else:
-        stamped = [(m.pose, _stamp_s(m.header)) for _, m in messages]
-        recorded = [1e-9 * t_ns for t_ns, _ in messages]
-        frame = messages[0][1].header.frame_id if messages else ""
-    for pose, t in stamped:
-        rows.append([pose.position.x, pose.position.y, pose.position.z])
-        quats.append([pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w])
-        times.append(t)
-    if len(rows) < 2:
-        raise InputError(f"{source}: topic {chosen!r} holds {len(rows)} pose(s); a path needs at least 2")
-    positions = np.asarray(rows, dtype=np.float64)
-    t_s = np.asarray(times)
-    if msgtype != "nav_msgs/msg/Path" and not np.all(np.diff(t_s) > 0):
-        t_s = np.asarray(recorded)
-    timed = bool(np.all(np.diff(t_s) > 0))
-    if timed:
-        speeds = _speeds_from_times(positions, t_s)
-    else:
-        warnings.warn(
-            f"{source}: the poses of {chosen!r} carry no increasing time stamps; "
-            f"every waypoint gets {UNTIMED_SPEED_MPS} m/s",
-            stacklevel=2,
-        )
-        speeds = np.full(len(positions), UNTIMED_SPEED_MPS)
-    try:
-        trajectory = Trajectory(np.column_stack([positions, speeds]))
-    except GelatoError as exc:
-        raise InputError(f"{source}: {exc}") from None
-    return BagPath(trajectory, np.asarray(quats, dtype=np.float64), chosen, msgtype, frame, timed)
-
-
-def load_trajectory(path: str | os.PathLike[str], topic: str | None = None) -> Trajectory:
-    """Read a trajectory from a sample/trajectory JSON file, a CSV file with header ``x,y,z,v``, or a ROS 2
-    bag folder (``topic`` chooses its path topic; see :func:`read_path_from_bag`)."""
-    p = Path(path)
     if is_bag(p):
-        return read_path_from_bag(p, topic).trajectory
+        bag = read_path_from_bag(p, topic, lambda: resolve_robot(robot))
+        identity = bool(np.allclose(np.abs(bag.orientations_xyzw), [0.0, 0.0, 0.0, 1.0]))
+        source = f"{p} topic {bag.topic}"
+        return Recording(bag.trajectory, bag.orientations_xyzw, not identity, bag.joints, source)
     if topic is not None:
         raise InputError(f"{p}: a topic is given but {p} is not a ROS 2 bag (a folder with metadata.yaml)")
+    if p.is_dir():
+        raise InputError(f"{p}: a folder without metadata.yaml is no ROS 2 bag")
     if p.suffix.lower() == ".csv":
-        return _read_csv(p)
-    return trajectory_from_data(read_json(p), source=str(p))
+        return Recording(_read_csv(p), source=str(p))
+    data = read_json(p)
+    inline = data.get("trajectory") if isinstance(data, Mapping) else None
+    for candidate in (data, inline):
+        if is_joint_trajectory(candidate):
+            return _from_joints(joint_path_from_dict(candidate, str(p)), robot, str(p))
+    return Recording(trajectory_from_data(data, source=str(p)), source=str(p))
 
 
-def save_trajectory_csv(trajectory: Trajectory, path: str | os.PathLike[str]) -> None:
+def load_trajectory(path: str | os.PathLike[str], topic: str | None = None, robot: Any = None) -> Trajectory:
+    """Read a trajectory from a sample/trajectory JSON file, a JointTrajectory JSON (with ``robot``), a
+    CSV file (``x,y,z,v`` or ``t,x,y,z``), or a ROS 2 bag folder (``topic`` chooses its topic; see
+    :func:`read_recording`)."""
+    return read_recording(path, topic, robot).trajectory
+
+
+def save_trajectory_csv(
+    trajectory: Trajectory, path: str | os.PathLike[str], *, with_time: bool = False
+) -> None:
+    """Write ``x,y,z,v`` rows, or with ``with_time`` ``t,x,y,z,v`` (``t`` from
+    :meth:`Trajectory.timestamps`, seconds)."""
     p = Path(path)
     p.parent.mkdir(parents=True, exist_ok=True)
+    rows = trajectory.waypoints
+    if with_time:
+        rows = np.column_stack([trajectory.timestamps(), rows])
     with p.open("w", newline="", encoding="utf-8") as fh:
         writer = csv.writer(fh)
-        writer.writerow(CSV_HEADER)
-        writer.writerows(trajectory.waypoints.tolist())
+        writer.writerow(CSV_TIMED_HEADER if with_time else CSV_HEADER)
+        writer.writerows(rows.tolist())
 
 
 def save_trajectory_json(trajectory: Trajectory, path: str | os.PathLike[str]) -> None:
