@@ -88,6 +88,8 @@ LOCAL_TRANSITION = 0.15  # ... the 15 cm; also how far past another target's nea
 # shift leaves the path to that target
 LOCAL_TOL, LOCAL_FRACTION = 0.01, 0.2  # "local": a far waypoint stays within max(1 cm, 20 % of the amount)
 SHARP_TURN, SHARP_TURN_SLACK = 2.0 * math.pi / 3.0, 0.2  # rad: no new turn over max(120 deg, original + 0.2)
+COURSE_STEP = 0.02  # issue #20: turns are judged on the course, about one averaged point per 2 cm
+KINK_TOL = 0.002  # issue #20: on a dense path no waypoint's change 2 mm off its neighbours' midpoint
 SHORT_SEGMENT = 1e-6  # m: a turn beside a shorter segment has no direction and is not judged
 SPEED_CHANGE = 0.15
 FACTOR_FRACTION = 0.1
@@ -528,6 +530,39 @@ def turning_angles(p: np.ndarray) -> np.ndarray:
     cos = np.einsum("ij,ij->i", d1, d2) / np.where(ok, n1 * n2, 1.0)
     out[1:-1] = np.where(ok, np.arccos(np.clip(cos, -1.0, 1.0)), np.nan)
     return out
+
+
+def course_size(p: np.ndarray) -> int:
+    """How many points the course of ``p`` has (docs/observer.md, "measured on the course"): the length
+    taken from every ``max(1, N // 200)``-th waypoint (and the last), one point per 2 cm plus one, at least
+    3; a path of no more than 1.5 times that many waypoints is its own course."""
+    n = len(p)
+    if n <= 3:
+        return n
+    k = max(1, n // 200)
+    idx = list(range(0, n, k))
+    if idx[-1] != n - 1:
+        idx.append(n - 1)
+    length = float(sum(np.linalg.norm(p[b] - p[a]) for a, b in itertools.pairwise(idx)))
+    size = max(3, math.ceil(length / COURSE_STEP) + 1)
+    return n if n <= 1.5 * size else size
+
+
+def course(p: np.ndarray, size: int) -> np.ndarray:
+    """The first and last waypoints, and between them the means of ``size - 2`` consecutive runs of the
+    interior waypoints as equal in count as possible (the longer runs first)."""
+    n = len(p)
+    if size >= n:
+        return p
+    inner = n - 2
+    runs, extra = divmod(inner, size - 2)
+    points, start = [p[0]], 1
+    for r in range(size - 2):
+        length = runs + (1 if r < extra else 0)
+        points.append(p[start : start + length].mean(axis=0))
+        start += length
+    points.append(p[-1])
+    return np.array(points)
 
 
 def _segment_points(p: np.ndarray, step: float = SEGMENT_STEP) -> tuple[np.ndarray, np.ndarray]:
@@ -1144,7 +1179,8 @@ class Checker:
             )
         types = {c.get("type") for c in self.constraints}
         if types & POSITION_TYPES:  # sharp_turns: no new turn over max(120 deg, the original's + 0.2 rad)
-            a0, a1 = turning_angles(p0), turning_angles(p1)
+            size = course_size(p0)  # the original's count splits both paths alike
+            a0, a1 = turning_angles(course(p0, size)), turning_angles(course(p1, size))
             allowed = np.maximum(SHARP_TURN, np.nan_to_num(a0, nan=0.0) + SHARP_TURN_SLACK)
             excess = np.where(np.isnan(a1), -np.inf, a1 - allowed)
             j = int(np.argmax(excess))
@@ -1160,6 +1196,16 @@ class Checker:
                         f"waypoint {j} turns {math.degrees(a1[j]):.1f} deg",
                     )
                 )
+        if types & POSITION_TYPES and len(p0) > 3 and course_size(p0) < len(p0):  # kinks, dense paths only
+            change = p1 - p0
+            off = 0.5 * np.linalg.norm(change[:-2] - 2.0 * change[1:-1] + change[2:], axis=1)
+            j = int(np.argmax(off))
+            out.append(
+                Finding(
+                    None, "kinks: a waypoint's change off its neighbours'", off[j] <= KINK_TOL + EPS,
+                    float(off[j]), KINK_TOL, 0.0, f"waypoint {j + 1}",
+                )
+            )  # fmt: skip
         if types and types <= SPEED_TYPES:
             shift = np.linalg.norm(p1 - p0, axis=1)
             j = int(np.argmax(shift))
