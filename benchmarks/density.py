@@ -47,57 +47,29 @@ Run: python benchmarks/density.py [--n 60] [--seed 5151] [--sets ds1,ds2,latte]
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import json
 import logging
 import multiprocessing
 import os
-import re
 import signal
-import sys
 import tempfile
 import time
 import warnings
 from collections import Counter, defaultdict
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
-from types import ModuleType
 from typing import Any
 
 import numpy as np
+from _checker import DEFAULT_CHECKER, load_checker, rule_key
 
 import gelato
 from gelato.datasets import generate_dataset
 from gelato.errors import GelatoError
 from gelato.sample import sample_from_dict
 
-DEFAULT_CHECKER = Path(__file__).resolve().parents[1] / "tests" / "agents" / "independent.py"
 SETS = ("ds1", "ds2", "latte")
 OWN = 0  # the size key of "the sample at its own N"
-
-_checker: ModuleType | None = None
-
-
-def load_checker(path: str | os.PathLike[str]) -> ModuleType:
-    """The independent checker module from its file (not through any package)."""
-    global _checker
-    if _checker is None or _checker.__file__ != str(path):
-        spec = importlib.util.spec_from_file_location("independent_checker", str(path))
-        if spec is None or spec.loader is None:
-            raise SystemExit(f"cannot load the checker {path}")
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[spec.name] = mod  # dataclasses look their module up
-        spec.loader.exec_module(mod)
-        _checker = mod
-    return _checker
-
-
-def rule_key(rule: str) -> str:
-    """A checker finding's rule without object name or numbers: ``clearance``, ``sharp turns``, ..."""
-    head = rule.split(":")[0].strip()
-    head = re.sub(r" (to|of) '.*'$", "", head)
-    first = head.split(" ")[0]
-    return first if first in ("cartesian", "speed", "distance", "profile", "above", "below") else head
 
 
 # -- the paths -------------------------------------------------------------------------------------

@@ -31,55 +31,27 @@ Run: python benchmarks/loopholes.py [--n 300] [--seed 4051] [--workers 2] [--kin
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import json
 import logging
 import multiprocessing
 import os
-import re
-import sys
 import tempfile
 import time
 from collections import Counter, defaultdict
 from collections.abc import Iterable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
-from types import ModuleType
 from typing import Any
 
 import numpy as np
+from _checker import DEFAULT_CHECKER, load_checker, rule_key
 
 import gelato
 from gelato.datasets import generate_dataset
 from gelato.errors import GelatoError
 from gelato.evaluation import METHODS, EvalSettings, SampleCase
 
-DEFAULT_CHECKER = Path(__file__).resolve().parents[1] / "tests" / "agents" / "independent.py"
 KINDS = ("ds1", "ds2", "ds3")
-
-_checker: ModuleType | None = None
-
-
-def load_checker(path: str | os.PathLike[str]) -> ModuleType:
-    """The independent checker module from its file (not through any package)."""
-    global _checker
-    if _checker is None or _checker.__file__ != str(path):
-        spec = importlib.util.spec_from_file_location("independent_checker", str(path))
-        if spec is None or spec.loader is None:
-            raise SystemExit(f"cannot load the checker {path}")
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[spec.name] = mod  # dataclasses look their module up
-        spec.loader.exec_module(mod)
-        _checker = mod
-    return _checker
-
-
-def rule_key(rule: str) -> str:
-    """A finding's rule without direction word or object name: ``cartesian``, ``amount``, ``clearance``."""
-    head = rule.split(":")[0].strip()
-    head = re.sub(r" (to|of) '.*'$", "", head)
-    first = head.split(" ")[0]
-    return first if first in ("cartesian", "speed", "distance", "profile", "above", "below") else head
 
 
 def _findings_text(findings: Iterable[Any], constraints: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
