@@ -74,7 +74,10 @@ def trajectory_from_data(data: Any, source: str = "trajectory") -> Trajectory:
     """A trajectory from parsed JSON: a sample with a ``trajectory`` key or a list of rows."""
     rows = data.get("trajectory") if isinstance(data, Mapping) else data
     if rows is None:
-        raise InputError(f"{source}: no 'trajectory' list of [x, y, z, v] rows")
+        raise InputError(
+            f"{source}: no 'trajectory' list of [x, y, z, v] rows (a scene-only sample takes its path from "
+            "--trajectory FILE)"
+        )
     if not isinstance(rows, list) or not all(
         isinstance(r, list) and all(isinstance(v, int | float) and not isinstance(v, bool) for v in r)
         for r in rows
