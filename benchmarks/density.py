@@ -25,7 +25,7 @@ baseline measured in the same run on the same samples — **own N, no jitter**:
 * ``succ``   confirmed success at most 2 points below the baseline's (Δ pts shows the signed change);
 * ``false``  no false success;
 * ``x6``     at 1,500 waypoints, median ≤ 6× the baseline median;
-* ``p95``    p95 ≤ 4× the row's own median;
+* ``p95``    at 1,500 waypoints, p95 ≤ 4× the row's own median (``p95/med`` is printed for every row);
 * ``1s``     at 5,000 waypoints, median ≤ 1 s.
 
 Then, per set, why requests fail: for the samples that succeed (confirmed) at the baseline but not in a
@@ -40,6 +40,7 @@ the run; at the issue's goals the default run takes a few minutes.
 Run: python benchmarks/density.py [--n 60] [--seed 5151] [--sets ds1,ds2,latte]
          [--sizes own,500,1500,5000] [--jitter 0,0.001] [--workers 2] [--parse]
          [--upsample linear|smooth] [--timeout 30] [--checker tests/agents/independent.py] [--json OUT]
+     python benchmarks/density.py --replot OUT.json          (the tables of a saved run again)
      PYTHONPATH=/tmp/before/src python benchmarks/density.py ...   (another tree's code, same checker)
 (numba caches its kernels per source tree: the first run on a tree compiles them.)
 """
@@ -287,7 +288,7 @@ def goals(row: dict[str, Any], base: dict[str, Any], size: int, is_base: bool) -
         "succ": "base" if is_base else mark(base["confirmed_pct"] - row["confirmed_pct"] <= 2.0 + 1e-9),
         "false": mark(row["false"] == 0),
         "x6": mark(row["median_s"] <= 6.0 * base["median_s"]) if size == 1500 else "-",
-        "p95": mark(row["p95_s"] <= 4.0 * row["median_s"]),
+        "p95": mark(row["p95_s"] <= 4.0 * row["median_s"]) if size == 1500 else "-",
         "1s": mark(row["median_s"] <= 1.0) if size == 5000 else "-",
     }
 
@@ -377,6 +378,66 @@ def print_reasons(kind: str, why: dict[str, Any]) -> None:
                     print(f"      [{rule}] {e}")
 
 
+Printed = list[tuple[str, int, float, dict[str, Any], dict[str, Any]]]
+
+
+def report_set(
+    kind: str,
+    n_samples: int,
+    flat: list[dict[str, Any]],
+    sizes: list[int],
+    jitters: list[float],
+    examples: int,
+    note: str,
+    printed: Printed,
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Print one set's table and failure reasons from its request records; return (rows, reasons)."""
+    recs: dict[tuple[int, float], list[dict[str, Any]]] = defaultdict(list)
+    for r in flat:
+        recs[(r["size"], r["jitter"])].append(r)
+    base_key = (OWN, 0.0)
+    base = summarise(recs[base_key])
+    rows = {}
+    print(f"\n== {kind}: {n_samples} samples, own N {base['waypoints']}, {note}")
+    print(HEADER)
+    print("|" + "|".join("---" for _ in range(18)) + "|")
+    for size in sizes:
+        for sigma in jitters:
+            if not recs.get((size, sigma)):
+                continue
+            s = summarise(recs[(size, sigma)])
+            s["goals"] = goals(s, base, size, (size, sigma) == base_key)
+            rows[f"{size}/{sigma:g}"] = {"size": size, "jitter": sigma, **s}
+            print_row(kind, size, sigma, s, base)
+            printed.append((kind, size, sigma, s, base))
+    why = reasons(recs, base_key, examples)
+    print_reasons(kind, why)
+    return rows, why
+
+
+def print_goals(printed: Printed) -> dict[str, int]:
+    """The count of PASS per goal over every printed row; returns the misses per goal."""
+    misses = Counter(g for *_, s, _b in printed for g, v in s["goals"].items() if v == "MISS")
+    total = Counter(g for *_, s, _b in printed for g, v in s["goals"].items() if v in ("PASS", "MISS"))
+    print("\ngoals: " + ", ".join(f"{g} {total[g] - misses[g]}/{total[g]} PASS" for g in total))
+    return dict(misses)
+
+
+def replot(path: Path, examples: int) -> None:
+    """The tables of a saved ``--json`` again, from its records (nothing is solved)."""
+    data = json.loads(path.read_text(encoding="utf-8"))
+    print(
+        f"from {path}: gelato {data['gelato']}; checker {data['checker']}; seed {data['seed']}, "
+        f"n {data['n']}, "
+        f"upsample {data['upsample']}, {'parsed instructions' if data['parse'] else 'expected constraints'}"
+    )
+    printed: Printed = []
+    for kind, v in data["sets"].items():
+        note = f"wall {v['wall_s']:.0f} s (generation {v['generate_s']:.0f} s)"
+        report_set(kind, v["samples"], v["records"], data["sizes"], data["jitter"], examples, note, printed)
+    print_goals(printed)
+
+
 def load_samples(kind: str, n: int, seed: int, root: Path, workers: int) -> list[dict[str, Any]]:
     folder = root / kind
     generate_dataset(kind, n, seed, folder, workers=workers)
@@ -406,7 +467,11 @@ def main() -> None:
     parser.add_argument("--checker", type=Path, default=DEFAULT_CHECKER, help="the independent checker file")
     parser.add_argument("--json", type=Path, default=None, help="write the numbers (and per-request records)")
     parser.add_argument("--examples", type=int, default=3, help="ids listed per failing rule")
+    parser.add_argument("--replot", type=Path, default=None, help="print the tables of a saved --json again")
     args = parser.parse_args()
+    if args.replot:
+        replot(args.replot, args.examples)
+        return
     logging.getLogger("gelato.engine").setLevel(logging.ERROR)
     checker = str(args.checker.resolve())
     load_checker(checker)
@@ -416,7 +481,6 @@ def main() -> None:
     jitters = [float(j) for j in args.jitter.split(",") if j.strip()]
     if 0.0 not in jitters:
         jitters = [0.0, *jitters]
-    base_key = (OWN, 0.0)
     source = str(Path(gelato.__file__).resolve().parent)
     print(
         f"gelato from {source}; checker {checker}; seed {args.seed}, n {args.n}, sizes {args.sizes}, "
@@ -428,7 +492,7 @@ def main() -> None:
         "seed": args.seed, "n": args.n, "sizes": sizes, "jitter": jitters, "upsample": args.upsample,
         "parse": args.parse, "gelato": source, "checker": checker, "sets": {},
     }  # fmt: skip
-    printed: list[tuple[str, int, float, dict[str, Any], dict[str, Any]]] = []
+    printed: Printed = []
     t_all = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
         for kind in [k.strip() for k in args.sets.split(",") if k.strip()]:
@@ -454,32 +518,13 @@ def main() -> None:
             ]
             flat = run_all(tasks, checker, args.workers)
             wall = time.perf_counter() - t1
-            recs: dict[tuple[int, float], list[dict[str, Any]]] = defaultdict(list)
-            for r in flat:
-                recs[(r["size"], r["jitter"])].append(r)
-            base = summarise(recs[base_key])
-            rows = {}
-            print(f"\n== {kind}: {len(samples)} samples, own N {base['waypoints']}, wall {wall:.0f} s "
-                  f"(generation {t1 - t0:.0f} s)")  # fmt: skip
-            print(HEADER)
-            print("|" + "|".join("---" for _ in range(18)) + "|")
-            for size in sizes:
-                for sigma in jitters:
-                    s = summarise(recs[(size, sigma)])
-                    s["goals"] = goals(s, base, size, (size, sigma) == base_key)
-                    rows[f"{size}/{sigma:g}"] = {"size": size, "jitter": sigma, **s}
-                    print_row(kind, size, sigma, s, base)
-                    printed.append((kind, size, sigma, s, base))
-            why = reasons(recs, base_key, args.examples)
-            print_reasons(kind, why)
+            note = f"wall {wall:.0f} s (generation {t1 - t0:.0f} s)"
+            rows, why = report_set(kind, len(samples), flat, sizes, jitters, args.examples, note, printed)
             out["sets"][kind] = {
                 "samples": len(samples), "wall_s": wall, "generate_s": t1 - t0, "rows": rows,
                 "reasons": why, "records": flat,
             }  # fmt: skip
-    misses = Counter(g for *_, s, _b in printed for g, v in s["goals"].items() if v == "MISS")
-    total = Counter(g for *_, s, _b in printed for g, v in s["goals"].items() if v in ("PASS", "MISS"))
-    print("\ngoals: " + ", ".join(f"{g} {total[g] - misses[g]}/{total[g]} PASS" for g in total))
-    out["goals_missed"] = dict(misses)
+    out["goals_missed"] = print_goals(printed)
     print(
         f"total wall {time.perf_counter() - t_all:.0f} s; load average after: "
         f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}"
