@@ -45,6 +45,8 @@ def threads_help() -> bool:
 
 logger = logging.getLogger(__name__)
 
+_COARSE = "coarse-"  #: the name prefix of a lifted coarse attempt
+
 
 @dataclass(frozen=True)
 class Outcome:
@@ -174,8 +176,12 @@ def orchestrate(
         if pool is not None:
             pool.shutdown(wait=True)
     last_round = attempts[-1].round
+    # the lifted coarse attempts that failed (coarse first) are recorded, not chosen from: the certified
+    # stage starts where it would without them (one DS.1 sample at 1,000 waypoints was lost when it
+    # started from a lifted attempt)
+    rounds = [a for a in attempts if not a.agent.startswith(_COARSE)]
     chosen = _choose(
-        ctx, [a for a in attempts if a.round == last_round] if any(a.success for a in attempts) else attempts
+        ctx, [a for a in rounds if a.round == last_round] if any(a.success for a in rounds) else rounds
     )
     if chosen.success or not ctx.constraints:
         return Outcome(chosen, tuple(attempts), last_round, tuple(steps), coarse_s=coarse_s)
@@ -193,7 +199,7 @@ def orchestrate(
     if not stage.enabled:
         return Outcome(chosen, tuple(attempts), last_round, tuple(steps), coarse_s=coarse_s)
     # the last level of the last round's refinement; the agents' other attempts are further starts
-    others = [a for a in attempts if a is not chosen]
+    others = [a for a in rounds if a is not chosen]
     done = certify(ctx, chosen, stage, last_round, others)
     if done.attempt is not None:
         attempts.append(done.attempt)
@@ -239,7 +245,8 @@ def _coarse_stage(
     for a in winners:
         path = lift(ctx.trajectory, coarse, a.trajectory, u_fine, u_coarse)
         verdict = ctx.judge.observe(path)
-        out.append(replace(a, agent=f"coarse-{a.agent}", trajectory=path, verdict=verdict, round=last_round))
+        name = f"{_COARSE}{a.agent}"
+        out.append(replace(a, agent=name, trajectory=path, verdict=verdict, round=last_round))
     logger.info(
         "coarse stage (%d -> %d waypoints): %d of %d coarse successes pass at full resolution, %.0f ms",
         n,
