@@ -178,7 +178,7 @@ def orchestrate(
     last_round = attempts[-1].round
     # the lifted coarse attempts that failed (coarse first) are recorded, not chosen from: the certified
     # stage starts where it would without them (one DS.1 sample at 1,000 waypoints was lost when it
-    # started from a lifted attempt)
+    # started from a lifted attempt), and from them only as further starts
     rounds = [a for a in attempts if not a.agent.startswith(_COARSE)]
     chosen = _choose(
         ctx, [a for a in rounds if a.round == last_round] if any(a.success for a in rounds) else rounds
@@ -199,7 +199,7 @@ def orchestrate(
     if not stage.enabled:
         return Outcome(chosen, tuple(attempts), last_round, tuple(steps), coarse_s=coarse_s)
     # the last level of the last round's refinement; the agents' other attempts are further starts
-    others = [a for a in rounds if a is not chosen]
+    others = [a for a in attempts if a is not chosen]  # lifted ones too: only as further starts
     done = certify(ctx, chosen, stage, last_round, others)
     if done.attempt is not None:
         attempts.append(done.attempt)
