@@ -5,6 +5,7 @@ another source tree (``PYTHONPATH=/other/src``) still judges with this tree's ch
 from __future__ import annotations
 
 import importlib.util
+import json
 import os
 import re
 import sys
@@ -37,3 +38,12 @@ def rule_key(rule: str) -> str:
     head = re.sub(r" (to|of) '.*'$", "", head)
     first = head.split(" ")[0]
     return first if first in ("cartesian", "speed", "distance", "profile", "above", "below") else head
+
+
+def write_report(path: Path | None, out: object) -> None:
+    """The load average after the run, and the numbers as JSON at ``path`` (when given)."""
+    print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    if path is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(out, indent=1, default=str), encoding="utf-8")
+        print(f"wrote {path}")

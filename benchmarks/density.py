@@ -62,7 +62,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from _checker import DEFAULT_CHECKER, load_checker, rule_key
+from _checker import DEFAULT_CHECKER, load_checker, rule_key, write_report
 
 import gelato
 from gelato.datasets import generate_dataset
@@ -525,14 +525,8 @@ def main() -> None:
                 "reasons": why, "records": flat,
             }  # fmt: skip
     out["goals_missed"] = print_goals(printed)
-    print(
-        f"total wall {time.perf_counter() - t_all:.0f} s; load average after: "
-        f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}"
-    )
-    if args.json:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(json.dumps(out, indent=1, default=str), encoding="utf-8")
-        print(f"wrote {args.json}")
+    print(f"total wall {time.perf_counter() - t_all:.0f} s")
+    write_report(args.json, out)
 
 
 if __name__ == "__main__":

@@ -44,7 +44,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from _checker import DEFAULT_CHECKER, load_checker, rule_key
+from _checker import DEFAULT_CHECKER, load_checker, rule_key, write_report
 
 import gelato
 from gelato.datasets import generate_dataset
@@ -285,11 +285,8 @@ def main() -> None:
             print_summary(s)
             print(f"  wall {wall:.0f} s for {len(recs)} samples (generation {t1 - t0:.0f} s)")
             out["datasets"][kind] = {**s, "samples": recs}
-    print(f"\nload average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
-    if args.json:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(json.dumps(out, indent=1, default=str), encoding="utf-8")
-        print(f"wrote {args.json}")
+    print()
+    write_report(args.json, out)
 
 
 if __name__ == "__main__":

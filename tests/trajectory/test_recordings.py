@@ -35,6 +35,20 @@ def write_csv(path: Path, header: str, rows: np.ndarray) -> Path:
     return path
 
 
+def assert_refused(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], recording: Path, words: str, message: str
+) -> None:
+    """``gelato reshape SCENE --trajectory RECORDING`` exits 2 with one sentence holding ``message``."""
+    scene = tmp_path / "scene.json"
+    scene.write_text(json.dumps(SCENE))
+    out = tmp_path / "o.json"
+    with pytest.raises(SystemExit) as info:
+        main(["reshape", str(scene), "--trajectory", str(recording), "-i", words, "-o", str(out)])
+    err = capsys.readouterr().err
+    assert info.value.code == 2 and message in err and len(err.strip().splitlines()) == 1
+    assert not out.exists()
+
+
 def test_csv_with_time_stamps_round_trips(tmp_path: Path) -> None:
     _, p, v = timed_path()
     trajectory = Trajectory(np.column_stack([p, v]))
@@ -77,23 +91,7 @@ def test_bad_recordings_exit_2_with_one_sentence(
     csv = write_csv(tmp_path / "rec.csv", "t,x,y,z", np.asarray(rows))
     with pytest.raises(InputError, match=message):
         read_recording(csv)
-    scene = tmp_path / "scene.json"
-    scene.write_text(json.dumps(SCENE))
-    with pytest.raises(SystemExit) as info:
-        main(
-            [
-                "reshape",
-                str(scene),
-                "--trajectory",
-                str(csv),
-                "-i",
-                "slow down",
-                "-o",
-                str(tmp_path / "o.json"),
-            ]
-        )
-    err = capsys.readouterr().err
-    assert info.value.code == 2 and message in err and len(err.strip().splitlines()) == 1
+    assert_refused(tmp_path, capsys, csv, "slow down", message)
     assert not (tmp_path / "o.json").exists()
 
 
@@ -113,23 +111,7 @@ def test_joint_positions_without_a_robot_are_one_sentence(
     (tmp_path / "joints.json").write_text(json.dumps(joints))
     with pytest.raises(InputError, match=r"holds joint positions .*forward kinematics needs a robot"):
         load_trajectory(tmp_path / "joints.json")
-    scene = tmp_path / "scene.json"
-    scene.write_text(json.dumps(SCENE))
-    with pytest.raises(SystemExit) as info:
-        main(
-            [
-                "reshape",
-                str(scene),
-                "--trajectory",
-                str(tmp_path / "joints.json"),
-                "-i",
-                "go higher",
-                "-o",
-                str(tmp_path / "o.json"),
-            ]
-        )
-    err = capsys.readouterr().err
-    assert info.value.code == 2 and "name it with --robot panda" in err and len(err.strip().splitlines()) == 1
+    assert_refused(tmp_path, capsys, tmp_path / "joints.json", "go higher", "name it with --robot panda")
 
 
 def test_a_scene_only_sample_takes_the_recorded_path(
