@@ -68,6 +68,7 @@ def reshape(
     certified: Any = None,
     robot: Any = None,
     orientations_xyzw: ArrayLike | None = None,
+    original_joints: Any = None,
     **language_options: Any,
 ) -> Any:
     """Reshape ``trajectory`` in ``scene`` from text, a list of texts, or a list of constraint dicts.
@@ -91,6 +92,9 @@ def reshape(
             clearance checks join the observer's sanity checks, and the certified stage steers the
             path where the arm would hit (needs ``gelato[robot]``; see :func:`with_robot`).
         orientations_xyzw: ``(N, 4)`` the tool orientations for ``robot`` (default: pointing down).
+        original_joints: the demonstrated joints of a path recorded in joint space (a sample's
+            :attr:`~gelato.sample.Sample.original_joints`) for ``robot``: the arm is planned from them,
+            as ``gelato robot`` plans the OUT.json that carries them (see :func:`with_robot`).
         **language_options: passed to the parser (``backend="llm"``, ``llm_config=...``, ``fallback``).
 
     Returns:
@@ -118,7 +122,7 @@ def reshape(
     unsupported = tuple(dict(u) for u in parsed.get("unsupported", []))
     judge = observer or ObserverConfig()
     if robot is not None:
-        judge = with_robot(judge, robot, orientations_xyzw, scene=scene)
+        judge = with_robot(judge, robot, orientations_xyzw, scene=scene, original_joints=original_joints)
     ctx = AgentContext(original, scene, records, engine or EngineConfig(), judge)
     if records:
         outcome = orchestrate(
@@ -146,6 +150,8 @@ def with_robot(
     orientations_xyzw: ArrayLike | None = None,
     entry: Any = None,
     scene: Any = None,
+    *,
+    original_joints: Any = None,
 ) -> Any:
     """``observer`` (an :class:`gelato.agents.ObserverConfig`, or None for the defaults) with the
     reachability, joint-limit and joint-speed checks of ``robot`` among its ``extra_checks``.
@@ -153,6 +159,14 @@ def with_robot(
     ``robot`` is as :func:`gelato.robot.robot_checks` takes it (``"panda"``, a ``robot`` entry, a
     :class:`gelato.robot.Robot`); ``entry`` is the sample's ``robot`` entry that places a named model;
     with ``scene`` the whole arm's clearance to its objects is checked too (``arm_clearance``).
+
+    ``original_joints`` are the demonstrated joints of a path recorded in joint space (the sample's
+    :attr:`~gelato.sample.Sample.original_joints`: a :class:`~gelato.trajectory.JointPath`, or an
+    ``(N, dof)`` array in the robot's joint order). The arm's plan of every path of their N waypoints
+    (the original, every candidate, the certified stage's rows) then starts from them, as ``gelato robot
+    OUT.json`` does with the ``original_joints`` OUT.json carries — the seeded IK, falling back to the
+    unseeded one where that reaches more or collides less — so that the verdict judges the posture the
+    arm will take.
     """
     from dataclasses import replace
 
@@ -160,5 +174,5 @@ def with_robot(
     from gelato.robot.checks import robot_checks
 
     base = observer or ObserverConfig()
-    checks = robot_checks(robot, orientations_xyzw, entry, scene)
+    checks = robot_checks(robot, orientations_xyzw, entry, scene, original_joints=original_joints)
     return replace(base, extra_checks=(*base.extra_checks, checks))

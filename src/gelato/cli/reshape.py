@@ -190,7 +190,12 @@ def reshape(
         from gelato.api import with_robot
 
         options["observer"] = with_robot(
-            None, robot_name, loaded.orientations_xyzw, loaded.robot, scene=loaded.scene
+            None,
+            robot_name,
+            loaded.orientations_xyzw,
+            loaded.robot,
+            scene=loaded.scene,
+            original_joints=loaded.original_joints,  # planned from them, as `gelato robot OUT.json` is
         )
     status, _ = run_and_report(
         loaded, instruction, out, plot, agents=agent_names, rounds=rounds, options=options, quiet=quiet

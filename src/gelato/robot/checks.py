@@ -19,10 +19,18 @@ arm_clearance  with a scene: the smallest distance of any link, the hand or the 
                the object and the waypoints of each contact
 ============== ======================================================================================
 
+With the demonstrated joints of a path recorded in joint space (``seeds_rad``: the sample's
+``original_joints`` in the robot's joint order), every path of as many waypoints — the original, each
+candidate (reshaping keeps N) — is planned from them as ``gelato robot OUT.json`` plans it
+(:func:`~gelato.robot.plan.plan_path` with ``q_seeds``: seeded, falling back to the unseeded plan
+where that reaches more or collides less), so that the verdict judges the posture the arm will take;
+a path of another length is planned without them.
+
 With a scene, :meth:`RobotChecks.linear_rows` also gives the certified stage one row per waypoint
 where a link comes near an object: the clearance's gradient mapped to the TCP's step,
 ``g · Δp_i ≥ margin − d_i`` with ``g = (∂d/∂q) J⁺[:, :3]`` (``J`` the TCP Jacobian: the IK follows the
-TCP with the least joint motion), so the path is lifted or moved where the hand would hit.
+TCP with the least joint motion), so the path is lifted or moved where the hand would hit — on the
+same (seeded) plan as the checks.
 
 The records are plain dicts (the observer turns them into its ``Check``); this module imports nothing
 above :mod:`gelato.robot`.
@@ -39,6 +47,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from gelato.errors import InputError
 from gelato.robot._deps import require
 from gelato.robot.collision import ArmCollision, CollisionConfig
 from gelato.robot.ik import IKConfig
@@ -63,6 +72,20 @@ class RobotChecks:
         ik_config, timing_config: options of the planning (defaults when None).
         scene: the objects the whole arm must keep clear of (None: the TCP alone, as before).
         collision_config: margins of the arm's clearance (defaults when None).
+        seeds_rad: ``(N, dof)`` the demonstrated joints of a path recorded in joint space, one
+            configuration per waypoint of the original in the robot's joint order
+            (``JointPath.for_robot(robot.joint_names, ...).positions_rad``), or None. Every path of N
+            waypoints is then planned from them (:func:`~gelato.robot.plan.plan_path`'s ``q_seeds``,
+            the seeded plan with its fallback that ``gelato robot`` uses on an OUT.json carrying
+            ``original_joints``): the original's plan and each candidate's, whatever path it was
+            reshaped from — waypoint ``i`` of a reshaped path (and of a later turn of a session, which
+            keeps N too) is the demonstration's waypoint ``i`` moved, so the arm starts from the
+            demonstrated posture there and keeps it where the path did not move. A path of another
+            length is planned without them.
+
+    Raises:
+        InputError: ``seeds_rad`` is not ``(N, dof)`` finite joint positions with N >= 2, or not one
+            row per orientation.
     """
 
     robot: Robot
@@ -71,25 +94,59 @@ class RobotChecks:
     timing_config: TimingConfig | None = None
     scene: Any = None
     collision_config: CollisionConfig | None = None
+    seeds_rad: NDArray[np.float64] | None = None
     collision: ArmCollision | None = field(default=None, init=False, repr=False)
     _plans: OrderedDict[bytes, RobotPlan] = field(default_factory=OrderedDict, init=False, repr=False)
     _joints: OrderedDict[bytes, RobotPlan] = field(default_factory=OrderedDict, init=False, repr=False)
     _lock: threading.Lock = field(default_factory=threading.Lock, init=False, repr=False)
 
     def __post_init__(self) -> None:
+        if self.seeds_rad is not None:
+            seeds = np.array(self.seeds_rad, dtype=np.float64)
+            if seeds.ndim != 2 or seeds.shape[1] != self.robot.dof or len(seeds) < 2:
+                raise InputError(
+                    f"the demonstrated joints must be one row of {self.robot.dof} joint positions per "
+                    f"waypoint (the {self.robot.name}'s joint order), got shape {seeds.shape}"
+                )
+            if not np.all(np.isfinite(seeds)):
+                raise InputError("the demonstrated joints must be finite numbers")
+            if self.orientations_xyzw is not None and len(self.orientations_xyzw) != len(seeds):
+                raise InputError(
+                    f"the demonstrated joints have {len(seeds)} rows for {len(self.orientations_xyzw)} "
+                    "orientations; one per waypoint"
+                )
+            seeds.setflags(write=False)
+            self.seeds_rad = seeds
         if self.scene is not None and len(self.scene):
             self.collision = ArmCollision(self.robot, self.scene, self.collision_config)
             self.collision.validate_base()
 
+    def seeds_for(self, waypoints: ArrayLike) -> NDArray[np.float64] | None:
+        """The per-waypoint seeds of a path: ``seeds_rad`` when it has their N waypoints, else None."""
+        if self.seeds_rad is None or len(np.asarray(waypoints)) != len(self.seeds_rad):
+            return None
+        return self.seeds_rad
+
     def plan(
-        self, waypoints: ArrayLike, q_start: ArrayLike | None = None, start_only: bool = False
+        self,
+        waypoints: ArrayLike,
+        q_start: ArrayLike | None = None,
+        start_only: bool = False,
+        *,
+        seeded: bool = True,
     ) -> RobotPlan:
         """The arm's plan for ``waypoints`` (cached: the agents judge the same path several times; a
         path whose positions an earlier one had — a speed-only change — reuses its joints and clearance,
-        which depend on the positions alone, and is only timed anew)."""
+        which depend on the positions alone, and is only timed anew).
+
+        A path of the seeds' N waypoints is planned from them (``q_start`` and ``start_only`` then
+        play no part, as in :func:`~gelato.robot.ik.solve_path`) unless ``seeded`` is False (what
+        the IK alone would choose)."""
         w = np.ascontiguousarray(waypoints, dtype=np.float64)
+        q_seeds = self.seeds_for(w) if seeded else None
         seed = b"" if q_start is None else np.ascontiguousarray(q_start, dtype=np.float64).tobytes()
         seed += b"1" if start_only else b""
+        seed += b"" if q_seeds is None else b"seeded"  # the checker's seeds: one set per checker
         key = w.tobytes() + seed  # the first waypoint's seed can choose another posture
         where = np.ascontiguousarray(w[:, :3]).tobytes() + seed
         with self._lock:  # one plan at a time: TOPP-RA's log guard is not thread-safe
@@ -114,6 +171,7 @@ class RobotChecks:
                     q_start=q_start,
                     collision=self.collision,
                     start_only=start_only,
+                    q_seeds=q_seeds,
                 )
                 if plan.collision is not None:  # no reported number is asked of a candidate: keep no
                     # arrays for refining one (they are tens of MB on a dense path)
@@ -127,9 +185,10 @@ class RobotChecks:
             return plan
 
     def __call__(self, original: ArrayLike, modified: ArrayLike) -> list[dict[str, Any]]:
+        # both planned exactly as `gelato robot OUT.json` plans the result (no seed from another path;
+        # the demonstrated joints where the sample has them, as OUT.json's original_joints), so that
+        # the verdict here is the one the user gets there
         before = self.plan(original)
-        # planned exactly as `gelato robot OUT.json` plans the result (no seed from another path), so
-        # that the verdict here is the one the user gets there
         after = self.plan(modified)
         name = self.robot.name
         tolerance = (self.ik_config or IKConfig()).reach_tolerance_m
@@ -204,7 +263,8 @@ class RobotChecks:
         ``activation_m`` of an object on the arm's plan of ``modified (N, 4)``: ``(i, g (3,), lower)``
         with ``g`` the clearance's gradient in the TCP position (scene frame) and ``lower`` the
         clearance still missing, aimed ``aim_m`` beyond the margin (the linearisation through the IK
-        is rough; see the module)."""
+        is rough; see the module). The plan is the checks' own: seeded from the demonstrated joints
+        where the checker has them for a path of this length."""
         if self.collision is None:
             return []
         plan = self.plan(modified)
@@ -244,14 +304,23 @@ def robot_checks(
     orientations_xyzw: ArrayLike | None = None,
     entry: Any = None,
     scene: Any = None,
+    original_joints: Any = None,
 ) -> RobotChecks:
     """The checker for ``robot``: a :class:`RobotChecks` (as is), a :class:`Robot`, a model name such as
     ``"panda"`` (its base from the sample's ``robot`` ``entry`` when given, else the scene origin), or a
     ``robot`` entry itself (``{"model", "base_position", "base_quaternion_xyzw"}``). With ``scene``
     the whole arm is judged against its objects (``arm_clearance``).
 
+    ``original_joints`` are the demonstrated joints of a path recorded in joint space (the sample's
+    :attr:`~gelato.sample.Sample.original_joints`, a :class:`~gelato.trajectory.JointPath` put in the
+    robot's joint order by its names; or an ``(N, dof)`` array already in that order): every path of
+    their N waypoints is planned from them, as ``gelato robot`` plans an OUT.json that carries them
+    (:attr:`RobotChecks.seeds_rad`). A given :class:`RobotChecks` keeps its own seeds unless
+    ``original_joints`` is given.
+
     Raises:
-        InputError: an unknown model, a malformed entry, or a name that contradicts the entry's model.
+        InputError: an unknown model, a malformed entry, a name that contradicts the entry's model, or
+            demonstrated joints whose names miss a joint of the robot or whose shape does not fit.
     """
     from collections.abc import Mapping
 
@@ -260,12 +329,12 @@ def robot_checks(
     from gelato.robot.model import load_robot, robot_from_entry
 
     if isinstance(robot, RobotChecks):
+        changes: dict[str, Any] = {}
         if scene is not None and robot.scene is not scene:
-            return RobotChecks(
-                robot.robot, robot.orientations_xyzw, robot.ik_config, robot.timing_config, scene,
-                robot.collision_config,
-            )  # fmt: skip
-        return robot
+            changes["scene"] = scene
+        if original_joints is not None:
+            changes["seeds_rad"] = _seeds(original_joints, robot.robot)
+        return replace(robot, **changes) if changes else robot  # a new one builds its collision anew
     if isinstance(robot, Mapping):
         arm = robot_from_entry(robot)
     elif isinstance(robot, Robot):
@@ -284,4 +353,14 @@ def robot_checks(
     if orientations_xyzw is not None:
         orientations = np.asarray(orientations_xyzw, dtype=np.float64)
         rotations_from_quaternions_xyzw(orientations)  # unit quaternions, one per waypoint, or one sentence
-    return RobotChecks(arm, orientations, scene=scene)
+    seeds = None if original_joints is None else _seeds(original_joints, arm)
+    return RobotChecks(arm, orientations, scene=scene, seeds_rad=seeds)
+
+
+def _seeds(original_joints: Any, arm: Robot) -> NDArray[np.float64]:
+    """``(N, dof)`` the demonstrated joints in ``arm``'s joint order: a JointPath's columns by their
+    names (:meth:`~gelato.trajectory.JointPath.for_robot`), an array as it is."""
+    reorder = getattr(original_joints, "for_robot", None)
+    if callable(reorder):
+        return np.asarray(reorder(arm.joint_names, "original_joints").positions_rad, dtype=np.float64)
+    return np.asarray(original_joints, dtype=np.float64)

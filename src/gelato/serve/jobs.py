@@ -186,7 +186,14 @@ def reshape_job(
     if robot is not None:
         from gelato.api import with_robot
 
-        arm["observer"] = with_robot(None, robot, sample.orientations_xyzw, sample.robot, scene=sample.scene)
+        arm["observer"] = with_robot(
+            None,
+            robot,
+            sample.orientations_xyzw,
+            sample.robot,
+            scene=sample.scene,
+            original_joints=sample.original_joints,
+        )
     with collect_warnings() as caught:
         result = gelato.reshape(
             sample.trajectory,

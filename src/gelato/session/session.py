@@ -84,6 +84,17 @@ class Session:
         agents, rounds, engine, observer, certified: as :func:`gelato.reshape`.
         robot, orientations_xyzw: as :func:`gelato.reshape`: every turn is judged on the arm too.
         robot_entry: the sample's ``robot`` entry, which places a ``robot`` given by name.
+        original_joints: with ``robot``: the demonstrated joints of a path recorded in joint space
+            (the sample's :attr:`~gelato.sample.Sample.original_joints`, one configuration per
+            waypoint of ``trajectory``). Every turn is then judged on the arm planned from them, as
+            ``gelato robot`` plans an OUT.json carrying them: the turn's start and its result alike,
+            whichever turn it follows. Every path of a session has the original's N waypoints and its
+            waypoint ``i`` is the demonstration's waypoint ``i`` moved by the turns so far, so the
+            demonstrated posture is the right start at every turn (the arm keeps it where no turn
+            moved the path, and a later turn's plan agrees with the earlier turn's where that turn
+            left the path alone); seeding from the previous turn's plan instead would judge the
+            same path differently depending on the turn it came from. They are kept in the session's
+            sample (``original_joints``), so a saved session judges its turns the same way again.
         **language_options: the parser's options (``backend="llm"``, ``llm_config``, ``fallback``).
 
     The session is safe to drive from several threads (the web viewer does): turns run one at a time.
@@ -103,6 +114,7 @@ class Session:
         robot: Any = None,
         orientations_xyzw: ArrayLike | None = None,
         robot_entry: Mapping[str, Any] | None = None,
+        original_joints: Any = None,
         **language_options: Any,
     ) -> None:
         from gelato.agents import ObserverConfig, RefinementConfig
@@ -117,13 +129,28 @@ class Session:
         self._original.flags.writeable = False
         data = dict(sample) if sample is not None else scene_to_dict(self.scene)
         data["trajectory"] = self._original.tolist()
+        if original_joints is not None and hasattr(original_joints, "to_dict"):
+            if len(original_joints) != len(self._original):
+                raise InputError(
+                    f"original_joints has {len(original_joints)} points for {len(self._original)} "
+                    "waypoints; give one point per waypoint"
+                )
+            data.setdefault("original_joints", original_joints.to_dict())  # a saved session keeps them
+            if orientations_xyzw is not None:  # and the orientations they were demonstrated with (a
+                # path from joints is no longer in the sample's trajectory to give them again)
+                data.setdefault("orientations_xyzw", np.asarray(orientations_xyzw, dtype=float).tolist())
         self._sample = data
         self._observer = observer or ObserverConfig()
         if robot is not None:  # every turn is judged on the arm too (gelato.api.with_robot)
             from gelato.api import with_robot
 
             self._observer = with_robot(
-                self._observer, robot, orientations_xyzw, robot_entry, scene=self.scene
+                self._observer,
+                robot,
+                orientations_xyzw,
+                robot_entry,
+                scene=self.scene,
+                original_joints=original_joints,
             )
         options = {"agents": agents, "rounds": rounds, "engine": engine, "certified": certified}
         self._solver = TurnSolver(
@@ -146,7 +173,12 @@ class Session:
         elif isinstance(sample, Mapping):
             sample = sample_from_dict(sample)
         if options.get("robot") is not None:
-            options = {"orientations_xyzw": sample.orientations_xyzw, "robot_entry": sample.robot, **options}
+            options = {
+                "orientations_xyzw": sample.orientations_xyzw,
+                "robot_entry": sample.robot,
+                "original_joints": sample.original_joints,
+                **options,
+            }
         return cls(sample.trajectory, sample.scene, sample=sample.raw, **options)
 
     # -- state --------------------------------------------------------------------------------------
