@@ -58,9 +58,9 @@ def test_metric_amounts(kitchen, text, expected):
 
 
 def test_unsupported_parts_are_reported_and_the_rest_kept(kitchen):
-    out = parse_instruction("go left, then do a zig-zag, and add more waypoints; slow down", kitchen)
+    out = parse_instruction("go left, then do a spiral, and add more waypoints; slow down", kitchen)
     assert [c["type"] for c in out["constraints"]] == ["cartesian", "speed"]
-    assert [u["text"] for u in out["unsupported"]] == ["do a zig-zag", "add more waypoints"]
+    assert [u["text"] for u in out["unsupported"]] == ["do a spiral", "add more waypoints"]
     assert all(u["reason"] for u in out["unsupported"])
     assert parse_instruction("there", kitchen)["unsupported"]  # a pronoun with nothing before it
 
@@ -212,17 +212,33 @@ def test_a_when_place_beyond_a_radius_or_for_another_change_is_reported(kitchen)
 
 
 @pytest.mark.parametrize(
-    "text",
-    ["after reaching the goal, continue 20 cm to the right",
-     "continue 20 cm to the right after reaching the goal",
-     "continue 20 cm to the right, after you reach the goal", "once at the goal, move left by 10 cm",
-     "when you reach the end, go 10 cm up", "before starting, go down 5 cm", "overshoot the goal by 5 cm",
-     "continue past the end by 20 cm", "after the goal, go up. Then go left"],
+    ("text", "direction", "amount"),
+    [("after reaching the goal, continue 20 cm to the right", "right", 0.2),
+     ("continue 20 cm to the right after reaching the goal", "right", 0.2),
+     ("continue 20 cm to the right, after you reach the goal", "right", 0.2),
+     ("once at the goal, move left by 10 cm", "left", 0.1), ("when you reach the end, go 10 cm up", "up",
+      0.1),
+     ("overshoot the goal by 5 cm", None, 0.05), ("continue past the end by 20 cm", None, 0.2)],
 )  # fmt: skip
-def test_what_happens_beyond_the_ends_is_unsupported_and_changes_nothing(kitchen, text):
+def test_what_happens_after_the_goal_is_an_extension(kitchen, text, direction, amount):
+    # issue #21: "extend" (these were unsupported before it)
+    out = parse_instruction(text, kitchen)
+    assert [(c["type"], c.get("direction"), c.get("amount")) for c in out["constraints"]] == [
+        ("extend", direction, amount)]  # fmt: skip
+    assert out["unsupported"] == []
+
+
+@pytest.mark.parametrize("text", ["before starting, go down 5 cm", "before the start, move left"])
+def test_what_happens_before_the_start_is_unsupported_and_changes_nothing(kitchen, text):
     out = parse_instruction(text, kitchen)
     assert out["constraints"] == []
     assert out["unsupported"] and all("beyond" in u["reason"] for u in out["unsupported"])
+
+
+def test_a_second_move_after_the_goal_is_reported(kitchen):
+    out = parse_instruction("after the goal, go up. Then go left", kitchen)
+    assert [(c["type"], c.get("direction")) for c in out["constraints"]] == [("extend", "up")]
+    assert [u["text"] for u in out["unsupported"]] == ["go left"]
 
 
 def test_the_beyond_reading_ends_where_the_path_takes_over(kitchen):
@@ -231,7 +247,8 @@ def test_the_beyond_reading_ends_where_the_path_takes_over(kitchen):
     )
     assert _short(out) == [{"type": "speed", "direction": "slower", "target": "vase", "intensity": 1.0}]
     out = parse_instruction("after reaching the goal, go up. Avoid the vase.", kitchen)
-    assert _short(out) == [{"type": "distance", "direction": "farther", "target": "vase", "intensity": 1.0}]
+    assert [(c["type"], c.get("direction"), c.get("target")) for c in out["constraints"]] == [
+        ("extend", "up", None), ("distance", "farther", "vase")]  # fmt: skip
 
 
 def test_a_change_after_passing_an_object_is_a_sequence_no_type_orders(kitchen):
@@ -244,7 +261,8 @@ def test_a_change_after_passing_an_object_is_a_sequence_no_type_orders(kitchen):
     ("text", "reason"),
     [("hover above the red bowl for a few seconds", "duration"), ("pause for 2 s near the mug", "duration"),
      ("hover for some time", "duration"), ("linger around the vase", "dwelling"),
-     ("make a circle around the vase", "circle"), ("move in a zig-zag", "zig-zag"), ("do a spiral", "spiral"),
+     ("make a circle around the vase", "circle"), ("move back and forth", "oscillation"), ("do a spiral",
+      "spiral"),
      ("use 100 waypoints", "waypoints"), ("mirror the trajectory", "mirrors"),
      ("rotate the path by 90 degrees", "rotates"), ("reflect the path", "mirrors"),
      ("in the middle of the path, go higher", "region")],

@@ -20,7 +20,7 @@ from tests.benchmark_modules import load_benchmark
 DATA = Path(__file__).parent / "data"
 SCENES = DATA / "open_ended_scenes"
 SETS = ("open_ended.json", "open_ended_heldout.json")
-TYPES = {"distance", "cartesian", "speed", "above", "below", "endpoint", "profile"}
+TYPES = set(gelato.constraints.CONSTRAINT_TYPES)  # issue #21 turned some unsupported items into its records
 #: the whole-path words and units of issue #11, mixed in whether or not the lexicon has them yet.
 NEW_WORDS = (
     "start", "goal", "end", "beginning", "finish", "begin", "starting position", "end point", "constant",

@@ -101,12 +101,11 @@ def test_participle_paraphrases(kitchen, text, expected):
     assert result["unsupported"] == []
 
 
-def test_a_halt_away_from_the_goal_is_reported_and_the_rest_kept(kitchen):
+def test_a_halt_near_an_object_is_a_stop_and_the_rest_kept(kitchen):
+    # issue #21: stopping early near an object is the "stop" record (it was unsupported before)
     result = parse_instruction("go up slowing to a halt near the mug", kitchen)
-    assert _keys(result) == [("cartesian", "up", None, None)]
-    [entry] = result["unsupported"]
-    assert entry["text"] == "slowing to a halt near the mug"
-    assert "stop at its goal" in entry["reason"]
+    assert _keys(result) == [("cartesian", "up", None, None), ("stop", None, "white mug", None)]
+    assert result["unsupported"] == []
 
 
 # -- nonsense ---------------------------------------------------------------------------------

@@ -89,7 +89,7 @@ def test_speed_profiles(kitchen, text, expected):
     ("text", "words"),
     [("speed up at the beginning", "beginning"), ("keep a constant speed near the vase", "vase"),
      ("don't accelerate towards the end", "accelerate"), ("move the goal closer to the mug", "closer"),
-     ("come to a stop next to the vase", "stop"), ("slow down by 0.1 m/s", "0.1")],
+     ("keep a constant speed until the vase", "vase"), ("slow down by 0.1 m/s", "0.1")],
 )  # fmt: skip
 def test_what_no_whole_path_type_says_is_reported(kitchen, text, words):
     out = parse_instruction(text, kitchen)

@@ -83,6 +83,8 @@ _DISTANCE = {
     "less distance": ("closer", "strong"), "reduce the distance": ("closer", "strong"),
     "reduce your distance": ("closer", "strong"), "decrease the distance": ("closer", "strong"),
     "shorten the distance": ("closer", "strong"), "close the distance": ("closer", "strong"),
+    "cut the distance": ("closer", "strong"), "cut your distance": ("closer", "strong"),
+    "cut down the distance": ("closer", "strong"),
     "back off": ("farther", "strong"), "back away": ("farther", "strong"),
     "distance yourself": ("farther", "strong"), "out of the way of": ("farther", "strong"),
     "room": ("farther", "noun"), "space": ("farther", "noun"), "gap": ("farther", "noun"),
@@ -113,6 +115,10 @@ _SPEED = {
     "reduce speed": ("slower", "strong"), "reduce your speed": ("slower", "strong"),
     "decrease the speed": ("slower", "strong"), "decrease speed": ("slower", "strong"),
     "decrease your speed": ("slower", "strong"), "lower the speed": ("slower", "strong"),
+    "cut the speed": ("slower", "strong"), "cut speed": ("slower", "strong"),
+    "cut your speed": ("slower", "strong"), "cut the velocity": ("slower", "strong"),
+    "cut the pace": ("slower", "strong"), "cut back the speed": ("slower", "strong"),
+    "cut back on the speed": ("slower", "strong"), "cut back on speed": ("slower", "strong"),
     "lower your speed": ("slower", "strong"), "reduce the velocity": ("slower", "strong"),
     "decelerate": ("slower", "strong"), "take it easy": ("slower", "strong"),
     "ease off": ("slower", "strong"),
@@ -151,6 +157,7 @@ _SPEED = {
     "reducing the speed": ("slower", "strong"), "reducing speed": ("slower", "strong"),
     "reducing your speed": ("slower", "strong"), "decreasing the speed": ("slower", "strong"),
     "decreasing speed": ("slower", "strong"), "lowering the speed": ("slower", "strong"),
+    "cutting the speed": ("slower", "strong"), "cutting speed": ("slower", "strong"),
     "crawling": ("slower", "strong"), "creeping": ("slower", "strong"),
 }
 
@@ -159,7 +166,20 @@ _SPEED_FACTORS = {
     "half speed": 0.5, "half the speed": 0.5, "quarter speed": 0.25, "a quarter of the speed": 0.25,
     "double speed": 2.0, "double the speed": 2.0, "twice the speed": 2.0, "triple the speed": 3.0,
     "half as fast": 0.5, "twice as fast": 2.0, "three times as fast": 3.0, "double as fast": 2.0,
-    "half pace": 0.5, "half the pace": 0.5,
+    "half pace": 0.5, "half the pace": 0.5, "halve the speed": 0.5, "halve speed": 0.5,
+    "halve your speed": 0.5, "halve the pace": 0.5, "halve the velocity": 0.5, "double your speed": 2.0,
+    "double the pace": 2.0, "double the velocity": 2.0, "cut the speed in half": 0.5,
+    "cut speed in half": 0.5, "cut your speed in half": 0.5, "cut the pace in half": 0.5,
+    "cut the velocity in half": 0.5, "halving the speed": 0.5,
+}
+
+#: phrases that scale the distance to an object: the direction follows from the factor, which no field
+#: of a distance takes (it is reported).
+_DISTANCE_FACTORS = {
+    f"{verb} {the}{noun}{tail}": factor
+    for verb, tail, factor in (("halve", "", 0.5), ("halving", "", 0.5), ("cut", " in half", 0.5),
+                               ("double", "", 2.0), ("doubling", "", 2.0), ("triple", "", 3.0))
+    for the in ("the ", "your ") for noun in ("distance", "gap", "clearance", "spacing")
 }
 
 # -- cartesian -----------------------------------------------------------------------------------
@@ -192,7 +212,9 @@ _CARTESIAN = {
 _ABOVE_BELOW = {
     "above": ("above", "weak"), "over": ("above", "weak"), "on top of": ("above", "weak"),
     "right above": ("above", "weak"), "atop": ("above", "weak"), "higher than": ("above", "weak"),
-    "right over": ("above", "weak"),
+    "right over": ("above", "weak"), "over the top of": ("above", "weak"),
+    "across the top of": ("above", "weak"),
+    "directly above": ("above", "weak"), "directly over": ("above", "weak"),
     "below": ("below", "weak"), "under": ("below", "weak"), "beneath": ("below", "weak"),
     "underneath": ("below", "weak"), "lower than": ("below", "weak"), "right below": ("below", "weak"),
     "right under": ("below", "weak"),
@@ -203,6 +225,8 @@ ACTIONS: dict[str, Action] = {
     **_actions("distance", _DISTANCE),
     **_actions("speed", _SPEED),
     **{p: Action("speed", "slower" if f < 1 else "faster", factor=f) for p, f in _SPEED_FACTORS.items()},
+    **{p: Action("distance", "closer" if f < 1 else "farther", factor=f)
+       for p, f in _DISTANCE_FACTORS.items()},
     **_actions("cartesian", _CARTESIAN),
     **{p: Action(t, None, kind) for p, (t, kind) in _ABOVE_BELOW.items()},
 }

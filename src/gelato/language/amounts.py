@@ -1,8 +1,11 @@
 """Metric amounts in instructions: lengths with units, percentages and speed factors.
 
-"by 10 cm" -> 0.10 m, "5 centimetres" -> 0.05 m, "half a meter" -> 0.5 m, "2 inches" -> 0.0508 m,
-"30%" -> 0.30, "twice" / "3 times" -> factor 2 / 3, "by half" -> a relative 0.5, "0.2 m/s" / "15 cm per
-second" -> a speed of 0.2 / 0.15 m/s, "3 seconds" / "2 min" -> a duration of 3 / 120 s. A bare number
+"by 10 cm" -> 0.10 m, "5 centimetres" -> 0.05 m, "half a meter" -> 0.5 m, "one point two metres" -> 1.2 m,
+"2 inches" -> 0.0508 m, "30%" -> 0.30, "twice" / "3 times" -> factor 2 / 3, "by half" -> a relative 0.5,
+"0.2 m/s" / "15 cm per second" -> a speed of 0.2 / 0.15 m/s, "0.3 m/s²" / "0.2 metres per second
+squared" -> an acceleration,
+"45 degrees" / "90°" -> an angle, "3 seconds" / "2 min" -> a duration of 3 / 120 s; "-3 cm" and "minus 3
+cm" are negative (the parser refuses a negative length where none makes sense). A bare number
 ("within 0.3 of the bowl") is kept as such; the clause grammar reads it in metres where a length is
 meant and in metres per second where a speed is.
 
@@ -13,6 +16,7 @@ covers those words, so the "or" in them never splits the clause.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -38,9 +42,12 @@ DURATION_UNITS_S: dict[str, float] = {
 _PER_SECOND = [("per", "second"), ("per", "sec"), ("per", "s"), ("a", "second"), ("each", "second"),
                ("every", "second"), ("s",), ("sec",)]  # fmt: skip
 _SPEED_UNITS_MPS = {"mps": 1.0, "cmps": 0.01, "mmps": 0.001}
+#: what turns a speed unit into an acceleration unit ("m/s²" is "m s 2" once the signs are dropped)
+_SQUARED = [("2",), ("squared",), ("per", "second"), ("per", "sec"), ("per", "s"), ("s",)]
 _PERCENT = {("%",), ("percent",), ("per", "cent"), ("pct",)}
 _TIMES = {"times", "x", "fold"}
-_ANGLE = {"degrees", "degree", "deg", "rad", "radians"}
+_ANGLE = {"degrees", "degree", "deg", "°"}
+_RADIANS = {"rad", "rads", "radian", "radians"}
 _FACTOR_WORDS = {"twice": 2.0, "double": 2.0, "triple": 3.0, "thrice": 3.0, "quadruple": 4.0}
 
 #: words after a length that bound it: "30 cm or more" -> "min", "10 cm at most" -> "max"; "" (an
@@ -102,9 +109,10 @@ class Amount:
     """A quantity found in words ``[start, end)``.
 
     Attributes:
-        kind: ``length`` (value in metres), ``speed`` (m/s), ``duration`` (seconds), ``percent``
-            (value as a fraction, 30 % -> 0.3), ``factor`` (a multiplier), ``half`` ("by half": 0.5
-            of the change), ``angle``, or ``bare`` (a number without unit).
+        kind: ``length`` (value in metres), ``speed`` (m/s), ``acceleration`` (m/s²), ``duration``
+            (seconds), ``percent`` (value as a fraction, 30 % -> 0.3), ``factor`` (a multiplier),
+            ``half`` ("by half": 0.5 of the change), ``angle`` (degrees), or ``bare`` (a number without
+            unit).
         value: the quantity in the unit the kind says.
         bound: ``min`` / ``max`` when words after a length bound it ("30 cm or more"), else None.
     """
@@ -128,22 +136,47 @@ def _with_trailing_bound(words: Sequence[str], amount: Amount) -> Amount:
 
 
 def _number(words: Sequence[str], i: int) -> tuple[float, int] | None:
-    """A number at ``words[i]`` -> (value, words used), or None."""
+    """A number at ``words[i]`` -> (value, words used), or None ("minus 2" is -2)."""
     w = words[i]
+    if w in ("minus", "negative") and i + 1 < len(words):
+        rest = _number(words, i + 1)
+        return (-rest[0], rest[1] + 1) if rest is not None else None
     try:
         return float(w), 1
     except ValueError:
         pass
     if w in NUMBER_WORDS:
         value = float(NUMBER_WORDS[w])
+        used = 1
         if w in _TENS and i + 1 < len(words) and words[i + 1] in NUMBER_WORDS:
             unit = NUMBER_WORDS[words[i + 1]]
             if 0 < unit < 10:
-                return value + unit, 2
+                value, used = value + unit, 2
         if w == "hundred":
             return None
-        return value, 1
+        return _spelled_fraction(words, i + used, value, used)
+    if w == "point" and i + 1 < len(words) and words[i + 1] in _DIGIT_WORDS:
+        return _spelled_fraction(words, i, 0.0, 0)  # "point five metres"
     return None
+
+
+#: digits as words, read one by one after "point" ("one point two five": 1.25)
+_DIGIT_WORDS = {w: v for w, v in NUMBER_WORDS.items() if v < 10} | {"oh": 0, "nought": 0, "o": 0}
+
+
+def _spelled_fraction(words: Sequence[str], j: int, value: float, used: int) -> tuple[float, int]:
+    """A spelled number's fraction after its whole part ``value`` (``used`` words so far): "one point
+    two" (1.2), "two and a half" (2.5), "one and a quarter" (1.25)."""
+    if j + 1 < len(words) and words[j] == "point" and words[j + 1] in _DIGIT_WORDS:
+        digits = ""
+        k = j + 1
+        while k < len(words) and words[k] in _DIGIT_WORDS:
+            digits += str(int(_DIGIT_WORDS[words[k]]))
+            k += 1
+        return value + float("0." + digits), used + (k - j)
+    if tuple(words[j : j + 3]) in (("and", "a", "half"), ("and", "a", "quarter")):
+        return value + (0.5 if words[j + 2] == "half" else 0.25), used + 3
+    return value, used
 
 
 def _unit_at(words: Sequence[str], j: int) -> tuple[str, float, int] | None:
@@ -154,6 +187,10 @@ def _unit_at(words: Sequence[str], j: int) -> tuple[str, float, int] | None:
     if w in LENGTH_UNITS_M:
         for per in _PER_SECOND:
             if tuple(words[j + 1 : j + 1 + len(per)]) == per:
+                k = j + 1 + len(per)
+                for squared in _SQUARED:  # "m/s²", "m/s^2", "metres per second squared", "m/s/s"
+                    if tuple(words[k : k + len(squared)]) == squared:
+                        return "acceleration", LENGTH_UNITS_M[w], 1 + len(per) + len(squared)
                 return "speed", LENGTH_UNITS_M[w], 1 + len(per)
         return "length", LENGTH_UNITS_M[w], 1
     if w in _SPEED_UNITS_MPS:
@@ -167,6 +204,8 @@ def _unit_at(words: Sequence[str], j: int) -> tuple[str, float, int] | None:
         return "factor", 1.0, 1
     if w in _ANGLE:
         return "angle", 1.0, 1
+    if w in _RADIANS:  # angles are in degrees
+        return "angle", 180.0 / math.pi, 1
     return None
 
 
@@ -183,7 +222,7 @@ def _amount_at(words: Sequence[str], i: int) -> Amount | None:
         unit = _unit_at(words, j)
         if unit and unit[0] in ("length", "speed", "duration"):
             return Amount(i, j + unit[2], unit[0], value * unit[1])
-        if w == "half" and i > 0 and words[i - 1] == "by":
+        if w == "half" and i > 0 and words[i - 1] in ("by", "in"):  # "by half", "cut it in half"
             return Amount(i, i + 1, "half", 0.5)
         return None
     if w in _FACTOR_WORDS:
@@ -194,7 +233,7 @@ def _amount_at(words: Sequence[str], i: int) -> Amount | None:
     value, used = number
     unit = _unit_at(words, i + used)
     if unit is None:
-        if words[i] in NUMBER_WORDS and used == 1:
+        if (words[i] in NUMBER_WORDS and used == 1) or words[i] == "point":
             return None  # "one", "two" alone are not amounts ("the two bowls", "the red one")
         return Amount(i, i + used, "bare", value)
     kind, scale, unit_words = unit

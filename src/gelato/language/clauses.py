@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 
 from gelato.language.amounts import Amount
 from gelato.language.grounding import Grounder
-from gelato.language.lexicon import SUBORDINATORS, UNSUPPORTED, Action
+from gelato.language.lexicon import EDIT_CATEGORIES, SUBORDINATORS, UNSUPPORTED, Action
 from gelato.language.noun_phrases import _SPEED_WORDS, Mention, _noun_phrase, _word_before
 from gelato.language.tagging import Item, find_names, tag
 from gelato.language.tokens import Segment, Token
@@ -90,6 +90,13 @@ class Clause:
     unknown_head: str | None = None  #: a participle clause's verb that no table knows ("frobnicating")
     head: str = ""  #: a participle clause's -ing form ("decelerating")
     ends_from: int | None = None  #: where a clause naming its end of the path began ("At the end, ...")
+    items: list[Item] = field(default_factory=list)  #: the tagged words (read again by edit_clauses)
+    words: list[str] = field(default_factory=list)  #: the clause's words (punctuation other than % dropped)
+    marks: list[int] = field(default_factory=list)  #: indices into ``items`` of the words of issue #21
+
+    def marked(self, *categories: str) -> list[Item]:
+        """The clause's words of the edits of issue #21 in these categories ("stop", "turn", ...)."""
+        return [self.items[k] for k in self.marks if self.items[k].category in categories]
 
     @property
     def participle(self) -> bool:
@@ -248,7 +255,7 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
     tokens: Sequence[Token] = [t for t in segment.tokens if t.kind != "punct" or t.text == "%"]
     words = [t.text for t in tokens]
     items = tag(words, grounder)
-    clause = Clause(segment=segment, connective=segment.connective)
+    clause = Clause(segment=segment, connective=segment.connective, items=list(items), words=words)
     found: list[tuple[Action, str, int, bool]] = []  # action, phrase, item index, object follows
     intensities: list[tuple[int, float]] = []
     zeros: list[int] = []  # indices into clause.amounts of zero speeds ("to 0 speed")
@@ -337,6 +344,8 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
             clause.hedge = True
         elif cat in _WHOLE_PATH:
             _WHOLE_PATH[cat](clause, items, k)
+        elif cat in EDIT_CATEGORIES:  # read by gelato.language.edit_clauses
+            clause.marks.append(k)
         elif cat == "unsupported":
             if clause.unsupported is None:
                 clause.unsupported = str(item.value)
@@ -372,6 +381,9 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
         clause.action_starts.append(0)
     return clause
 
+
+#: categories of issue #21 whose -ing words open a participle clause ("go up | zigzagging")
+EDIT_HEADS = ("stop", "turn", "slope", "pattern", "smoothing")
 
 #: participles that say where the change before them applies ("slow down *approaching* the vase",
 #: "go faster *leaving* the mug"): with an object and an open change, a place like "when ..."
@@ -420,8 +432,10 @@ _END_VERBS = _ASPECT_VERBS | frozenset(
      "terminate", "terminates"]
 )  # fmt: skip
 #: item categories that state something (a part before a participle must hold one)
-_STATING = frozenset(["action", "object", "anaphor", "amount", "unsupported", "profile", "halt"])
-_HOLDING = frozenset([UNSUPPORTED["stop"], UNSUPPORTED["linger"]])  #: "stop accelerating"
+_STATING = frozenset(
+    ["action", "object", "anaphor", "amount", "unsupported", "profile", "halt", *EDIT_CATEGORIES]
+)
+_HOLDING = frozenset([UNSUPPORTED["pause"], UNSUPPORTED["linger"]])  #: "wait accelerating"
 
 
 def _is_head(item: Item) -> bool:
@@ -430,7 +444,7 @@ def _is_head(item: Item) -> bool:
     if len(head) < 6 or not head.endswith("ing") or head in _ING_NOUNS:
         return False
     verb = item.category == "filler" and item.text in _VERBS  # "..., keeping a greater distance from"
-    return item.category in ("action", "profile", "halt", "unsupported", "end", "word") or verb
+    return item.category in ("action", "profile", "halt", "unsupported", "end", "word", *EDIT_HEADS) or verb
     # (cues such as "passing the vase" are read inside their clause)
 
 
@@ -469,7 +483,8 @@ def _breaks_after(items: Sequence[Item], j: int) -> bool:
         return before.text not in _END_VERBS
     if before.category == "unsupported":
         return before.value not in _HOLDING
-    return True
+    # "stop accelerating", "exceed ...": the -ing form is the verb's object
+    return before.category not in ("stop", "limit", "axis", "pattern_param")
 
 
 def _participle_cut(items: Sequence[Item], first: int, k: int) -> int | None:

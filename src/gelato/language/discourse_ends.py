@@ -18,6 +18,7 @@ from gelato.language.drafts import (
     _Pending,
     _Skip,
 )
+from gelato.language.edit_clauses import passed
 from gelato.language.path_edits import (
     NeedsChange,
     NotAPathEdit,
@@ -51,6 +52,8 @@ class PathEnds(DiscourseRules):
         after = clause.time == "after" or (clause.connective in ("when", "whenever") and arrives)
         if clause.time == "after" and any(not m.soft and (m.anchored or m.definite) for m in clause.mentions):
             return True  # "after you reach the sofa, walk 1 m to the right": a sequence in time
+        if any(not m.soft and passed(clause, m) for m in clause.mentions):
+            return True  # "when you are past the vase, go left": the same
         return (after and "goal" in ends) or (clause.time == "before" and "start" in ends)
 
     def _beyond(self, clause: Clause) -> None:
@@ -68,9 +71,10 @@ class PathEnds(DiscourseRules):
         )
         previous = self.unsupported[-1][3] if self.unsupported else _BEYOND
         reason = previous if self.beyond else _BEYOND  # a later clause of the sentence: the same reason
-        if not self.beyond and clause.time == "after" and not clause.ends:
+        passing = any(passed(clause, m) for m in clause.mentions)  # "go left | when you are past the X"
+        if not self.beyond and not clause.ends and (clause.time == "after" or passing):
             reason = _SEQUENCE
-        if not self.beyond and not own and not clause.connective and self.frames:
+        if not self.beyond and not own and (not clause.connective or passing) and self.frames:
             sentence = self.drafts[self.sentence_first :]
             retract = [d for d in sentence if any(d is f for f in self.frames)]
             if retract:

@@ -15,6 +15,7 @@ from typing import Any
 
 from gelato.constraints import constraints_to_dicts, parse_constraints
 from gelato.errors import InputError, LLMError
+from gelato.language.edit_values import check_scene_values
 from gelato.language.embedded import parse_embedded
 
 __all__ = ["BACKENDS", "LLMFallbackWarning", "parse_instruction", "parse_instructions"]
@@ -81,6 +82,8 @@ def parse_instructions(
     Raises:
         InputError: an empty instruction, an unknown backend, or something that is not a scene.
         UnknownObjectError, AmbiguousObjectError: an object that is not exactly one scene object.
+        ConstraintError: a value no record takes (an angle of 400 degrees, a negative amplitude, a bound
+            more than 2 m outside the scene's objects).
         LLMError: the LLM backend failed (and ``fallback`` is off).
     """
     if isinstance(texts, str):
@@ -105,6 +108,7 @@ def parse_instructions(
         warnings.warn(message, LLMFallbackWarning, stacklevel=2)
         constraints, unsupported = BACKENDS["embedded"](texts, scene, None)
     records = parse_constraints(constraints, target_names=names)
+    check_scene_values(records, scene)  # "never higher than 30 m" in a kitchen: a typo, not a bound
     dumped = [_readable(d) for d in constraints_to_dicts(records)]
     return {"constraints": dumped, "unsupported": [dict(u) for u in unsupported]}
 

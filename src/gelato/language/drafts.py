@@ -25,13 +25,13 @@ OPPOSITE: dict[tuple[str, str | None], tuple[str, str | None]] = {
     ("below", None): ("above", None),
 }
 _NEEDS_TARGET = frozenset(["distance", "above", "below"])
-_ATTACHING = frozenset(["when", "while", "whenever", "where"])
+_ATTACHING = frozenset(["when", "while", "whenever", "where", "if", "wherever", "every time", "each time"])
 _EXCEPTING = frozenset(["except", "except for", "apart from", "other than"])
 _COORDINATING = frozenset(["and", "as well as", "plus"])  #: "the vase and the cup": one noun phrase
 _NO_CHANGE_THERE = "says where, but not what to change there"
 _NO_CHANGE_AT_END = "says where on the path, but not what to change there"
 _BEYOND = UNSUPPORTED["overshoot"]
-_STOP = UNSUPPORTED["stop"]
+_STOP = UNSUPPORTED["pause"]
 _DURATION = "no constraint type takes a duration (dwelling, hovering, waiting or timing)"
 _SEQUENCE = "no constraint type orders changes in time ('after the X'); say where instead ('near the X')"
 _MANIPULATION = UNSUPPORTED["grab"]
@@ -46,7 +46,9 @@ _ARRIVALS = frozenset(["reach", "reaching", "reached", "reaches", "arrive", "arr
 #: connectives after which a clause follows the previous one in time ("after reaching the goal. Then ...")
 _SEQUEL = frozenset(["then", "and then", "after that", "and after that", "afterwards", "thereafter",
                      "subsequently", "finally", "and finally", "lastly"])  # fmt: skip
-_SPLITTING_WORDS = frozenset(["and", "then", "when", "where", "first", "or", "but", "while"])
+_SPLITTING_WORDS = frozenset(
+    ["and", "then", "when", "where", "first", "or", "but", "while", "if", "wherever", "time"]
+)
 _CONNECTIVE_PHRASES: dict[str, list[tuple[str, ...]]] = {}  #: by first word
 for _phrase in phrase_table():
     if len(_phrase) > 1 and set(_phrase) & _SPLITTING_WORDS:
@@ -84,8 +86,10 @@ class _Pending:
 
 
 class _Skip(Exception):
-    """The clause cannot become a constraint; ``reason`` goes to ``unsupported``."""
+    """The clause cannot become a constraint; ``reason`` goes to ``unsupported`` (from ``start`` when the
+    changes before the clause were taken back with it)."""
 
-    def __init__(self, reason: str) -> None:
+    def __init__(self, reason: str, start: int | None = None) -> None:
         super().__init__(reason)
         self.reason = reason
+        self.start = start

@@ -42,10 +42,12 @@ from gelato.language.clauses import (
     split_participles,
 )
 from gelato.language.discourse_changes import Changes
+from gelato.language.discourse_edits import Edits
 from gelato.language.discourse_ends import PathEnds
 from gelato.language.drafts import (
     _ATTACHING,
     _CONNECTIVE_PHRASES,
+    _COORDINATING,
     _DURATION,
     _EXCEPTING,
     _MANIPULATION,
@@ -54,7 +56,6 @@ from gelato.language.drafts import (
     _PLACES,
     _PLACING,
     _SEQUEL,
-    _STOP,
     OPPOSITE,
     Draft,
     _Pending,
@@ -63,6 +64,7 @@ from gelato.language.drafts import (
 from gelato.language.grounding import Grounder
 from gelato.language.lexicon import UNSUPPORTED
 from gelato.language.priority import PriorityConfig, compute_importance, is_fragile
+from gelato.language.tagging import range_spans
 from gelato.language.tokens import MAX_INSTRUCTION_CHARS, Segment, split_clauses, tokenize
 
 __all__ = ["OPPOSITE", "Draft", "parse_embedded"]
@@ -77,10 +79,15 @@ _NO_PARTICIPLE = (
     "(supported: distance, cartesian, speed, above/below, endpoint, profile)"
 )
 
+_AND_PLACE = (
+    "'and {place}' may say where the change before it applies or be a change of its own; say '... {place}' "
+    "without 'and' for the first, or 'and move closer' for the second"
+)
+
 log = logging.getLogger(__name__)
 
 
-class _Discourse(PathEnds, Changes):
+class _Discourse(PathEnds, Changes, Edits):
     """State carried from clause to clause (and from instruction to instruction in a list)."""
 
     def __init__(self, grounder: Grounder) -> None:
@@ -97,21 +104,33 @@ class _Discourse(PathEnds, Changes):
         self.beyond: str | None = None
         self.sentence_first = 0  #: index in ``drafts`` of the current sentence's first constraint
         self.previous_end = 0  #: character offset where the previous clause ended
+        self.extending = False  #: an extension after the goal was read in this sentence (or its sequel)
 
     # -- entry point per instruction ---------------------------------------------------------------
     def read(self, text: str) -> None:
         self.text = text
         self.frames, self.pending, self.last_unsupported = [], [], False
         self.beyond, self.sentence_first, self.previous_end = None, len(self.drafts), 0
+        self.extending = False
         first_new = len(self.drafts)
         tokens = tokenize(text)
         words = [t.text for t in tokens]
         protected = [(s, e - 1) for s, e, _ in find_names(words, self.grounder)]
         protected += _lexicon_spans(words)
         protected += [(a.start, a.end - 1) for a in find_amounts(words)]  # "30 cm or more"
-        for segment in split_clauses(tokens, protected):
-            for part in split_participles(segment, self.grounder):
-                self._take(analyse_segment(part, self.grounder))
+        protected += range_spans(words)  # "between 1.0 and 1.3 m"
+        clauses = [
+            analyse_segment(part, self.grounder)
+            for segment in split_clauses(tokens, protected)
+            for part in split_participles(segment, self.grounder)
+        ]
+        i = 0
+        while i < len(clauses):
+            used = self._edit_run(clauses, i)  # a change and its condition ("stop | when near the X")
+            if not used:
+                self._take(clauses[i])
+                used = 1
+            i += used
         self._flush_pending()
         for d in self.drafts[first_new:]:
             d.text = self._span_text(d.start, d.end)
@@ -162,9 +181,12 @@ class _Discourse(PathEnds, Changes):
     def _take(self, clause: Clause) -> None:
         seg = clause.segment
         self._sentence(clause)
+        if self._edit_clause(clause):  # the edits of issue #21 (discourse_edits)
+            self.previous_end = seg.end
+            return
         self.previous_end = seg.end
-        if clause.unsupported == _STOP and "goal" in clause.ends:  # "stop at the end": come to rest there
-            clause = replace(clause, unsupported=None, halt=True)
+        if clause.marked("stop") and "goal" in clause.ends and not clause.duration:
+            clause = replace(clause, halt=True)  # "stop at the end": come to rest there
         placing = clause.unsupported == _MANIPULATION and clause.unsupported_phrase in _PLACING
         if placing and clause.whole_path:  # "put the goal on the toolbox", "hold a constant speed"
             clause = replace(clause, unsupported=None)
@@ -207,7 +229,10 @@ class _Discourse(PathEnds, Changes):
             else:
                 self._changes(clause)
         except _Skip as skip:
-            self._skip(seg, skip.reason)
+            start = seg.start if skip.start is None else skip.start
+            if clause.subordinate and clause.content and not clause.actions:
+                start = self._retract(clause, start)  # "go faster | while the kettle is boiling"
+            self._skip(seg, skip.reason, start=start)
             self.frames, self.last_unsupported = [], True
 
     def _participle_place(self, clause: Clause) -> bool:
@@ -264,8 +289,15 @@ class _Discourse(PathEnds, Changes):
         if clause.connective in _EXCEPTING:
             self.pending.append(_Pending(seg.start, targets, clause.emphasis, clause.hedge, excepting=True))
             return
+        if self._speed_at_place(clause, targets):
+            return  # "slow down in the sharp turns and near the monitor": one more part of the path
+        if clause.connective in _ATTACHING or fallback is not None or self.frames:
+            self._place_for_edits(clause)  # "zigzag ... when near the vase": no place for a pattern
         if clause.connective in _ATTACHING or fallback is not None:
             open_frames = [d for d in self.frames if d.target is None]
+            if open_frames and fallback is not None and clause.connective in _COORDINATING:
+                # "go up 5 cm and near the lamp": the place of that change, or a change of its own?
+                raise _Skip(_AND_PLACE.format(place=" ".join(clause.words)))
             if open_frames:
                 for d in open_frames:
                     d.target = targets[0]

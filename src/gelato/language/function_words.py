@@ -13,6 +13,7 @@ __all__ = [
     "FILLERS",
     "HEDGES",
     "INTENSITY",
+    "MOVERS",
     "NEGATIONS",
     "PLURAL_DETERMINERS",
     "REGION_NOUNS",
@@ -78,7 +79,7 @@ BOUNDS: dict[str, str] = {
 }
 
 #: what moves along the trajectory, as instructions call it ("the path", "the gripper", "you").
-_MOVERS = ("you", "yourself", "the path", "the trajectory", "the route", "the motion", "the robot",
+MOVERS = ("you", "yourself", "the path", "the trajectory", "the route", "the motion", "the robot",
            "the arm", "the gripper", "the end effector", "the effector", "the tool", "the hand", "the tcp",
            "the tool tip", "the tip", "your path", "your trajectory", "your arm", "your gripper", "your hand",
            "the robot arm", "the robotic arm", "the manipulator")  # fmt: skip
@@ -87,11 +88,12 @@ CUES = frozenset(
     ["to", "from", "of", "at", "by", "around", "past", "pass", "passing", "passes", "by the side of",
      "in the proximity of", "in the surrounding of", "in the surroundings of", "in the vicinity of",
      "in the area of", "in the neighbourhood of", "in the neighborhood of", "with", "into", "onto", "on",
-     "inside", "inside of",
+     "inside", "inside of", "passed", "gone past", "went past", "gone by", "went by", "got past",
+     "getting past", "moved past", "driven past", "cleared",
      "than", "about", "along", "across", "through", "for", "give", "giving", "round", "go past",
      "going past", "go by", "going by", "pass by", "passing by", "get past"]
     # "keep 20 cm between the gripper and the vase": the distance from the robot (or its path) to X
-    + [f"between {mover} and" for mover in _MOVERS]
+    + [f"between {mover} and" for mover in MOVERS]
 )
 DETERMINERS = frozenset(
     ["the", "a", "an", "this", "that", "these", "those", "my", "your", "our", "its", "their", "any", "some",
@@ -141,7 +143,18 @@ FILLERS = frozenset(
      "than it is now", "from its current position", "from where it is", "from where it is now",
      "never stop", "don't stop", "do not stop", "without stopping", "no stopping", "keep moving",
      "don't pause", "without pausing", "never pause",
-     "its current position", "than the original", "than originally", "than the current one"]
+     "its current position", "than the original", "than originally", "than the current one", "you've",
+     "we've", "i've", "another", "a further", "an additional", "additional", "velocity profile",
+     "speed profile", "a velocity profile", "a speed profile", "profile", "=", "carry on", "carry on going",
+     "a few centimetres", "a few centimeters", "a few cm", "a few millimetres", "a few millimeters",
+     "a few mm", "a few inches", "a couple of centimetres", "a couple of centimeters", "a couple of cm",
+     "a few more centimetres", "a few more centimeters", "some centimetres", "some centimeters",
+     "keep going straight", "continue straight", "carry on straight", "straight on", "keep straight on",
+     "going straight", "go straight on", "until you reach the goal", "until you reach the end",
+     "until you get to the goal", "until you get to the end", "until reaching the goal",
+     "until reaching the end",
+     "until the goal", "till the goal", "until you arrive at the goal", "up to the goal", "up to the end",
+     "all the way to the goal", "an extra"]
 )
 
 #: nouns for the space around an object ("in close *vicinity* of the mug", "the *area* around the vase"):
@@ -150,7 +163,7 @@ REGION_NOUNS = frozenset(
     ["vicinity", "proximity", "neighbourhood", "neighborhood", "surroundings", "surrounding", "area",
      "region", "zone", "side", "sides", "perimeter", "periphery", "environment", "presence", "outskirts",
      "direction", "immediate vicinity", "general area", "general direction", "spot", "location",
-     "position", "place", "circumference", "outline", "boundary", "border"]
+     "position", "place", "circumference", "outline", "boundary", "border", "airspace", "volume"]
 )  # fmt: skip
 
 # fmt: on

@@ -17,6 +17,20 @@ from dataclasses import dataclass
 from typing import Any
 
 from gelato.language.action_words import ACTIONS, MANNERS, Action
+from gelato.language.edit_words import (
+    AXES,
+    LATERAL,
+    LIMITS,
+    NOT_OVER,
+    PATTERN_PARAMS,
+    PATTERNS,
+    PROFILE_KINDS,
+    QUADRANTS,
+    SLOPES,
+    SMOOTHING,
+    STOPS,
+    TURNS,
+)
 from gelato.language.function_words import (
     ANAPHORS,
     BOUNDS,
@@ -41,6 +55,7 @@ __all__ = [
     "CUES",
     "DETERMINERS",
     "DURATIONS",
+    "EDIT_CATEGORIES",
     "EMPHASIS",
     "FILLERS",
     "HALTS",
@@ -69,27 +84,27 @@ CONNECTIVES = frozenset(
      "plus", "afterwards", "after that", "and after that", "finally", "and finally", "lastly",
      "first", "firstly", "first of all", "secondly", "thirdly", "though", "although", "however",
      "meanwhile", "in addition", "additionally", "as well as", "whereas", "except", "except for",
-     "apart from", "other than", "where", "subsequently", "thereafter", "or", "nor", "as well"]
+     "apart from", "other than", "where", "subsequently", "thereafter", "or", "nor", "as well", "if",
+     "wherever", "every time", "each time"]
 )
 #: connectives whose clause only says where the previous (or next) change applies.
 SUBORDINATORS = frozenset(["while", "when", "whenever", "where", "except", "except for", "apart from",
-                           "other than"])
+                           "other than", "if", "wherever", "every time", "each time"])
 
 #: clauses no constraint type can express -> the reason reported in ``unsupported``.
 _WAYPOINTS = "the number of waypoints is fixed by the input trajectory"
 _SHAPE = "no constraint type changes the path's curvature or smoothness"
 _MANIPULATION = "grasping and manipulation are not trajectory constraints"
-_STOP = "stopping or waiting is not a constraint type (speeds stay positive along the path)"
+_STOP = "pausing or waiting is not a constraint type (speeds stay positive along the path)"
 _DWELL = "no constraint type for dwelling, hovering or waiting (speeds stay positive along the path)"
 _BEYOND = "the path ends at its goal and begins at its start: nothing can be added beyond them"
 UNSUPPORTED: dict[str, str] = {
     **dict.fromkeys(["spiral", "spirals", "helix", "corkscrew", "spiralling", "spiraling", "swirl",
                      "swirls"], "no constraint type for a spiral"),
-    **dict.fromkeys(["zigzag", "zig zag", "zigzags", "zigzagging", "back and forth", "side to side",
-                     "wiggle", "oscillate", "wave", "waves", "waving", "sine wave", "weave", "wavy",
-                     "serpentine", "meander", "meandering", "s curve", "s shape",
-                     "s shaped", "wobble", "sway", "swerve", "slalom"],
-                    "no constraint type for a zig-zag or oscillation"),
+    **dict.fromkeys(["back and forth", "meander", "meandering", "s curve", "s shape", "s shaped", "wobble",
+                     "sway", "swerve", "to and fro"],
+                    "no constraint type for that oscillation (a zigzag or a sine across the path is one: "
+                    "'zigzag with 2 cm amplitude')"),
     **dict.fromkeys(["circle", "circles", "loop", "loops", "figure eight", "figure of eight", "orbit",
                      "circling", "looping", "circular", "semicircle", "semi circle", "half circle", "arc",
                      "arcs", "ellipse", "an oval", "figure 8", "square shape", "square path", "in a square",
@@ -107,11 +122,13 @@ UNSUPPORTED: dict[str, str] = {
                      "sample points", "downsample", "upsample", "subsample", "densify", "resolution",
                      "interpolate", "discretize", "discretise", "keyframes"],
                     _WAYPOINTS),
-    **dict.fromkeys(["smoother", "smooth", "sharper", "sharp", "straighter", "straight",
-                     "curvy", "curvier", "corners", "corner", "turns", "curves", "curve", "jerky",
-                     "straighten"], _SHAPE),
-    **dict.fromkeys(["stop", "pause", "wait", "halt", "stand still", "freeze", "stop at", "stop by", "stops",
-                     "stopping", "pausing", "waiting", "pauses"], _STOP),
+    **dict.fromkeys(["straighter", "straight", "curvy", "curvier", "curve", "jerky", "straighten"], _SHAPE),
+    **dict.fromkeys(["straights", "straight parts", "straight segments", "straight sections",
+                     "straight stretches", "straight bits", "straightaways"],
+                    "no constraint type changes the speed on the straight parts (in the turns it does: 'slow "
+                    "down in the sharp turns')"),
+    **dict.fromkeys(["pause", "wait", "stand still", "pausing", "waiting", "pauses", "waits",
+                     "stop and wait", "stop and pause"], _STOP),
     **dict.fromkeys(["linger", "lingering", "dwell", "dwelling", "idle", "hover in place", "hover there",
                      "hover still", "hovering in place", "stay still", "remain still", "hold still",
                      "keep still",
@@ -124,7 +141,12 @@ UNSUPPORTED: dict[str, str] = {
                      "close the gripper", "pour", "lift up", "hand over", "hold", "carry",
                      "throw", "press"], _MANIPULATION),
     **dict.fromkeys(["reverse", "in reverse", "return to the start", "go back to the start", "repeat",
-                     "retrace"], "no constraint type reverses or repeats the path"),
+                     "retrace", "return", "returns", "returning", "go back to where",
+                     "back to where you started",
+                     "back to where it started", "back to where you began", "back to where you were",
+                     "back to the beginning", "back to the starting point", "back to the start",
+                     "where you started", "where it started", "where you began"],
+                    "no constraint type reverses or repeats the path"),
     **dict.fromkeys(["between", "in between"], "no constraint type for passing between two objects"),
     **dict.fromkeys(["the middle", "the center", "the centre", "in the middle", "the edge", "the edges",
                      "halfway", "half way", "midway", "mid way", "midpoint", "mid point", "half of the way",
@@ -140,6 +162,24 @@ UNSUPPORTED: dict[str, str] = {
 
 # fmt: on
 
+#: the categories of the words of issue #21 (:mod:`gelato.language.edit_words`), read by
+#: :mod:`gelato.language.edit_clauses` rather than by the clause grammar.
+EDIT_CATEGORIES = frozenset(
+    [
+        "not_over",
+        "quadrant",
+        "limit",
+        "stop",
+        "smoothing",
+        "turn",
+        "slope",
+        "pattern",
+        "pattern_param",
+        "lateral",
+        "axis",
+    ]
+)
+
 
 @dataclass(frozen=True)
 class Entry:
@@ -152,8 +192,10 @@ class Entry:
 def phrase_table() -> dict[tuple[str, ...], Entry]:
     """All phrases as word tuples -> :class:`Entry`. Later categories never override earlier ones.
 
-    Order of precedence for a phrase listed twice: unsupported, halt, duration, profile, action, end,
-    time, bound, intensity, too, negation, emphasis, hedge, anaphor, determiner, cue, filler.
+    Order of precedence for a phrase listed twice: unsupported, the words of the edits of issue #21
+    (not_over, quadrant, limit, stop, smoothing, turn, slope, pattern, pattern_param, lateral, axis),
+    halt, duration, profile, action, end, time, bound, intensity, too, negation, emphasis, hedge,
+    anaphor, determiner, cue, filler.
     """
     table: dict[tuple[str, ...], Entry] = {}
 
@@ -163,6 +205,18 @@ def phrase_table() -> dict[tuple[str, ...], Entry]:
             table.setdefault(tuple(phrase.split()), Entry(category, payload))
 
     add(UNSUPPORTED, "unsupported")
+    add(NOT_OVER, "not_over")
+    add(QUADRANTS, "quadrant")
+    add(LIMITS, "limit")
+    add(STOPS, "stop")
+    add(SMOOTHING, "smoothing")
+    add(TURNS, "turn")
+    add(SLOPES, "slope")
+    add(PATTERNS, "pattern")
+    add(PATTERN_PARAMS, "pattern_param")
+    add(LATERAL, "lateral")
+    add(AXES, "axis")
+    add(PROFILE_KINDS, "profile")
     add(HALTS, "halt")
     add(DURATIONS, "duration")
     add(PROFILE_WORDS, "profile")

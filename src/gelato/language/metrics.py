@@ -91,6 +91,10 @@ def fill_metrics(
                 factor = 0.5 if direction == "slower" else 1.5
         elif kind in ("percent", "factor", "half") and ctype != "speed":
             notes.append(f"a {kind} ({value:g}) only applies to speed")
+    if factor is not None and ctype == "distance":  # "halve the distance to the monitor"
+        notes.append(
+            f"a factor ({factor:g}) of the distance has no metric field; kept as plain '{direction}'"
+        )
     if factor is not None and ctype == "speed":
         if factor <= 0:
             notes.append("a speed factor must be above zero (cannot stop the motion)")

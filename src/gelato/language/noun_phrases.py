@@ -2,7 +2,9 @@
 
 A noun phrase is determiners, then a pronoun or plain words and object names. A region noun before its
 object ("the *vicinity* of the mug") and a noun before a speed word name no object; "the path" and
-"a point" are vague, naming an object only when the scene has one so called.
+"a point" are vague, naming an object only when the scene has one so called, and so is the robot's own
+tool as a subject ("once the tool comes within 3 cm of the reel", "bring the tool to a halt"); "it" before
+a verb and an object ("once it comes within 3 cm of the reel") is the robot, no object.
 """
 
 from __future__ import annotations
@@ -10,6 +12,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+from gelato.language.function_words import MOVERS
 from gelato.language.lexicon import REGION_NOUNS, Action
 from gelato.language.tagging import Item
 
@@ -19,6 +22,10 @@ __all__ = ["Mention"]
 _PATH_NOUNS = frozenset(
     ["path", "trajectory", "route", "motion", "movement", "way", "point", "points", "spot"]
 )
+#: verbs after which "the gripper" is a subject ("once the gripper is near the vise"), not an object
+_SUBJECT_VERBS = frozenset(["is", "are", "was", "has", "have", "gets", "got", "comes", "came", "goes",
+                            "went", "moves", "reaches", "reached", "passes", "passed", "nears", "arrives",
+                            "arrived", "approaches", "clears", "cleared", "will", "should"])  # fmt: skip
 _DEICTIC_DETERMINERS = frozenset(["this", "that", "these", "those"])
 _SPEED_WORDS = frozenset(["speed", "pace", "velocity", "the speed", "the pace", "your speed"])
 
@@ -55,14 +62,22 @@ def _noun_phrase(items: Sequence[Item], k: int, anchored: bool) -> tuple[Mention
         deictic = items[k].text if items[k].text in _DEICTIC_DETERMINERS else deictic
         k += 1
     if k < len(items) and items[k].category == "anaphor":
+        if _subject_pronoun(items, k):
+            return None, k + 1  # "once it comes within 3 cm of the reel": the robot, no object
         kind = str(items[k].value)
         return Mention(anaphor=kind, word=items[k].text, start=start, end=items[k].end), k + 1
     words: list[str] = []
     names: list[str] = []
+    subject = False
     if anchored and k < len(items) and items[k].category == "filler" and items[k].text.startswith("the "):
         words.extend(items[k].text.split()[1:])  # "near the robot": a noun phrase in an object slot
         k += 1
+        # "until the gripper is past the glass": the robot as the subject of a verb, no object
+        subject = k < len(items) and items[k].text.split()[0] in _SUBJECT_VERBS
     while k < len(items) and items[k].category in ("word", "object"):
+        if words and not names and items[k].text in _SUBJECT_VERBS and _mover(words):
+            subject = True  # "once the tool comes within 3 cm of the reel": the robot, the subject
+            break
         if items[k].category == "object":
             names.append(str(items[k].value))
         else:
@@ -70,6 +85,8 @@ def _noun_phrase(items: Sequence[Item], k: int, anchored: bool) -> tuple[Mention
         k += 1
     end = items[k - 1].end if k > 0 else start
     following = items[k] if k < len(items) else None
+    if words and not names and following is not None and following.category == "halt" and _mover(words):
+        subject = True  # "bring the tool to a halt": what halts is the robot
     if words and not names and following is not None:
         if words[-1] in REGION_NOUNS and (following.category in ("cue", "time") or _weak(following)):
             return None, k  # "the vicinity of the mug": the object follows
@@ -89,12 +106,25 @@ def _noun_phrase(items: Sequence[Item], k: int, anchored: bool) -> tuple[Mention
         # "the height of the trajectory", "at a point 10 cm left": the path itself or a place, unless
         # the scene has such an object
         head = words[-1].removesuffix("'s")  # "the path's end"
-        mention.vague = head in _PATH_NOUNS or head in REGION_NOUNS
+        mention.vague = head in _PATH_NOUNS or head in REGION_NOUNS or subject
         return mention, k
     if deictic and anchored:  # "avoid that"; at a clause's start "that" is a conjunction ("... that you")
         kind = "all" if deictic in ("these", "those") else "one"
         return Mention(anaphor=kind, word=deictic, start=start, end=end), k
     return None, k
+
+
+def _mover(words: Sequence[str]) -> bool:
+    """Do the words name what moves along the path ("tool", "end effector": the robot's own)?"""
+    return "the " + " ".join(words) in MOVERS
+
+
+def _subject_pronoun(items: Sequence[Item], k: int) -> bool:
+    """Is the pronoun ``items[k]`` the robot as the subject of a verb, before the object the clause is
+    about ("once *it* comes within 3 cm of the reel", "when it gets near the vase")?"""
+    if items[k].text != "it" or k + 1 >= len(items) or items[k + 1].text.split()[0] not in _SUBJECT_VERBS:
+        return False
+    return any(it.category == "object" for it in items[k + 2 :])
 
 
 def _weak(item: Item) -> bool:

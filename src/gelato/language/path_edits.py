@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from gelato.language.clauses import Clause, Mention
+from gelato.language.edit_words import SPEED_ADDING, SPEED_SUBTRACTING
 
 __all__ = ["NeedsChange", "NotAPathEdit", "PathEdit", "edits_at_ends", "read_path_edits", "unused_amounts"]
 
@@ -109,13 +110,23 @@ def edits_at_ends(
     return out
 
 
+#: words after a speed in m/s that make it a change of the speed ("go 5 cm/s faster")
+_COMPARATIVES = frozenset(["faster", "slower", "quicker", "more", "less", "extra"])
+
+
+def _speed_delta(before: str, after: str) -> bool:
+    """Is a speed in m/s, with the words around it, a change of the speed ("by 5 cm/s", "add 5 cm/s",
+    "go 5 cm/s faster") rather than a speed to keep ("at 5 cm/s", "speed up to 0.5 m/s")?"""
+    return before == "by" or before in SPEED_ADDING or before in SPEED_SUBTRACTING or after in _COMPARATIVES
+
+
 def _profiles(clause: Clause, ends: Sequence[str], objects: Sequence[Mention]) -> list[PathEdit]:
     speed = [(i, a) for i, a in enumerate(clause.actions) if a.type == "speed"]
     direction = speed[0][1].direction if speed else None
     intensity = clause.action_intensity[speed[0][0]] if speed else None
     speeds = [a.value for a, *_ in clause.amounts if a.kind == "speed"]
     bare = [a.value for a, *_ in clause.amounts if a.kind == "bare"]
-    if any(a.kind == "speed" and before == "by" for a, _, before, _ in clause.amounts):
+    if any(a.kind == "speed" and _speed_delta(before, after) for a, _, before, after in clause.amounts):
         raise NotAPathEdit("a speed changed by an amount in m/s has no field (say 'at 0.2 m/s' or 'by 30%')")
     if objects and not clause.halt:
         raise NotAPathEdit(

@@ -32,7 +32,8 @@ PATH_ENDS: dict[str, str] = {
          "last stretch", "final stretch", "second half", "last bit", "final bit", "end of the path",
          "end of the trajectory", "end of the motion", "end of the movement", "end of the route",
          "goal of the path", "end of it", "arrival", "terminus", "terminate", "terminates", "end up",
-         "ends up", "ending up", "finish up", "wind up", "winds up"],
+         "ends up", "ending up", "finish up", "wind up", "winds up", "finishing", "finished", "you finish",
+         "you are done", "you're done"],
         "goal",
     ),
     **dict.fromkeys(
@@ -42,10 +43,15 @@ PATH_ENDS: dict[str, str] = {
         "both",
     ),
 }  # fmt: skip
-#: "after" / "before" a time on the path: with the goal (the start) it is beyond the path.
+#: "after" / "before" a time on the path: with the goal (the start) it is beyond the path; "until" (and
+#: "after") with an object: a section of the path (:mod:`gelato.language.edit_clauses`).
 TIME_WORDS: dict[str, str] = {
-    **dict.fromkeys(["after", "once", "upon", "beyond", "after you", "once you", "as soon as"], "after"),
+    **dict.fromkeys(
+        ["after", "once", "upon", "beyond", "after you", "once you", "as soon as", "having"], "after"
+    ),
     **dict.fromkeys(["before", "prior to", "before you"], "before"),
+    **dict.fromkeys(["until", "till", "up until", "until you", "till you", "up to the point where",
+                     "until the point where", "as long as you have not"], "until"),
 }  # fmt: skip
 #: words of a speed profile over the whole path: constant, or changing gradually.
 PROFILE_WORDS: dict[str, str] = {

@@ -12,12 +12,12 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
-from gelato.language.amounts import find_amounts
+from gelato.language.amounts import Amount, find_amounts
 from gelato.language.grounding import Grounder
 from gelato.language.lexicon import Action, Entry, phrase_table
 from gelato.language.vocabulary import singular
 
-__all__ = ["Item", "find_names", "tag"]
+__all__ = ["Item", "find_names", "range_spans", "tag"]
 
 _MAX_PHRASE = 6
 _DETS = frozenset(["the", "a", "an", "this", "that", "these", "those", "both", "each", "every", "its"])
@@ -106,6 +106,12 @@ def tag(words: Sequence[str], grounder: Grounder) -> list[Item]:
             items.append(Item("object", i, end, " ".join(words[i:end]), name))
             i = end
             continue
+        between = _range_at(words, i, amounts)
+        if between is not None:  # "between 1.0 and 1.3 m", "between -0.3 and 0.3"
+            end, low, high = between
+            items.append(Item("range", i, end, " ".join(words[i:end]), (low, high)))
+            i = end
+            continue
         if i in amounts:
             a = amounts[i]
             end = _measure_tail(words, a.end)
@@ -132,6 +138,39 @@ def tag(words: Sequence[str], grounder: Grounder) -> list[Item]:
             i += 1
     followed = [k + 1 < len(items) and items[k + 1].category == "amount" for k in range(len(items))]
     return [_as_bound(item, before_amount) for item, before_amount in zip(items, followed, strict=True)]
+
+
+def range_spans(words: Sequence[str]) -> list[tuple[int, int]]:
+    """Word ranges ``(first, last)`` of "between A and B" with two amounts (never split at its "and")."""
+    amounts = {a.start: a for a in find_amounts(words)}
+    spans = []
+    for i in range(len(words)):
+        found = _range_at(words, i, amounts)
+        if found is not None:
+            spans.append((i, found[0] - 1))
+    return spans
+
+
+def _range_at(words: Sequence[str], i: int, amounts: dict[int, Amount]) -> tuple[int, float, float] | None:
+    """(end, low, high) of "between A and B" at ``words[i]``; a bare A takes B's unit (between 90 and
+    120 cm: 0.9 to 1.2 m)."""
+    if words[i] != "between" or i + 1 not in amounts:
+        return None
+    first = amounts[i + 1]
+    if first.end >= len(words) or words[first.end] != "and" or first.end + 1 not in amounts:
+        return None
+    second = amounts[first.end + 1]
+    kinds = {first.kind, second.kind}
+    if not kinds <= {"length", "bare"}:
+        return None
+    low = first.value
+    if first.kind == "bare" and second.kind == "length":
+        try:
+            low *= second.value / float(words[second.start])
+        except (ValueError, ZeroDivisionError):
+            return None
+    low, high = sorted((low, second.value))
+    return second.end, low, high
 
 
 #: locatives that bound the amount right after them: "stay under 10 cm from the vase"

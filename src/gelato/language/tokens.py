@@ -31,8 +31,14 @@ MAX_INSTRUCTION_CHARS = 20_000
 #: punctuation at which clauses end.
 SPLIT_PUNCTUATION = frozenset(".,;:!?")
 
-# a number ("0.3", "10"), a word (letters with inner apostrophes: "don't"), or one punctuation mark
-_TOKEN = re.compile(r"(?P<num>\d+(?:\.\d+)?)|(?P<word>[^\W\d_]+(?:'[^\W\d_]+)*)|(?P<punct>[.,;:!?%])")
+# a number ("0.3", "10", "-0.3" after a space: "between -0.3 and 0.3"), a word (letters with inner
+# apostrophes: "don't"), a sign that is a word ("90°", "x > 0", "x = 0.6"), or one punctuation mark
+_TOKEN = re.compile(
+    r"(?P<num>(?<![\w.])-(?=\d)\d+(?:\.\d+)?|\d+(?:\.\d+)?)|(?P<word>[^\W\d_]+(?:'[^\W\d_]+)*)"
+    r"|(?P<sign><=|>=|[°<>=≤≥])|(?P<punct>[.,;:!?%])"
+)
+#: signs read as words: "≤" is "<=", "≥" is ">="
+_SIGNS = {"≤": "<=", "≥": ">="}
 _APOSTROPHES = str.maketrans({"\u2019": "'", "\u2018": "'", "\u02bc": "'", "`": "'", "\u00b4": "'"})
 
 
@@ -58,7 +64,8 @@ def normalise_word(word: str) -> str:
 
 
 def tokenize(text: str) -> list[Token]:
-    """Split ``text`` into :class:`Token` s (quotes, brackets and symbols other than ``%`` dropped)."""
+    """Split ``text`` into :class:`Token` s (quotes, brackets and symbols other than ``%``, ``°`` and the
+    comparison signs dropped)."""
     # NFKC can change lengths, so match on a per-character normalisation that keeps offsets: each
     # character is replaced by its normal form only when that form is one character long.
     if text.isascii():
@@ -73,6 +80,8 @@ def tokenize(text: str) -> list[Token]:
     for m in _TOKEN.finditer(flat):
         kind = m.lastgroup or "word"
         word = m.group().lower() if flat.isascii() else normalise_word(m.group())
+        if kind == "sign":
+            kind, word = "word", _SIGNS.get(word, word)
         if kind == "word" and word.endswith("'"):
             word = word.rstrip("'")
         tokens.append(Token(word, m.start(), m.end(), kind))

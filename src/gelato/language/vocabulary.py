@@ -12,6 +12,7 @@ __all__ = [
     "FRAGILE_WORDS",
     "GENERIC_HEADS",
     "HYPERNYMS",
+    "KIND_MODIFIERS",
     "NOT_TYPOS",
     "SYNONYM_GROUPS",
     "hypernyms",
@@ -83,9 +84,16 @@ HYPERNYMS: dict[str, frozenset[str]] = {
 }
 
 
+#: kinds that a name's modifier says of its object: a "toy airplane" is a toy (a "dog bed" is no dog, a
+#: "fruit basket" no fruit: most kind words before a head say what the object is for, not what it is).
+KIND_MODIFIERS = frozenset(["toy"])
+
+
 def hypernyms(words: tuple[str, ...] | list[str]) -> frozenset[str]:
-    """The kinds any of these words is a member of ("retriever" -> {"dog", "animal"} via "dog")."""
+    """The kinds any of these words is a member of ("retriever" -> {"dog", "animal"} via "dog"), or a
+    modifier of a name says ("toy airplane" -> {"toy"}, see :data:`KIND_MODIFIERS`)."""
     kinds = {kind for kind, members in HYPERNYMS.items() if any(w in members for w in words)}
+    kinds |= {w for w in words[:-1] if w in KIND_MODIFIERS}
     kinds |= {kind for kind, members in HYPERNYMS.items() if kinds & members}
     return frozenset(kinds)
 
