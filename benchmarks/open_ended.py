@@ -2,7 +2,9 @@
 
 Scores the sets ``tests/language/data/open_ended.json`` (development) and ``open_ended_heldout.json``
 (held out, never tuned on) with ``gelato.parse_instruction(text, scene)``, the scenes taken from
-``tests/language/data/open_ended_scenes/``. Both sets were written before the code they measure.
+``tests/language/data/open_ended_scenes/``. Both sets were written before the code they measure. Another
+set's scenes are found beside it: ``NAME_scenes/`` for ``NAME.json``, else the nearest shorter prefix
+(``edits_dev.json`` and ``edits_heldout.json`` read ``edits_scenes/``), or ``--scenes DIR``.
 
 Each item's ``expect`` holds either ``error`` (the name of the :class:`gelato.errors.GelatoError`
 subclass that must be raised, e.g. ``UnknownObjectError`` for "closer to the piano") or:
@@ -27,8 +29,9 @@ Outcomes counted besides the exact score:
 - **wrong, reported complete**: the item expects neither, the parser reported nothing unsupported, but
   its constraints are not the expected ones.
 
-Run: ``python benchmarks/open_ended.py [SET.json ...] [--failures N] [--json OUT.json]`` (both sets by
-default; a few seconds). ``PYTHONPATH=OTHER_CHECKOUT/src`` scores another checkout's code with these sets.
+Run: ``python benchmarks/open_ended.py [SET.json ...] [--scenes DIR] [--failures N] [--json OUT.json]``
+(both sets by default; a few seconds). ``PYTHONPATH=OTHER_CHECKOUT/src`` scores another checkout's code with
+these sets.
 """
 
 from __future__ import annotations
@@ -261,9 +264,19 @@ def load_scenes(items: Sequence[Mapping[str, Any]], root: Path = SCENES) -> dict
     return {name: gelato.load_scene(root / name) for name in sorted({i["scene"] for i in items})}
 
 
-def score_set(path: Path) -> Report:
+def scenes_beside(path: Path) -> Path:
+    """The scene folder of a set: ``NAME_scenes`` beside ``NAME.json``, else its nearest shorter prefix."""
+    parts = Path(path).stem.split("_")
+    for k in range(len(parts), 0, -1):
+        folder = Path(path).parent / ("_".join(parts[:k]) + "_scenes")
+        if folder.is_dir():
+            return folder
+    return SCENES
+
+
+def score_set(path: Path, scenes_dir: Path | None = None) -> Report:
     items = load_set(path)
-    scenes = load_scenes(items)
+    scenes = load_scenes(items, scenes_dir or scenes_beside(path))
     report = Report(Path(path).name)
     for item in items:
         report.outcomes.append(score_item(item, scenes[item["scene"]]))
@@ -295,6 +308,7 @@ def print_report(report: Report, failures: int) -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("sets", nargs="*", type=Path, default=list(SETS), help="set files (default: both)")
+    parser.add_argument("--scenes", type=Path, metavar="DIR", help="scene folder (default: beside the set)")
     parser.add_argument("--failures", type=int, default=0, metavar="N", help="list the first N misses")
     parser.add_argument("--json", type=Path, metavar="OUT", help="write every report as JSON")
     args = parser.parse_args(argv)
@@ -302,7 +316,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     reports = []
     for path in args.sets:
         start = time.perf_counter()
-        report = score_set(path)
+        report = score_set(path, args.scenes)
         print_report(report, args.failures)
         print(f"({time.perf_counter() - start:.1f} s)")
         reports.append(report)

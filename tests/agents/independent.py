@@ -24,10 +24,63 @@ specification (``/tmp/s19/spec.md`` of the session) as ``docs/observer.md`` sett
 * **Speed with `within`** — the zone is the modified path's waypoints within ``within + 5 mm``; an
   empty zone fails (speed and factor), with the nearest approach in the detail.
 * **Specific beats general** — a global speed constraint is judged outside the zones of the
-  command's targeted speed constraints (``within + 5 cm``, else 15 cm, always the 5 nearest), on the
+  command's targeted speed constraints (``within + 5 cm``, else 15 cm, always the nearest stretch), on the
   whole path when nothing is left; a targeted factor is relative to the original speeds in its zone.
 * **Sharp turns** — when a constraint may change positions, no waypoint of the result turns (angle
   between the segments beside it) by more than ``max(120 deg, the original's turn there + 0.2 rad)``.
+
+The edits of issue #21, restated from the "Semantics" of ``docs/edits.md`` (gelato's code for them
+unread):
+
+* **extend** — the goal is the original goal plus ``amount`` (0.1 m) along the word, or along the
+  motion at the goal (read as the last segment or the chord over the last 1-5 cm, the reading nearest
+  the result), within ``max(1 cm, 10 %)``; every course point of the original within 1 cm of the result;
+  every result waypoint within 1 cm of the original or within that tolerance of the straight extension;
+  speeds on the extension the goal's (the mean where the goal is at rest).
+* **stop** — the first point of the original's polyline (1 mm samples) within ``within`` (0.1 m) of the
+  target is the goal (+-1 cm, the earliest to the latest such point the sampling error allows); every
+  result waypoint within 1 cm of the original up to there, and the original's course up to there within
+  1 cm of the result. An original that never comes that near fails.
+* **extend / stop resample the path**: every other rule (and the sanity rules but the fixed start) then
+  compares the result with the original *as the edit leaves it* — each result waypoint's foot on the
+  expected path, walked in order, with the original's speed there.
+* **section** — the waypoints after (until) the original's closest approach (each waypoint that may be
+  it left out): the speed (+-10 %), the factor or the direction's default (0.5x / 1.5x, +-10 %), and the
+  direction's mean ratio; the others' speeds stay (``max(5 mm/s, 5 %)``) unless another speed
+  constraint is in the command.
+* **not_over** — no waypoint (segment sample, 2.5 mm tolerance) above the target's lowest point within
+  the margin of its footprint seen along ``up`` (the projected surface samples bound the distance to the
+  footprint within ``R_COV``); the least lateral change: nothing moves when the original is not over it,
+  no lateral move wider than the widened footprint + 2 cm, and the waypoints 30 cm from it stay (as
+  "local"; with several not_over, "it" is every one of their targets).
+* **bound** — every waypoint inside the half-spaces (a direction word's limit is the coordinate of the
+  world axis the word points along: ``up`` 0.96 is z <= 0.96); the least change: the original projected
+  onto the planes it leaves, within 1 mm, when the command's other position changes are bounds too.
+* **turn_speed** — turns on the original's course (the angle between the course segments at each course
+  point); the zone the waypoints within 5 cm of arc of a turn over the angle (default 30 deg); the speed
+  rules of `speed` there; speeds 10 cm of arc from every turn stay; no turn fails with the sharpest.
+  "Per length" leaves the chord open: a turn between the chords of 2 or 3 cm either side of a waypoint
+  may be one too (it widens the part whose speeds may change, and a turn there is not "none").
+* **smooth_corners** — within 10 cm of arc of the original's corners no course turn of the result over
+  the angle; the ends stay and every waypoint within 10 cm of the original path (not judged beside
+  another position change).
+* **climb** — a waypoint is on a rising (falling) course segment when both course segments beside its
+  course point climb (drop) more than 5 deg (possibly: either; the chords of 2 and 3 cm either side read
+  it too, surely when all agree); delta (``max(1 cm/s, 10 %)``), factor or direction on them; the rest
+  stay (outside every climb of the command); none fails with the steepest.
+* **trapezoidal** — by the result's arc length: from a fifth of the cruise speed (the given one, else the
+  median of the middle), monotone ramps over the first and last 20 % (ending at a fifth or slower), the
+  cruise within 10 % between.
+* **constant_acceleration** — time from the speeds (a segment at constant acceleration takes
+  ``2 l / (v_i + v_i+1)``), a least-squares line of speed against time with residual RMS within 10 % of
+  the mean speed, its slope of the direction's sign and the acceleration within 10 %; without an
+  acceleration the fitted change over the path at least 15 % of the mean speed (never a constant speed).
+* **pattern** — the offset across the original's horizontal direction of motion changes sides
+  ``2 periods - 1`` times (offsets under 2 % of the amplitude have no side); every window of half a
+  period (plus two waypoint spacings) between 10 % and 90 % of the length reaches 75 % of the amplitude;
+  no offset over 125 %; no offset at the ends. Periods by default one per 20 cm (rounded down) of the
+  path or of its horizontal part (the fewer), at least 2. With another position change in the command,
+  the offset's mean over a period is removed and the ends are not judged.
 
 Where the sampling error leaves a waypoint's membership of a set open, every rule takes the reading
 most favourable to the result (a rule fails only when it fails for every reading).
@@ -76,7 +129,9 @@ COARSE = 0.008  # m, spacing of the coarse face grid that bounds distances from 
 EPS = 1e-9
 
 # -- the observer's documented defaults (docs/observer.md, "Defaults"), restated, not imported -------
-NEAREST = 5
+NEAREST_LENGTH = 0.2  # issue #20: the nearest waypoints stand for 20 cm of the original path ...
+NEAREST_MIN = 3  # ... and are at least 3
+SPACING_WINDOW = 0.02  # m: a waypoint's spacing is the chord across about 2 cm of waypoints over their count
 DISTANCE_CHANGE = 0.02
 HEADROOM_FRACTION = 0.25
 CARTESIAN_CHANGE = 0.02
@@ -89,10 +144,12 @@ LOCAL_TRANSITION = 0.15  # ... the 15 cm; also how far past another target's nea
 LOCAL_TOL, LOCAL_FRACTION = 0.01, 0.2  # "local": a far waypoint stays within max(1 cm, 20 % of the amount)
 SHARP_TURN, SHARP_TURN_SLACK = 2.0 * math.pi / 3.0, 0.2  # rad: no new turn over max(120 deg, original + 0.2)
 COURSE_STEP = 0.02  # issue #20: turns are judged on the course, about one averaged point per 2 cm
-KINK_TOL = 0.002  # issue #20: on a dense path no waypoint's change 2 mm off its neighbours' midpoint
+KINK_TOL = 0.002  # issue #20: on a dense path no waypoint's change 2 mm off its neighbours' midpoint ...
+KINK_SLOPE = 2.0  # ... plus 2 x half the spacing there (a corner of slope change 2 passes at any spacing)
 SHORT_SEGMENT = 1e-6  # m: a turn beside a shorter segment has no direction and is not judged
 SPEED_CHANGE = 0.15
 FACTOR_FRACTION = 0.1
+FACTOR_TRANSITION = 0.02  # issue #20: the factor is not judged within 2 cm of path of its zone's edges
 SPEED_FLOOR = 0.001
 SPEED_INFLUENCE = 0.15
 WITHIN_TRANSITION = 0.05
@@ -105,10 +162,35 @@ SPEED_TOL, SPEED_TOL_FRACTION = 0.005, 0.05
 
 POSITION_TYPES = {"distance", "cartesian", "above", "below", "endpoint"}
 SPEED_TYPES = {"speed", "profile"}
+# issue #21 (docs/edits.md): the edits that move the path, and those that change speeds only
+POSITION_TYPES |= {"extend", "stop", "not_over", "bound", "smooth_corners", "pattern"}
+SPEED_TYPES |= {"section", "turn_speed", "climb"}
+SPEED_CHANGING = set(SPEED_TYPES)
 ENDPOINT_CHANGE = 0.02  # a moved end, along its direction word, at intensity 1
 ENDPOINT_AT, ENDPOINT_NEXT_TO = 0.04, 0.1  # an end at / next to an object: at most this far from it
 PROFILE_FRACTION = 1.0 / 3.0  # a speed profile is judged on the last (first) third by arc length
 KNOWN_TYPES = POSITION_TYPES | SPEED_TYPES
+
+# -- the edits of issue #21 (docs/edits.md, "Records" and "Semantics"), restated ------------------------
+EXTEND_DEFAULT = 0.1  # m, extend without an amount
+FOLLOW_TOL = 0.01  # extend: every point of the original's course within 1 cm of the result
+STOP_WITHIN, STOP_TOL = 0.1, 0.01  # stop: default `within`; the goal at the cut within 1 cm
+SECTION_SLOWER, SECTION_FASTER = 0.5, 1.5  # section: the direction's default factors (+-10 %)
+NOT_OVER_REACH = 0.30  # not_over: waypoints this far from the footprint stay (as "local")
+NOT_OVER_SLACK = 0.02  # not_over: no lateral move wider than the widened footprint + 2 cm
+BOUND_TOL, BOUND_INSIDE_TOL = 0.001, 1e-6  # bound: least change within 1 mm; inside up to rounding
+TURN_ANGLE, TURN_REACH = 30.0, 0.05  # turns: default angle (deg); the zone, metres of arc
+TURN_SLACK_DEG = 1.0  # a turn within 1 deg of the angle may be read either way
+SMOOTH_REACH = 0.10  # smooth_corners: within 10 cm of the original; "where the original had one"
+CLIMB_ANGLE, CLIMB_SLACK_DEG = 5.0, 0.5  # climb: a course segment steeper than 5 deg (+-0.5 either way)
+CLIMB_DELTA_TOL = 0.01  # climb delta: +-max(0.01 m/s, 10 %)
+TRAPEZOID_RAMP, TRAPEZOID_START = 0.2, 0.2  # ramps over 20 % of the length, from a fifth of the cruise
+RAMP_TOL = SPEED_FLOOR  # a monotone ramp: no step back by more than 1 mm/s
+ACCEL_RMS, ACCEL_TOL = 0.1, 0.1  # constant acceleration: residual RMS within 10 % of the mean speed
+PATTERN_AMPLITUDE, PATTERN_LENGTH, PATTERN_MIN_PERIODS = 0.02, 0.2, 2  # defaults: 2 cm, one per 20 cm
+PATTERN_AMPLITUDE_TOL, PATTERN_BLEND = 0.25, 0.1  # amplitude +-25 %; ends blended over 10 % of the length
+PATTERN_SIGN_FLOOR = 0.02  # offsets under 2 % of the amplitude have no side (a blended lobe still has)
+CHORD_WINDOWS = (0.02, 0.03)  # "per length": slopes and turns may also be read on chords this long
 
 # the schema's direction spellings, written out again on purpose: this module imports nothing of gelato
 _ALIASES = {
@@ -497,8 +579,40 @@ class Finding:
         )
 
 
-def _nearest(d: np.ndarray) -> np.ndarray:
-    return np.argsort(d, kind="stable")[: min(NEAREST, len(d))]
+def spacing(p: np.ndarray) -> np.ndarray:
+    """``(N,)`` how much path each waypoint of ``p`` stands for (docs/observer.md, "per length"): the
+    chord from waypoint ``i - K`` to ``i + K`` (clipped to the path) over the index span, with ``K`` the
+    nearest whole number to 1 cm over the mean spacing (at least 1), the mean spacing the length through
+    every ``max(1, N // 200)``-th waypoint over ``N - 1``; never under a quarter of that mean."""
+    n = len(p)
+    if n < 2:
+        return np.zeros(n)
+    step = max(1, n // 200)
+    idx = list(range(0, n, step))
+    if idx[-1] != n - 1:
+        idx.append(n - 1)
+    mean = float(sum(np.linalg.norm(p[b] - p[a]) for a, b in itertools.pairwise(idx))) / (n - 1)
+    if mean <= 0.0:
+        return np.zeros(n)
+    half = max(1, math.floor(0.5 * SPACING_WINDOW / mean + 0.5))
+    out = np.empty(n)
+    for i in range(n):
+        a, b = max(i - half, 0), min(i + half, n - 1)
+        out[i] = max(float(np.linalg.norm(p[b] - p[a])) / (b - a), 0.25 * mean)
+    return out
+
+
+def _nearest(d: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """The nearest waypoints by ``d``, until their ``w`` (spacing) reaches NEAREST_LENGTH, at least
+    NEAREST_MIN (all when the path is shorter)."""
+    order = np.argsort(d, kind="stable")
+    total, k = 0.0, 0
+    for j in order:
+        k += 1
+        total += float(w[j])
+        if total >= NEAREST_LENGTH - 1e-12:
+            break
+    return order[: min(max(k, NEAREST_MIN), len(d))]
 
 
 def polyline_distance(points: np.ndarray, path: np.ndarray) -> np.ndarray:
@@ -577,6 +691,144 @@ def _segment_points(p: np.ndarray, step: float = SEGMENT_STEP) -> tuple[np.ndarr
     return np.vstack(out), np.concatenate(seg)
 
 
+# -- issue #21: helpers of the edits (docs/edits.md, "Semantics"), restated without gelato -------------
+def arc_lengths(p: np.ndarray) -> np.ndarray:
+    """``(N,)`` arc length from the first point of ``p`` to each point."""
+    p = np.asarray(p, dtype=float)
+    if len(p) == 0:
+        return np.zeros(0)
+    return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))])
+
+
+def course_runs(n: int, size: int) -> list[tuple[int, int]]:
+    """The waypoint index range ``[a, b)`` each course point of ``course(p, size)`` averages."""
+    if size >= n:
+        return [(i, i + 1) for i in range(n)]
+    runs, extra = divmod(n - 2, size - 2)
+    out, start = [(0, 1)], 1
+    for r in range(size - 2):
+        length = runs + (1 if r < extra else 0)
+        out.append((start, start + length))
+        start += length
+    out.append((n - 1, n))
+    return out
+
+
+def course_arcs(p: np.ndarray, size: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The course points of ``p`` and where they stand on its arc length (the mean over each run), with
+    the course point of every waypoint: ``(points (M, 3), arcs (M,), owner (N,))``."""
+    arc = arc_lengths(p)
+    runs = course_runs(len(p), size)
+    owner = np.empty(len(p), dtype=int)
+    for r, (a, b) in enumerate(runs):
+        owner[a:b] = r
+    return course(p, size), np.array([arc[a:b].mean() for a, b in runs]), owner
+
+
+def dense_polyline(p: np.ndarray, step: float = SEGMENT_STEP) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The waypoints of ``p`` and points at most ``step`` apart between them, in order: ``(points, arc,
+    is_waypoint)``."""
+    pts, flags = [], []
+    for k in range(len(p) - 1):
+        a, b = p[k], p[k + 1]
+        m = max(math.ceil(np.linalg.norm(b - a) / step), 1)
+        f = np.arange(m)[:, None] / m
+        pts.append(a + f * (b - a))
+        flags.append(np.arange(m) == 0)
+    pts.append(p[-1:])
+    flags.append(np.ones(1, dtype=bool))
+    q = np.vstack(pts)
+    return q, arc_lengths(q), np.concatenate(flags)
+
+
+def project_in_order(
+    points: np.ndarray, verts: np.ndarray, slack: float = 0.005
+) -> tuple[np.ndarray, np.ndarray]:
+    """Each point's foot on the polyline ``verts`` and the foot's arc length, walking forwards: among the
+    feet no more than ``slack`` behind the previous one the nearest (of equally near ones the first not
+    behind it), unless the nearest of all is 2 cm nearer (a path that retraces itself — "go left" after
+    moving right — is read in order)."""
+    a, b = verts[:-1], verts[1:]
+    ab = b - a
+    seg = np.linalg.norm(ab, axis=1)
+    start = arc_lengths(verts)[:-1]
+    l2 = np.maximum(seg**2, 1e-300)
+    feet, arcs, prev = np.empty((len(points), 3)), np.empty(len(points)), 0.0
+    for i, q in enumerate(points):
+        t = np.clip(((q - a) * ab).sum(axis=1) / l2, 0.0, 1.0)
+        foot = a + t[:, None] * ab
+        d = np.linalg.norm(q - foot, axis=1)
+        s = start + t * seg
+        best = int(np.argmin(d))
+        ahead = np.flatnonzero(s >= prev - slack)
+        if len(ahead):
+            j = int(ahead[np.argmin(d[ahead])])
+            ties = ahead[(d[ahead] <= d[j] + 1e-4) & (s[ahead] >= prev)]
+            if len(ties):  # equally near: the foot that does not go back
+                j = int(ties[np.argmin(s[ties])])
+            if d[j] <= d[best] + 0.02:
+                best = j
+        feet[i], arcs[i], prev = foot[best], s[best], s[best]
+    return feet, arcs
+
+
+def chords(p: np.ndarray, w: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(back, forward)``: for each waypoint the chord from the point ``w`` of arc before it to it, and
+    from it to the point ``w`` after it (clipped to the path: zero at the ends)."""
+    arc = arc_lengths(p)
+
+    def point(s: np.ndarray) -> np.ndarray:
+        return np.column_stack([np.interp(s, arc, p[:, k]) for k in range(3)])
+
+    return p - point(np.maximum(arc - w, 0.0)), point(np.minimum(arc + w, arc[-1])) - p
+
+
+def slope_deg(v: np.ndarray, up: np.ndarray) -> np.ndarray:
+    """``(M,)`` how steeply each vector climbs, degrees (NaN for a vector shorter than SHORT_SEGMENT)."""
+    rise = v @ up
+    flat = np.linalg.norm(v - np.outer(rise, up), axis=1)
+    out = np.degrees(np.arctan2(rise, flat))
+    return np.where(np.linalg.norm(v, axis=1) > SHORT_SEGMENT, out, np.nan)
+
+
+def angle_deg(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``(M,)`` the angle between the rows of ``a`` and ``b``, degrees (NaN beside a short one)."""
+    na, nb = np.linalg.norm(a, axis=1), np.linalg.norm(b, axis=1)
+    ok = (na > SHORT_SEGMENT) & (nb > SHORT_SEGMENT)
+    cos = np.einsum("ij,ij->i", a, b) / np.where(ok, na * nb, 1.0)
+    return np.where(ok, np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))), np.nan)
+
+
+def halfspaces(c: dict, scene: IndependentScene) -> list[tuple[np.ndarray, float]]:
+    """A bound record as half-spaces ``n . p <= c`` (``n`` unit). A direction word's limit is a scene
+    coordinate: along the world axis the word points along (``up`` 1.25: z <= 1.25; ``down`` 0.8: z >= 0.8),
+    else along the word's own vector."""
+    if c.get("axis"):
+        e = np.eye(3)["xyz".index(c["axis"])]
+        out = []
+        if c.get("min") is not None:
+            out.append((-e, -float(c["min"])))
+        if c.get("max") is not None:
+            out.append((e, float(c["max"])))
+        return out
+    u = scene.direction(c["direction"])
+    k = int(np.argmax(np.abs(u)))
+    if abs(abs(u[k]) - 1.0) < 1e-9:  # along a world axis: the limit is that coordinate
+        return [(np.sign(u[k]) * np.eye(3)[k], float(np.sign(u[k]) * c["limit"]))]
+    positive = _ALIASES.get(c["direction"], c["direction"]) in _DEFAULT_AXES
+    return [(u, float(c["limit"]) if positive else -float(c["limit"]))]
+
+
+def clip_to(points: np.ndarray, spaces: list[tuple[np.ndarray, float]]) -> np.ndarray:
+    """``points`` projected onto each half-space they leave, one after the other (the least change for
+    half-spaces along orthogonal or parallel axes)."""
+    q = np.array(points, dtype=float, copy=True)
+    for n, c in spaces:
+        over = q @ n - c
+        q = q - np.maximum(over, 0.0)[..., None] * n
+    return q
+
+
 class Checker:
     """Every rule of ``success`` for one original, one result and their constraints."""
 
@@ -590,7 +842,10 @@ class Checker:
         for c in self.constraints:
             if isinstance(c.get("direction"), str):
                 c["direction"] = _ALIASES.get(c["direction"].strip().lower(), c["direction"].strip().lower())
+        self._fp: dict[str, dict[str, Any]] = {}
+        self._build_reference()  # issue #21: an extend or a stop resamples the path (self.o_true kept)
         self.seg0, self.seg1 = _segment_points(self.o[:, :3]), _segment_points(self.m[:, :3])
+        self.w0 = spacing(self.o[:, :3])  # the length each waypoint stands for (the nearest stretch)
         self._d: dict[str, dict[str, np.ndarray]] = {}
         self.unchecked: list[str] = []
 
@@ -620,11 +875,25 @@ class Checker:
     def dist(self, name: str, which: str) -> np.ndarray:
         return self.distances(name)[which]
 
+    def _off_the_edges(self, idx: np.ndarray) -> np.ndarray:
+        """``idx`` without its waypoints closer than FACTOR_TRANSITION of path to an edge of the set (an
+        edge half way, by the original's spacing, between a member and a neighbour that is not); all of
+        ``idx`` when that leaves nothing (docs/observer.md: the ramp at a zone's edge is not judged)."""
+        n = len(self.o)
+        member = np.zeros(n, dtype=bool)
+        member[idx] = True
+        arc = np.cumsum(self.w0) - self.w0[0]
+        edges = [0.5 * (arc[k] + arc[k + 1]) for k in range(n - 1) if member[k] != member[k + 1]]
+        if not edges or not len(idx):
+            return idx
+        keep = [j for j in idx if min(abs(arc[j] - e) for e in edges) >= FACTOR_TRANSITION]
+        return np.asarray(keep, dtype=int) if keep else idx
+
     # -- distance -------------------------------------------------------------------------------------
     def distance(self, i: int, c: dict) -> list[Finding]:
         intensity = float(c.get("intensity", 1.0))
         d0, d1 = self.dist(c["target"], "original"), self.dist(c["target"], "modified")
-        n0, n1 = _nearest(d0), _nearest(d1)
+        n0, n1 = _nearest(d0, self.w0), _nearest(d1, self.w0)
         before, after = float(d0[n0].mean()), float(d1[n1].mean())
         # k-smallest means move by at most the largest error of the values near the front
         e_b = float(distance_error(d0[n0]).max())
@@ -705,7 +974,7 @@ class Checker:
         zones = []
         for mask in (d + e <= radius, d - e <= radius):
             mask = mask.copy()
-            mask[_nearest(d)] = True
+            mask[_nearest(d, self.w0)] = True
             zones.append(np.flatnonzero(mask))
         return zones
 
@@ -855,12 +1124,12 @@ class Checker:
     # -- speed ----------------------------------------------------------------------------------------
     def _targeted_zone(self, c: dict, surely: bool) -> np.ndarray:
         """The zone of a targeted speed constraint (modified path): ``d1 <= within + 5 cm`` with `within`,
-        else ``d1 <= 15 cm``, always the 5 nearest; ``surely`` / possibly under the sampling error."""
+        else ``d1 <= 15 cm``, always the nearest stretch; ``surely`` / possibly under the sampling error."""
         d = self.dist(c["target"], "modified")
         e = distance_error(d)
         reach = c["within"] + WITHIN_TRANSITION if c.get("within") is not None else SPEED_INFLUENCE
         zone = (d + e <= reach) if surely else (d - e <= reach)
-        zone[_nearest(d)] = True
+        zone[_nearest(d, self.w0)] = True
         return zone
 
     def _speed_sets(self, c: dict) -> list[np.ndarray | None]:
@@ -869,7 +1138,7 @@ class Checker:
         * global (no target): the waypoints outside the zones of the command's targeted speed
           constraints ("specific beats general"; surely outside, possibly outside), the whole path when
           nothing is left or there is no targeted one;
-        * target without `within`: the 5 nearest waypoints of the modified path;
+        * target without `within`: the nearest stretch (20 cm) of waypoints of the modified path;
         * `within`: the zone ``d1 <= within + 5 mm`` (surely, possibly), None where it is empty.
         """
         n = len(self.m)
@@ -888,7 +1157,7 @@ class Checker:
         d = self.dist(c["target"], "modified")
         within = c.get("within")
         if within is None:
-            return [_nearest(d)]
+            return [_nearest(d, self.w0)]
         e = distance_error(d)
         reach = within + WITHIN_SLACK
         return [np.flatnonzero(mask) if mask.any() else None for mask in (d + e <= reach, d - e <= reach)]
@@ -944,7 +1213,7 @@ class Checker:
             tol = FACTOR_FRACTION * factor
             best: Finding | None = None
             for idx in candidates:
-                moving = idx[v0[idx] >= SPEED_FLOOR]
+                moving = self._off_the_edges(idx[v0[idx] >= SPEED_FLOOR])
                 if not len(moving):
                     continue
                 r = v1[moving] / v0[moving]
@@ -1088,6 +1357,10 @@ class Checker:
         arc = np.concatenate([[0.0], np.cumsum(steps)])
         s = arc / arc[-1] if arc[-1] > 0 else np.zeros(len(arc))
         kind = c["kind"]
+        if kind == "trapezoidal":
+            return self.trapezoidal(i, c)
+        if kind == "constant_acceleration":
+            return self.constant_acceleration(i, c)
         if kind == "constant":
             target = c.get("speed") or float(v0.mean())
             tol = max(SPEED_TOL, FACTOR_FRACTION * target)
@@ -1115,6 +1388,1067 @@ class Checker:
                     f"largest rise {rise:.3g}",
                 )
             )
+        return out
+
+    # -- issue #21: the edits (docs/edits.md, "Semantics") -----------------------------------------------
+    def _other(self, i: int, kinds: set[str]) -> bool:
+        """Whether a constraint of the command other than ``i`` is of one of ``kinds``."""
+        return any(k != i and o.get("type") in kinds for k, o in enumerate(self.constraints))
+
+    def _bounds(self, skip: int | None = None) -> list[tuple[np.ndarray, float]]:
+        spaces: list[tuple[np.ndarray, float]] = []
+        for k, c in enumerate(self.constraints):
+            if k != skip and c.get("type") == "bound":
+                spaces += halfspaces(c, self.scene)
+        return spaces
+
+    def _motion_directions(self, p: np.ndarray) -> list[np.ndarray]:
+        """Readings of "the direction of motion at the goal": the last segment, and the chords over the
+        last 1, 2, 3 and 5 cm of the path (the record does not say over how much path)."""
+        arc = arc_lengths(p)
+        out = []
+        for back in (0.0, 0.01, 0.02, 0.03, 0.05):
+            if back == 0.0:
+                steps = np.linalg.norm(np.diff(p, axis=0), axis=1)
+                moving = np.flatnonzero(steps > SHORT_SEGMENT)
+                if not len(moving):
+                    continue
+                j = int(moving[-1])
+                d = p[j + 1] - p[j]
+            else:
+                s = max(arc[-1] - back, 0.0)
+                q = np.array([np.interp(s, arc, p[:, k]) for k in range(3)])
+                d = p[-1] - q
+            norm = float(np.linalg.norm(d))
+            if norm > SHORT_SEGMENT:
+                out.append(d / norm)
+        return out
+
+    def _extend_plan(self, c: dict) -> dict[str, Any]:
+        """The extension the record asks for: its direction ``u`` (the reading nearest the result's goal
+        when the record names none), ``amount``, the expected goal and the expected path."""
+        o = self.o_true[:, :3]
+        amount = float(c.get("amount") or EXTEND_DEFAULT)
+        if c.get("direction"):
+            us = [self.scene.direction(c["direction"])]
+        else:
+            us = self._motion_directions(o) or [np.zeros(3)]
+        spaces = self._bounds()
+        goals = [clip_to(o[-1] + amount * u, spaces) for u in us]
+        k = int(np.argmin([np.linalg.norm(self.m[-1, :3] - g) for g in goals]))
+        v0 = self.o_true[:, 3]
+        v_goal = float(v0[-1]) if v0[-1] >= SPEED_FLOOR else float(v0.mean())
+        verts = np.vstack([o, goals[k][None, :]])
+        return {
+            "u": us[k],
+            "amount": amount,
+            "goal": goals[k],
+            "verts": verts,
+            "v_goal": v_goal,
+            "readings": len(us),
+        }
+
+    def _stop_plan(self, c: dict) -> dict[str, Any]:
+        """Where the original first comes within ``within`` of the target, on its polyline (1 mm samples):
+        the earliest and the latest arc length the sampling error leaves possible."""
+        o = self.o_true[:, :3]
+        within = float(c.get("within") or STOP_WITHIN)
+        pts, arc, _ = dense_polyline(o)
+        d = self.scene.by_name[c["target"]].signed_distance(pts)
+        e = distance_error(d)
+        possible, surely = d - e <= within, d + e <= within
+        plan: dict[str, Any] = {"within": within, "nearest": float(d.min()), "at": float(arc[np.argmin(d)])}
+        if not possible.any():
+            plan["verts"] = None
+            return plan
+        k0 = int(np.argmax(possible))
+        if surely.any():
+            k1 = int(np.argmax(surely))
+        else:  # no sample surely within: the first run of possible ones
+            run = np.flatnonzero(~possible[k0:])
+            k1 = k0 + (int(run[0]) - 1 if len(run) else len(pts) - 1 - k0)
+        arc0 = arc_lengths(o)
+        keep = np.flatnonzero(arc0 < arc[k1] - 1e-12)
+        plan.update(early=float(arc[k0]), late=float(arc[k1]), cut=pts[k0 : k1 + 1])
+        plan["verts"] = np.vstack([o[keep], pts[k1][None, :]])
+        return plan
+
+    def _build_reference(self) -> None:
+        """With an extend or a stop the result is resampled along its arc length: every rule of the other
+        constraints (and the sanity rules) compares the result with the original *as that edit leaves it*
+        — each result waypoint's foot on the expected path (walked in order), the original's speed there
+        (linear in arc length; on an extension the goal's speed)."""
+        self.o_true = self.o
+        self.plans: dict[int, dict[str, Any]] = {}
+        self.v_alt = np.full(len(self.m), np.nan)
+        self.on_extension = np.zeros(len(self.m), dtype=bool)
+        n0 = len(self.o)
+        if n0 < 2 or len(self.m) != n0:
+            return
+        which = [k for k, c in enumerate(self.constraints) if c.get("type") in ("extend", "stop")]
+        for k in which:
+            c = self.constraints[k]
+            self.plans[k] = self._extend_plan(c) if c["type"] == "extend" else self._stop_plan(c)
+        if not which:
+            return
+        plan = self.plans[which[0]]  # one resampling edit shapes the reference (the first)
+        verts = plan.get("verts")
+        if verts is None:
+            return
+        arc0 = arc_lengths(self.o_true[:, :3])
+        length0 = float(arc0[-1])
+        feet, s = project_in_order(self.m[:, :3], verts)
+        v0 = self.o_true[:, 3]
+        speeds = np.interp(np.minimum(s, length0), arc0, v0)
+        if self.constraints[which[0]]["type"] == "extend":
+            ext = s > length0 + 1e-6
+            speeds[ext] = plan["v_goal"]
+            self.on_extension = ext
+            if abs(plan["v_goal"] - v0[-1]) > SPEED_TOL:  # the goal at rest: the junction reads both ways
+                gap = float(np.linalg.norm(np.diff(self.m[:, :3], axis=0), axis=1).max())
+                near = np.abs(s - length0) <= gap
+                self.v_alt[near] = np.where(ext[near], v0[-1], plan["v_goal"])
+        self.o = np.column_stack([feet, speeds])
+
+    def extend(self, i: int, c: dict) -> list[Finding]:
+        plan = self.plans[i]
+        o, m = self.o_true[:, :3], self.m[:, :3]
+        amount = plan["amount"]
+        tol = max(AMOUNT_TOL, AMOUNT_FRACTION * amount)
+        off = float(np.linalg.norm(m[-1] - plan["goal"]))
+        how = (
+            f"along {c['direction']!r}"
+            if c.get("direction")
+            else f"along the motion at the goal ({plan['readings']} readings)"
+        )
+        out = [
+            Finding(
+                i,
+                "extend: the goal is the original goal plus the amount",
+                off <= tol + EPS,
+                off,
+                0.0,
+                tol,
+                f"{amount:.3g} m {how}",
+            )
+        ]
+        if self._other(i, POSITION_TYPES - {"extend"}):
+            why = "not judged: another constraint of the command changes positions"
+            out.append(Finding(i, "extend: the path followed", True, 0.0, FOLLOW_TOL, 0.0, why))
+            return out
+        size = course_size(o)
+        pts, _, _ = course_arcs(o, size)
+        gap = polyline_distance(pts, m)
+        j = int(np.argmax(gap))
+        out.append(
+            Finding(
+                i,
+                "extend: the original followed to its goal (its course within 1 cm of the result)",
+                gap[j] <= FOLLOW_TOL + EPS,
+                float(gap[j]),
+                FOLLOW_TOL,
+                0.0,
+                f"course point {j}",
+            )
+        )
+        d_orig = polyline_distance(m, o)
+        d_ext = polyline_distance(m, np.vstack([o[-1], plan["goal"]]))
+        excess = np.minimum(d_orig - FOLLOW_TOL, d_ext - tol)
+        j = int(np.argmax(excess))
+        out.append(
+            Finding(
+                i,
+                "extend: nothing but the original and the straight extension",
+                excess[j] <= EPS,
+                float(min(d_orig[j], d_ext[j])),
+                FOLLOW_TOL,
+                tol,
+                f"waypoint {j}: {d_orig[j]:.4f} m from the original, {d_ext[j]:.4f} m from the extension",
+            )
+        )
+        if not self._other(i, SPEED_CHANGING) and self.on_extension.any():
+            idx = np.flatnonzero(self.on_extension)
+            v_goal = plan["v_goal"]
+            allowed = max(SPEED_TOL, SPEED_TOL_FRACTION * v_goal)
+            err = np.abs(self.m[idx, 3] - v_goal)
+            alt = self.v_alt[idx]
+            err = np.where(np.isnan(alt), err, np.minimum(err, np.abs(self.m[idx, 3] - np.nan_to_num(alt))))
+            k = int(np.argmax(err))
+            out.append(
+                Finding(
+                    i,
+                    "extend: speeds on the extension are the goal's",
+                    err[k] <= allowed + EPS,
+                    float(self.m[idx[k], 3]),
+                    v_goal,
+                    allowed,
+                    f"waypoint {int(idx[k])}",
+                )
+            )
+        return out
+
+    def stop(self, i: int, c: dict) -> list[Finding]:
+        plan = self.plans[i]
+        o, m = self.o_true[:, :3], self.m[:, :3]
+        if plan.get("verts") is None:
+            why = (
+                f"the original never comes within {plan['within']:.3g} m of {c['target']!r}: "
+                f"its nearest approach is {plan['nearest']:.4f} m (at {plan['at']:.3f} m of its length)"
+            )
+            return [
+                Finding(
+                    i,
+                    "stop: the original comes near the target",
+                    False,
+                    plan["nearest"],
+                    plan["within"],
+                    0.0,
+                    why,
+                )
+            ]
+        cut = clip_to(plan["cut"], self._bounds())
+        off = float(np.linalg.norm(cut - m[-1], axis=1).min())
+        tol = SEGMENT_STEP  # the cut is found on 1 mm samples
+        out = [
+            Finding(
+                i,
+                "stop: the goal where the original first comes within `within`",
+                off <= STOP_TOL + tol + EPS,
+                off,
+                STOP_TOL,
+                tol,
+                f"cut between {plan['early']:.4f} and {plan['late']:.4f} m of the original's length",
+            )
+        ]
+        if self._other(i, POSITION_TYPES - {"stop"}):
+            why = "not judged: another constraint of the command changes positions"
+            out.append(Finding(i, "stop: the original up to the cut", True, 0.0, STOP_TOL, 0.0, why))
+            return out
+        beyond = polyline_distance(m, plan["verts"])
+        j = int(np.argmax(beyond))
+        out.append(
+            Finding(
+                i,
+                "stop: nothing but the original up to the cut",
+                beyond[j] <= STOP_TOL + tol + EPS,
+                float(beyond[j]),
+                STOP_TOL,
+                tol,
+                f"waypoint {j}",
+            )
+        )
+        size = course_size(o)
+        pts, arcs, _ = course_arcs(o, size)
+        before = pts[arcs <= plan["early"]]
+        if len(before):
+            gap = polyline_distance(before, m)
+            j = int(np.argmax(gap))
+            out.append(
+                Finding(
+                    i,
+                    "stop: the original followed up to the cut (its course within 1 cm)",
+                    gap[j] <= STOP_TOL + EPS,
+                    float(gap[j]),
+                    STOP_TOL,
+                    0.0,
+                    f"course point {j}",
+                )
+            )
+        return out
+
+    def _closest_candidates(self, name: str) -> np.ndarray:
+        """The waypoints of the (reference) original that may be its closest approach to ``name``."""
+        d = self.dist(name, "original")
+        e = distance_error(d)
+        return np.flatnonzero(d - e <= float((d + e).min()))
+
+    def section(self, i: int, c: dict) -> list[Finding]:
+        v0, v1 = self.o[:, 3], self.m[:, 3]
+        n = len(v0)
+        cand = self._closest_candidates(c["target"])
+        lo, hi = int(cand.min()), int(cand.max())
+        after = c["event"] == "after"
+        inside = np.arange(hi + 1, n) if after else np.arange(0, lo)  # surely in the section
+        outside = np.arange(0, lo) if after else np.arange(hi + 1, n)  # surely out of it
+        where = (
+            f"{'after' if after else 'until'} waypoint {lo if lo == hi else f'{lo}-{hi}'} (closest approach)"
+        )
+        out = []
+        if not len(inside):
+            out.append(
+                Finding(
+                    i,
+                    "section: a waypoint in the section",
+                    False,
+                    0.0,
+                    1.0,
+                    0.0,
+                    f"nothing {where} of {n} waypoints",
+                )
+            )
+            return out
+        speed, factor = c.get("speed"), c.get("factor")
+        intensity = float(c.get("intensity", 1.0))
+        if speed is not None:
+            tol = FACTOR_FRACTION * speed
+            err = np.abs(v1[inside] - speed)
+            k = int(np.argmax(err))
+            out.append(
+                Finding(
+                    i,
+                    "section: the speed on the section",
+                    err[k] <= tol + EPS,
+                    float(v1[inside[k]]),
+                    float(speed),
+                    tol,
+                    f"waypoint {int(inside[k])}; {where}",
+                )
+            )
+        else:
+            if factor is None and intensity == 1.0:
+                factor = SECTION_SLOWER if c.get("direction") == "slower" else SECTION_FASTER
+            moving = inside[v0[inside] >= SPEED_FLOOR]
+            if factor is not None and len(moving):
+                r = v1[moving] / v0[moving]
+                tol = FACTOR_FRACTION * factor
+                k = int(np.argmax(np.abs(r - factor)))
+                out.append(
+                    Finding(
+                        i,
+                        "section: speed ratio on the section farthest from the factor",
+                        abs(r[k] - factor) <= tol + EPS,
+                        float(r[k]),
+                        float(factor),
+                        tol,
+                        f"waypoint {int(moving[k])}; {where}",
+                    )
+                )
+            if c.get("direction"):
+                ratio = float(v1[inside].mean() / max(v0[inside].mean(), SPEED_FLOOR))
+                thr = intensity * SPEED_CHANGE
+                slower = c["direction"] == "slower"
+                ok = ratio <= 1 - thr + EPS if slower else ratio >= 1 + thr - EPS
+                out.append(
+                    Finding(
+                        i,
+                        f"section {c['direction']}: mean speed ratio on the section",
+                        ok,
+                        ratio,
+                        1 - thr if slower else 1 + thr,
+                        0.0,
+                        where,
+                    )
+                )
+        if self._other(i, SPEED_CHANGING):
+            out.append(
+                Finding(
+                    i,
+                    "section: the other speeds stay",
+                    True,
+                    0.0,
+                    0.0,
+                    0.0,
+                    "not judged: another constraint of the command changes speeds",
+                )
+            )
+        elif len(outside):
+            allowed = np.maximum(SPEED_TOL, SPEED_TOL_FRACTION * v0[outside])
+            excess = np.abs(v1[outside] - v0[outside]) - allowed
+            k = int(np.argmax(excess))
+            out.append(
+                Finding(
+                    i,
+                    "section: the other speeds stay",
+                    excess[k] <= EPS,
+                    float(abs(v1[outside[k]] - v0[outside[k]])),
+                    float(allowed[k]),
+                    0.0,
+                    f"waypoint {int(outside[k])}",
+                )
+            )
+        return out
+
+    def _footprint(self, name: str) -> dict[str, Any]:
+        """The target's footprint seen from above: its surface samples projected along ``up`` (every
+        footprint point has one within ``R_COV``, and each lies in the footprint, so the nearest one's
+        distance ``d2`` bounds the distance ``f`` to the footprint: ``d2 - R_COV <= f <= d2``)."""
+        if name not in self._fp:
+            obj, up = self.scene.by_name[name], self.scene.up
+            e1 = np.cross(up, [1.0, 0.0, 0.0])
+            if np.linalg.norm(e1) < 1e-6:
+                e1 = np.cross(up, [0.0, 1.0, 0.0])
+            e1 /= np.linalg.norm(e1)
+            e2 = np.cross(up, e1)
+            basis = np.column_stack([e1, e2])
+            if obj.infinite_plane:
+                self._fp[name] = {"basis": basis, "tree": None, "bottom": -math.inf, "width": math.inf}
+            else:
+                s = obj.surface_samples()
+                q = s @ basis
+                self._fp[name] = {
+                    "basis": basis,
+                    "tree": cKDTree(q),
+                    "bottom": float((s @ up).min()),
+                    "width": float(np.linalg.norm(q.max(axis=0) - q.min(axis=0))),
+                }
+        return self._fp[name]
+
+    def footprint_distance(self, name: str, points: np.ndarray) -> np.ndarray:
+        """``(M,)`` ``d2`` of ``points`` (see ``_footprint``); points below the object's lowest point are
+        not over it (``inf``)."""
+        fp = self._footprint(name)
+        pts = np.asarray(points, dtype=float).reshape(-1, 3)
+        if fp["tree"] is None:
+            d = np.zeros(len(pts))
+        else:
+            d, _ = fp["tree"].query(pts @ fp["basis"])
+        return np.where(pts @ self.scene.up >= fp["bottom"], d, np.inf)
+
+    def not_over(self, i: int, c: dict) -> list[Finding]:
+        name = c["target"]
+        d_w = self.footprint_distance(name, self.m[:, :3])
+        pts, seg = self.seg1
+        d_s = self.footprint_distance(name, pts) if len(pts) else np.zeros(0)
+        # over the widened footprint surely: d2 <= margin (waypoints); on segments, where the observer's
+        # 5 mm samples may straddle it, d2 <= margin - 2.5 mm
+        ex_w = MARGIN - d_w
+        ex_s = MARGIN - SEGMENT_TOL - d_s
+        j = int(np.argmax(ex_w))
+        worst = (float(ex_w[j]), float(d_w[j]), f"waypoint {j}", 0.0)
+        if len(d_s):
+            k = int(np.argmax(ex_s))
+            if ex_s[k] > worst[0]:
+                worst = (float(ex_s[k]), float(d_s[k]), f"segment after waypoint {int(seg[k])}", SEGMENT_TOL)
+        out = [
+            Finding(
+                i,
+                "not_over: nothing over the footprint widened by the margin",
+                worst[0] < -EPS or not np.isfinite(worst[1]),
+                worst[1],
+                MARGIN,
+                worst[3],
+                worst[2],
+            )
+        ]
+        if self._other(i, POSITION_TYPES - {"not_over"}):
+            out.append(
+                Finding(
+                    i,
+                    "not_over: the least lateral change",
+                    True,
+                    0.0,
+                    0.0,
+                    0.0,
+                    "not judged: another constraint of the command changes positions",
+                )
+            )
+            return out
+        o = self.o[:, :3]
+        # with several not_over of one command, each judges the least change over all their targets
+        names = list(dict.fromkeys(k["target"] for k in self.constraints if k.get("type") == "not_over"))
+        d0 = np.min([self.footprint_distance(t, o) for t in names], axis=0)
+        d0_seg = (
+            np.min([self.footprint_distance(t, self.seg0[0]) for t in names], axis=0)
+            if len(self.seg0[0])
+            else np.zeros(0)
+        )
+        up = self.scene.up
+        change = self.m[:, :3] - o
+        lateral = np.linalg.norm(change - np.outer(change @ up, up), axis=1)
+        if float(min(d0.min(), d0_seg.min() if len(d0_seg) else math.inf)) - R_COV > MARGIN:
+            j = int(np.argmax(np.linalg.norm(change, axis=1)))
+            moved = float(np.linalg.norm(change[j]))
+            out.append(
+                Finding(
+                    i,
+                    "not_over: the original is not over it, nothing changes",  # (nor over the others)
+                    moved <= POSITION_TOL + EPS,
+                    moved,
+                    POSITION_TOL,
+                    0.0,
+                    f"waypoint {j}",
+                )
+            )
+            return out
+        width = max(self._footprint(t)["width"] for t in names)
+        bound = width + 2.0 * MARGIN + NOT_OVER_SLACK
+        j = int(np.argmax(lateral))
+        out.append(
+            Finding(
+                i,
+                "not_over: no lateral move wider than the widened footprint",
+                lateral[j] <= bound + EPS,
+                float(lateral[j]),
+                bound,
+                0.0,
+                f"waypoint {j}",
+            )
+        )
+        far = np.flatnonzero(d0 - R_COV > NOT_OVER_REACH)
+        if len(far):
+            size = float(lateral.max())
+            tol = max(LOCAL_TOL, LOCAL_FRACTION * size)
+            gap = polyline_distance(self.m[far, :3], o)
+            k = int(np.argmax(gap))
+            out.append(
+                Finding(
+                    i,
+                    "not_over: waypoints far from the footprint stay",
+                    gap[k] <= tol + EPS,
+                    float(gap[k]),
+                    tol,
+                    0.0,
+                    f"waypoint {int(far[k])}, {d0[far[k]]:.3f} m from the footprint"
+                    + ("s" if len(names) > 1 else ""),
+                )
+            )
+        return out
+
+    def bound(self, i: int, c: dict) -> list[Finding]:
+        spaces = halfspaces(c, self.scene)
+        p = self.m[:, :3]
+        over = np.max(np.column_stack([p @ n - lim for n, lim in spaces]), axis=1)
+        j = int(np.argmax(over))
+        # a half-space is convex: with every waypoint inside, every segment is
+        out = [
+            Finding(
+                i,
+                "bound: every waypoint inside",
+                over[j] <= BOUND_INSIDE_TOL,
+                float(over[j]),
+                0.0,
+                BOUND_INSIDE_TOL,
+                f"waypoint {j} (m beyond the plane)",
+            )
+        ]
+        if self._other(i, POSITION_TYPES - {"bound"}):
+            out.append(
+                Finding(
+                    i,
+                    "bound: the least change",
+                    True,
+                    0.0,
+                    BOUND_TOL,
+                    0.0,
+                    "not judged: another constraint of the command changes positions",
+                )
+            )
+            return out
+        expected = clip_to(self.o[:, :3], self._bounds())
+        gap = np.linalg.norm(p - expected, axis=1)
+        j = int(np.argmax(gap))
+        out.append(
+            Finding(
+                i,
+                "bound: the least change (outside projected onto the plane, the rest stay)",
+                gap[j] <= BOUND_TOL + EPS,
+                float(gap[j]),
+                BOUND_TOL,
+                0.0,
+                f"waypoint {j}",
+            )
+        )
+        return out
+
+    def _turns(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The (reference) original's course: turning angles (degrees, NaN at the ends), the arc length of
+        each course point and of each waypoint."""
+        o = self.o[:, :3]
+        size = course_size(o)
+        pts, arcs, _ = course_arcs(o, size)
+        return np.degrees(turning_angles(pts)), arcs, arc_lengths(o)
+
+    def _speed_rules(self, i: int, c: dict, zone: np.ndarray, label: str) -> list[Finding]:
+        """Direction (mean ratio) and factor (each waypoint) on ``zone``, as for `speed`."""
+        v0, v1 = self.o[:, 3], self.m[:, 3]
+        intensity = float(c.get("intensity", 1.0))
+        factor = c.get("factor")
+        thr = intensity * SPEED_CHANGE
+        if factor is not None:
+            thr = min(thr, 0.5 * abs(1.0 - factor))
+        slower = c["direction"] == "slower"
+        ratio = float(v1[zone].mean() / max(v0[zone].mean(), SPEED_FLOOR))
+        ok = ratio <= 1 - thr + EPS if slower else ratio >= 1 + thr - EPS
+        out = [
+            Finding(
+                i,
+                f"{label} {c['direction']}: mean speed ratio",
+                ok,
+                ratio,
+                1 - thr if slower else 1 + thr,
+                0.0,
+                f"{len(zone)} waypoints",
+            )
+        ]
+        moving = zone[v0[zone] >= SPEED_FLOOR]
+        if factor is not None and len(moving):
+            r = v1[moving] / v0[moving]
+            tol = FACTOR_FRACTION * factor
+            k = int(np.argmax(np.abs(r - factor)))
+            out.append(
+                Finding(
+                    i,
+                    f"{label}: speed ratio farthest from the factor",
+                    abs(r[k] - factor) <= tol + EPS,
+                    float(r[k]),
+                    float(factor),
+                    tol,
+                    f"waypoint {int(moving[k])}",
+                )
+            )
+        return out
+
+    def _unchanged(self, i: int, label: str, keep: np.ndarray, kinds: set[str]) -> list[Finding]:
+        """The speeds of the waypoints ``keep`` stay (max(5 mm/s, 5 %)), unless another constraint of
+        ``kinds`` may change them."""
+        name = f"{label}: the other speeds stay"
+        if self._other(i, kinds):
+            return [
+                Finding(
+                    i,
+                    name,
+                    True,
+                    0.0,
+                    0.0,
+                    0.0,
+                    "not judged: another constraint of the command changes speeds",
+                )
+            ]
+        idx = np.flatnonzero(keep)
+        if not len(idx):
+            return []
+        v0, v1 = self.o[idx, 3], self.m[idx, 3]
+        allowed = np.maximum(SPEED_TOL, SPEED_TOL_FRACTION * v0)
+        excess = np.abs(v1 - v0) - allowed
+        k = int(np.argmax(excess))
+        return [
+            Finding(
+                i,
+                name,
+                excess[k] <= EPS,
+                float(abs(v1[k] - v0[k])),
+                float(allowed[k]),
+                0.0,
+                f"waypoint {int(idx[k])}",
+            )
+        ]
+
+    def turn_speed(self, i: int, c: dict) -> list[Finding]:
+        angle = float(c.get("angle_deg") or TURN_ANGLE)
+        turns, arcs, arc = self._turns()
+        a = np.nan_to_num(turns, nan=-1.0)
+        sure, possible = a > angle + TURN_SLACK_DEG, a > angle - TURN_SLACK_DEG
+        # "per length": the turn between the chords of 2 and 3 cm either side of a waypoint reads it too
+        by_chord = np.max(
+            [np.nan_to_num(angle_deg(*chords(self.o[:, :3], w)), nan=-1.0) for w in CHORD_WINDOWS], axis=0
+        )
+        chord_turns = by_chord > angle - TURN_SLACK_DEG
+        if not possible.any() and not chord_turns.any():
+            j = int(np.argmax(a))
+            return [
+                Finding(
+                    i,
+                    f"turn_speed: a turn over {angle:g} deg",
+                    False,
+                    float(max(a[j], 0.0)),
+                    angle,
+                    0.0,
+                    f"no turn of the course over {angle:g} deg; the sharpest is {max(a[j], 0.0):.1f} deg "
+                    f"(course point {j}; {by_chord.max():.1f} deg on 2-3 cm chords)",
+                )
+            ]
+
+        def near(mask: np.ndarray, reach: float, where: np.ndarray = arcs) -> np.ndarray:
+            if not mask.any():
+                return np.zeros(len(arc), dtype=bool)
+            return np.min(np.abs(arc[:, None] - where[mask][None, :]), axis=1) <= reach + 1e-12
+
+        zone = np.flatnonzero(near(sure, TURN_REACH))
+        if not len(zone):
+            out = [
+                Finding(
+                    i,
+                    f"turn_speed {c['direction']}: mean speed ratio",
+                    True,
+                    0.0,
+                    0.0,
+                    0.0,
+                    f"not judged: no turn surely over {angle:g} deg (within {TURN_SLACK_DEG:g} deg)",
+                )
+            ]
+        else:
+            out = self._speed_rules(i, c, zone, "turn_speed")
+        keep = ~near(possible, TURN_REACH + WITHIN_TRANSITION) & ~near(
+            chord_turns, TURN_REACH + WITHIN_TRANSITION, arc
+        )
+        return out + self._unchanged(i, "turn_speed", keep, SPEED_CHANGING)
+
+    def smooth_corners(self, i: int, c: dict) -> list[Finding]:
+        angle = float(c.get("angle_deg") or TURN_ANGLE)
+        o, m = self.o[:, :3], self.m[:, :3]
+        size = course_size(o)  # the original's runs split both paths alike
+        pts0, arcs, _ = course_arcs(o, size)
+        a0 = np.nan_to_num(np.degrees(turning_angles(pts0)), nan=0.0)
+        a1 = np.degrees(turning_angles(course(m, size)))
+        corners = a0 > angle
+        out = []
+        if corners.any():
+            near = np.min(np.abs(arcs[:, None] - arcs[corners][None, :]), axis=1) <= SMOOTH_REACH
+        else:
+            near = np.zeros(len(arcs), dtype=bool)
+        # judged where the original had a corner: its course points within 10 cm of arc of one
+        allowed = np.full(len(arcs), angle)
+        excess = np.where(np.isnan(a1) | ~near, -np.inf, a1 - allowed)
+        j = int(np.argmax(excess))
+        detail = (
+            f"course point {j}; {int(corners.sum())} course points of the original turn over {angle:g} deg"
+        )
+        out.append(
+            Finding(
+                i,
+                f"smooth_corners: no turn over {angle:g} deg where the original had a corner",
+                bool(excess[j] <= EPS) or not np.isfinite(excess[j]),
+                float(np.nan_to_num(a1[j])),
+                float(allowed[j]),
+                0.0,
+                detail,
+            )
+        )
+        if self._other(i, POSITION_TYPES - {"smooth_corners"}):  # the other change may move ends and path
+            why = "not judged: another constraint of the command changes positions"
+            out.append(
+                Finding(i, "smooth_corners: ends kept, near the path", True, 0.0, POSITION_TOL, 0.0, why)
+            )
+            return out
+        ends = float(max(np.linalg.norm(m[0] - o[0]), np.linalg.norm(m[-1] - o[-1])))
+        out.append(
+            Finding(i, "smooth_corners: ends kept", ends <= POSITION_TOL + EPS, ends, POSITION_TOL, 0.0)
+        )
+        gap = polyline_distance(m, o)
+        j = int(np.argmax(gap))
+        out.append(
+            Finding(
+                i,
+                "smooth_corners: every waypoint within 10 cm of the original path",
+                gap[j] <= SMOOTH_REACH + EPS,
+                float(gap[j]),
+                SMOOTH_REACH,
+                0.0,
+                f"waypoint {j}",
+            )
+        )
+        return out
+
+    def _slopes(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(M - 1,)`` the slope (degrees, + rising) of each course segment of the (reference) original,
+        and the course point of each waypoint."""
+        o = self.o[:, :3]
+        pts, _, owner = course_arcs(o, course_size(o))
+        d = np.diff(pts, axis=0)
+        rise = d @ self.scene.up
+        flat = np.linalg.norm(d - np.outer(rise, self.scene.up), axis=1)
+        return np.degrees(np.arctan2(rise, flat)), owner
+
+    def _climb_sets(self, c: dict) -> tuple[np.ndarray, np.ndarray, float]:
+        """Waypoints surely / possibly on a rising (falling) course segment (a waypoint touches the
+        segments before and after its course point: surely when both climb more than 5 deg, possibly when
+        one may; read per length on the chords of 2 and 3 cm either side of it as well: surely when every
+        reading climbs, possibly when one does), and the steepest slope that way."""
+        slope, owner = self._slopes()
+        if c["slope"] == "falling":
+            slope = -slope
+        m = len(slope) + 1
+        before = np.full(m, np.nan)
+        after = np.full(m, np.nan)
+        before[1:], after[:-1] = slope, slope
+        both = np.where(np.isnan(before), after, np.where(np.isnan(after), before, np.minimum(before, after)))
+        either = np.where(
+            np.isnan(before), after, np.where(np.isnan(after), before, np.maximum(before, after))
+        )
+        sure = (np.nan_to_num(both, nan=-90.0) > CLIMB_ANGLE + CLIMB_SLACK_DEG)[owner]
+        possible = (np.nan_to_num(either, nan=-90.0) > CLIMB_ANGLE - CLIMB_SLACK_DEG)[owner]
+        steep = float(slope.max()) if len(slope) else 0.0
+        sign = -1.0 if c["slope"] == "falling" else 1.0
+        for w in CHORD_WINDOWS:  # "per length": the chords either side of each waypoint read it too
+            back, fwd = (sign * slope_deg(v, self.scene.up) for v in chords(self.o[:, :3], w))
+            low = np.nan_to_num(np.fmin(back, fwd), nan=-90.0)
+            high = np.nan_to_num(np.fmax(back, fwd), nan=-90.0)
+            sure &= low > CLIMB_ANGLE + CLIMB_SLACK_DEG
+            possible |= high > CLIMB_ANGLE - CLIMB_SLACK_DEG
+            steep = max(steep, float(high.max()))
+        return sure, possible, steep
+
+    def climb(self, i: int, c: dict) -> list[Finding]:
+        sure, possible, steep = self._climb_sets(c)
+        word = "rises" if c["slope"] == "rising" else "drops"
+        if not possible.any():
+            return [
+                Finding(
+                    i,
+                    f"climb: a waypoint whose course {word} more than {CLIMB_ANGLE:g} deg",
+                    False,
+                    steep,
+                    CLIMB_ANGLE,
+                    0.0,
+                    f"the steepest course segment {word} {steep:.1f} deg",
+                )
+            ]
+        idx = np.flatnonzero(sure)
+        v0, v1 = self.o[:, 3], self.m[:, 3]
+        out = []
+        if not len(idx):
+            out.append(
+                Finding(
+                    i,
+                    f"climb {c['direction']}",
+                    True,
+                    0.0,
+                    0.0,
+                    0.0,
+                    f"not judged: no waypoint surely {c['slope']} (within {CLIMB_SLACK_DEG:g} deg)",
+                )
+            )
+        elif c.get("delta") is not None:
+            delta = float(c["delta"]) * (1.0 if c["direction"] == "faster" else -1.0)
+            tol = max(CLIMB_DELTA_TOL, FACTOR_FRACTION * abs(delta))
+            err = np.abs((v1[idx] - v0[idx]) - delta)
+            k = int(np.argmax(err))
+            out.append(
+                Finding(
+                    i,
+                    f"climb: speed change by the delta on {c['slope']} waypoints",
+                    err[k] <= tol + EPS,
+                    float(v1[idx[k]] - v0[idx[k]]),
+                    delta,
+                    tol,
+                    f"waypoint {int(idx[k])} of {len(idx)}",
+                )
+            )
+        else:
+            out += self._speed_rules(i, c, idx, "climb")
+        keep = ~possible
+        for k, other in enumerate(self.constraints):
+            if k != i and other.get("type") == "climb":
+                keep &= ~self._climb_sets(other)[1]
+        return out + self._unchanged(i, "climb", keep, SPEED_CHANGING - {"climb"})
+
+    def trapezoidal(self, i: int, c: dict) -> list[Finding]:
+        v1 = self.m[:, 3]
+        arc = arc_lengths(self.m[:, :3])
+        s = arc / arc[-1] if arc[-1] > 0 else np.linspace(0.0, 1.0, len(arc))
+        up, mid, down = (
+            s <= TRAPEZOID_RAMP,
+            (s > TRAPEZOID_RAMP) & (s < 1 - TRAPEZOID_RAMP),
+            s >= 1 - TRAPEZOID_RAMP,
+        )
+        cruise = (
+            float(c["speed"])
+            if c.get("speed") is not None
+            else float(np.median(v1[mid] if mid.any() else v1))
+        )
+        out = []
+        if mid.any():
+            err = np.abs(v1[mid] - cruise)
+            k = int(np.argmax(err))
+            tol = FACTOR_FRACTION * cruise
+            out.append(
+                Finding(
+                    i,
+                    "trapezoidal: cruise over the middle",
+                    err[k] <= tol + EPS,
+                    float(v1[mid][k]),
+                    cruise,
+                    tol,
+                    f"waypoint {int(np.flatnonzero(mid)[k])}",
+                )
+            )
+        start = TRAPEZOID_START * cruise
+        tol = max(SPEED_TOL, FACTOR_FRACTION * start)
+        out.append(
+            Finding(
+                i,
+                "trapezoidal: the ramp starts at a fifth of the cruise speed",
+                abs(v1[0] - start) <= tol + EPS,
+                float(v1[0]),
+                start,
+                tol,
+            )
+        )
+        out.append(
+            Finding(
+                i,
+                "trapezoidal: the ramp down ends at a fifth of the cruise speed or slower",
+                v1[-1] <= start + tol + EPS,
+                float(v1[-1]),
+                start,
+                tol,
+            )
+        )
+        for name, mask, sign in (("up", up, 1.0), ("down", down, -1.0)):
+            dv = sign * np.diff(v1[mask])
+            worst = float(-dv.min()) if len(dv) else 0.0
+            out.append(
+                Finding(
+                    i,
+                    f"trapezoidal: the ramp {name} monotone",
+                    worst <= RAMP_TOL + EPS,
+                    worst,
+                    0.0,
+                    RAMP_TOL,
+                    f"largest step against the ramp over {int(mask.sum())} waypoints",
+                )
+            )
+        return out
+
+    def constant_acceleration(self, i: int, c: dict) -> list[Finding]:
+        v = self.m[:, 3]
+        steps = np.linalg.norm(np.diff(self.m[:, :3], axis=0), axis=1)
+        # a segment run at constant acceleration from v_i to v_{i+1} takes 2 l / (v_i + v_{i+1})
+        dt = 2.0 * steps / np.maximum(v[:-1] + v[1:], 2.0 * SPEED_FLOOR)
+        t = np.concatenate([[0.0], np.cumsum(dt)])
+        total = float(t[-1])
+        out = []
+        if total <= 0.0 or len(v) < 3:
+            return [Finding(i, "constant_acceleration: a path to time", False, total, 0.0, 0.0, "no motion")]
+        slope, intercept = np.polyfit(t, v, 1)
+        rms = float(np.sqrt(np.mean((v - (slope * t + intercept)) ** 2)))
+        mean = max(float(v.mean()), float(steps.sum() / total))
+        tol = ACCEL_RMS * mean
+        out.append(
+            Finding(
+                i,
+                "constant_acceleration: speed against time a straight line (residual RMS)",
+                rms <= tol + EPS,
+                rms,
+                0.0,
+                tol,
+                f"slope {slope:.4g} m/s^2 over {total:.3g} s",
+            )
+        )
+        direction = c.get("direction")
+        if direction is not None:
+            ok = slope > 0.0 if direction == "faster" else slope < 0.0
+            out.append(
+                Finding(
+                    i, f"constant_acceleration: the slope is {direction}", bool(ok), float(slope), 0.0, 0.0
+                )
+            )
+        acc = c.get("acceleration")
+        if acc is not None:
+            tol_a = ACCEL_TOL * acc
+            got = abs(slope) if direction is None else float(slope) * (1.0 if direction == "faster" else -1.0)
+            out.append(
+                Finding(
+                    i,
+                    "constant_acceleration: the acceleration",
+                    abs(got - acc) <= tol_a + EPS,
+                    got,
+                    float(acc),
+                    tol_a,
+                )
+            )
+        else:  # an acceleration, never a constant speed
+            change = abs(float(slope)) * total
+            thr = float(c.get("intensity", 1.0)) * SPEED_CHANGE * mean
+            out.append(
+                Finding(
+                    i,
+                    "constant_acceleration: the speed changes (not a constant speed)",
+                    change >= thr - EPS,
+                    change,
+                    thr,
+                    0.0,
+                    "fitted change over the path, m/s",
+                )
+            )
+        return out
+
+    def pattern(self, i: int, c: dict) -> list[Finding]:
+        o, m = self.o[:, :3], self.m[:, :3]
+        n = len(o)
+        up = self.scene.up
+        arc = arc_lengths(o)
+        length = float(arc[-1])
+        amplitude = float(c.get("amplitude") or PATTERN_AMPLITUDE)
+        # the default, one period per 20 cm of path: of the path or of its horizontal part (fewer)
+        flat_length = float(np.linalg.norm(np.diff(o - np.outer(o @ up, up), axis=0), axis=1).sum())
+        per = math.floor(min(length, flat_length) / PATTERN_LENGTH)
+        periods = float(c["periods"]) if c.get("periods") else float(max(PATTERN_MIN_PERIODS, per))
+        # across the direction of motion: the chord over about 2 cm of the original, its horizontal normal
+        mean_step = length / max(n - 1, 1)
+        half = max(1, math.floor(0.5 * SPACING_WINDOW / max(mean_step, 1e-12) + 0.5))
+        tangent = o[np.minimum(np.arange(n) + half, n - 1)] - o[np.maximum(np.arange(n) - half, 0)]
+        flat = tangent - np.outer(tangent @ up, up)
+        normal = np.cross(up, flat)
+        size = np.linalg.norm(normal, axis=1)
+        ok = size > 1e-9
+        normal[ok] /= size[ok][:, None]
+        e = np.where(ok, ((m - o) * normal).sum(axis=1), 0.0)
+        if self._other(i, POSITION_TYPES - {"pattern"}):
+            # another change moves the path too: the offset's slow part (a mean over a period) is its
+            window = length / periods
+            e = e - np.array([e[np.abs(arc - s) <= 0.5 * window].mean() for s in arc])
+        out = []
+        big = np.flatnonzero(np.abs(e) >= PATTERN_SIGN_FLOOR * amplitude)
+        changes = int(np.sum(np.diff(np.sign(e[big])) != 0)) if len(big) else 0
+        need = math.ceil(2.0 * periods - 1.0 - 1e-9)
+        out.append(
+            Finding(
+                i,
+                "pattern: the offset changes sides",
+                changes >= need,
+                float(changes),
+                float(need),
+                0.0,
+                f"{periods:g} periods over {length:.3f} m",
+            )
+        )
+        h = length / (2.0 * periods) + 2.0 * mean_step
+        lo_s, hi_s = PATTERN_BLEND * length, (1.0 - PATTERN_BLEND) * length
+        starts = np.flatnonzero((arc >= lo_s) & (arc + h <= hi_s))
+        low = 1.0 - PATTERN_AMPLITUDE_TOL
+        if len(starts):
+            peaks = np.array([np.abs(e[(arc >= arc[j]) & (arc <= arc[j] + h)]).max() for j in starts])
+            k = int(np.argmin(peaks))
+            out.append(
+                Finding(
+                    i,
+                    "pattern: the amplitude reached every half period",
+                    peaks[k] >= low * amplitude - EPS,
+                    float(peaks[k]),
+                    amplitude,
+                    PATTERN_AMPLITUDE_TOL * amplitude,
+                    f"weakest window from {arc[starts[k]]:.3f} m, {h:.3f} m long",
+                )
+            )
+        j = int(np.argmax(np.abs(e)))
+        high = (1.0 + PATTERN_AMPLITUDE_TOL) * amplitude
+        out.append(
+            Finding(
+                i,
+                "pattern: no offset beyond the amplitude",
+                abs(e[j]) <= high + EPS,
+                float(abs(e[j])),
+                amplitude,
+                PATTERN_AMPLITUDE_TOL * amplitude,
+                f"waypoint {j}",
+            )
+        )
+        if self._other(i, POSITION_TYPES - {"pattern"}):  # the other change may move the ends
+            why = "not judged: another constraint of the command changes positions"
+            out.append(Finding(i, "pattern: the ends blended in", True, 0.0, POSITION_TOL, 0.0, why))
+            return out
+        ends = float(max(abs(e[0]), abs(e[-1]), np.linalg.norm(m[-1] - o[-1])))
+        out.append(
+            Finding(
+                i,
+                "pattern: the ends blended in (no offset at the ends)",
+                ends <= POSITION_TOL + EPS,
+                ends,
+                POSITION_TOL,
+                0.0,
+            )
+        )
         return out
 
     def safety(self) -> list[Finding]:
@@ -1170,7 +2504,7 @@ class Checker:
                         "points inside (waypoints and segment samples)",
                     )
                 )
-        moved = float(np.linalg.norm(p1[0] - p0[0]))
+        moved = float(np.linalg.norm(p1[0] - self.o_true[0, :3]))
         if not any(c.get("type") == "endpoint" and c.get("end") == "start" for c in self.constraints):
             out.append(
                 Finding(
@@ -1199,11 +2533,12 @@ class Checker:
         if types & POSITION_TYPES and len(p0) > 3 and course_size(p0) < len(p0):  # kinks, dense paths only
             change = p1 - p0
             off = 0.5 * np.linalg.norm(change[:-2] - 2.0 * change[1:-1] + change[2:], axis=1)
-            j = int(np.argmax(off))
+            allowed = KINK_TOL + 0.5 * KINK_SLOPE * self.w0[1:-1]  # per length: a corner passes, a spike not
+            j = int(np.argmax(off - allowed))
             out.append(
                 Finding(
-                    None, "kinks: a waypoint's change off its neighbours'", off[j] <= KINK_TOL + EPS,
-                    float(off[j]), KINK_TOL, 0.0, f"waypoint {j + 1}",
+                    None, "kinks: a waypoint's change off its neighbours'", off[j] <= allowed[j] + EPS,
+                    float(off[j]), float(allowed[j]), 0.0, f"waypoint {j + 1}",
                 )
             )  # fmt: skip
         if types and types <= SPEED_TYPES:
@@ -1223,13 +2558,16 @@ class Checker:
         if types and types <= POSITION_TYPES:
             v0, v1 = self.o[:, 3], self.m[:, 3]
             allowed = np.maximum(SPEED_TOL, SPEED_TOL_FRACTION * v0)
-            j = int(np.argmax(np.abs(v1 - v0) - allowed))
+            err = np.abs(v1 - v0)
+            alt = ~np.isnan(self.v_alt)  # an extension's junction when the goal is at rest: either reading
+            err[alt] = np.minimum(err[alt], np.abs(v1[alt] - self.v_alt[alt]))
+            j = int(np.argmax(err - allowed))
             out.append(
                 Finding(
                     None,
                     "geometric-only command: speeds unchanged",
-                    abs(v1[j] - v0[j]) <= allowed[j] + EPS,
-                    float(abs(v1[j] - v0[j])),
+                    err[j] <= allowed[j] + EPS,
+                    float(err[j]),
                     float(allowed[j]),
                     0.0,
                     f"waypoint {j}",
@@ -1255,9 +2593,24 @@ class Checker:
                 findings += self.endpoint(i, c)
             elif kind == "profile":
                 findings += self.profile(i, c)
+            elif kind in EDIT_RULES:  # issue #21
+                findings += getattr(self, kind)(i, c)
             else:  # a type added after this checker: not judged here (listed by the caller)
                 self.unchecked.append(str(kind))
         return findings + self.safety()
+
+
+EDIT_RULES = (
+    "extend",
+    "stop",
+    "section",
+    "not_over",
+    "bound",
+    "turn_speed",
+    "smooth_corners",
+    "climb",
+    "pattern",
+)
 
 
 def check(sample: dict[str, Any], original: Any, modified: Any, constraints: list) -> list[Finding]:

@@ -189,3 +189,37 @@ def test_farthest_surface_distance_bounds_the_true_value() -> None:
     bound = farthest_surface_distance(ctx, "box", "table")
     assert 0.1 - 1e-9 <= bound <= 0.1 + 1e-3
     assert set(RULES) >= {"fixed_start_min_distance", "above_and_below", "near_and_far", "two_amounts"}
+
+
+def _surface_distance_to_cup(points: np.ndarray, cup: dict) -> np.ndarray:
+    """Distance of each point to the surface of the upright cylinder ``cup`` (recomputed here)."""
+    c, r, h = np.asarray(cup["position"]), cup["radius"], cup["height"]
+    radial = np.linalg.norm(points[:, :2] - c[:2], axis=1) - r
+    axial = np.abs(points[:, 2] - c[2]) - 0.5 * h
+    outside = np.hypot(np.maximum(radial, 0.0), np.maximum(axial, 0.0))
+    return np.where((radial < 0) & (axial < 0), np.maximum(radial, axial), outside)
+
+
+@pytest.mark.parametrize("far", [0.12, 0.2])
+@pytest.mark.parametrize("seed", [0, 2, 3])
+def test_a_jittered_path_is_brought_near_a_cup_without_bending_past_the_bound(far: float, seed: int) -> None:
+    """1 mm of noise on a 60-waypoint path: the first convex step that meets the max_distance bends the
+    result past the smoothness bound (the noise already uses up part of it), and the descent, which has
+    no row for smoothness, stood there; it now weighs bending more after such a step (``max_bend_scale``;
+    with it at 1 each of these fails)."""
+    import gelato
+
+    cup = {**CUP, "position": [0.3, far, 0.77]}
+    scene = scene_from_dict({"objects": [TABLE, BOX, cup, SHELF]})
+    w = straight(60).waypoints.copy()
+    w[1:, :3] += np.random.default_rng(seed).normal(0.0, 0.001, (len(w) - 1, 3))
+    request = [{"type": "distance", "direction": "closer", "target": "cup", "max_distance": 0.05}]
+    result = gelato.reshape(w, scene, request, concurrent=False)
+    assert result.success, result.verdict.failures()
+    out = np.asarray(result.trajectory)
+    d = _surface_distance_to_cup(out, cup)
+    near = np.sort(d)[:12]  # the nearest 20 cm of a 1 m path of 60 waypoints
+    assert near.max() <= 0.05 + 0.005 and d.min() > 0.0
+    np.testing.assert_allclose(out[0], w[0], atol=1e-9)
+    plain = gelato.reshape(w, scene, request, concurrent=False, certified=CertifyConfig(max_bend_scale=1.0))
+    assert not plain.success

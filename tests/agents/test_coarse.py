@@ -129,8 +129,12 @@ def test_a_lifted_path_that_fails_at_full_resolution_is_not_taken(long_case, mon
     start, constraints = long_case
     monkeypatch.setattr(orch, "lift", lambda original, *args: original)  # "lifts" to the unchanged path
     out = _run(start, constraints, coarse_waypoints=100)
-    assert not any(a.success for a in out.attempts if a.agent.startswith("coarse-"))
-    assert not out.chosen.agent.startswith("coarse-") or not out.success
+    lifted = [a for a in out.attempts if a.agent.startswith("coarse-") and a.agent != "coarse-polished"]
+    assert lifted and not any(a.success for a in lifted)
+    assert out.chosen not in lifted
+    # the polish starts from the lifted path and is judged at full resolution like any attempt
+    polished = [a for a in out.attempts if a.agent == "coarse-polished"]
+    assert len(polished) == 1 and len(polished[0].trajectory) == len(start)
 
 
 def test_a_path_no_longer_than_coarse_above_never_runs_the_stage(long_case) -> None:  # type: ignore[no-untyped-def]
@@ -219,3 +223,23 @@ def test_lift_keeps_a_path_that_starts_at_rest_moving_where_it_moved() -> None:
     np.testing.assert_array_equal(lifted[:, :3], fine.waypoints[:, :3])
     assert lifted[0, 3] == 0.0
     np.testing.assert_allclose(lifted[1:, 3], 0.5 * fine.waypoints[1:, 3], rtol=1e-9)
+
+
+def test_the_copy_is_taken_from_the_course_not_the_jitter() -> None:
+    """1 mm of noise on a 500-point path: the copy's waypoints are the course's (a running mean over
+    about 2 cm), within a fraction of the noise of the clean path; the ends are exact; a path sparser
+    than the window is copied as it is."""
+    from gelato.agents.coarse import course_average
+
+    clean = demo_trajectory(500).waypoints
+    noisy = clean.copy()
+    noisy[1:, :3] += np.random.default_rng(7).normal(0.0, 0.001, (len(clean) - 1, 3))
+    copy_clean, _, _ = resample(Trajectory(clean), 100)
+    copy_noisy, _, _ = resample(Trajectory(noisy), 100)
+    off = np.linalg.norm(copy_noisy.waypoints[:, :3] - copy_clean.waypoints[:, :3], axis=1)
+    assert float(np.sqrt(np.mean(off**2))) < 0.0006  # 1 mm per axis is 1.7 mm of 3-D noise
+    np.testing.assert_array_equal(copy_noisy.waypoints[[0, -1]], noisy[[0, -1]])
+    # the course keeps the clean path: the running mean moves a smooth curve by well under a millimetre
+    assert float(np.abs(course_average(clean[:, :3]) - clean[:, :3]).max()) < 5e-4
+    sparse = demo_trajectory(30).waypoints[:, :3]
+    np.testing.assert_array_equal(course_average(sparse), sparse)

@@ -287,6 +287,19 @@ def _near(target: str, radius: float) -> np.ndarray:
     return d <= radius
 
 
+# The distance and speed rules judge the waypoints nearest a target that stand for 20 cm of the original
+# path, at least 3 (issue #20, per length). PATH is sampled every 1/60 m: ceil(0.2 m / spacing) = 12.
+NEAREST = max(3, math.ceil(0.2 / (X[1] - X[0]) - 1e-9))
+
+
+def _nearest(target: str) -> np.ndarray:
+    """``(N,)`` the NEAREST waypoints of PATH nearest ``target`` (ties broken by the sampled distances)."""
+    d = Solid.from_json(next(o for o in SCENE["objects"] if o["name"] == target)).signed_distance(PATH[:, :3])
+    mask = np.zeros(N, dtype=bool)
+    mask[np.argsort(d, kind="stable")[:NEAREST]] = True
+    return mask
+
+
 CLOSER = {"type": "distance", "direction": "closer", "target": "ball", "intensity": 1.0}
 FARTHER = {"type": "distance", "direction": "farther", "target": "ball", "intensity": 1.0}
 ABOVE_CUP = {"type": "above", "direction": "up", "target": "cup", "intensity": 1.0}
@@ -307,7 +320,8 @@ GOOD: list[tuple[str, np.ndarray, list[dict[str, Any]]]] = [
     ("closer", bump(BALL_X, [0, -0.06, -0.02]), [CLOSER]),
     ("farther", bump(BALL_X, [0, 0.05, 0.03]), [FARTHER]),
     ("min_distance", bump(BALL_X, [0, 0.07, 0.04], 0.12), [{**FARTHER, "min_distance": 0.2}]),
-    ("max_distance", bump(BALL_X, [0, -0.09, -0.07], 0.1), [{**CLOSER, "max_distance": 0.06}]),
+    # the bound holds at each of the nearest 20 cm of the path (x within 10 cm of the ball): they all come in
+    ("max_distance", plateau(BALL_X, [0, -0.1, -0.08]), [{**CLOSER, "max_distance": 0.08}]),
     ("left", bump(0.0, [-0.04, 0, 0], 0.3), [{"type": "cartesian", "direction": "left", "intensity": 1.0}]),
     # issue #19: an amount moves the part it names (at least half of it by arc length), not one peak
     ("amount", shift([0, 0, 0.05]),
@@ -321,9 +335,10 @@ GOOD: list[tuple[str, np.ndarray, list[dict[str, Any]]]] = [
     ("factor", speeds(0.5), [{"type": "speed", "direction": "slower", "intensity": 1.0, "factor": 0.5}]),
     ("within", speeds(np.where(_near("cup", 0.2), 1.4, 1.0)),
      [{"type": "speed", "direction": "faster", "target": "cup", "within": 0.15, "intensity": 1.0}]),
-    # issue #19, specific beats general: the ball's 80 % holds there, the global change elsewhere
-    ("80 % near the ball + slower", speeds(np.where(_near("ball", 0.152), 0.8, 0.62)), [BALL_80, SLOWER]),
-    ("80 % near the ball + 60 % elsewhere", speeds(np.where(_near("ball", 0.152), 0.8, 0.6)),
+    # issue #19, specific beats general: the ball's 80 % holds there (its nearest 20 cm), the global change
+    # elsewhere
+    ("80 % near the ball + slower", speeds(np.where(_nearest("ball"), 0.8, 0.62)), [BALL_80, SLOWER]),
+    ("80 % near the ball + 60 % elsewhere", speeds(np.where(_nearest("ball"), 0.8, 0.6)),
      [BALL_80, {**SLOWER, "factor": 0.6}]),
     ("above", bump(CUP_X, [0, -0.15, 0], 0.06), [ABOVE_CUP]),
     ("below", bump(CUP_X, [0, -0.15, 0.15], 0.06),
@@ -375,8 +390,8 @@ BAD: list[tuple[str, np.ndarray, list[dict[str, Any]], str]] = [
     # "10 cm to the left near the mug" answered by shifting the whole path (here: up, across its course)
     ("10 cm up near the cup, whole path", shift([0, 0, 0.1]), [UP_CUP], "local"),
     ("up near the cup (no amount), whole path", shift([0, 0, 0.05]), [{**UP_CUP, "amount": None}], "local"),
-    # a spike: one waypoint thrown 13 cm towards the ball and back; the 5 nearest come 2.5 cm closer on
-    # the mean, so "closer" passes, but its tip turns 165 degrees
+    # a spike: one waypoint thrown 13 cm towards the ball and back; its tip turns 165 degrees (the 5
+    # nearest of old came 2.5 cm closer on the mean and passed "closer"; the nearest 20 cm come 1 cm)
     ("a spike towards the ball", PATH + np.where(np.arange(N)[:, None] == 30, [0, -0.1, -0.08, 0], 0.0),
      [CLOSER], "sharp turns"),
     # "go faster within 5 cm of the vase" where the path stays 20 cm away: no zone, never a success
@@ -386,7 +401,7 @@ BAD: list[tuple[str, np.ndarray, list[dict[str, Any]], str]] = [
      [{**FASTER_NEAR_VASE, "factor": 1.5}], "factor"),
     # "80 % of the speed when passing the ball" with "move more slowly": 0.62x at the ball
     ("80 % near the ball + slower, 0.62x there", speeds(0.62), [BALL_80, SLOWER], "factor"),
-    ("80 % near the ball + slower, global not slowed", speeds(np.where(_near("ball", 0.152), 0.8, 1.0)),
+    ("80 % near the ball + slower, global not slowed", speeds(np.where(_nearest("ball"), 0.8, 1.0)),
      [BALL_80, SLOWER], "speed slower"),
 ]  # fmt: skip
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import replace
 
 import numpy as np
@@ -20,11 +21,15 @@ from .observer_scene import bump, dinner_scene, displaced, ramp, rescaled_speed,
 SCENE = dinner_scene()
 PATH = straight_path()
 BOWL_X = 0.1  # the red bowl sits at x = 0.1, y = 0.25, its top at z = 0.80
+# The distance and speed checks average over the waypoints nearest a target that stand for 20 cm of the
+# original path, at least 3 of them (issue #20: per length, not "the 5 nearest" of old). PATH is
+# evenly sampled, every 1/99 m: that is ceil(0.2 m / spacing) = 20 waypoints.
+NEAREST = max(3, math.ceil(0.2 / (1.0 / (len(PATH) - 1)) - 1e-9))
 
 
-def closer_to_bowl(depth_m: float = 0.12) -> np.ndarray:
-    """Bend the path towards the bowl (sideways and down) by up to ``depth_m``."""
-    return displaced(PATH, np.array([0.0, 0.8, -0.6]) * depth_m, bump(PATH, BOWL_X))
+def closer_to_bowl(depth_m: float = 0.12, width_m: float = 0.12) -> np.ndarray:
+    """Bend the path towards the bowl (sideways and down) by up to ``depth_m``, over ``width_m``."""
+    return displaced(PATH, np.array([0.0, 0.8, -0.6]) * depth_m, bump(PATH, BOWL_X, width_m))
 
 
 def check(verdict: Verdict, kind: str, index: int = 0) -> Check:
@@ -80,10 +85,11 @@ def test_farther_is_the_mirror_of_closer() -> None:
 
 
 def test_distance_is_measured_to_the_surface_not_the_centre() -> None:
-    # the ball is a sphere: the mean distance of its 5 nearest waypoints to its surface is |p - c| - r
+    # the ball is a sphere: the mean distance of the NEAREST (20) waypoints nearest it is |p - c| - r
     ball = SCENE.object("ball").primitive
     verdict = observe1(PATH, {"type": "distance", "direction": "closer", "target": "ball"})
-    d = np.sort(np.linalg.norm(PATH[:, :3] - ball.position, axis=1) - 0.05)[:5]
+    d = np.sort(np.linalg.norm(PATH[:, :3] - ball.position, axis=1) - 0.05)[:NEAREST]
+    assert NEAREST == 20 and d[-1] > d[0] + 0.01  # the stretch reaches well past the nearest point
     assert check(verdict, "distance").before == pytest.approx(d.mean(), abs=1e-12)
 
 
@@ -103,9 +109,13 @@ def test_distance_threshold_grows_with_intensity(seed: int) -> None:
 def test_closer_asks_less_when_little_room_is_left() -> None:
     near = PATH.copy()
     near[:, 1:3] = [0.25 - 0.08 - 0.03, 0.77]  # 3 cm beside the bowl's wall, 3 cm over the table
-    verdict = observe(near, displaced(near, [0.0, 0.008, 0.0], bump(near, BOWL_X, 0.05)), SCENE, [CLOSER])
+    # the nearest 20 cm of the path (4.4 cm from the wall on average) move in by about 1 cm: less than
+    # the default change of 2 cm, more than a quarter of the room left to the 1 cm margin
+    verdict = observe(near, displaced(near, [0.0, 0.012, 0.0], bump(near, BOWL_X, 0.15)), SCENE, [CLOSER])
     c = check(verdict, "distance")
     assert c.threshold < 0.02
+    assert c.threshold == pytest.approx(0.25 * (c.before - 0.01))
+    assert c.threshold < c.before - c.after < 0.02
     assert c.passed
 
 
@@ -122,8 +132,9 @@ def test_min_distance_holds_at_every_waypoint() -> None:
 
 def test_max_distance_holds_at_the_nearest_waypoints() -> None:
     constraint = {**CLOSER, "max_distance": 0.06}
-    assert not check(observe1(closer_to_bowl(0.08), constraint), "max_distance").passed
-    verdict = observe1(closer_to_bowl(0.2), constraint)
+    # a bend as wide as the nearest 20 cm of the path: the bound holds at each of its waypoints
+    assert not check(observe1(closer_to_bowl(0.08, 0.3), constraint), "max_distance").passed
+    verdict = observe1(closer_to_bowl(0.24, 0.3), constraint)
     assert check(verdict, "max_distance").passed and check(verdict, "max_distance").after <= 0.065
 
 
@@ -207,9 +218,10 @@ def test_slower_near_the_vase() -> None:
 
 def test_speed_factor_is_checked_exactly() -> None:
     constraint = {**SLOWER_VASE, "factor": 0.5}
-    exact = rescaled_speed(PATH, 0.5, bump(PATH, -0.25, 0.2))
+    # every waypoint of the nearest 20 cm is judged: the change reaches over them (a bump 40 cm wide)
+    exact = rescaled_speed(PATH, 0.5, bump(PATH, -0.25, 0.4))
     assert observe1(exact, constraint).success
-    weak = rescaled_speed(PATH, 0.7, bump(PATH, -0.25, 0.2))
+    weak = rescaled_speed(PATH, 0.7, bump(PATH, -0.25, 0.4))
     verdict = observe1(weak, constraint)
     assert check(verdict, "speed").passed and not check(verdict, "factor").passed
 
@@ -481,8 +493,56 @@ def test_a_single_kinked_waypoint_fails_smoothness_but_a_sharp_smooth_detour_pas
     assert sanity(observe1(detour, CLOSER), "smoothness").passed
 
 
-def _nearest5(path: np.ndarray) -> np.ndarray:
-    return np.sort(SCENE.object("red bowl").primitive.signed_distance(path[:, :3]))[:5]
+def _resampled(path: np.ndarray, factor: int, jitter_m: float, seed: int = 0) -> np.ndarray:
+    """``path`` with ``factor`` times as many segments (linear between its waypoints), every waypoint but
+    the first moved by Gaussian noise of ``jitter_m`` per axis: the same course, sampled as a recording."""
+    t = np.linspace(0.0, len(path) - 1.0, (len(path) - 1) * factor + 1)
+    out = np.column_stack([np.interp(t, np.arange(len(path)), path[:, j]) for j in range(4)])
+    out[1:, :3] += np.random.default_rng(seed).normal(0.0, jitter_m, (len(out) - 1, 3))
+    return out
+
+
+def test_distance_and_speed_verdicts_are_per_length() -> None:
+    """Issue #20: "closer to the bowl" and "slower near the vase" read the same numbers on a path sampled
+    every 4 cm (the paper's spacing) and on the same path resampled 4x denser, with and without 1 mm of
+    jitter: the checks average over the nearest 20 cm of the path, not over a number of waypoints.
+
+    The old rule (the 5 nearest waypoints: 20 cm at 4 cm, 5 cm at 1 cm) read, coarse -> 4x dense with
+    jitter, a distance before of 0.2315 -> 0.2272 m (4.3 mm apart), after 0.1358 -> 0.1099 m (26 mm) and a
+    speed ratio of 0.626 -> 0.514 (18 %): the dense path's five nearest sit at the bend's tip and the
+    slow-down's peak, the coarse path's reach 8 cm either side of them.
+    """
+    coarse = straight_path(26)  # every 4 cm
+
+    def modified(path: np.ndarray) -> np.ndarray:  # the same change, as a function of x
+        bent = displaced(path, np.array([0.0, 0.8, -0.6]) * 0.12, bump(path, BOWL_X))
+        return rescaled_speed(bent, 0.5, bump(path, -0.25, 0.1))
+
+    def numbers(path: np.ndarray, cfg: ObserverConfig) -> tuple[float, float, float, bool, bool]:
+        verdict = observe(path, modified(path), SCENE, [CLOSER, SLOWER_VASE], cfg)
+        d, v = check(verdict, "distance", 0), check(verdict, "speed", 1)
+        return d.before, d.after, v.after / v.before, d.passed, v.passed
+
+    dense = (_resampled(coarse, 4, 0.0), _resampled(coarse, 4, 0.001))
+    new = ObserverConfig()
+    old = ObserverConfig(nearest_length_m=1e-9, nearest_waypoints=5)  # exactly the five nearest
+    ref = numbers(coarse, new)
+    assert ref[3] and ref[4]  # both checks pass on the coarse path
+    for path in dense:
+        got = numbers(path, new)
+        assert got[0] == pytest.approx(ref[0], abs=0.002)  # before, within 2 mm
+        assert got[1] == pytest.approx(ref[1], abs=0.002)  # after, within 2 mm
+        assert got[2] == pytest.approx(ref[2], rel=0.03)  # the speed ratio, within 3 %
+        assert got[3:] == ref[3:]
+        # the five nearest of old: the same path read as another request once it is sampled densely
+        was, was_ref = numbers(path, old), numbers(coarse, old)
+        assert abs(was[0] - was_ref[0]) > 0.003 and abs(was[1] - was_ref[1]) > 0.02
+        assert abs(was[2] - was_ref[2]) > 0.1 * was_ref[2]
+
+
+def _nearest_d(path: np.ndarray) -> np.ndarray:
+    """The distances of the NEAREST waypoints of ``path`` nearest the red bowl (the nearest 20 cm)."""
+    return np.sort(SCENE.object("red bowl").primitive.signed_distance(path[:, :3]))[:NEAREST]
 
 
 @pytest.mark.parametrize("direction", ["closer", "farther"])
@@ -491,7 +551,7 @@ def test_a_bound_at_intensity_0_may_give_back_its_room_and_no_more(direction: st
     bound; at intensity 1 the same target never passes a path that moved the wrong way."""
     drift = [0.0, -0.01, 0.0] if direction == "closer" else [0.0, 0.01, -0.004]  # the wrong way, a little
     moved = displaced(PATH, drift, bump(PATH, BOWL_X))
-    d0, d1 = _nearest5(PATH), _nearest5(moved)
+    d0, d1 = _nearest_d(PATH), _nearest_d(moved)
     if direction == "closer":
         assert d1.mean() > d0.mean() + 1e-3  # it did drift away
         bound = {"max_distance": float(d1.max()) + 0.002}  # the drift stays within it

@@ -162,8 +162,24 @@ def _roles(pair: list[dict], first) -> tuple[dict, dict]:
     return (a, b) if first(a) else (b, a)
 
 
-def _nearest(d: np.ndarray) -> np.ndarray:
-    return np.argsort(d, kind="stable")[: CFG.nearest_waypoints]
+def _spacing(path: np.ndarray) -> np.ndarray:
+    """``(N,)`` the length of path each waypoint stands for, as the observer measures it: the chord over
+    about 2 cm of waypoints over their count, never under a quarter of the mean spacing. The sets' paths
+    have their waypoints 2-10 cm apart, so that window is one neighbour each side (the ends: the segment)."""
+    p = path[:, :3]
+    seg = np.linalg.norm(np.diff(p, axis=0), axis=1)
+    assert seg.mean() > 0.0067, "restated for waypoints at least ~7 mm apart (a 2 cm window of ±1)"
+    lo, hi = np.maximum(np.arange(len(p)) - 1, 0), np.minimum(np.arange(len(p)) + 1, len(p) - 1)
+    return np.maximum(np.linalg.norm(p[hi] - p[lo], axis=1) / (hi - lo), 0.25 * seg.mean())
+
+
+def _nearest(d: np.ndarray, path: np.ndarray) -> np.ndarray:
+    """The waypoints of ``path`` nearest a target by ``d`` that stand for 20 cm of it (issue #20: per
+    length), at least 3: the observer's stretch, restated from its definition."""
+    order = np.argsort(d, kind="stable")
+    covered = np.cumsum(_spacing(path)[order])
+    k = int(np.argmax(covered >= 0.2 - 1e-12)) + 1 if covered[-1] >= 0.2 - 1e-12 else len(d)
+    return order[: min(max(k, 3), len(d))]
 
 
 def _towards(prim, points: np.ndarray, moves: np.ndarray) -> np.ndarray:
@@ -177,8 +193,8 @@ def _away_to(prim, points: np.ndarray, goal: float) -> np.ndarray:
     return np.where((q.signed_distance < goal)[:, None], q.closest_point + goal * q.normal, points)
 
 
-def _closer_target(d: np.ndarray, intensity: float) -> float:
-    before = float(d[_nearest(d)].mean())
+def _closer_target(d: np.ndarray, path: np.ndarray, intensity: float) -> float:
+    before = float(d[_nearest(d, path)].mean())
     return intensity * min(CFG.distance_change_m, CFG.distance_headroom_fraction * (before - CFG.margin_m))
 
 
@@ -203,26 +219,26 @@ def _witness(sample: dict) -> np.ndarray:
     if kind == "closer_farther_neighbours":
         near, far = (scene.object(r["target"]).primitive for r in (a, b))
         d = near.signed_distance(path[:, :3])
-        idx = _nearest(d)
-        t1 = _closer_target(d, a["intensity"])
+        idx = _nearest(d, path)
+        t1 = _closer_target(d, path, a["intensity"])
         moves = (d[idx] - CFG.margin_m) * t1 / (float(d[idx].mean()) - CFG.margin_m)
         out[idx, :3] = _towards(near, path[idx, :3], moves)
         d_far = far.signed_distance(path[:, :3])
-        goal = float(d_far[_nearest(d_far)].mean()) + b["intensity"] * CFG.distance_change_m + 1e-6
+        goal = float(d_far[_nearest(d_far, path)].mean()) + b["intensity"] * CFG.distance_change_m + 1e-6
         rest = np.setdiff1d(np.arange(len(path)), idx)
         out[rest, :3] = _away_to(far, path[rest, :3], goal)
     elif kind == "closer_and_slower":
         prim = scene.object(a["target"]).primitive
         d = prim.signed_distance(path[:, :3])
-        idx = _nearest(d)
+        idx = _nearest(d, path)
         movable = idx[idx != 0]
         room = d[movable] - CFG.margin_m
         out[movable, :3] = _towards(
-            prim, path[movable, :3], room * len(idx) * _closer_target(d, a["intensity"]) / room.sum()
+            prim, path[movable, :3], room * len(idx) * _closer_target(d, path, a["intensity"]) / room.sum()
         )
         out[:, 3] *= 1 - b["intensity"] * CFG.speed_change_fraction - 1e-3
     elif kind == "local_and_global_speed":
-        idx = _nearest(scene.object(a["target"]).primitive.signed_distance(path[:, :3]))
+        idx = _nearest(scene.object(a["target"]).primitive.signed_distance(path[:, :3]), path)
         rest = np.setdiff1d(np.arange(len(path)), idx)
         t1 = a["intensity"] * CFG.speed_change_fraction + 1e-3
         out[idx, 3] *= 1 - t1 if a["direction"] == "slower" else 1 + t1
@@ -240,7 +256,7 @@ def _witness(sample: dict) -> np.ndarray:
         prim = scene.object(a["target"]).primitive
         u = np.asarray(_UNIT[b["direction"]], dtype=float)
         d = prim.signed_distance(path[:, :3])
-        goal = float(d[_nearest(d)].mean()) + a["intensity"] * CFG.distance_change_m + 1e-6
+        goal = float(d[_nearest(d, path)].mean()) + a["intensity"] * CFG.distance_change_m + 1e-6
         t2 = b["intensity"] * CFG.cartesian_change_m
         for k in (1.0, 1.5, 2.0, 3.0):
             out[1:, :3] = _away_to(prim, path[1:, :3] + k * t2 * u, goal)

@@ -1,6 +1,6 @@
 """Scenes, paths and independent measures for the session tests (numpy and the primitives only).
 
-The measures here restate what the observer measures (the mean distance of the nearest waypoints, the
+The measures here restate what the observer measures (the mean distance of the nearest 20 cm, the
 clearance along waypoints and between them) from the primitives' signed distances, so that a test can
 check a session's verdicts against numbers it computed itself.
 """
@@ -20,8 +20,11 @@ Array = NDArray[np.float64]
 
 #: the observer's default safety margin (``ObserverConfig.margin_m``)
 MARGIN_M = 0.01
-#: the observer's default number of nearest waypoints (``ObserverConfig.nearest_waypoints``)
-NEAREST = 5
+#: the observer's nearest stretch (issue #20): the waypoints nearest a target that stand for this much of
+#: the path it started from (``ObserverConfig.nearest_length_m``), m ...
+NEAREST_LENGTH_M = 0.2
+#: ... and at least this many (``ObserverConfig.nearest_waypoints``)
+NEAREST_MIN = 3
 
 
 def demo_session() -> Session:
@@ -34,9 +37,34 @@ def copy_session(session: Session) -> Session:
     return Session.from_dict(session.to_dict())
 
 
-def near(scene: Scene, target: str, path: Array, k: int = NEAREST) -> float:
-    """Mean signed distance (m) of the ``k`` waypoints of ``path`` nearest the surface of ``target``."""
+def spacing(path: Array) -> Array:
+    """``(N,)`` the length of path each waypoint stands for: half the chord between its two neighbours
+    (the segment beside it at the ends). The observer takes the chord over about 2 cm of waypoints; on
+    the paths here, whose waypoints lie 3-4 cm apart, that window holds one neighbour on each side."""
+    p = path[:, :3]
+    seg = np.linalg.norm(np.diff(p, axis=0), axis=1)
+    assert seg.mean() > 0.0067, "restated for waypoints at least ~7 mm apart (a 2 cm window of ±1)"
+    out = np.empty(len(p))
+    out[1:-1] = 0.5 * np.linalg.norm(p[2:] - p[:-2], axis=1)
+    out[0], out[-1] = seg[0], seg[-1]
+    return out
+
+
+def nearest_count(d: Array, along: Array) -> int:
+    """How many of the waypoints nearest by ``d`` the observer averages over: the fewest whose spacing
+    along the path ``along`` (the path a turn started from) adds up to ``NEAREST_LENGTH_M``, at least
+    ``NEAREST_MIN`` (every one when the path is shorter)."""
+    covered = np.cumsum(spacing(along)[np.argsort(d, kind="stable")])
+    reached = np.flatnonzero(covered >= NEAREST_LENGTH_M - 1e-12)
+    k = int(reached[0]) + 1 if len(reached) else len(d)
+    return min(max(k, NEAREST_MIN), len(d))
+
+
+def near(scene: Scene, target: str, path: Array, along: Array | None = None) -> float:
+    """Mean signed distance (m) of the waypoints of ``path`` nearest the surface of ``target``, as many as
+    stand for 20 cm of ``along`` (the path the turn started from; ``path`` itself when not given)."""
     d = scene.object(target).primitive.signed_distance(np.ascontiguousarray(path[:, :3]))
+    k = nearest_count(d, path if along is None else along)
     return float(np.sort(d)[:k].mean())
 
 

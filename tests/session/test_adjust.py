@@ -9,6 +9,7 @@ import pytest
 
 from gelato.agents import ObserverConfig, observe
 from gelato.constraints import parse_constraints
+from gelato.scene import scene_from_dict
 from gelato.session import ADJUSTMENTS, COMMANDS
 from gelato.session.adjust import CARRIED_KEY, adjustment, command, hold_from, normalise, scaled
 
@@ -225,6 +226,38 @@ def test_a_closer_hold_is_a_max_distance_with_slack() -> None:
     assert hold["max_distance"] == pytest.approx(np.sort(d)[:5].max() + SLACK, abs=1e-12)
     assert hold["intensity"] == 0.0 and hold[CARRIED_KEY] == 3 and "turn 3" in hold["text"]
     assert hold["direction"] == "closer" and hold["target"] == "ball" and "min_distance" not in hold
+
+
+def test_a_closer_hold_keeps_the_turn_it_comes_from() -> None:
+    """With the path the turn started from, a closer hold lets the mean give back no more than the turn's
+    own check leaves: a later path that meets the hold still keeps the turn (without it, the 5 mm slack
+    is more than a small turn's room and a path that meets the hold can undo it)."""
+    scene = scene_from_dict(
+        {
+            "objects": [
+                {"name": "wall", "shape": "cuboid", "position": [0, 0.15, 1.0], "size": [1.4, 0.02, 0.3]}
+            ]
+        }
+    )
+
+    def beside(gap: float) -> np.ndarray:  # every waypoint ``gap`` from the wall's face at y = 0.14
+        p = straight_path()
+        p[:, 1] = 0.14 - gap
+        return p
+
+    start, result = beside(0.042), beside(0.03)  # the turn came 12 mm closer
+    c = {"type": "distance", "direction": "closer", "target": "wall", "intensity": 1.0}
+    limit = 0.042 - min(0.02, 0.25 * (0.042 - 0.01))  # its check accepts a mean up to 3.4 cm
+    cfg = ObserverConfig()
+    loose = hold_from(c, 0, result, scene, nearest=cfg, slack_m=SLACK)
+    held = hold_from(c, 0, result, scene, nearest=cfg, slack_m=SLACK, start=start)
+    assert loose is not None and loose["max_distance"] == pytest.approx(0.03 + SLACK, abs=1e-9)
+    assert held is not None and held["max_distance"] == pytest.approx(limit, abs=1e-9)
+    for hold, keeps in ((loose, False), (held, True)):
+        assert all(k.passed for k in observe(result, result, scene, [hold]).checks)  # the turn meets it
+        later = beside(hold["max_distance"])
+        assert all(k.passed for k in observe(result, later, scene, [hold]).checks)
+        assert all(k.passed for k in observe(start, later, scene, [c]).checks) is keeps
 
 
 def test_a_closer_hold_never_loosens_the_turns_own_bound() -> None:

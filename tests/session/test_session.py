@@ -103,7 +103,8 @@ def test_checks_measure_before_on_the_path_the_turn_started_from(played: Session
         first = t.checks[0]
         assert first["kind"] == "distance" and first["constraint"] == 0
         assert first["before"] == pytest.approx(near(scene, BOWL, start), abs=1e-12)
-        assert first["after"] == pytest.approx(near(scene, BOWL, t.trajectory), abs=1e-12)
+        # the nearest 20 cm of the turn's path, counted along the path it started from
+        assert first["after"] == pytest.approx(near(scene, BOWL, t.trajectory, along=start), abs=1e-12)
     higher = turns[4].checks[0]
     assert higher["kind"] == "cartesian"
     # "go higher" is judged away from the bowl the carried hold keeps (the more specific words win
@@ -228,7 +229,7 @@ def test_kept_judges_each_earlier_turn_against_the_path_it_started_from(played: 
         start = played.original if earlier.base < 0 else turns[earlier.base].trajectory
         first = k["checks"][0]
         assert first["before"] == pytest.approx(near(scene, BOWL, start), abs=1e-12)
-        assert first["after"] == pytest.approx(near(scene, BOWL, higher.trajectory), abs=1e-12)
+        assert first["after"] == pytest.approx(near(scene, BOWL, higher.trajectory, along=start), abs=1e-12)
 
 
 def test_a_speed_only_turn_keeps_every_position(played: Session) -> None:

@@ -10,7 +10,7 @@ from gelato.session import Session, Turn
 from gelato.session.adjust import CARRIED_KEY
 from gelato.session.solve import HOLD_SLACK_M, TurnSolver, backs_off
 
-from .session_scene import demo_session, displacement, near, straight_path
+from .session_scene import demo_session, displacement, near, nearest_count, straight_path
 
 BOWL = "red bowl"
 HIGHER = [{"type": "cartesian", "direction": "up", "intensity": 1.0}]
@@ -41,8 +41,11 @@ def test_holds_keep_what_the_earlier_turn_achieved(closer: Session, solver: Turn
     (hold,) = solver.holds([_first(closer)])
     assert hold[CARRIED_KEY] == 0 and hold["intensity"] == 0.0 and hold["target"] == BOWL
     bowl = closer.scene.object(BOWL).primitive
-    d = np.sort(bowl.signed_distance(np.ascontiguousarray(turn.trajectory[:, :3])))
-    assert hold["max_distance"] == pytest.approx(d[:5].max() + HOLD_SLACK_M, abs=1e-12)
+    d = bowl.signed_distance(np.ascontiguousarray(turn.trajectory[:, :3]))
+    # the farthest of the turn's nearest 20 cm, as the next turn's observer counts them along its start
+    k = nearest_count(d, turn.trajectory)
+    assert 3 <= k < len(d)
+    assert hold["max_distance"] == pytest.approx(np.sort(d)[:k].max() + HOLD_SLACK_M, abs=1e-12)
 
 
 def test_without_the_hold_go_higher_would_undo_closer(closer: Session, solver: TurnSolver) -> None:

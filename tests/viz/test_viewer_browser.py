@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import threading
 import time
 from collections.abc import Iterator
@@ -84,8 +85,9 @@ def test_instruction_enter_undo_redo_reset_export(browser: Any, tmp_path: Path, 
         assert session.current == 0 and len(session.turns) == 1
         assert not np.allclose(session.trajectory, session.original)
         text = _text(page)
-        assert "done" in text and "mean distance of the 5 waypoints nearest" in text  # its check
-        assert "0.175 → " in text  # with its numbers: the mean distance before
+        assert "done" in text and re.search(r"mean distance of the \d+ waypoints nearest", text)  # its check
+        before = next(c for c in session.turns[0].checks if c["kind"] == "distance")["before"]
+        assert f"{before:.3f} → " in text  # with its numbers: the mean distance before
         assert json.loads(save.read_text())["current"] == 0
         page.screenshot(path=str(artifacts / "viewer-turn0.png"))
 

@@ -25,7 +25,6 @@ that contradict each other, and so the constraints that cannot hold together —
 
 from __future__ import annotations
 
-import functools
 import logging
 import time
 from collections.abc import Sequence
@@ -37,7 +36,7 @@ from numpy.typing import NDArray
 
 from gelato.agents.linear import LinearSystem, build_system, subset
 from gelato.agents.strategies import AgentContext, Attempt
-from gelato.agents.verdict import Verdict
+from gelato.agents.verdict import Check, Verdict
 from gelato.errors import ValidationError
 from gelato.trajectory import Trajectory
 
@@ -66,6 +65,13 @@ class CertifyConfig:
             (dimensionless; 1 weighs a 1 mm kink like a 1 mm displacement).
         speed_weight: ``mu``, weight of the squared speed change, per (m/s)^2 against m^2.
         speed_smoothness_weight: ``nu``, weight of the squared first differences of the speed change.
+        smoothness_spacing_m: the even spacing at which ``lambda`` and ``nu`` are weights per waypoint;
+            at any other the terms are scaled so that they are integrals along the path (per length:
+            the same change costs the same at 50 or 5,000 waypoints; see :func:`_objective`).
+        max_bend_scale: the most the bending term's weight grows in one descent: the observer's
+            smoothness bound has no row (it is not linear), so after a step that bends the path past it
+            the weight doubles, up to this factor (1: fixed; a jittered original leaves the change less
+            of the bound, and its first step overshot it on DS.1 samples with 1 mm of noise).
         trust_m: no coordinate of a waypoint moves more than this in the first step, metres (the region
             where the linear conditions are trusted); it doubles after a step that kept every check
             it had passed (up to ``max_trust_m``) and halves after one that lost some.
@@ -80,6 +86,9 @@ class CertifyConfig:
             ``margin + activation_m + trust_m`` to an object.
         penalty: cost per unit of violation of a constraint's row (the l1 penalty; metres or m/s),
             against the squared change of the objective.
+        monotone: a polish of a path that is nearly right: a step that makes it worse than where the
+            descent started is never taken. False: the first step is taken whatever it gives (from a
+            poor start, a worse path on the way is how the descent gets anywhere).
         enabled: run the stage at all.
     """
 
@@ -87,6 +96,8 @@ class CertifyConfig:
     smoothness_weight: float = 40.0
     speed_weight: float = 1.0
     speed_smoothness_weight: float = 4.0
+    smoothness_spacing_m: float = 0.04
+    max_bend_scale: float = 256.0
     trust_m: float = 0.08
     max_trust_m: float = 0.32
     buffer_m: float = 0.002
@@ -95,6 +106,7 @@ class CertifyConfig:
     other_starts: int = 2
     activation_m: float = 0.01
     penalty: float = 10000.0
+    monotone: bool = False
     enabled: bool = True
 
     def __post_init__(self) -> None:
@@ -110,6 +122,8 @@ class CertifyConfig:
             "smoothness_weight",
             "speed_weight",
             "speed_smoothness_weight",
+            "smoothness_spacing_m",
+            "max_bend_scale",
             "trust_m",
             "max_trust_m",
             "penalty",
@@ -145,16 +159,39 @@ class CertifyOutcome:
         return self.attempt is not None and self.attempt.success
 
 
-@functools.lru_cache(maxsize=32)
-def _objective(n: int, cfg: CertifyConfig) -> tuple[sp.csc_matrix, sp.csc_matrix]:
+def _objective(original: Array, cfg: CertifyConfig) -> tuple[sp.csc_matrix, sp.csc_matrix]:
     """``(Q_change, Q_bend)``, each ``(4N, 4N)`` over ``[x0 y0 z0 v0 x1 ...]``: the cost is
     ``1/2 y^T Q_change y + 1/2 b^T Q_bend b`` with ``y`` the change of the attempt and ``b`` the change of
-    the original (so the bending the agents added is smoothed away too; see the module)."""
+    the original (so the bending the agents added is smoothed away too; see the module).
+
+    Per length (issue #20): with ``h_i`` the original's spacing at waypoint ``i``
+    (:func:`gelato.trajectory.spacing.local_spacing`, its mean ``h̄``) the terms are the discrete
+
+        ∫|y|² ds / h̄ = Σ (h_i / h̄) |y_i|²,
+        λ h_ref⁴ ∫|b''|² ds / h̄ = Σ λ (h_ref / h_i)⁴ (h_i / h̄) |D2 b|_i²,
+        ν h_ref² ∫|v'|² ds / h̄ = Σ ν (h_ref / h_i)² (h_i / h̄) |D1 v|_i²,
+
+    ``h_ref = cfg.smoothness_spacing_m``: at that even spacing the weights are ``λ`` and ``ν`` per
+    waypoint as before, and the same change of the same path costs the same at any waypoint count.
+    """
     import scipy.sparse as sp
 
-    eye = sp.identity(n, format="csr")
+    from gelato.trajectory.spacing import local_spacing
+
+    n = len(original)
+    h = local_spacing(original[:, :3])
+    if n < 3 or not np.all(h > 0.0):  # a path of no length: per waypoint, as at h_ref
+        h = np.full(n, cfg.smoothness_spacing_m)
+    mean = float(np.mean(h))
+    ref = cfg.smoothness_spacing_m
+    w = h / mean
+    eye = sp.diags(w, format="csr")
     d2 = sp.diags([1.0, -2.0, 1.0], [0, 1, 2], shape=(max(n - 2, 0), n), format="csr")
     d1 = sp.diags([-1.0, 1.0], [0, 1], shape=(max(n - 1, 0), n), format="csr")
+    centre = h[1:-1]
+    bend_rows = sp.diags(ref**4 / (centre**3 * mean), format="csr")
+    step = 0.5 * (h[:-1] + h[1:])
+    speed_rows = sp.diags(ref**2 / (step * mean), format="csr")
     zero = sp.csr_matrix((n, n))
     perm = np.arange(4 * n).reshape(4, n).T.reshape(-1)  # [x.., y.., z.., v..] -> interleaved
 
@@ -162,8 +199,8 @@ def _objective(n: int, cfg: CertifyConfig) -> tuple[sp.csc_matrix, sp.csc_matrix
         return sp.csc_matrix(sp.block_diag(blocks, format="csr")[perm][:, perm])
 
     pos = 2.0 * eye
-    spd = 2.0 * (cfg.speed_weight * eye + cfg.speed_smoothness_weight * (d1.T @ d1))
-    bend = 2.0 * cfg.smoothness_weight * (d2.T @ d2)
+    spd = 2.0 * (cfg.speed_weight * eye + cfg.speed_smoothness_weight * (d1.T @ speed_rows @ d1))
+    bend = 2.0 * cfg.smoothness_weight * (d2.T @ bend_rows @ d2)
     return interleaved([pos, pos, pos, spd]), interleaved([bend, bend, bend, zero])
 
 
@@ -197,6 +234,10 @@ def _feasibility(system: LinearSystem) -> Array | None:
     if _solved(res) or "primal infeasible" not in str(res.info.status) or res.prim_inf_cert is None:
         return None
     return np.asarray(res.prim_inf_cert, dtype=np.float64)
+
+
+#: Clarabel statuses whose point the descent may try (the observer judges every step taken)
+_USABLE = frozenset({"Solved", "AlmostSolved", "InsufficientProgress", "MaxIterations", "MaxTime"})
 
 
 def _elastic_step(
@@ -269,7 +310,9 @@ def _elastic_step(
     solver = clarabel.DefaultSolver(p_matrix, cost, a_matrix, np.concatenate(rhs), cones, settings)
     sol = solver.solve()
     x = np.asarray(sol.x, dtype=np.float64)
-    if str(sol.status) not in ("Solved", "AlmostSolved") or not np.all(np.isfinite(x)):
+    # an interior point that stopped short (InsufficientProgress, MaxIterations: at 5,000 waypoints the
+    # 46,000-row problem does) is still a step: every step is judged by the observer before it is kept
+    if str(sol.status) not in _USABLE or not np.all(np.isfinite(x)):
         return None
     return x[:n]
 
@@ -334,6 +377,8 @@ def certify(
     config: CertifyConfig | None = None,
     round_no: int = 0,
     others: Sequence[Attempt] = (),
+    *,
+    prove: bool = True,
 ) -> CertifyOutcome:
     """Change ``attempt`` as little and as smoothly as possible until the observer accepts it.
 
@@ -345,6 +390,8 @@ def certify(
         others: further starts, tried (best first, ``config.other_starts`` at most) when neither the
             attempt nor the original leads to an accepted path and no conflict is proved: the descent
             is local, and the agents' best by checks passed is not always the best place to start.
+        prove: look for a conflict among the exact conditions when no path passes (and descend from
+            the original too); False: only the attempt and ``others`` are descended from (a polish).
 
     Returns:
         The best path found (the first the observer accepts, else the one passing most checks) and,
@@ -355,14 +402,14 @@ def certify(
     t0 = time.perf_counter()
     judge = ctx.judge
     if not cfg.enabled or cfg.iterations == 0:
-        return CertifyOutcome(None, prove_linear_conflicts(ctx, attempt.trajectory.waypoints), 0, 0.0)
+        proof = prove_linear_conflicts(ctx, attempt.trajectory.waypoints) if prove else ()
+        return CertifyOutcome(None, proof, 0, 0.0)
     original = judge.original
-    n = len(original)
-    q_change, q_bend = _objective(n, cfg)
+    q_change, q_bend = _objective(original, cfg)
     found = _descend(ctx, attempt.trajectory.waypoints, attempt.verdict, cfg, q_change, q_bend)
     steps = found[3]
     conflicts: tuple[dict[str, Any], ...] = ()
-    if not found[2].success:
+    if not found[2].success and prove:
         # a path the observer accepts proves there is no conflict; without one, look for a proof first
         conflicts = prove_linear_conflicts(ctx, attempt.trajectory.waypoints)
         if not conflicts:
@@ -372,10 +419,11 @@ def certify(
             conflicts = prove_linear_conflicts(ctx, original)
     if not found[2].success and not conflicts:
         # the attempt may be a poor start (kinked, or pushed the wrong way): descend from the original
-        again = _descend(ctx, original, judge.observe(original), cfg, q_change, q_bend)
-        steps += again[3]
-        if again[0] > found[0]:
-            found = again
+        if prove:
+            again = _descend(ctx, original, judge.observe(original), cfg, q_change, q_bend)
+            steps += again[3]
+            if _better(again, found):
+                found = again
         ranked = sorted(
             (o for o in others if o is not attempt), key=lambda o: _merit(o.verdict), reverse=True
         )
@@ -384,7 +432,7 @@ def certify(
                 break
             more = _descend(ctx, other.trajectory.waypoints, other.verdict, cfg, q_change, q_bend)
             steps += more[3]
-            if more[0] > found[0]:
+            if _better(more, found):
                 found = more
     elapsed = time.perf_counter() - t0
     _, path, verdict, _ = found
@@ -392,6 +440,15 @@ def certify(
         return CertifyOutcome(None, conflicts, steps, elapsed)
     result = Attempt(AGENT_NAME, Trajectory(path), verdict, (), attempt.adjustments, round_no, elapsed)
     return CertifyOutcome(result, conflicts, steps, elapsed)
+
+
+def _better(a: tuple[Any, ...], b: tuple[Any, ...]) -> bool:
+    """Is descent ``a`` (``(merit, path, verdict, ...)``) better than ``b``: accepted first, then by merit.
+    The merit leaves out the checks the descent does not steer by (sharp turns), so an accepted path and
+    one failing only a sharp turn tie on it: a later start that passed was dropped for the earlier one."""
+    if a[2].success != b[2].success:
+        return bool(a[2].success)
+    return bool(a[0] > b[0])
 
 
 def _descend(
@@ -412,15 +469,20 @@ def _descend(
     judge = ctx.judge
     original = judge.original
     n = len(start)
+    bend_scale = 1.0
     q_matrix = sp.csc_matrix(q_change + q_bend)
     radius = cfg.trust_m
     current = start.copy()
     best: tuple[tuple[int, float], Array | None, Verdict] = ((-1, 0.0), None, verdict)
+    if cfg.monotone:  # a polish never gets worse than where it started
+        best = (_merit(verdict), start.copy(), verdict)
     memory: dict[Any, Any] = {}
     steps = 0
     for _ in range(cfg.iterations):
         system = build_system(ctx, judge.observation(current), verdict, cfg, memory=memory, radius_m=radius)
-        q = q_change @ (current - start).reshape(-1) + q_bend @ (current - original).reshape(-1)
+        q = q_change @ (current - start).reshape(-1) + bend_scale * (
+            q_bend @ (current - original).reshape(-1)
+        )
         trust = np.tile([radius] * 3 + [np.inf], n)
         delta = _elastic_step(q_matrix, q, system, trust, cfg.penalty)
         steps += 1
@@ -442,7 +504,16 @@ def _descend(
         elif best[1] is not None:  # lost some: back to the best path, with a smaller region
             current, verdict = best[1].copy(), best[2]
             radius = max(0.5 * radius, 0.01)
+        if _bends_too_much(verdict) and bend_scale < cfg.max_bend_scale:
+            # smoothness has no row: the model only sees it through the objective's bending term, so
+            # a step that bends past the observer's bound weighs bending more from then on
+            bend_scale *= 2.0
+            q_matrix = sp.csc_matrix(q_change + bend_scale * q_bend)
     return (*best, steps)
+
+
+def _bends_too_much(verdict: Verdict) -> bool:
+    return any(c.kind == "smoothness" and not c.passed for c in verdict.sanity)
 
 
 #: sanity checks the descent does not steer by: it has no rows for them, and a path on its way (a
@@ -455,7 +526,17 @@ def _merit(verdict: Verdict) -> tuple[int, float]:
     """Steps are compared by checks passed, then by the smaller total violation of the rest."""
     checks = (*verdict.checks, *(c for c in verdict.sanity if c.kind not in _NOT_STEERED))
     safety = 0.0 if verdict.safety.passed else max(verdict.safety.margin - verdict.safety.min_clearance, 0.0)
-    return _passed(verdict), -(sum(c.violation for c in checks) + 10.0 * safety)
+    return _passed(verdict), -(sum(_violation(c) for c in checks) + 10.0 * safety)
+
+
+def _violation(check: Check) -> float:
+    """A check's violation for the merit: in its rule's units (metres, m/s, ratios: of one size), but the
+    bending energy's (1/m, hundreds) relative to its bound — raw, 56 over a bound of 213 outweighed a
+    constraint missed outright (1), and the descent stepped back from a path over a cone to one beside
+    it."""
+    if check.kind == "smoothness" and check.threshold > 0.0:
+        return check.violation / check.threshold
+    return check.violation
 
 
 def _passed(verdict: Verdict) -> int:

@@ -17,6 +17,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from gelato.agents.footprint import line_interval
+from gelato.agents.position_edit_checks import POSITION_CHECKS
+from gelato.agents.speed_edit_checks import check_speed_edit, edit_cover
 from gelato.agents.verdict import Check, ObserverConfig
 from gelato.agents.whole_path import check_endpoint, check_profile
 from gelato.constraints import (
@@ -27,6 +29,7 @@ from gelato.constraints import (
     SpeedConstraint,
 )
 from gelato.scene import Scene
+from gelato.trajectory.spacing import local_spacing
 
 __all__ = ["CHECKS", "CheckKind", "Observation"]
 
@@ -38,13 +41,17 @@ class Observation:
     """Everything a check needs, computed once per call of the observer.
 
     Attributes:
-        original: ``(N, 4)`` waypoints ``[x, y, z, v]`` before, metres and m/s.
+        original: ``(N, 4)`` waypoints ``[x, y, z, v]`` before, metres and m/s: the reference — the path
+            given after the shape edits the command asks for (stop, extend, smooth_corners, pattern;
+            ``edits``), the path itself without them.
         modified: ``(N, 4)`` waypoints after, same N.
         scene: the objects and direction words.
         config: thresholds and tolerances.
         constraints: all constraints of the command (a check may look at the others).
         sd_original: ``(N, M)`` signed distance of each original waypoint to each object's surface.
         sd_modified: ``(N, M)`` the same for the modified waypoints.
+        edits: the shape edits' stages (:class:`gelato.agents.position_edit_checks.EditView`: the path
+            as given and after each edit); None: computed when a check needs it.
     """
 
     original: Array
@@ -54,6 +61,7 @@ class Observation:
     constraints: tuple[ConstraintRecord, ...]
     sd_original: Array = field(repr=False)
     sd_modified: Array = field(repr=False)
+    edits: Any = field(default=None, repr=False)
 
     @cached_property
     def arc_weights(self) -> Array:
@@ -65,10 +73,16 @@ class Observation:
         sd = self.sd_original if which == "original" else self.sd_modified
         return sd[:, self.scene.index(target)]
 
+    @cached_property
+    def spacing(self) -> Array:
+        """``(N,)`` the original's spacing at each waypoint (m), robust to jitter
+        (:func:`gelato.trajectory.spacing.local_spacing`): the length of path each waypoint stands for."""
+        return local_spacing(self.original[:, :3])
+
     def nearest(self, distances: Array) -> NDArray[np.int64]:
-        """Indices of the ``config.nearest_waypoints`` smallest distances (all of them when N is smaller)."""
-        k = min(self.config.nearest_waypoints, len(distances))
-        return np.argsort(distances, kind="stable")[:k].astype(np.int64)
+        """The waypoints nearest a target (:func:`nearest_stretch`): the smallest ``distances`` that stand
+        for ``config.nearest_length_m`` of the path, at least ``config.nearest_waypoints`` of them."""
+        return nearest_stretch(distances, self.spacing, self.config)
 
     def speed_zone(self, c: SpeedConstraint) -> NDArray[np.bool_]:
         """``(N,)`` waypoints whose speed constraint ``c`` may change: all without a target."""
@@ -83,6 +97,23 @@ class Observation:
         zone = d <= reach
         zone[self.nearest(d)] = True
         return zone
+
+
+def nearest_stretch(distances: Array, spacing: Array, config: ObserverConfig) -> NDArray[np.int64]:
+    """Indices of the waypoints nearest a target, nearest first: the smallest ``distances`` until their
+    ``spacing`` (the length of path each stands for) adds up to ``config.nearest_length_m``, and at least
+    ``config.nearest_waypoints`` of them (all when N is smaller).
+
+    Per length, not per waypoint (issue #20): "the five nearest waypoints" are 20 cm of a path sampled
+    every 4 cm and 6 mm of the same path at 1,500 waypoints, where the mean of their distances measures
+    one point of the path and its jitter. The nearest 20 cm are the same stretch at any density.
+    """
+    n = len(distances)
+    order = np.argsort(distances, kind="stable")
+    covered = np.cumsum(np.asarray(spacing, dtype=np.float64)[order])
+    k = int(np.searchsorted(covered, config.nearest_length_m - 1e-12)) + 1
+    k = min(max(k, config.nearest_waypoints), n)
+    return order[:k].astype(np.int64)
 
 
 CheckFn = Callable[[Any, int, Observation], list[Check]]
@@ -303,18 +334,23 @@ def check_cartesian(c: CartesianConstraint, index: int, obs: Observation) -> lis
     return checks
 
 
-def distance_to_polyline(points: Array, polyline: Array, chunk: int = 256) -> Array:
-    """``(K,)`` distance (m) of each point ``(K, 3)`` from the polyline through ``(N, 3)`` vertices."""
+def distance_to_polyline(points: Array, polyline: Array, block: int = 1 << 20) -> Array:
+    """``(K,)`` distance (m) of each point ``(K, 3)`` from the polyline through ``(N, 3)`` vertices.
+
+    Exact (every segment is tried), coordinate by coordinate on ``(K', N - 1)`` arrays — seven times
+    faster than one ``einsum`` over ``(K', N - 1, 3)`` at N = 100 — in blocks of about ``block`` pairs."""
     if len(polyline) == 1:
         return np.linalg.norm(points - polyline[0], axis=1)
     a, ab = polyline[:-1], np.diff(polyline, axis=0)
-    length2 = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
+    length2 = np.maximum((ab * ab).sum(axis=1), 1e-300)
     out = np.empty(len(points))
+    chunk = max(1, block // max(len(a), 1))
     for k in range(0, len(points), chunk):
-        q = points[k : k + chunk, None, :] - a[None, :, :]  # (K', N-1, 3)
-        t = np.clip(np.einsum("kij,ij->ki", q, ab) / length2, 0.0, 1.0)
-        gap = q - t[:, :, None] * ab[None, :, :]
-        out[k : k + chunk] = np.sqrt(np.einsum("kij,kij->ki", gap, gap).min(axis=1))
+        p = points[k : k + chunk]
+        q = [p[:, j : j + 1] - a[:, j] for j in range(3)]  # (K', N-1) each
+        t = np.clip((q[0] * ab[:, 0] + q[1] * ab[:, 1] + q[2] * ab[:, 2]) / length2, 0.0, 1.0)
+        gap2 = sum((q[j] - t * ab[:, j]) ** 2 for j in range(3))
+        out[k : k + chunk] = np.sqrt(np.min(gap2, axis=1))
     return out
 
 
@@ -353,6 +389,7 @@ def _speed_waypoints(c: SpeedConstraint, obs: Observation) -> tuple[NDArray[np.i
         for other in obs.constraints:
             if isinstance(other, SpeedConstraint) and other.target:
                 rest &= ~obs.speed_zone(other)
+        rest &= ~edit_cover(obs)  # the speed edits of parts of the path are more specific (issue #21)
         if rest.all() or not rest.any():
             return np.arange(n, dtype=np.int64), "the whole path", False
         return (
@@ -435,13 +472,35 @@ def _factor(c: SpeedConstraint, index: int, obs: Observation, idx: NDArray[np.in
         return Check(
             index, "factor", True, measure, 1.0, float("nan"), c.factor, rule, f"{why}: nothing to scale"
         )
-    ratios = v1[moving] / v0[moving]
+    judged = _inside_transition(moving, obs.spacing, obs.config.factor_transition_m)
+    ratios = v1[judged] / v0[judged]
     worst = int(np.argmax(np.abs(ratios - c.factor)))
     value = float(ratios[worst])
+    left = len(moving) - len(judged)
     return Check(
         index, "factor", abs(value - c.factor) <= tol, measure, 1.0, value, c.factor, rule,
-        f"waypoint {int(moving[worst])}",
+        f"waypoint {int(judged[worst])}" + (f"; {left} in the transitions not judged" if left else ""),
     )  # fmt: skip
+
+
+def _inside_transition(idx: NDArray[np.int64], spacing: Array, transition_m: float) -> NDArray[np.int64]:
+    """The waypoints of a zone ``idx`` farther than ``transition_m`` of path from its edges (an edge lies
+    half way between a waypoint in the zone and its neighbour outside), or all of ``idx`` when that
+    leaves none. A speed cannot jump at a zone's edge: the change takes some path, and per length — on a
+    path sampled every 4 cm the waypoints beside an edge are 2 cm from it and judged, at 1,500
+    waypoints the millimetres of the ramp next to it are not (issue #20)."""
+    n = len(spacing)
+    if len(idx) == 0 or transition_m <= 0.0:
+        return idx
+    inside = np.zeros(n, dtype=bool)
+    inside[idx] = True
+    s = np.cumsum(spacing) - spacing[0]  # arc length along the original, jitter-free
+    edges = np.flatnonzero(inside[:-1] != inside[1:])
+    if len(edges) == 0:
+        return idx
+    edge_s = 0.5 * (s[edges] + s[edges + 1])
+    far = np.min(np.abs(s[idx][:, None] - edge_s[None, :]), axis=1) >= transition_m
+    return idx[far] if far.any() else idx
 
 
 def _outside_unchanged(c: SpeedConstraint, index: int, obs: Observation, judged: NDArray[np.int64]) -> Check:
@@ -453,6 +512,7 @@ def _outside_unchanged(c: SpeedConstraint, index: int, obs: Observation, judged:
     for other in obs.constraints:
         if isinstance(other, SpeedConstraint) and other is not c:
             outside &= ~obs.speed_zone(other)
+    outside &= ~edit_cover(obs, profiles=True)  # what the speed edits may change (issue #21)
     allowed = np.maximum(cfg.speed_tolerance_mps, cfg.speed_tolerance_fraction * v0)
     excess = np.where(outside, np.abs(v1 - v0) - allowed, -np.inf)
     worst = int(np.argmax(excess))
@@ -531,4 +591,10 @@ CHECKS: dict[str, CheckKind] = {
     "below": CheckKind(check_above_below, "positions"),
     "endpoint": CheckKind(check_endpoint, "positions"),
     "profile": CheckKind(check_profile, "speeds"),
+    # speed edits of parts of the path (issue #21; agents/speed_edit_checks.py)
+    "section": CheckKind(check_speed_edit, "speeds"),
+    "turn_speed": CheckKind(check_speed_edit, "speeds"),
+    "climb": CheckKind(check_speed_edit, "speeds"),
+    # position edits (issue #21; agents/position_edit_checks.py)
+    **{name: CheckKind(check, "positions") for name, check in POSITION_CHECKS.items()},
 }

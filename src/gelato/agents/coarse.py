@@ -25,18 +25,26 @@ import numpy as np
 from numpy.typing import NDArray
 
 from gelato.trajectory import Trajectory
+from gelato.trajectory.spacing import COURSE_SPACING_M, local_spacing
 
-__all__ = ["arc_parameter", "lift", "resample"]
+__all__ = ["arc_parameter", "course_average", "lift", "resample"]
 
 Array = NDArray[np.float64]
 
 
 def arc_parameter(waypoints: Array) -> Array:
     """``(N,)`` the arc length of each waypoint as a fraction of the path's, 0 to 1 (the index fraction
-    for a path of no length)."""
-    length = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(waypoints[:, :3], axis=0), axis=1))])
-    if length[-1] <= 0.0:
-        return np.linspace(0.0, 1.0, len(waypoints))
+    for a path of no length).
+
+    The arc length is that of the path, not of its noise: each step is the mean of the two waypoints'
+    spacings (:func:`gelato.trajectory.spacing.local_spacing`, a chord over about 2 cm), so 1 mm of
+    jitter at 1.3 mm spacing does not make the steps uneven — the change lifted onto them would be as
+    jittery as the steps (a 0.8 m detour lifted onto raw segment lengths kinks by 3 mm)."""
+    n = len(waypoints)
+    h = local_spacing(waypoints[:, :3])
+    if n < 2 or not np.all(h > 0.0):
+        return np.linspace(0.0, 1.0, n)
+    length = np.concatenate([[0.0], np.cumsum(0.5 * (h[:-1] + h[1:]))])
     return length / length[-1]  # exactly 1 at the end: the last waypoint gets the coarse end's change
 
 
@@ -48,8 +56,35 @@ def resample(trajectory: Trajectory, n: int) -> tuple[Trajectory, Array, Array]:
     fine = trajectory.waypoints
     u_fine = arc_parameter(fine)
     u_coarse = np.linspace(0.0, 1.0, n)
-    coarse = np.column_stack([np.interp(u_coarse, u_fine, fine[:, k]) for k in range(fine.shape[1])])
+    path = fine.copy()
+    path[:, :3] = course_average(fine[:, :3])
+    coarse = np.column_stack([np.interp(u_coarse, u_fine, path[:, k]) for k in range(fine.shape[1])])
     return Trajectory(coarse), u_fine, u_coarse
+
+
+def course_average(positions: Array, window_m: float = COURSE_SPACING_M) -> Array:
+    """``positions`` averaged over a window of about ``window_m`` of arc (a centred running mean of
+    ``2K + 1`` waypoints, ``K`` half the window over the mean spacing, narrowed at the ends; the ends
+    exact). The course the checks measure (:func:`gelato.trajectory.spacing.measured_course`), sampled
+    at every waypoint: a copy taken from it holds the path, not its jitter — 1 mm of noise on every
+    waypoint of a 500-point recording left each coarse waypoint 1 mm off, a turn of several degrees at
+    the copy's 1.5 cm spacing that its smoothness check counted as the path's. A path sparser than the
+    window comes back as it is; the lift adds the coarse *change* to the full path, so what the average
+    cuts off a corner is never lost."""
+    p = np.asarray(positions, dtype=np.float64)
+    n = len(p)
+    if n < 3:
+        return p.copy()
+    mean = float(np.linalg.norm(np.diff(p, axis=0), axis=1).sum()) / (n - 1)
+    half = round(0.5 * window_m / mean) if mean > 0.0 else 0
+    if half < 1:
+        return p.copy()
+    csum = np.vstack([np.zeros((1, 3)), np.cumsum(p, axis=0)])
+    i = np.arange(n)
+    k = np.minimum(np.minimum(i, n - 1 - i), half)  # symmetric windows: no pull towards one side at an end
+    out = (csum[i + k + 1] - csum[i - k]) / (2 * k + 1)[:, None]
+    out[[0, -1]] = p[[0, -1]]  # bitwise: the sums' rounding would move them by 1e-14
+    return out
 
 
 def lift(

@@ -20,6 +20,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from gelato.agents.checks import CHECKS, _cartesian_affected, weighted_share
+from gelato.agents.position_edit_conflicts import POSITION_RULES
+from gelato.agents.speed_edit_checks import impossible_speed, no_such_part, speed_edits_disagree
 from gelato.agents.strategies import AgentContext
 from gelato.constraints import AboveBelowConstraint, CartesianConstraint, DistanceConstraint, SpeedConstraint
 from gelato.geometry.mesh import tessellate, tessellation_error
@@ -364,6 +366,12 @@ RULES: dict[str, Callable[[AgentContext], list[Conflict]]] = {
     "end_at_and_away": end_at_and_away,
     "blocked_shift": blocked_shift,
     "empty_zone": empty_zone,
+    # speed edits of parts of the path (issue #21; agents/speed_edit_checks.py)
+    "no_such_part": no_such_part,
+    "impossible_speed": impossible_speed,
+    "speed_edits_disagree": speed_edits_disagree,
+    # position edits (issue #21; agents/position_edit_conflicts.py)
+    **POSITION_RULES,
 }
 
 

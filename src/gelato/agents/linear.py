@@ -8,6 +8,7 @@ check               rows (``d`` signed distance, ``n`` outward normal at the clo
 ==================  =====================================================================================
 closer              ``mean_S (d_i + n_i . delta_i) <= before - threshold`` over the nearest waypoints S
 farther             ``d_i + n_i . delta_i >= before + threshold`` at every movable waypoint near enough
+                    (where a bound blocks ``n_i``: the supporting plane at the point reachable across)
 min_distance        ``d_i + n_i . delta_i >= min_distance`` at every movable waypoint near enough
 max_distance        ``d_i + n_i . delta_i <= max_distance`` over S
 cartesian           ``mean_idx (P_i + delta_i - O_i) . u >= threshold`` (exact), and ``>= threshold`` at
@@ -19,7 +20,8 @@ local               far waypoints that stray near the allowance: ``n . delta <= 
 speed               ``sum_idx v_i <= (1 - t) sum_idx v0_i`` (``>= (1 + t)`` faster)
 factor / within     ``v0_i (f - tol) <= v_i <= v0_i (f + tol)``; ``|v_i - v0_i| <= allowed`` outside
 above / below       ``gap_i + u . delta_i >= clearance`` over the footprint; with no waypoint over it,
-                    the waypoint nearest it is brought over its centre (a square inside the footprint)
+                    the waypoint nearest it is brought over its centre (a square inside the footprint),
+                    past the face first when it is not; waypoints not clear of it stay off the footprint
 safety              ``d + n . delta >= margin`` at waypoints and segment samples near an object
 outside checks      ``g . delta_i >= lower`` as the check gives them (the arm's clearance), soft
 fixed start         ``delta_0 = 0``; unchanged positions / speeds pinned to the original
@@ -42,9 +44,11 @@ import numpy as np
 from gelato.agents.checks import CHECKS, Observation
 from gelato.agents.linear_system import LinearSystem, RowGroup, pos_cols, subset
 from gelato.agents.linearizers import _INF, LINEARIZERS, Linearization
-from gelato.agents.safety import sample_segments, turning_angles
+from gelato.agents.position_edit_checks import moves_goal
+from gelato.agents.safety import course_points, sample_segments, turning_angles
 from gelato.agents.verdict import Verdict
 from gelato.agents.whole_path import moves_start
+from gelato.trajectory.spacing import course_runs, measured_course
 
 if TYPE_CHECKING:
     from gelato.agents.certified import CertifyConfig
@@ -55,29 +59,45 @@ __all__ = ["LINEARIZERS", "LinearSystem", "RowGroup", "build_system", "subset"]
 
 # -- what every path must keep ------------------------------------------------------------------------
 def _turn_rows(lin: Linearization, system: LinearSystem) -> None:
-    """Turns near the sharp-turn bound (``sharp_turns``) are opened up: with ``b_i = p_{i-1} - 2 p_i +
-    p_{i+1}`` (``|b| = 2 l sin(theta / 2)`` for two segments of length ``l``), ``n . (b_i + Δb_i) <= cap``
-    along ``n = b_i / |b_i|``, ``cap`` the bend of 90 % of the allowed angle at the mean length beside it."""
+    """Turns near the sharp-turn bound (``sharp_turns``) are opened up: with ``b_j = c_{j-1} - 2 c_j +
+    c_{j+1}`` (``|b| = 2 l sin(theta / 2)`` for two segments of length ``l``), ``n . (b_j + Δb_j) <= cap``
+    along ``n = b_j / |b_j|``, ``cap`` the bend of 90 % of the allowed angle at the mean length beside it.
+
+    ``c`` is the course the check turns on (:func:`gelato.trajectory.spacing.measured_course`): the
+    waypoints themselves on a path no denser than it, else the means of runs of waypoints — linear in
+    them, so a row on a course point spreads over its runs' waypoints (``Δc_j`` the mean of their
+    changes). Rows on the raw turns of a dense recording would fight its jitter (issue #20); rows on its
+    course do not, and without them nothing at full resolution or on a copy finer than 2 cm steered away
+    from a hairpin the reshaping sharpened (a LaTTe sample at 500–5,000 waypoints, 105 -> 131 degrees)."""
     obs = lin.obs
     ocfg = obs.config
     if not lin.moves_positions:
         return
-    p = obs.modified[:, :3]
-    now = turning_angles(p)
-    allowed = np.maximum(ocfg.sharp_turn_rad, turning_angles(obs.original[:, :3]) + ocfg.sharp_turn_slack_rad)
+    original = obs.original[:, :3]
+    k = course_points(original)
+    runs = course_runs(len(original), k)
+    c = measured_course(obs.modified[:, :3], k)
+    now = turning_angles(c)
+    allowed = np.maximum(
+        ocfg.sharp_turn_rad, turning_angles(measured_course(original, k)) + ocfg.sharp_turn_slack_rad
+    )
     group = RowGroup("sharp_turns", None, "no turn sharper than the allowed angle", False)
-    for i in (int(k) for k in np.flatnonzero(now > allowed - 0.35)):
-        if i == 0 or i == len(p) - 1:
+    for j in (int(i) for i in np.flatnonzero(now > allowed - 0.35)):
+        if j == 0 or j == len(c) - 1:
             continue
-        bend = p[i - 1] - 2.0 * p[i] + p[i + 1]
+        bend = c[j - 1] - 2.0 * c[j] + c[j + 1]
         size = float(np.linalg.norm(bend))
         if size < 1e-9:
             continue
         n = bend / size
-        mean = 0.5 * (np.linalg.norm(p[i] - p[i - 1]) + np.linalg.norm(p[i + 1] - p[i]))
-        cap = 2.0 * mean * np.sin(0.45 * allowed[i])
-        cols = np.concatenate([pos_cols(i - 1), pos_cols(i), pos_cols(i + 1)])
-        system.add(cols, np.concatenate([n, -2.0 * n, n]), -_INF, cap - size, group)
+        mean = 0.5 * (np.linalg.norm(c[j] - c[j - 1]) + np.linalg.norm(c[j + 1] - c[j]))
+        cap = 2.0 * mean * np.sin(0.45 * allowed[j])
+        idx = np.concatenate([runs[j - 1], runs[j], runs[j + 1]]).astype(np.int64)
+        weight = np.concatenate(
+            [np.full(len(runs[j - 1]), 1.0 / len(runs[j - 1])), np.full(len(runs[j]), -2.0 / len(runs[j])),
+             np.full(len(runs[j + 1]), 1.0 / len(runs[j + 1]))]
+        )  # fmt: skip
+        system.add(pos_cols(idx).reshape(-1), (weight[:, None] * n).reshape(-1), -_INF, cap - size, group)
 
 
 def _safety_rows(lin: Linearization, system: LinearSystem) -> None:
@@ -181,7 +201,7 @@ def build_system(
     movable = np.ones(n, dtype=bool)
     if obs.config.fixed_start and not moves_start(obs.constraints):
         movable[0] = False
-    if ctx.engine.goal == "fixed":
+    if ctx.engine.goal == "fixed" and not moves_goal(obs.constraints):  # a stop / extend places it
         movable[-1] = False
     changes = {CHECKS[rec.type].changes for rec in obs.constraints}
     normals = obs.scene.query(obs.modified[:, :3]).normals if len(obs.scene) else np.zeros((n, 0, 3))

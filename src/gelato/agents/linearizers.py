@@ -24,10 +24,14 @@ from gelato.agents.checks import (
 )
 from gelato.agents.footprint import line_interval
 from gelato.agents.linear_system import Array, LinearSystem, RowGroup, pos_cols
+from gelato.agents.position_edit_rows import POSITION_LINEARIZERS
+from gelato.agents.speed_edit_checks import edit_cover
+from gelato.agents.speed_edit_rows import linearize_profile_kind, linearize_speed_edit
 from gelato.agents.verdict import Check, Verdict
-from gelato.agents.whole_path import end_index, ends_moved
+from gelato.agents.whole_path import _stretch, end_index, ends_moved
 from gelato.constraints import SpeedConstraint
-from gelato.engine.whole_path import arc_fraction
+from gelato.engine import position_edits as pe
+from gelato.engine.speed_edits import NEW_PROFILE_KINDS
 
 if TYPE_CHECKING:
     from gelato.agents.certified import CertifyConfig
@@ -36,7 +40,8 @@ if TYPE_CHECKING:
 __all__ = ["LINEARIZERS", "Linearization"]
 
 _INF = np.inf
-_CLAIM_GAP = 3  #: waypoints brought over two different objects stand more than this many apart
+#: waypoints brought over two different objects stand more than this much path apart, metres
+_CLAIM_GAP_M = 0.12
 
 
 @dataclass(frozen=True)
@@ -79,11 +84,72 @@ def _at_least(
     reach: float,
     words: str,
 ) -> None:
-    """``d_i + n_i . delta_i >= bound`` at every movable waypoint that could come nearer than it."""
+    """``d_i + n_i . delta_i >= bound`` at every movable waypoint that could come nearer than it (aimed
+    past a bound of the command where one blocks the normal: :func:`_aimed`)."""
     idx = np.flatnonzero(lin.movable & (d < bound + reach))
-    system.add_rows(
-        pos_cols(idx), lin.normals[idx, m], bound - d[idx], _INF, _group(index, lin, words, False)
-    )
+    normals, lower = _aimed(lin, idx, m, d, bound)
+    system.add_rows(pos_cols(idx), normals, lower, _INF, _group(index, lin, words, False))
+
+
+def _aimed(lin: Linearization, idx: NDArray[np.int64], m: int, d: Array, bound: float) -> tuple[Array, Array]:
+    """The rows ``e_i . delta_i >= lower_i`` that keep waypoints ``idx`` at least ``bound`` from object
+    ``m``: ``e = n``, ``lower = bound - d`` (the tangent plane) where the way out along the normal is
+    open. Where a bound of the command blocks it (a cap right over a jar: the normal points into the
+    plane, and the row asks what no step gives while the neighbours flee along theirs, a kink), the row
+    is the supporting plane of the object at the point ``q`` the waypoint can reach: moved along its
+    normal with the blocked part and the part along the path taken out (across the path in the plane
+    where nothing is left, to the side the others go) until ``q`` is ``bound`` from the object.
+    ``e = n(q)``, ``e . (p + delta) - h(e) >= bound`` (``h`` the support function, ``e . q - sd(q)``) is a
+    lower bound of the distance everywhere (the object is convex), so the row is still sufficient."""
+    obs = lin.obs
+    normals, lower = lin.normals[idx, m].copy(), bound - d[idx]
+    planes = [h for o in obs.constraints if o.type == "bound" for h in pe.bound_halfspaces(o, obs.scene.axes)]
+    if not planes or not len(idx):
+        return normals, lower
+    p = obs.modified[:, :3]
+    reach = 2.0 * lin.step_m + lin.cfg.activation_m
+    active = [(h, h.excess(p[idx]) > -reach) for h in planes]
+    blocked = np.zeros(len(idx), dtype=bool)
+    for h, near in active:
+        blocked |= near & (normals @ h.normal > 1e-9)
+    if not blocked.any():
+        return normals, lower
+    k = idx[blocked]
+    chord = p[np.minimum(k + 1, len(p) - 1)] - p[np.maximum(k - 1, 0)]
+    t = chord / np.maximum(np.linalg.norm(chord, axis=1), 1e-12)[:, None]
+    w = normals[blocked]
+    across = np.zeros_like(w)  # across the path in the first blocking plane: the way out when none is left
+    for _ in range(2):  # the plane's and the path's parts out, twice (two passes reach both)
+        for h, near in active:
+            into = near[blocked] & (w @ h.normal > 0.0)
+            w[into] -= np.outer(w[into] @ h.normal, h.normal)
+            fresh = into & ~across.any(axis=1)
+            across[fresh] = np.cross(h.normal, t[fresh])
+        w -= np.sum(w * t, axis=1)[:, None] * t
+    size = np.linalg.norm(w, axis=1)
+    open_ = size > 0.1
+    side = lin.memory.get(("aim side", m))
+    if side is None and open_.any():
+        side = lin.memory[("aim side", m)] = (w[open_] / size[open_, None]).sum(axis=0)
+    if side is None:
+        side = across.sum(axis=0)
+    dirs = np.where(open_[:, None], w / np.maximum(size, 1e-12)[:, None], across)
+    dirs[~open_] *= np.where(dirs[~open_] @ side < 0.0, -1.0, 1.0)[:, None]
+    dirs /= np.maximum(np.linalg.norm(dirs, axis=1), 1e-12)[:, None]
+    prim = obs.scene.objects[m].primitive
+    start = p[k]
+    s = np.maximum(bound - d[k], 0.0)
+    for _ in range(8):  # Newton along the ray on the exact distance (any s gives a sufficient row)
+        q = prim.query(start + s[:, None] * dirs)
+        short = bound - q.signed_distance
+        if np.all(short <= 1e-4):
+            break
+        s = s + np.maximum(short, 0.0) / np.maximum(np.sum(q.normal * dirs, axis=1), 0.25)
+    q = prim.query(start + s[:, None] * dirs)
+    e = q.normal
+    normals[blocked] = e
+    lower[blocked] = bound - q.signed_distance + np.sum(e * s[:, None] * dirs, axis=1)
+    return normals, lower
 
 
 def linearize_distance(c: Any, index: int, lin: Linearization, system: LinearSystem) -> None:
@@ -150,19 +216,23 @@ def _share_set(lin: Linearization, key: Any, idx: NDArray[np.int64], score: Arra
     return np.asarray(chosen, dtype=np.int64)
 
 
-def _share_score(c: Any, lin: Linearization, idx: NDArray[np.int64], fit: Array) -> Array:
-    """Which waypoints a share condition goes on, best first: away from the other constraints' targets
-    (they need the rest of the path: a waypoint brought over a bowl, a detour to a ball), then away from
-    the fixed start (a shift there costs a kink), then those that already fit (``fit`` in [0, 1])."""
+def _share_score(c: Any, lin: Linearization, idx: NDArray[np.int64], fit: Array, shift_m: float) -> Array:
+    """Which waypoints a share condition goes on, best first: clear of the ramp from the fixed start (a
+    shift of ``shift_m`` needs ``max(5 cm, 1.5 shift_m)`` of path to rise smoothly: a waypoint next to the
+    start moved by the whole amount is a step, at any spacing), then away from the other constraints'
+    targets (they need the rest of the path: a waypoint brought over a bowl, a detour to a ball), then
+    those that already fit (``fit`` in [0, 1]). Waypoints in the ramp are chosen only when the rest of
+    the part cannot make the share."""
     obs = lin.obs
     away = np.full(len(idx), 0.3)
     for other in obs.constraints:
         target = getattr(other, "target", None)
         if other is not c and target and target in obs.scene.names:
             away = np.minimum(away, np.clip(obs.distance_to(target, "original")[idx], 0.0, 0.3))
-    arc = obs.arc_weights.cumsum()[idx]
-    start = np.clip(arc / max(0.1 * float(arc[-1]), 1e-12), 0.0, 1.0)
-    return np.round(away / 0.3, 1) + 0.1 * np.round(start, 1) + 0.01 * np.clip(fit, 0.0, 1.0)
+    ramp = max(0.05, 1.5 * abs(shift_m))
+    from_start = (obs.arc_weights.cumsum() - obs.arc_weights[0])[idx]  # arc length from the start
+    clear = np.clip(from_start / ramp, 0.0, 1.0) if obs.config.fixed_start else np.ones(len(idx))
+    return np.round(clear, 1) + 0.1 * np.round(away / 0.3, 1) + 0.01 * np.clip(fit, 0.0, 1.0)
 
 
 def linearize_cartesian(c: Any, index: int, lin: Linearization, system: LinearSystem) -> None:
@@ -184,7 +254,7 @@ def linearize_cartesian(c: Any, index: int, lin: Linearization, system: LinearSy
                    True),
         )  # fmt: skip
         if c.amount is None:
-            score = _share_score(c, lin, idx, shift / max(need, 1e-12))
+            score = _share_score(c, lin, idx, shift / max(need, 1e-12), need)
             for i in _share_set(lin, (index, "share"), idx, score):
                 if lin.movable[i]:
                     system.add(
@@ -203,7 +273,7 @@ def linearize_cartesian(c: Any, index: int, lin: Linearization, system: LinearSy
                        f"{c.direction!r}", True),
             )  # fmt: skip
         fit = 1.0 - np.abs(shift - c.amount) / max(tol, 1e-12)
-        for i in _share_set(lin, (index, "amount"), idx, _share_score(c, lin, idx, fit)):
+        for i in _share_set(lin, (index, "amount"), idx, _share_score(c, lin, idx, fit, c.amount)):
             if lin.movable[i]:
                 system.add(
                     pos_cols(i), u, bottom - shift_all[i], top - shift_all[i],
@@ -288,6 +358,7 @@ def linearize_speed(c: Any, index: int, lin: Linearization, system: LinearSystem
         for other in obs.constraints:
             if isinstance(other, SpeedConstraint) and other is not c:
                 outside &= ~obs.speed_zone(other)
+        outside &= ~edit_cover(obs, profiles=True)  # what the speed edits may change (issue #21)
         allowed = 0.9 * np.maximum(ocfg.speed_tolerance_mps, ocfg.speed_tolerance_fraction * v0)
         for i in np.flatnonzero(outside):
             system.add(
@@ -323,13 +394,21 @@ def linearize_above_below(c: Any, index: int, lin: Linearization, system: Linear
     prim = obs.scene.object(c.target).primitive
     pts = obs.modified[:, :3]
     interval = line_interval(prim, pts, up)
-    over = np.flatnonzero(interval.hit & lin.movable)
+    # a waypoint over the footprint on the far side of X (under it for "above", over it for "below") cannot
+    # be pushed through X to the clear side: it moves off the footprint first
+    fp = pe.footprint(prim, up)
+    far_side = interval.hit & ((interval.t_enter if c.type == "above" else -interval.t_exit) > 0.0)
+    far_side &= not fp.everywhere  # an infinite floor has no edge to move off
+    over = np.flatnonzero(interval.hit & ~far_side & lin.movable)
     gap = -interval.t_exit if c.type == "above" else interval.t_enter
     word = "over" if c.type == "above" else "under"
     system.add_rows(
         pos_cols(over), np.tile(u, (len(over), 1)), want - gap[over], _INF,
         _group(index, lin, f"waypoints {word} {c.target!r} at least {required:g} m clear", False),
     )  # fmt: skip
+    if not fp.everywhere:
+        extreme = float(pe._support(prim, u[None, :])[0]) if np.isfinite(prim.bounding_radius()) else _INF
+        _keep_off(c, index, lin, system, fp, far_side, extreme + required)
     # one waypoint is claimed to pass over X and kept there from step to step: the one nearest the
     # footprint's centre (among those over it, when some are), else a later step that serves another
     # constraint moves the path off again
@@ -349,28 +428,88 @@ def linearize_above_below(c: Any, index: int, lin: Linearization, system: Linear
     i = lin.memory.get((index, "over"))
     if i is None:  # nearest the centre, and not next to a waypoint another object already claimed
         claimed = lin.memory.setdefault("claimed", set())
-        free = [j for j in candidates if all(abs(int(j) - k) > _CLAIM_GAP for k in claimed)]
+        arc = np.cumsum(obs.spacing) - obs.spacing[0]
+        free = [j for j in candidates if all(abs(arc[int(j)] - arc[k]) > _CLAIM_GAP_M for k in claimed)]
         pool = np.asarray(free if free else candidates, dtype=np.int64)
-        i = lin.memory[(index, "over")] = int(pool[np.argmin(np.linalg.norm(lateral[pool], axis=1))])
+        i = lin.memory[(index, "over")] = _claim_over(lin, pool, np.linalg.norm(lateral[pool], axis=1))
         claimed.add(i)
     half = lin.memory.get((index, "half"))
     if half is None:
         half = lin.memory[(index, "half")] = _inscribed_half_size(prim, centre, up, e1, e2)
     reach = 0.95 * lin.radius_m  # a square out of reach is approached by one trust step
-    for e in (e1, e2):
-        # the square about the centre, widened to the waypoint where it already stands over X
-        side = half if not interval.hit[i] else max(half, abs(float(rel[i] @ e)))
-        lo, hi = _within_reach(-side - float(rel[i] @ e), side - float(rel[i] @ e), reach)
-        system.add(
-            pos_cols(i), e, lo, hi, _group(index, lin, f"some waypoint passes {word} {c.target!r}", False)
-        )
     through = line_interval(prim, centre[None, :], up)
     t_face = float(through.t_exit[0]) if c.type == "above" else -float(through.t_enter[0])
+    if (interval.hit[i] and not far_side[i]) or float(rel[i] @ u) >= t_face + required or fp.everywhere:
+        for e in (e1, e2):
+            # the square about the centre, widened to the waypoint where it already stands over X
+            side = half if not interval.hit[i] else max(half, abs(float(rel[i] @ e)))
+            lo, hi = _within_reach(-side - float(rel[i] @ e), side - float(rel[i] @ e), reach)
+            system.add(
+                pos_cols(i), e, lo, hi, _group(index, lin, f"some waypoint passes {word} {c.target!r}", False)
+            )
+    elif not interval.hit[i]:
+        # beside X and not yet clear of its face: to the edge of the footprint (not over it) while it
+        # gets there, then in (a waypoint carried over X first would stand over its far side)
+        k = int(np.argmax(pts[i] @ fp.dirs.T - fp.support))
+        edge = obs.config.margin_m + cfg.buffer_m - float(pts[i] @ fp.dirs[k] - fp.support[k])
+        lo, hi = _within_reach(edge, edge, reach)
+        system.add(
+            pos_cols(i), fp.dirs[k], lo, hi,
+            _group(index, lin, f"some waypoint passes {word} {c.target!r}", False),
+        )  # fmt: skip
+    if far_side[i]:
+        return  # off the footprint first (the rows of _keep_off): X stands between it and its face
     lift, _ = _within_reach(t_face + want - float(rel[i] @ u), _INF, reach)
     system.add(
         pos_cols(i), u, lift, _INF,
         _group(index, lin, f"waypoints {word} {c.target!r} at least {required:g} m clear", False),
     )  # fmt: skip
+
+
+def _keep_off(
+    c: Any,
+    index: int,
+    lin: Linearization,
+    system: LinearSystem,
+    fp: pe.Footprint,
+    far_side: NDArray[np.bool_],
+    clear: float,
+) -> None:
+    """Waypoints not clear of X stay off its footprint: those over it on its far side move off it (along
+    the edge nearest them), those beside it that could come over it in this step and do not stand past
+    ``clear`` (X's extreme along the side's direction plus the clearance) stay beside it. Both rows are
+    sufficient (the footprint's gap is at least any one of its linear terms), and the check allows them:
+    a waypoint that is not over the footprint is not judged."""
+    obs, cfg = lin.obs, lin.cfg
+    u = obs.scene.axes.up if c.type == "above" else -obs.scene.axes.up
+    pts = obs.modified[:, :3]
+    rel = pts @ fp.dirs.T - fp.support  # (N, D): the footprint's gap is the largest
+    k = rel.argmax(axis=1)
+    gap = rel[np.arange(len(pts)), k]
+    beside = obs.config.margin_m + cfg.buffer_m
+    reach = beside + 2.0 * lin.step_m + cfg.activation_m
+    keep = lin.movable & (far_side | ((gap > 0.0) & (gap < reach) & (pts @ u < clear)))
+    idx = np.flatnonzero(keep)
+    word = "over" if c.type == "above" else "under"
+    system.add_rows(
+        pos_cols(idx), fp.dirs[k[idx]], beside - gap[idx], _INF,
+        _group(index, lin, f"waypoints not clear {word} {c.target!r} stay off its footprint", False),
+    )  # fmt: skip
+
+
+def _claim_over(lin: Linearization, pool: NDArray[np.int64], lateral: Array) -> int:
+    """The waypoint of ``pool`` to bring over (under) an object, ``lateral`` its distance across from the
+    footprint's centre: the nearest, among those with room to get there smoothly from the fixed start
+    (``1.5 lateral`` of path before them: a waypoint next to the start carried 40 cm aside is a step at
+    any spacing); when none has that room, the one with the most room for its distance."""
+    obs = lin.obs
+    if not obs.config.fixed_start:
+        return int(pool[np.argmin(lateral)])
+    from_start = (obs.arc_weights.cumsum() - obs.arc_weights[0])[pool]
+    roomy = from_start >= 1.5 * lateral
+    if roomy.any():
+        return int(pool[roomy][np.argmin(lateral[roomy])])
+    return int(pool[np.argmax(from_start / np.maximum(lateral, 1e-9))])
 
 
 def _within_reach(lo: float, hi: float, reach: float) -> tuple[float, float]:
@@ -418,6 +557,9 @@ def linearize_endpoint(c: Any, index: int, lin: Linearization, system: LinearSys
 
 
 def linearize_profile(c: Any, index: int, lin: Linearization, system: LinearSystem) -> None:
+    if c.kind in NEW_PROFILE_KINDS:  # trapezoidal, constant_acceleration (agents/speed_edit_rows.py)
+        linearize_profile_kind(c, index, lin, system)
+        return
     obs, cfg = lin.obs, lin.cfg
     ocfg = obs.config
     v0, v1 = obs.original[:, 3], obs.modified[:, 3]
@@ -429,13 +571,14 @@ def linearize_profile(c: Any, index: int, lin: Linearization, system: LinearSyst
     if c.kind == "constant":
         target = main.threshold
         tol = 0.9 * max(ocfg.speed_tolerance_mps, ocfg.factor_tolerance_fraction * target)
-        cols = (4 * np.arange(n) + 3)[:, None]
+        every = _stretch(c, obs)[0]  # outside the parts the speed edits name (issue #21)
+        cols = (4 * every + 3)[:, None]
         words = f"every speed {target:.3g} m/s"
-        system.add_rows(cols, 1.0, target - tol - v1, target + tol - v1, _group(index, lin, words, True))
+        system.add_rows(
+            cols, 1.0, target - tol - v1[every], target + tol - v1[every], _group(index, lin, words, True)
+        )
         return
-    s = arc_fraction(obs.modified[:, :3])
-    f = ocfg.profile_fraction
-    idx = np.flatnonzero(s <= f) if c.kind == "start_slow" else np.flatnonzero(s >= 1.0 - f)
+    idx = _stretch(c, obs)[0]
     if not len(idx):
         return
     base = max(float(v0[idx].mean()), ocfg.speed_floor_mps) * len(idx)
@@ -465,4 +608,10 @@ LINEARIZERS: dict[str, Callable[[Any, int, Linearization, LinearSystem], None]] 
     "below": linearize_above_below,
     "endpoint": linearize_endpoint,
     "profile": linearize_profile,
+    # speed edits of parts of the path (issue #21; agents/speed_edit_rows.py)
+    "section": linearize_speed_edit,
+    "turn_speed": linearize_speed_edit,
+    "climb": linearize_speed_edit,
+    # position edits (issue #21; agents/position_edit_rows.py)
+    **POSITION_LINEARIZERS,
 }

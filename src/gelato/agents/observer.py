@@ -23,6 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from gelato.agents.checks import CHECKS, Observation
+from gelato.agents.position_edit_checks import edit_view, sanity_reference
 from gelato.agents.safety import (
     bending_energy,
     compute_safety,
@@ -33,6 +34,7 @@ from gelato.agents.safety import (
 from gelato.agents.verdict import Check, ObserverConfig, Verdict
 from gelato.agents.whole_path import moves_start
 from gelato.constraints import ConstraintRecord, parse_constraints
+from gelato.engine.position_edits import check_bound_extents
 from gelato.errors import ConstraintError, ValidationError
 from gelato.scene import Scene
 from gelato.trajectory import validate_waypoints
@@ -49,6 +51,7 @@ def _records(constraints: Iterable[Mapping[str, Any] | ConstraintRecord], scene:
             raise ConstraintError(
                 f"constraint {i}: the observer has no check for type {rec.type!r}; types: {', '.join(CHECKS)}"
             )
+    check_bound_extents(records, scene)  # "never higher than 30 m" is a typo, not a bound (issue #21)
     return records
 
 
@@ -68,6 +71,10 @@ class Observer:
     Everything that depends only on the original (its distances to every object, its clearance, its
     bending energy, the parsed constraints) is computed once here, so the agents and refinement rounds
     can call :meth:`observe` on each candidate cheaply. :func:`observe` is the one-shot form.
+
+    With shape edits in the command (stop, extend, smooth_corners, pattern; issue #21) the checks compare
+    with the *reference*: :attr:`original` is the original after those edits, :attr:`source` the path
+    as given, :attr:`edits` the stages (:class:`~gelato.agents.position_edit_checks.EditView`).
 
     Args:
         original: ``(N, 4)`` waypoints ``[x, y, z, v]`` before reshaping (a
@@ -90,15 +97,22 @@ class Observer:
         config: ObserverConfig | None = None,
     ) -> None:
         self.config = config or ObserverConfig()
-        self.original = validate_waypoints(original, "original trajectory")
         self.scene = scene
         self.constraints = _records(constraints, scene)
+        # the shape edits (stop, extend, smooth_corners, pattern) are part of what is asked: every other
+        # check and the sanity checks compare with the reference, the original after them; ``source`` is
+        # the original as given (agents/position_edit_checks.py)
+        self.source = validate_waypoints(original, "original trajectory")
+        self.edits = edit_view(self.source, self.constraints, scene, self.config)
+        self.original = self.edits.reference
         self.changes = {CHECKS[rec.type].changes for rec in self.constraints}
         positions = self.original[:, :3]
         self._sd_original = scene.signed_distances(positions) if len(scene) else np.zeros((len(positions), 0))
         self._clearance = (
             object_clearances(positions, scene, self.config.segment_spacing_m) if len(scene) else None
         )
+        # the kinks check measures the change from the reference as a bound clips it (the clip is asked)
+        self._kink_reference = sanity_reference(self.original, self.constraints, scene, self.config)
         self._energy = bending_energy(measured_course(positions))
 
     def observation(self, modified: ArrayLike) -> Observation:
@@ -107,7 +121,7 @@ class Observer:
         w1 = _matching(w0, modified)
         scene = self.scene
         sd1 = scene.signed_distances(w1[:, :3]) if len(scene) else np.zeros((len(w1), 0))
-        return Observation(w0, w1, scene, self.config, self.constraints, self._sd_original, sd1)
+        return Observation(w0, w1, scene, self.config, self.constraints, self._sd_original, sd1, self.edits)
 
     @property
     def original_clearance(self) -> NDArray[np.float64] | None:
@@ -124,8 +138,9 @@ class Observer:
             checks.extend(CHECKS[rec.type].check(rec, i, obs))
         safety = compute_safety(w1[:, :3], scene, cfg.margin_m, cfg, self._clearance)
         sanity = sanity_checks(
-            w0, w1, self.changes, cfg, self._energy, hold_start=not moves_start(self.constraints)
-        )
+            w0, w1, self.changes, cfg, self._energy, hold_start=not moves_start(self.constraints),
+            kink_reference=self._kink_reference,
+        )  # fmt: skip
         sanity += tuple(Check.from_mapping(r) for extra in cfg.extra_checks for r in extra(w0, w1))
         verdict = Verdict.from_checks(tuple(checks), safety, sanity)
         if not verdict.success:
@@ -174,11 +189,12 @@ def constraint_checks(
     """Only the constraint checks of :func:`observe` (no safety, no sanity): what a session re-judges
     of an earlier turn, without the clearance sampling and the bending energy the full verdict needs."""
     cfg = config or ObserverConfig()
-    w0 = validate_waypoints(original, "original trajectory")
-    w1 = _matching(w0, modified)
     records = _records(constraints, scene)
+    edits = edit_view(validate_waypoints(original, "original trajectory"), records, scene, cfg)
+    w0 = edits.reference
+    w1 = _matching(w0, modified)
     empty = np.zeros((len(w0), 0))
     sd0 = scene.signed_distances(w0[:, :3]) if len(scene) else empty
     sd1 = scene.signed_distances(w1[:, :3]) if len(scene) else empty
-    obs = Observation(w0, w1, scene, cfg, records, sd0, sd1)
+    obs = Observation(w0, w1, scene, cfg, records, sd0, sd1, edits)
     return tuple(check for i, rec in enumerate(records) for check in CHECKS[rec.type].check(rec, i, obs))

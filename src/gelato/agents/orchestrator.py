@@ -19,9 +19,10 @@ from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 
-from gelato.agents.certified import CertifyConfig, certify
+from gelato.agents.certified import CertifyConfig, certify, prove_linear_conflicts
 from gelato.agents.coarse import lift, resample
 from gelato.agents.conflicts import find_conflicts
+from gelato.agents.position_edit_checks import lift_edited
 from gelato.agents.refinement import RefinementConfig, RefinementStep, plan_refinement
 from gelato.agents.strategies import (
     AGENTS,
@@ -46,6 +47,7 @@ def threads_help() -> bool:
 logger = logging.getLogger(__name__)
 
 _COARSE = "coarse-"  #: the name prefix of a lifted coarse attempt
+_FAILED_COPY = "coarse-failed"  #: the lifted best of a coarse copy on which nothing passed
 
 
 @dataclass(frozen=True)
@@ -157,6 +159,18 @@ def orchestrate(
         attempts.extend(lifted)
         if any(a.success for a in lifted):
             return Outcome(_choose(ctx, lifted), tuple(attempts), 1, (), coarse_s=coarse_s)
+        # a polish mends what the copy could not see; a copy that failed itself has nothing to mend
+        polished = _polish(ctx, [a for a in lifted if a.agent != _FAILED_COPY], stage, cfg)
+        if polished is not None:
+            attempts.append(polished)
+            coarse_s += polished.elapsed_s
+            if polished.success:
+                return Outcome(polished, tuple(attempts), 1, (), coarse_s=coarse_s)
+        if attempts and not cfg.fine_rounds:
+            # the multi-resolution solve ends here: what no lifted and polished path passes is reported
+            # with the conflicts proved on the full path (the rules, then the exact rows' certificate)
+            proved = find_conflicts(ctx) or prove_linear_conflicts(ctx, ctx.trajectory.waypoints)
+            return Outcome(_choose(ctx, attempts), tuple(attempts), 1, (), proved, coarse_s=coarse_s)
     pool = ThreadPoolExecutor(max_workers=len(strategies)) if threads and len(strategies) > 1 else None
     try:
         for round_no in range(1, cfg.max_rounds + 1):
@@ -210,6 +224,31 @@ def orchestrate(
     )
 
 
+def _polish(
+    ctx: AgentContext, lifted: Sequence[Attempt], stage: CertifyConfig, cfg: RefinementConfig
+) -> Attempt | None:
+    """The lifted coarse paths that fail at full resolution, polished there: the certified stage's descent
+    from the best of them (the others as further starts), ``cfg.polish_steps`` steps, no proof sought (the
+    full-resolution stages still look for one). A path the coarse copy shaped right usually misses at
+    full resolution by what the copy could not see — a millimetre kink, a thin object's margin — which a
+    few steps mend; the full-resolution rounds then need not run. None when there is nothing to polish or
+    the stage is off."""
+    if not lifted or not stage.enabled or cfg.polish_steps == 0:
+        return None
+    start = _choose(ctx, lifted)
+    done = certify(
+        ctx,
+        start,
+        replace(stage, iterations=cfg.polish_steps, monotone=True),
+        start.round,
+        [a for a in lifted if a is not start],
+        prove=False,
+    )
+    if done.attempt is None:
+        return None
+    return replace(done.attempt, agent=f"{_COARSE}polished", elapsed_s=done.elapsed_s)
+
+
 def _coarse_stage(
     ctx: AgentContext,
     agents: Sequence[str] | None,
@@ -241,11 +280,15 @@ def _coarse_stage(
         logger.warning("the coarse stage failed; going on without it", exc_info=True)
         return [], time.perf_counter() - t0
     winners = [a for a in inner.attempts if a.success]
+    failed_copy = not winners
+    if failed_copy:  # nothing passed on the copy either: its best, lifted, is the stage's answer
+        winners = [inner.chosen]
     out = []
     for a in winners:
-        path = lift(ctx.trajectory, coarse, a.trajectory, u_fine, u_coarse)
+        # (the position edits of issue #21 lifted exactly: agents/position_edit_checks.lift_edited)
+        path = lift_edited(ctx, coarse, a.trajectory, u_fine, u_coarse, lift)
         verdict = ctx.judge.observe(path)
-        name = f"{_COARSE}{a.agent}"
+        name = _FAILED_COPY if failed_copy else f"{_COARSE}{a.agent}"
         out.append(replace(a, agent=name, trajectory=path, verdict=verdict, round=last_round))
     logger.info(
         "coarse stage (%d -> %d waypoints): %d of %d coarse successes pass at full resolution, %.0f ms",

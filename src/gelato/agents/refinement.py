@@ -44,6 +44,13 @@ class RefinementConfig:
             lifted and judged at full resolution) and the full-resolution rounds only when no lifted
             path passes there: the same request then reshapes the same way at 50 or 5,000 waypoints, in
             about the time of the short path. False: only after the rounds failed.
+        polish_steps: when no lifted path passes at full resolution, the certified stage's steps taken
+            there from the lifted paths (the polish); 0: none.
+        fine_rounds: after a failed polish, run the rounds and the certified stage at full resolution
+            too (slow: at 1,500 waypoints 3–30 s a request). Off: the coarse solve, the lift and the
+            polish are the whole solve of a long path, and a failure is reported with the conflicts
+            proved on the full path (measured on DS.1, DS.2 and the LaTTe regeneration at 500 and 1,500
+            waypoints: the full-resolution rounds added no success the polish does not reach).
     """
 
     max_rounds: int = 3
@@ -55,6 +62,8 @@ class RefinementConfig:
     coarse_waypoints: int = 100
     coarse_above: int = 250
     coarse_first: bool = True
+    polish_steps: int = 8
+    fine_rounds: bool = False
 
     def __post_init__(self) -> None:
         if not isinstance(self.max_rounds, int) or self.max_rounds < 1:
@@ -64,7 +73,7 @@ class RefinementConfig:
         for name in ("conflict_gain_factor", "range_factor", "field_gain_factor", "max_scale"):
             if not getattr(self, name) >= 1.0:
                 raise ValidationError(f"RefinementConfig.{name} must be >= 1, got {getattr(self, name)!r}")
-        for name in ("coarse_waypoints", "coarse_above"):
+        for name in ("coarse_waypoints", "coarse_above", "polish_steps"):
             value = getattr(self, name)
             if not isinstance(value, int) or isinstance(value, bool) or value < 0:
                 raise ValidationError(f"RefinementConfig.{name} must be a whole number >= 0, got {value!r}")

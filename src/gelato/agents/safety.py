@@ -21,6 +21,13 @@ from gelato.agents.verdict import Check, ObserverConfig, Safety
 from gelato.errors import ValidationError
 from gelato.scene import Scene
 from gelato.trajectory import validate_waypoints
+from gelato.trajectory.spacing import (
+    COURSE_SPACING_M,
+    course_points,
+    local_spacing,
+    measured_course,
+    turning_angles,
+)
 
 __all__ = [
     "COURSE_SPACING_M",
@@ -167,56 +174,6 @@ def bending_energy(positions: Array) -> float:
 
 
 #: the spacing (m) at which the smoothness checks see a dense path (:func:`measured_course`)
-COURSE_SPACING_M = 0.02
-
-
-def course_points(positions: Array, spacing_m: float = COURSE_SPACING_M) -> int:
-    """How many points :func:`measured_course` keeps of ``positions`` (``len(positions)``: all of them)."""
-    n = len(positions)
-    if n <= 3:
-        return n
-    step = max(1, n // 200)  # the length from a thinned copy: jitter does not inflate it
-    thinned = positions[::step]
-    if (n - 1) % step:
-        thinned = np.vstack([thinned, positions[-1:]])
-    length = float(np.linalg.norm(np.diff(thinned, axis=0), axis=1).sum())
-    target = max(3, int(np.ceil(length / spacing_m)) + 1)
-    return n if n <= 1.5 * target else target
-
-
-def measured_course(positions: Array, points: int | None = None) -> Array:
-    """The path as the smoothness checks see it: a dense path averaged in consecutive runs of waypoints to
-    ``points`` points (:func:`course_points`: about one per 2 cm), the ends kept exactly; a path already
-    that coarse, as it is.
-
-    The checks measure the path, not its sampling or its noise: a bending energy summed at 5,000
-    waypoints charges millimetre jitter ``theta^2 / h`` at ``h = 0.3 mm``, and a curve that looks smooth
-    at 100 waypoints has sharper vertices at 1,500 than its coarse polyline shows. Averaging runs of
-    waypoints (by index, with the count of the *original*, so that an original and a modified path are
-    split alike) keeps the course and divides the noise by the square root of the run length.
-    """
-    n = len(positions)
-    target = course_points(positions) if points is None else points
-    if target >= n or n <= 3:
-        return positions
-    inner = np.array_split(np.arange(1, n - 1), target - 2)
-    means = np.array([positions[idx].mean(axis=0) for idx in inner])
-    return np.vstack([positions[:1], means, positions[-1:]])
-
-
-def turning_angles(positions: Array) -> Array:
-    """``(N,)`` the turning angle (rad) at each waypoint: 0 at the ends and beside a zero-length segment."""
-    seg = np.diff(positions, axis=0)
-    length = np.linalg.norm(seg, axis=1)
-    out = np.zeros(len(positions))
-    if len(seg) < 2:
-        return out
-    ok = (length[:-1] > 1e-12) & (length[1:] > 1e-12)
-    cos = np.sum(seg[:-1] * seg[1:], axis=1) / np.where(ok, length[:-1] * length[1:], 1.0)
-    out[1:-1] = np.where(ok, np.arccos(np.clip(cos, -1.0, 1.0)), 0.0)
-    return out
-
-
 def _sharp_turns(original: Array, modified: Array, cfg: ObserverConfig) -> Check:
     """No new turn sharper than ``sharp_turn_rad``: a waypoint thrown out and back (a spike towards an
     object) turns almost 180 degrees at its tip, whatever the spacing, while its bending energy
@@ -235,20 +192,27 @@ def _sharp_turns(original: Array, modified: Array, cfg: ObserverConfig) -> Check
 
 
 def _kinks(original: Array, modified: Array, cfg: ObserverConfig) -> Check:
-    """On a path denser than its course, no waypoint of the *change* stands farther than
-    ``kink_tolerance_m`` from the midpoint of its neighbours' (``|Δ²(p_mod - p_orig)_i| / 2``).
+    """On a path denser than its course, no waypoint of the *change* stands farther from the midpoint of
+    its neighbours' (``|Δ²(p_mod - p_orig)_i| / 2``) than ``kink_tolerance_m + kink_slope · h_i / 2``
+    (``h_i`` the original's spacing there).
 
     The course the smoothness checks measure averages a waypoint knocked 2 cm aside at 5 mm spacing away;
     this does not. It ignores the original's own jitter (a smooth reshaping changes it by nothing), and a
     smooth change hardly registers at a fine spacing (``κ h² / 2``: 0.1 mm for a 3 mm radius at 0.8 mm).
+    Per length: a corner where the change's slope turns by ``σ`` stands ``σ h / 2`` off at any spacing,
+    so the allowance grows with ``h`` — a corner the same path has at 4 cm spacing (where no check sees
+    inside a segment) passes at 1 cm as well, while a spike (a waypoint thrown out by ``a``: ``a`` off)
+    does not.
     """
     change = modified[:, :3] - original[:, :3]
     off = 0.5 * np.linalg.norm(change[:-2] - 2.0 * change[1:-1] + change[2:], axis=1)
-    i = int(np.argmax(off))
+    allowed = cfg.kink_tolerance_m + 0.5 * cfg.kink_slope * local_spacing(original[:, :3])[1:-1]
+    i = int(np.argmax(off - allowed))
     return Check(
-        None, "kinks", bool(off[i] <= cfg.kink_tolerance_m),
-        "largest departure of a waypoint's change from its neighbours' (m)",
-        0.0, float(off[i]), cfg.kink_tolerance_m, "after <= threshold", f"waypoint {i + 1}",
+        None, "kinks", bool(off[i] <= allowed[i]),
+        "largest departure of a waypoint's change from its neighbours', over its allowance (m)",
+        0.0, float(off[i]), float(allowed[i]),
+        f"after <= {cfg.kink_tolerance_m:g} + {cfg.kink_slope:g} * spacing / 2", f"waypoint {i + 1}",
     )  # fmt: skip
 
 
@@ -260,8 +224,12 @@ def sanity_checks(
     original_energy: float | None = None,
     *,
     hold_start: bool = True,
+    kink_reference: Array | None = None,
 ) -> tuple[Check, ...]:
-    """Smoothness, the fixed start and the unasked changes (``changes``: "positions" and/or "speeds")."""
+    """Smoothness, the fixed start and the unasked changes (``changes``: "positions" and/or "speeds").
+
+    ``kink_reference``: what the ``kinks`` check measures the change from (``original`` when None) — the
+    original as a bound clips it, whose flattening of a recording's jitter is asked for (issue #21)."""
     cfg = config
     k = course_points(original[:, :3])
     e0 = bending_energy(measured_course(original[:, :3], k)) if original_energy is None else original_energy
@@ -296,7 +264,7 @@ def sanity_checks(
     if "positions" in changes:
         checks.append(_sharp_turns(original, modified, cfg))
         if len(original) > 3 and course_points(original[:, :3]) < len(original):
-            checks.append(_kinks(original, modified, cfg))
+            checks.append(_kinks(original if kink_reference is None else kink_reference, modified, cfg))
     else:
         shift = np.linalg.norm(modified[:, :3] - original[:, :3], axis=1)
         i = int(np.argmax(shift))

@@ -21,8 +21,10 @@ class ObserverConfig:
     """Thresholds and tolerances of the observer. Thresholds of the direction checks scale with intensity.
 
     Attributes:
-        nearest_waypoints: how many waypoints nearest a target's surface the distance and speed checks
-            average over (the paper's five).
+        nearest_length_m: the distance and speed checks average over the waypoints nearest a target's
+            surface that stand for this length of the original path, metres (per length: the same
+            stretch at any waypoint count; the paper's five waypoints at its spacing of about 4 cm).
+        nearest_waypoints: and over this many of them at least (a coarse path's few nearest).
         distance_change_m: how much "closer"/"farther" must change that mean distance at intensity 1.
         distance_headroom_fraction: "closer" never asks for more than this fraction of the room left
             between the path and the safety margin (a path already 2 cm away cannot get 2 cm closer).
@@ -43,6 +45,10 @@ class ObserverConfig:
         speed_change_fraction: relative speed change needed at intensity 1 (0.15 = 15 % slower/faster).
         factor_tolerance_fraction: every affected waypoint's speed ratio must lie within this fraction
             of ``factor``.
+        factor_transition_m: ... except within this much path of the zone's edges (an edge half way
+            between a waypoint in the zone and its neighbour outside), where the speed ramps: per length,
+            so a path sampled every 4 cm has every waypoint judged and one at 1,500 waypoints its
+            millimetres of ramp not.
         speed_floor_mps: waypoints of the original slower than this are left out of speed ratios.
         speed_influence_m: how far from its target a speed change without ``within`` may reach (used to
             tell which waypoints belong to which speed constraint).
@@ -64,7 +70,9 @@ class ObserverConfig:
             tip of a spike turns more, a tent over an object less) ...
         sharp_turn_slack_rad: ... or by this much more than the original turned there, when larger.
         kink_tolerance_m: on a path denser than the course the smoothness checks measure, no waypoint's
-            change may depart further from the midpoint of its neighbours' changes (``kinks``).
+            change may depart further from the midpoint of its neighbours' changes (``kinks``) ...
+        kink_slope: ... than ``kink_tolerance_m`` plus this times half the spacing there: a corner of the
+            change whose slope turns by up to this much passes at any spacing (per length), a spike not.
         position_tolerance_m: a speed-only command may move no waypoint farther than this (nor the
             first waypoint, nor the end an endpoint edit keeps).
         endpoint_change_m: how far a moved end must move along its direction word at intensity 1.
@@ -72,9 +80,43 @@ class ObserverConfig:
         endpoint_next_to_m: an end moved "next to" an object is at most this far from its surface.
         profile_fraction: the stretch of the path (by arc length) a speed profile is judged on: the
             last part for accelerate / decelerate, the first for start_slow.
+        turn_transition_m: a turn_speed may blend its speeds back over this much arc beside its zone;
+            beyond, speeds stay (a section or a climb changes at the edges of its part: the others'
+            speeds stay; issue #21).
+        section_end_fraction: a path passes an object ("after passing the bowl") when its closest
+            approach lies farther than this fraction of the path's length from either end.
+        delta_tolerance_mps: a climb's ``delta`` holds within ``max(delta_tolerance_mps,
+            factor_tolerance_fraction * delta)``.
+        trapezoid_ramp_fraction: a trapezoidal profile ramps over this fraction of the arc length at each
+            end ...
+        trapezoid_start_fraction: ... from (and back to) this fraction of the cruise speed.
+        ramp_tolerance_mps: a trapezoid's ramps are monotone: no step against them larger than this.
+        acceleration_residual_fraction: a constant acceleration's speeds lie on a straight line in time:
+            the residual RMS of the fit at most this fraction of the mean speed.
         speed_tolerance_mps: a command without speed constraints may change no waypoint's speed by more
             than ``max(speed_tolerance_mps, speed_tolerance_fraction * v)``.
         speed_tolerance_fraction: see ``speed_tolerance_mps``.
+        path_tolerance_m: an extended (stopped) path follows the original (up to the stop) when the
+            original's course lies within this of the result's polyline and the result's course within
+            this of the original followed by the extension (issue #21, agents/position_edit_checks.py).
+        stop_tolerance_m: a stopped path's goal lies within this of where the original first comes
+            within ``within`` of the target.
+        bound_tolerance_m: a waypoint may lie this far beyond a bound's plane (rounding; the engine
+            projects onto it).
+        bound_change_m: a bound is met by the least change: every waypoint within this of the reference
+            projected onto the bounds (the rest stay, those outside go onto the plane).
+        not_over_slack_m: "not over X" moves no waypoint farther than the lateral shift that clears X's
+            footprint plus ``max(not_over_slack_m, not_over_slack_fraction * shift)`` ...
+        not_over_slack_fraction: see ``not_over_slack_m``.
+        not_over_transition_m: ... and none farther than ``margin + max(5 cm, 1.5 shift)`` plus this
+            from the footprint by more than ``position_tolerance_m`` (the blend of the detour).
+        smooth_deviation_m: corner rounding keeps every waypoint within this of the original path.
+        smooth_reach_m: corner rounding changes nothing farther than this along the arc from a corner ...
+        smooth_local_tolerance_m: ... by more than this (a path straightened as a whole is not rounded).
+        pattern_amplitude_tolerance: a pattern's half wave reaches the amplitude when its peak lies within
+            this fraction of it.
+        pattern_end_fraction: a pattern is blended in: over this fraction of the length at each end ...
+        pattern_end_tolerance: ... its lateral offset stays within this fraction of the amplitude.
         fixed_start: the first waypoint must not move (the robot is there).
         extra_checks: further sanity checks, each a callable ``(original (N, 4), modified (N, 4)) ->
             [{"kind", "passed", "measure", "before", "after", "threshold", "rule", "detail"?}, ...]``
@@ -82,7 +124,8 @@ class ObserverConfig:
             They count like the other sanity checks: the agents' choice and the refinement react.
     """
 
-    nearest_waypoints: int = 5
+    nearest_length_m: float = 0.2
+    nearest_waypoints: int = 3
     distance_change_m: float = 0.02
     distance_headroom_fraction: float = 0.25
     cartesian_change_m: float = 0.02
@@ -95,6 +138,7 @@ class ObserverConfig:
     cartesian_local_fraction: float = 0.2
     speed_change_fraction: float = 0.15
     factor_tolerance_fraction: float = 0.1
+    factor_transition_m: float = 0.02
     speed_floor_mps: float = 1e-3
     speed_influence_m: float = 0.15
     within_transition_m: float = 0.05
@@ -108,13 +152,34 @@ class ObserverConfig:
     sharp_turn_rad: float = 2.0 * math.pi / 3.0
     sharp_turn_slack_rad: float = 0.2
     kink_tolerance_m: float = 0.002
+    kink_slope: float = 2.0
     position_tolerance_m: float = 0.005
     endpoint_change_m: float = 0.02
     endpoint_at_m: float = 0.04
     endpoint_next_to_m: float = 0.1
     profile_fraction: float = 1.0 / 3.0
+    turn_transition_m: float = 0.03
+    section_end_fraction: float = 0.05
+    delta_tolerance_mps: float = 0.01
+    trapezoid_ramp_fraction: float = 0.2
+    trapezoid_start_fraction: float = 0.2
+    ramp_tolerance_mps: float = 0.001
+    acceleration_residual_fraction: float = 0.1
     speed_tolerance_mps: float = 0.005
     speed_tolerance_fraction: float = 0.05
+    path_tolerance_m: float = 0.01
+    stop_tolerance_m: float = 0.01
+    bound_tolerance_m: float = 1e-6
+    bound_change_m: float = 0.001
+    not_over_slack_m: float = 0.01
+    not_over_slack_fraction: float = 0.25
+    not_over_transition_m: float = 0.02
+    smooth_deviation_m: float = 0.1
+    smooth_reach_m: float = 0.25
+    smooth_local_tolerance_m: float = 0.005
+    pattern_amplitude_tolerance: float = 0.25
+    pattern_end_fraction: float = 0.02
+    pattern_end_tolerance: float = 0.25
     fixed_start: bool = True
     extra_checks: tuple[Callable[[Any, Any], Sequence[Mapping[str, Any]]], ...] = ()
 

@@ -25,7 +25,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from gelato.agents.speed_edit_checks import check_profile_kind, edit_cover
 from gelato.agents.verdict import Check
+from gelato.engine.speed_edits import NEW_PROFILE_KINDS
 from gelato.engine.whole_path import arc_fraction
 
 __all__ = ["check_endpoint", "check_profile", "end_index", "ends_moved", "moves_start"]
@@ -103,7 +105,16 @@ def check_endpoint(c: Any, index: int, obs: Any) -> list[Check]:
 
 
 def _stretch(c: Any, obs: Any) -> tuple[NDArray[np.int64], str]:
-    """Waypoints a profile is judged on, and their description."""
+    """Waypoints a profile is judged on, and their description: outside the parts of the path a speed
+    edit names (issue #21: the more specific words win there), unless that leaves none."""
+    idx, which = _profile_stretch(c, obs)
+    inside = edit_cover(obs, exclude=c)[idx]
+    if inside.any() and not inside.all():
+        return idx[~inside], which + " outside the parts the speed edits name"
+    return idx, which
+
+
+def _profile_stretch(c: Any, obs: Any) -> tuple[NDArray[np.int64], str]:
     s = arc_fraction(obs.modified[:, :3])
     f = obs.config.profile_fraction
     if c.kind == "start_slow":
@@ -117,11 +128,13 @@ def check_profile(c: Any, index: int, obs: Any) -> list[Check]:
     """The speed profile over the whole path (see the module)."""
     cfg = obs.config
     v0, v1 = obs.original[:, 3], obs.modified[:, 3]
+    if c.kind in NEW_PROFILE_KINDS:  # trapezoidal, constant_acceleration (agents/speed_edit_checks.py)
+        return check_profile_kind(c, index, obs)
     idx, which = _stretch(c, obs)
     if c.kind == "constant":
         target = c.speed if c.speed is not None else float(np.mean(v0))
         tol = max(cfg.speed_tolerance_mps, cfg.factor_tolerance_fraction * target)
-        worst = int(np.argmax(np.abs(v1 - target)))
+        worst = int(idx[np.argmax(np.abs(v1[idx] - target))])
         return [
             Check(
                 index, "profile", bool(abs(v1[worst] - target) <= tol),

@@ -10,9 +10,21 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, field_validator, model_validator
+from pydantic import Field, TypeAdapter, model_validator
 from pydantic import ValidationError as PydanticValidationError
 
+from gelato.constraints.base import DIRECTION_WORDS, Base
+from gelato.constraints.edits import (
+    BoundConstraint,
+    ClimbConstraint,
+    ExtendConstraint,
+    NotOverConstraint,
+    PatternConstraint,
+    SectionConstraint,
+    SmoothCornersConstraint,
+    StopConstraint,
+    TurnSpeedConstraint,
+)
 from gelato.errors import ConstraintError, UnknownObjectError
 
 __all__ = [
@@ -43,58 +55,19 @@ DIRECTIONS: dict[str, tuple[str | None, ...]] = {
     "below": ("down", None),
     "endpoint": ("left", "right", "front", "back", "up", "down", None),
     "profile": ("faster", "slower", None),
-}
-
-# spellings accepted on input and normalised to the canonical word
-_DIRECTION_ALIASES = {
-    "further": "farther",
-    "away": "farther",
-    "near": "closer",
-    "nearer": "closer",
-    "top": "up",
-    "bottom": "down",
-    "upper": "up",
-    "lower": "down",
-    "above": "up",
-    "below": "down",
-    "forward": "front",
-    "forwards": "front",
-    "backward": "back",
-    "backwards": "back",
-    "behind": "back",
-    "quicker": "faster",
-    "slow": "slower",
-    "fast": "faster",
+    "extend": ("left", "right", "front", "back", "up", "down", None),
+    "stop": (None,),
+    "section": ("faster", "slower", None),
+    "not_over": (None,),
+    "bound": ("left", "right", "front", "back", "up", "down", None),
+    "turn_speed": ("faster", "slower"),
+    "smooth_corners": (None,),
+    "climb": ("faster", "slower"),
+    "pattern": (None,),
 }
 
 
-class _Base(BaseModel):
-    model_config = ConfigDict(extra="allow", frozen=True, str_strip_whitespace=True)
-
-    intensity: float = Field(1.0, ge=0.0, le=10.0, description="0.7 slight, 1.0 plain, 1.5 strong")
-    importance: float = Field(1.0, ge=0.0, le=10.0, description="weight for the priority agents")
-    order: int | None = Field(None, ge=0, description="position in the user's sequence (0 first)")
-
-    @field_validator("direction", mode="before", check_fields=False)
-    @classmethod
-    def _normalise_direction(cls, value: Any) -> Any:
-        if isinstance(value, str):
-            word = value.strip().lower()
-            return _DIRECTION_ALIASES.get(word, word)
-        return value
-
-    def describe(self) -> str:
-        """The constraint in plain words, e.g. "go closer to 'red bowl' (intensity 1.0)"."""
-        raise NotImplementedError
-
-    def _suffix(self) -> str:
-        bits = [f"intensity {self.intensity:g}"]
-        if self.importance != 1.0:
-            bits.append(f"importance {self.importance:g}")
-        return " (" + ", ".join(bits) + ")"
-
-
-class DistanceConstraint(_Base):
+class DistanceConstraint(Base):
     """Go closer to / farther from an object's surface."""
 
     type: Literal["distance"] = "distance"
@@ -119,7 +92,7 @@ class DistanceConstraint(_Base):
         return s + self._suffix()
 
 
-class CartesianConstraint(_Base):
+class CartesianConstraint(Base):
     """Shift the path along a direction word (resolved through the scene's ``axes``)."""
 
     type: Literal["cartesian"] = "cartesian"
@@ -136,7 +109,7 @@ class CartesianConstraint(_Base):
         return s + self._suffix()
 
 
-class SpeedConstraint(_Base):
+class SpeedConstraint(Base):
     """Go faster / slower, near an object or (without a target) along the whole path."""
 
     type: Literal["speed"] = "speed"
@@ -170,7 +143,7 @@ class SpeedConstraint(_Base):
         return s + self._suffix()
 
 
-class AboveBelowConstraint(_Base):
+class AboveBelowConstraint(Base):
     """Keep the path above (below) an object's surface over its footprint."""
 
     type: Literal["above", "below"]
@@ -192,10 +165,10 @@ class AboveBelowConstraint(_Base):
         return s + self._suffix()
 
 
-_DIRECTION_WORDS = Literal["left", "right", "front", "back", "up", "down"]
+_DIRECTION_WORDS = DIRECTION_WORDS
 
 
-class EndpointConstraint(_Base):
+class EndpointConstraint(Base):
     """Move one end of the path: by an amount along a direction word, or onto / next to an object.
 
     The named end moves (outside the object), the other end stays, and the path in between follows
@@ -234,22 +207,31 @@ class EndpointConstraint(_Base):
         return s + self._suffix()
 
 
-class ProfileConstraint(_Base):
+class ProfileConstraint(Base):
     """A speed profile over the whole path: constant, faster towards the end, slower at the end, slow
     at the start. Speeds only; positions stay."""
 
     type: Literal["profile"] = "profile"
-    kind: Literal["constant", "accelerate", "decelerate", "start_slow"]
+    kind: Literal[
+        "constant", "accelerate", "decelerate", "start_slow", "trapezoidal", "constant_acceleration"
+    ]
     direction: Literal["faster", "slower"] | None = None
-    speed: float | None = Field(None, gt=0.0, description="m/s: the constant speed")
+    speed: float | None = Field(None, gt=0.0, description="m/s: the constant (trapezoidal: cruise) speed")
     stop: bool = Field(False, description="decelerate: come to a stop at the end")
+    acceleration: float | None = Field(
+        None, gt=0.0, description="m/s^2, constant_acceleration: its size (the direction gives the sign)"
+    )
 
     @model_validator(mode="after")
     def _consistent(self) -> ProfileConstraint:
-        if self.speed is not None and self.kind != "constant":
-            raise ValueError("'speed' belongs to a constant profile")
+        if self.speed is not None and self.kind not in ("constant", "trapezoidal"):
+            raise ValueError("'speed' belongs to a constant or a trapezoidal profile")
         if self.stop and self.kind != "decelerate":
             raise ValueError("'stop' belongs to a decelerate profile")
+        if self.acceleration is not None and self.kind != "constant_acceleration":
+            raise ValueError("'acceleration' belongs to a constant_acceleration profile")
+        if self.kind == "constant_acceleration":
+            return self  # faster (speeding up), slower (slowing down) or either
         implied = {"accelerate": "faster", "decelerate": "slower", "start_slow": "slower"}.get(self.kind)
         if self.direction is not None and self.direction != implied:
             raise ValueError(f"a {self.kind!r} profile takes direction {implied!r} or none")
@@ -261,10 +243,18 @@ class ProfileConstraint(_Base):
             "accelerate": "speed up towards the end",
             "decelerate": "slow down to a stop at the end" if self.stop else "slow down towards the end",
             "start_slow": "start slowly",
+            "trapezoidal": "ramp up, cruise, ramp down (trapezoidal)",
+            "constant_acceleration": (
+                "keep a constant deceleration"
+                if self.direction == "slower"
+                else "keep a constant acceleration"
+            ),
         }
         s = words[self.kind]
         if self.speed is not None:
             s += f" at {self.speed:g} m/s"
+        if self.acceleration is not None:
+            s += f" of {self.acceleration:g} m/s^2"
         return s + self._suffix()
 
 
@@ -274,12 +264,21 @@ Constraint = Annotated[
     | SpeedConstraint
     | AboveBelowConstraint
     | EndpointConstraint
-    | ProfileConstraint,
+    | ProfileConstraint
+    | ExtendConstraint
+    | StopConstraint
+    | SectionConstraint
+    | NotOverConstraint
+    | BoundConstraint
+    | TurnSpeedConstraint
+    | SmoothCornersConstraint
+    | ClimbConstraint
+    | PatternConstraint,
     Field(discriminator="type"),
 ]
 
 #: constraint ``type`` -> record class: the one table of that dispatch.
-CONSTRAINT_TYPES: dict[str, type[_Base]] = {
+CONSTRAINT_TYPES: dict[str, type[Base]] = {
     "distance": DistanceConstraint,
     "cartesian": CartesianConstraint,
     "speed": SpeedConstraint,
@@ -287,6 +286,15 @@ CONSTRAINT_TYPES: dict[str, type[_Base]] = {
     "below": AboveBelowConstraint,
     "endpoint": EndpointConstraint,
     "profile": ProfileConstraint,
+    "extend": ExtendConstraint,
+    "stop": StopConstraint,
+    "section": SectionConstraint,
+    "not_over": NotOverConstraint,
+    "bound": BoundConstraint,
+    "turn_speed": TurnSpeedConstraint,
+    "smooth_corners": SmoothCornersConstraint,
+    "climb": ClimbConstraint,
+    "pattern": PatternConstraint,
 }
 
 _ADAPTER: TypeAdapter[Any] = TypeAdapter(Constraint)
@@ -309,17 +317,17 @@ def _format_error(index: int, exc: PydanticValidationError, raw: Mapping[str, An
 
 
 def parse_constraints(
-    raw: Iterable[Mapping[str, Any] | _Base], target_names: Sequence[str] | None = None
-) -> list[_Base]:
+    raw: Iterable[Mapping[str, Any] | Base], target_names: Sequence[str] | None = None
+) -> list[Base]:
     """Validate constraint dicts into records, and check every target against ``target_names``.
 
     Raises:
         ConstraintError: a record is malformed (the message names the constraint and the field).
         UnknownObjectError: a target is not one of ``target_names`` (all names are listed).
     """
-    records: list[_Base] = []
+    records: list[Base] = []
     for i, item in enumerate(raw):
-        if isinstance(item, _Base):
+        if isinstance(item, Base):
             records.append(item)
             continue
         if not isinstance(item, Mapping):
@@ -342,7 +350,7 @@ def parse_constraints(
     return records
 
 
-def constraints_to_dicts(records: Iterable[_Base]) -> list[dict[str, Any]]:
+def constraints_to_dicts(records: Iterable[Base]) -> list[dict[str, Any]]:
     """JSON-ready dicts of records (unset optional fields left out, extra keys kept)."""
     return [rec.model_dump(mode="json", exclude_none=True) for rec in records]
 

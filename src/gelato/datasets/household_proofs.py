@@ -36,10 +36,11 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from gelato.agents.checks import arc_weights, weighted_share
+from gelato.agents.checks import arc_weights, nearest_stretch, weighted_share
 from gelato.agents.conflicts import sweep_room
 from gelato.agents.footprint import line_interval
 from gelato.agents.verdict import ObserverConfig
+from gelato.trajectory.spacing import local_spacing
 
 if TYPE_CHECKING:
     from gelato.datasets.commands import SceneContext
@@ -110,9 +111,10 @@ def _closer_threshold(before: float, intensity: float, cfg: ObserverConfig) -> f
     return intensity * min(cfg.distance_change_m, room)
 
 
-def _nearest(d: Array, cfg: ObserverConfig) -> NDArray[np.int64]:
-    k = min(cfg.nearest_waypoints, len(d))
-    return np.argsort(d, kind="stable")[:k].astype(np.int64)
+def _nearest(d: Array, ctx: SceneContext, cfg: ObserverConfig) -> NDArray[np.int64]:
+    """The waypoints of the path nearest a target, as the observer takes them (a stretch of
+    ``nearest_length_m``; :func:`gelato.agents.checks.nearest_stretch`)."""
+    return nearest_stretch(d, local_spacing(np.asarray(ctx.path, dtype=np.float64)[:, :3]), cfg)
 
 
 def _untargeted(r: Record, kind: str) -> bool:
@@ -374,7 +376,7 @@ def room_closer_farther(
 ) -> bool:
     """ "closer to ``near``" and "farther from ``far``" (plain intensities) have a witness.
 
-    The five waypoints nearest ``near`` move straight towards it, waypoint i by
+    The waypoints nearest ``near`` (the observer's stretch) move straight towards it, waypoint i by
     ``m_i = (d_i − margin) t1 / (before − margin)`` (their mean distance drops by the threshold ``t1``,
     none closer than the margin); every other waypoint closer to ``far`` than ``before_far + t2`` moves
     straight away from it to that distance (for a convex solid the distance then grows by exactly the
@@ -383,20 +385,20 @@ def room_closer_farther(
     """
     j_near, j_far = (ctx.household.scene.index(n) for n in (near, far))
     d_near, d_far = ctx.distances[:, j_near], ctx.distances[:, j_far]
-    idx = _nearest(d_near, cfg)
+    idx = _nearest(d_near, ctx, cfg)
     before = float(d_near[idx].mean())
     t1 = _closer_threshold(before, i_near, cfg)
     moves = (d_near[idx] - cfg.margin_m) * (t1 / (before - cfg.margin_m)) if t1 > 0 else 0.0 * idx
-    goal = float(d_far[_nearest(d_far, cfg)].mean()) + i_far * cfg.distance_change_m
+    goal = float(d_far[_nearest(d_far, ctx, cfg)].mean()) + i_far * cfg.distance_change_m
     start_free = 0 not in idx.tolist() and d_far[0] >= goal
     return bool(start_free and (d_far[idx] - moves >= goal).all())
 
 
 def room_closer_and_slower(ctx: SceneContext, cfg: ObserverConfig, target: str, i_near: float) -> bool:
-    """ "closer to X" and "slower near X" have a witness: the five nearest waypoints move towards X (as in
+    """ "closer to X" and "slower near X" have a witness: the nearest waypoints move towards X (as in
     :func:`room_closer_farther`, the fixed start left out) and every speed drops by the asked fraction."""
     d = ctx.distances[:, ctx.household.scene.index(target)]
-    idx = _nearest(d, cfg)
+    idx = _nearest(d, ctx, cfg)
     t1 = _closer_threshold(float(d[idx].mean()), i_near, cfg)
     movable = idx[idx != 0]
     return bool(float(np.sum(d[movable] - cfg.margin_m)) >= len(idx) * t1)
@@ -413,15 +415,15 @@ def room_speed_near_and_global(
 ) -> bool:
     """A speed change near ``target`` and the opposite one over the whole path have a witness.
 
-    Positions stay put; the five waypoints nearest the target change by the asked fraction ``t1``. Slower
-    near, faster overall: the others speed up without bound, always enough. Faster near, slower overall:
-    the others drop to ``floor_ratio`` of their speed, enough when
-    ``s (1 + t1) + floor_ratio (1 − s) <= 1 − t2`` (``s``: the five waypoints' share of the speed sum).
+    Positions stay put; the waypoints nearest the target (the observer's stretch) change by the asked
+    fraction ``t1``. Slower near, faster overall: the others speed up without bound, always enough.
+    Faster near, slower overall: the others drop to ``floor_ratio`` of their speed, enough when
+    ``s (1 + t1) + floor_ratio (1 − s) <= 1 − t2`` (``s``: their share of the speed sum).
     """
+    idx = _nearest(ctx.distances[:, ctx.household.scene.index(target)], ctx, cfg)
     if slower_near:
-        return len(ctx.path) > cfg.nearest_waypoints
+        return len(ctx.path) > len(idx)
     v = ctx.path[:, 3]
-    idx = _nearest(ctx.distances[:, ctx.household.scene.index(target)], cfg)
     share = float(v[idx].sum() / v.sum())
     t1, t2 = i_near * cfg.speed_change_fraction, i_global * cfg.speed_change_fraction
     return share * (1.0 + t1) + floor_ratio * (1.0 - share) <= 1.0 - t2
@@ -474,7 +476,7 @@ def room_farther_sideways(
     prim = scene.object(target).primitive
     u = scene.axes.direction(direction)
     d = ctx.distances[:, j]
-    goal = float(d[_nearest(d, cfg)].mean()) + i_far * cfg.distance_change_m
+    goal = float(d[_nearest(d, ctx, cfg)].mean()) + i_far * cfg.distance_change_m
     t2 = i_side * cfg.cartesian_change_m
     if d[0] < goal:
         return False

@@ -182,6 +182,16 @@ class EngineConfig:
             "below": self.above_range_m,
             "endpoint": self.cartesian_range_m,
             "profile": self.speed_range_m,
+            "section": self.speed_range_m,
+            "turn_speed": self.speed_range_m,
+            "climb": self.speed_range_m,
+            # position edits (issue #21; engine/position_edits.py): explicit, their reach is their own
+            "extend": self.cartesian_range_m,
+            "stop": self.distance_range_m,
+            "not_over": self.above_range_m,
+            "bound": self.cartesian_range_m,
+            "smooth_corners": self.cartesian_range_m,
+            "pattern": self.cartesian_range_m,
         }
         if constraint_type not in table:
             raise ValidationError(f"unknown constraint type {constraint_type!r}; types: {', '.join(table)}")
@@ -197,6 +207,15 @@ class EngineConfig:
             "below": self.above_gain,
             "endpoint": 1.0,
             "profile": 1.0,
+            "section": 1.0,
+            "turn_speed": 1.0,
+            "climb": 1.0,
+            "extend": 1.0,
+            "stop": 1.0,
+            "not_over": 1.0,
+            "bound": 1.0,
+            "smooth_corners": 1.0,
+            "pattern": 1.0,
         }
         if constraint_type not in table:
             raise ValidationError(f"unknown constraint type {constraint_type!r}; types: {', '.join(table)}")

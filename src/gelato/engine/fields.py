@@ -27,6 +27,14 @@ above / below  ``k_cos (c - h) u`` for waypoints over the footprint whose height
 endpoint       not a force: the named end is displaced before the iterations, the rest follows by a
                smoothstep in the arc length (:mod:`gelato.engine.whole_path`)
 profile        not a force: the speed channel is shaped after the iterations (same module)
+section,       not forces: the speeds of a part of the path (after / until passing an object, the
+turn_speed,    turns, rising / falling segments) are set after the iterations
+climb          (:mod:`gelato.engine.speed_edits`; also the trapezoidal / constant_acceleration profiles)
+stop, extend,  not forces: the path is cut / extended / rounded / patterned before the iterations, which
+smooth_corners then run from the edited path (:mod:`gelato.engine.position_edits`)
+pattern
+bound,         not forces: exact projections after the iterations, alternating with the safety repair
+not_over       (same module); they hold at any intensity (an absolute limit)
 =============  ===================================================================================
 """
 
@@ -42,6 +50,8 @@ from numpy.typing import NDArray
 from gelato.constraints import parse_constraints
 from gelato.engine import kernels
 from gelato.engine.config import EngineConfig
+from gelato.engine.position_edits import ABSOLUTE_TYPES, build_position_edit
+from gelato.engine.speed_edits import build_speed_edit
 from gelato.errors import ValidationError
 from gelato.geometry import kernels as geometry_kernels
 from gelato.scene import Scene
@@ -273,6 +283,17 @@ FIELD_BUILDERS: dict[str, Callable[[Any, int, Scene, EngineConfig, float, float]
     "below": _build_above_below,
     "endpoint": _build_endpoint,
     "profile": _build_profile,
+    # speed edits of parts of the path (issue #21; not compiled: engine/speed_edits.py)
+    "section": build_speed_edit,
+    "turn_speed": build_speed_edit,
+    "climb": build_speed_edit,
+    # position edits (issue #21; not compiled: engine/position_edits.py, before / after the iterations)
+    "extend": build_position_edit,
+    "stop": build_position_edit,
+    "smooth_corners": build_position_edit,
+    "pattern": build_position_edit,
+    "bound": build_position_edit,
+    "not_over": build_position_edit,
 }
 
 
@@ -336,7 +357,7 @@ def build_fields(
     built = []
     for i, (rec, rs, gs) in enumerate(zip(records, ranges, gains, strict=True)):
         weight = constraint_weight(rec, cfg, gs)
-        if weight <= 0.0:
+        if weight <= 0.0 and rec.type not in ABSOLUTE_TYPES:  # a bound holds at any intensity
             continue
         built.append(FIELD_BUILDERS[str(rec.type)](rec, i, scene, cfg, weight, rs))
     geometry = _geometry(scene, cfg.repulsion_range_m, points=cfg.point_based)

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from gelato.engine import kernels, safety, whole_path
+from gelato.engine import kernels, position_edits, safety, speed_edits, whole_path
 from gelato.engine.config import EngineConfig
 from gelato.engine.fields import FieldSet, build_fields
 from gelato.scene import Scene
@@ -144,11 +144,19 @@ def solve(
     cfg = config or EngineConfig()
     initial = _as_trajectory(trajectory)
     w0 = np.ascontiguousarray(initial.waypoints, dtype=np.float64)
+    # the shape edits (stop, extend, smooth_corners, pattern) edit the path before the iterations, which
+    # then run from it (rest shape and F_self included): the observer's reference (engine/position_edits)
+    w0 = position_edits.apply_shape_edits(w0, fields, cfg)
+    reference = w0
     n = len(w0)
     fixed = np.zeros(n, dtype=np.bool_)
     fixed[0] = True
     # an endpoint edit places the ends itself: the iterations keep the goal where the edit left it
-    hold_goal = cfg.goal == "fixed" or any(f.kind == "endpoint" for f in fields.fields)
+    hold_goal = (
+        cfg.goal == "fixed"
+        or any(f.kind == "endpoint" for f in fields.fields)
+        or position_edits.places_goal(fields)
+    )
     fixed[-1] |= hold_goal
     norms = np.zeros(len(FORCE_TERMS))
     # an endpoint edit displaces the path before the iterations, which then start from it
@@ -172,9 +180,9 @@ def solve(
             cfg.k_obstacle, cfg.eta, cfg.iterations, cfg.tolerance, cfg.max_step_m, hold_goal,
             w, norms,
         )  # fmt: skip
-    for f in fields.fields:  # a speed profile shapes the speed channel after the iterations
-        if f.kind == "profile":
-            w[:, 3] = whole_path.apply_profile(w[:, 3], w[:, :3], f, cfg.profile_fraction)
+    # speed profiles and the speed edits of parts of the path shape the speed channel after the
+    # iterations (engine/speed_edits.py: the scaling profiles, then the setting ones, then the zones)
+    w[:, 3] = speed_edits.apply_speed_edits(w, reference, fields, cfg)
     exempt = _exempt(w0[:, :3], fixed, fields, cfg.margin_m)
     passes = 0
     report = check_safety(w, fields, cfg, exempt)
@@ -190,6 +198,9 @@ def solve(
             cfg.repair_rounds,
         )
         w[:, :3] = positions
+        report = check_safety(w, fields, cfg, exempt)
+    if position_edits.projects(fields):  # bound / not_over: exact and last, alternating with the repair
+        passes += position_edits.enforce_projections(w, fields, cfg, fixed, exempt)
         report = check_safety(w, fields, cfg, exempt)
     if not report.safe:
         logger.warning(

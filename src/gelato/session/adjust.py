@@ -181,14 +181,22 @@ def hold_from(
     result: NDArray[np.float64],
     scene: Scene,
     *,
-    nearest: int,
+    nearest: Any,
     slack_m: float,
+    start: NDArray[np.float64] | None = None,
 ) -> dict[str, Any] | None:
     """What a later turn must keep of constraint ``c`` met by ``result`` (turn ``turn``), or None.
 
-    - ``distance`` closer: ``max_distance`` = the largest distance among the ``nearest`` waypoints of
-      ``result`` nearest the target, plus ``slack_m``; farther: ``min_distance`` = the smallest distance
-      of any waypoint, minus ``slack_m`` (never below the constraint's own metric);
+    - ``distance`` closer: ``max_distance`` = the largest distance among the waypoints of ``result``
+      nearest the target (``nearest``: the observer's :class:`~gelato.agents.ObserverConfig`, its
+      stretch of ``nearest_length_m``, as the later turn's observer takes it on ``result``; a bare
+      count: that many), plus ``slack_m``. With ``start`` (the path turn ``turn`` started from) and a
+      config: no more than the mean ``c``'s own check from ``start`` accepts — the hold lets the mean
+      rise to its bound, and over a 20 cm stretch the farthest waypoint sits well above the mean, so a
+      bound past it would let a later turn keep the hold and still undo a small turn — and never below
+      that farthest distance minus ``metric_tolerance_m`` (``result`` itself still meets it);
+      farther: ``min_distance`` = the smallest distance of any waypoint, minus ``slack_m`` (never below
+      the constraint's own metric);
     - ``above``/``below`` and an end ``at``/``next_to`` an object: the constraint itself (they are
       absolute already);
     - Cartesian shifts, speeds, profiles and ends moved by an amount: None. They are relative to the
@@ -202,10 +210,24 @@ def hold_from(
     hold: dict[str, Any] | None = None
     if ctype == "distance":
         d = _distances(scene, str(c["target"]), result[:, :3])
-        nearest_d = np.sort(d)[: max(1, min(nearest, len(d)))]
+        if isinstance(nearest, int):
+            nearest_d = np.sort(d)[: max(1, min(nearest, len(d)))]
+        else:
+            from gelato.agents.checks import nearest_stretch
+            from gelato.trajectory.spacing import local_spacing
+
+            nearest_d = d[nearest_stretch(d, local_spacing(result[:, :3]), nearest)]
         hold = {"type": "distance", "direction": c["direction"], "target": c["target"]}
         if c["direction"] == "closer":
             bound = float(nearest_d.max()) + slack_m
+            if start is not None and not isinstance(nearest, int):
+                from gelato.agents.observer import constraint_checks
+
+                own = next(
+                    k for k in constraint_checks(start, result, scene, [c], nearest) if k.kind == "distance"
+                )
+                floor = float(nearest_d.max()) - nearest.metric_tolerance_m
+                bound = min(bound, max(own.before - own.threshold, floor))
             if c.get("max_distance") is not None:
                 bound = min(bound, float(c["max_distance"]))
             hold["max_distance"] = bound

@@ -398,7 +398,11 @@ class Session:
         t0 = time.perf_counter() if started is None else started
         earlier = [(t, self._path(t.base)) for t in self._holding(base)]
         too_far = None if replaces is None else self._path(replaces)
-        result, fields = self._solver.judge(self._path(base), own, earlier, too_far, blend, replaces)
+        # a "less" backs off turn ``replaces`` (its parent): the holds that turn dropped stay dropped
+        left_out = () if replaces is None else self._turns[replaces].dropped
+        result, fields = self._solver.judge(
+            self._path(base), own, earlier, too_far, blend, replaces, left_out=left_out
+        )
         turn = Turn(
             index=len(self._turns),
             instruction=instruction,

@@ -48,7 +48,7 @@ class TurnSolver:
         """The constraints that keep what the ``earlier`` turns did (see ``adjust.hold_from``)."""
         return [
             h
-            for turn, _ in earlier
+            for turn, its_start in earlier
             for c in turn.own_constraints
             if (
                 h := hold_from(
@@ -56,8 +56,9 @@ class TurnSolver:
                     turn.index,
                     turn.trajectory,
                     self.scene,
-                    nearest=self.observer.nearest_waypoints,
+                    nearest=self.observer,
                     slack_m=self.hold_slack_m,
+                    start=its_start,
                 )
             )
         ]
@@ -70,21 +71,26 @@ class TurnSolver:
         too_far: Array | None = None,
         keep: float | None = None,
         replaces: int | None = None,
+        *,
+        left_out: Sequence[int] = (),
     ) -> tuple[Any, dict[str, Any]]:
         """The turn from ``start`` for ``own`` keeping ``earlier`` (each turn with the path it started from).
 
         For "less", ``too_far`` is the path of turn ``replaces`` and ``keep`` the part of its change to
-        keep. Returns the :class:`~gelato.agents.ReshapeResult` and the :class:`Turn` fields it decides.
+        keep. ``left_out``: earlier turns whose holds are not carried (those the backed-off turn dropped:
+        a dropped hold stays dropped); they are still judged in ``kept`` and listed in ``dropped``.
+        Returns the :class:`~gelato.agents.ReshapeResult` and the :class:`Turn` fields it decides.
         """
         from gelato.agents import safety_report
 
-        holds = self.holds(earlier)
+        holds = self.holds([(t, s) for t, s in earlier if t.index not in left_out])
         result: Any = None
         dropped: tuple[int, ...] = ()
         if too_far is not None and keep is not None:
             result = self.blend(start, too_far, keep, own, holds)
         if result is None:
             result, dropped = self.solve(start, own, holds)
+        dropped = tuple(sorted(set(dropped) | {t.index for t, _ in earlier if t.index in left_out}))
         trajectory = np.array(result.trajectory, dtype=float)
         verdict = result.verdict.to_dict()
         cfg = self.observer

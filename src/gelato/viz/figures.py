@@ -22,6 +22,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from gelato.agents.verdict import Verdict
 from gelato.constraints import parse_constraints
+from gelato.engine.speed_edits import named_parts, part_label
 from gelato.errors import InputError
 from gelato.scene import Scene
 from gelato.trajectory import validate_waypoints
@@ -37,6 +38,7 @@ from gelato.viz.draw import (
     equalize_3d,
     plane_basis,
 )
+from gelato.viz.edit_marks import draw_edit_marks
 
 __all__ = ["plot_agents", "plot_closest", "plot_reshape"]
 
@@ -154,6 +156,17 @@ def _speed_zones(
             )
 
 
+def _edit_parts(ax: Any, scene: Scene, constraints: list[Any], positions: Array, arc: Array) -> None:
+    """Shade the parts of the path the speed edits name (issue #21), read on the original."""
+    colours = ("#3fa7d6", "#59cd90", "#ee6352", "#a06cd5")
+    for k, (rec, part) in enumerate(named_parts(constraints, scene, positions)):
+        if part.any():
+            ax.fill_between(
+                arc, 0, 1, where=part, transform=ax.get_xaxis_transform(), color=colours[k % len(colours)],
+                alpha=0.15, lw=0, label=part_label(rec),
+            )  # fmt: skip
+
+
 def plot_reshape(
     original: ArrayLike,
     modified: ArrayLike,
@@ -200,10 +213,12 @@ def plot_reshape(
     draw_path_3d(ax3d, w1[:, :3], st.result_color, "result", lw=2.2)
     markers = closest_markers(w1, scene, names, st.closest_range_m)
     draw_markers_3d(ax3d, markers, st)
+    draw_edit_marks(ax3d, ax_top, scene, records, w0, bounds, st)  # bounds, footprints, stops (issue #21)
     _finish_3d(ax3d, bounds, st)
 
     s0, s1 = _arc_length(w0[:, :3]), _arc_length(w1[:, :3])
     _speed_zones(ax_speed, scene, records, w1[:, :3], s1, st)
+    _edit_parts(ax_speed, scene, records, w0[:, :3], s0)
     ax_speed.plot(s0, w0[:, 3], color=st.original_color, lw=1.5, label="original")
     ax_speed.plot(s1, w1[:, 3], color=st.result_color, lw=1.8, label="result")
     ax_speed.set_xlabel("arc length (m)", fontsize=8)
