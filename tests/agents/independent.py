@@ -32,7 +32,7 @@ specification (``/tmp/s19/spec.md`` of the session) as ``docs/observer.md`` sett
 The edits of issue #21, restated from the "Semantics" of ``docs/edits.md`` (gelato's code for them
 unread):
 
-* **extend** — the goal is the original goal plus ``amount`` (0.1 m) along the word, or along the
+* **extend** — the goal is the original goal plus ``amount`` (0.1 m x the intensity) along the word, or along the
   motion at the goal (read as the last segment or the chord over the last 1-5 cm, the reading nearest
   the result), within ``max(1 cm, 10 %)``; every course point of the original within 1 cm of the result;
   every result waypoint within 1 cm of the original or within that tolerance of the straight extension;
@@ -43,7 +43,9 @@ unread):
   1 cm of the result. An original that never comes that near fails.
 * **extend / stop resample the path**: every other rule (and the sanity rules but the fixed start) then
   compares the result with the original *as the edit leaves it* — each result waypoint's foot on the
-  expected path, walked in order, with the original's speed there.
+  expected path, walked in order, with the original's speed there; when another constraint moves the
+  path too (a shift has no foot on the path it left), the expected path at the original waypoints' arc
+  fractions, its corners kept.
 * **section** — the waypoints after (until) the original's closest approach (each waypoint that may be
   it left out): the speed (+-10 %), the factor or the direction's default (0.5x / 1.5x, +-10 %), and the
   direction's mean ratio; the others' speeds stay (``max(5 mm/s, 5 %)``) unless another speed
@@ -741,6 +743,43 @@ def dense_polyline(p: np.ndarray, step: float = SEGMENT_STEP) -> tuple[np.ndarra
     return q, arc_lengths(q), np.concatenate(flags)
 
 
+def resampled_like_original(
+    original: np.ndarray, verts: np.ndarray, upto: int, forced: tuple[float, ...] = ()
+) -> tuple[np.ndarray, np.ndarray]:
+    """``(N, 3)`` points and their arc lengths: the polyline ``verts`` sampled at the arc fractions of
+    ``original``'s waypoints (docs/edits.md: N kept, "resampled along its arc length"), with the
+    polyline's corners kept: first the arcs ``forced`` (an extension's old goal), then each vertex
+    ``1 .. upto - 1`` that the even sampling could cut by more than 1 mm (half the shorter segment beside it
+    times the sine of half its turn), the sharpest first, put on the nearest sample that is not yet a
+    corner, where that keeps the samples in order."""
+    arc_o = arc_lengths(original)
+    arc_v = arc_lengths(verts)
+    n = len(original)
+    frac = arc_o / arc_o[-1] if arc_o[-1] > 0 else np.linspace(0.0, 1.0, n)
+    t = frac * arc_v[-1]
+    seg = np.linalg.norm(np.diff(verts, axis=0), axis=1)
+    cuts = []
+    for j in range(1, min(upto, len(verts) - 1)):
+        a, b = verts[j] - verts[j - 1], verts[j + 1] - verts[j]
+        la, lb = float(np.linalg.norm(a)), float(np.linalg.norm(b))
+        if la < 1e-12 or lb < 1e-12:
+            continue
+        turn = float(np.arccos(np.clip(a @ b / (la * lb), -1.0, 1.0)))
+        cut = 0.5 * min(seg[j - 1], seg[j]) * np.sin(0.5 * turn)
+        if cut > 1e-3:
+            cuts.append((cut, float(arc_v[j])))
+    taken = np.zeros(n, dtype=bool)
+    taken[[0, -1]] = True
+    for at in [*forced, *(a for _, a in sorted(cuts, reverse=True))]:
+        i = int(np.clip(np.searchsorted(t, at), 1, n - 1))
+        for j in sorted({i - 1, i}, key=lambda j: abs(t[j] - at)):
+            if 0 < j < n - 1 and not taken[j] and t[j - 1] < at < t[j + 1]:
+                t[j], taken[j] = at, True
+                break
+    pts = np.column_stack([np.interp(t, arc_v, verts[:, k]) for k in range(3)])
+    return pts, t
+
+
 def project_in_order(
     points: np.ndarray, verts: np.ndarray, slack: float = 0.005
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -1428,7 +1467,8 @@ class Checker:
         """The extension the record asks for: its direction ``u`` (the reading nearest the result's goal
         when the record names none), ``amount``, the expected goal and the expected path."""
         o = self.o_true[:, :3]
-        amount = float(c.get("amount") or EXTEND_DEFAULT)
+        # docs/edits.md: "defaults scale with intensity": 0.1 m x I without an amount
+        amount = float(c.get("amount") or EXTEND_DEFAULT * float(c.get("intensity", 1.0)))
         if c.get("direction"):
             us = [self.scene.direction(c["direction"])]
         else:
@@ -1497,7 +1537,14 @@ class Checker:
             return
         arc0 = arc_lengths(self.o_true[:, :3])
         length0 = float(arc0[-1])
-        feet, s = project_in_order(self.m[:, :3], verts)
+        if self._other(which[0], POSITION_TYPES - {"extend", "stop"}):
+            # the result is moved off the expected path too (a shift along it has no foot): waypoint i of
+            # the reference is the expected path at the original's arc fraction of waypoint i
+            extend = self.constraints[which[0]]["type"] == "extend"
+            forced = (length0,) if extend else ()  # the old goal is a corner of the extended path
+            feet, s = resampled_like_original(self.o_true[:, :3], verts, len(verts) - 1, forced)
+        else:
+            feet, s = project_in_order(self.m[:, :3], verts)
         v0 = self.o_true[:, 3]
         speeds = np.interp(np.minimum(s, length0), arc0, v0)
         if self.constraints[which[0]]["type"] == "extend":

@@ -597,3 +597,33 @@ def test_pattern_beside_a_shift_is_judged_on_its_own_wave() -> None:
     flat = original.copy()
     flat[1:, 2] += 0.05 * smoothstep(original[1:, 0] / 0.1)
     assert_fails(scene(), original, flat, c, "changes sides")
+
+
+def test_extend_default_scales_with_intensity() -> None:
+    """docs/edits.md: without an amount an extension is 0.1 m x the intensity ("a little further": 0.7)."""
+    original = line()
+    c = [{"type": "extend", "direction": None, "amount": None, "intensity": 0.7}]
+    assert_passes(scene(), original, extended(original, np.array([1.0, 0, 0]), 0.07), c)
+    assert_fails(scene(), original, extended(original, np.array([1.0, 0, 0]), 0.1), c, "goal")
+
+
+def test_a_shift_along_the_path_beside_an_extension_is_matched_by_arc_fraction() -> None:
+    """A shift with a component along the path has no foot on the path it left: with "5 cm to the left"
+    beside an extension of a diagonal path, the result that is the extended original moved by 5 cm (the
+    goal where the extension puts it) passes — the reference is the extended path at the original's arc
+    fractions — and the extended path that was not moved fails the amount."""
+    s = np.linspace(0.0, 1.0, 51)
+    diag = np.column_stack([0.6 * s, 0.5 * s, np.full(51, 1.0), 0.05 + 0.2 * np.sin(np.pi * s)])
+    u = np.array([0.6, 0.5, 0.0]) / np.hypot(0.6, 0.5)
+    c = [
+        {"type": "cartesian", "direction": "left", "amount": 0.05},
+        {"type": "extend", "direction": None, "amount": 0.1},
+    ]
+    reference = extended(diag, u, 0.1)
+    along = arc(reference[:, :3])
+    # the start is fixed and the extension places the goal: the shift ramps in and out over 10 cm
+    ramp = np.clip(along / 0.1, 0.0, 1.0) * np.clip((along[-1] - along) / 0.1, 0.0, 1.0)
+    moved = reference.copy()
+    moved[:, 0] -= 0.05 * ramp
+    assert_passes(scene(), diag, moved, c)
+    assert_fails(scene(), diag, reference, c, "amount")

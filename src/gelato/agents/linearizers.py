@@ -191,12 +191,11 @@ def linearize_distance(c: Any, index: int, lin: Linearization, system: LinearSys
         _at_least(system, lin, index, m, d, c.min_distance + cfg.buffer_m, reach, words)
     if c.max_distance is not None:
         bound = c.max_distance - cfg.buffer_m
-        for i in near:
-            system.add(
-                pos_cols(i), lin.normals[i, m], -_INF, bound - d[i],
-                _group(index, lin, f"the nearest waypoints within {c.max_distance:g} m of {c.target!r}",
-                       False),
-            )  # fmt: skip
+        rows = np.asarray(near, dtype=np.int64)
+        system.add_rows(
+            pos_cols(rows), lin.normals[rows, m], -_INF, bound - d[rows],
+            _group(index, lin, f"the nearest waypoints within {c.max_distance:g} m of {c.target!r}", False),
+        )  # fmt: skip
 
 
 # -- cartesian --------------------------------------------------------------------------------------
@@ -255,34 +254,40 @@ def linearize_cartesian(c: Any, index: int, lin: Linearization, system: LinearSy
         )  # fmt: skip
         if c.amount is None:
             score = _share_score(c, lin, idx, shift / max(need, 1e-12), need)
-            for i in _share_set(lin, (index, "share"), idx, score):
-                if lin.movable[i]:
-                    system.add(
-                        pos_cols(i), u, need - shift_all[i], _INF,
-                        _group(index, lin, f"{obs.config.cartesian_share:.0%} of {which} shifted at least "
-                               f"{main.threshold:.4g} m along {c.direction!r}", False),
-                    )  # fmt: skip
+            rows = _movable(lin, _share_set(lin, (index, "share"), idx, score))
+            system.add_rows(
+                pos_cols(rows), np.tile(u, (len(rows), 1)), need - shift_all[rows], _INF,
+                _group(index, lin, f"{obs.config.cartesian_share:.0%} of {which} shifted at least "
+                       f"{main.threshold:.4g} m along {c.direction!r}", False),
+            )  # fmt: skip
     amount = lin.check(index, "amount")
     if c.amount is not None and amount is not None:
         tol = obs.config.amount_tolerance(c.amount)
         top, bottom = c.amount + tol - cfg.buffer_m, c.amount - tol + cfg.buffer_m
-        for i in np.flatnonzero(lin.movable & (shift_all > top - lin.step_m)):
-            system.add(
-                pos_cols(int(i)), u, -_INF, top - shift_all[i],
-                _group(index, lin, f"no waypoint shifted more than {c.amount + tol:.4g} m along "
-                       f"{c.direction!r}", True),
-            )  # fmt: skip
+        over = np.flatnonzero(lin.movable & (shift_all > top - lin.step_m))
+        system.add_rows(
+            pos_cols(over), np.tile(u, (len(over), 1)), -_INF, top - shift_all[over],
+            _group(index, lin, f"no waypoint shifted more than {c.amount + tol:.4g} m along "
+                   f"{c.direction!r}", True),
+        )  # fmt: skip
         fit = 1.0 - np.abs(shift - c.amount) / max(tol, 1e-12)
-        for i in _share_set(lin, (index, "amount"), idx, _share_score(c, lin, idx, fit, c.amount)):
-            if lin.movable[i]:
-                system.add(
-                    pos_cols(i), u, bottom - shift_all[i], top - shift_all[i],
-                    _group(index, lin, f"{obs.config.cartesian_share:.0%} of {which} shifted {c.amount:g} m "
-                           f"along {c.direction!r}", False),
-                )  # fmt: skip
+        rows = _movable(
+            lin, _share_set(lin, (index, "amount"), idx, _share_score(c, lin, idx, fit, c.amount))
+        )
+        system.add_rows(
+            pos_cols(rows), np.tile(u, (len(rows), 1)), bottom - shift_all[rows], top - shift_all[rows],
+            _group(index, lin, f"{obs.config.cartesian_share:.0%} of {which} shifted {c.amount:g} m "
+                   f"along {c.direction!r}", False),
+        )  # fmt: skip
     local = lin.check(index, "local")
     if local is not None and c.target:
         _keep_course(c, index, lin, system, local.threshold)
+
+
+def _movable(lin: Linearization, chosen: Any) -> NDArray[np.int64]:
+    """The movable waypoints among ``chosen``, in its order."""
+    idx = np.asarray(list(chosen), dtype=np.int64)
+    return idx[lin.movable[idx]] if len(idx) else idx
 
 
 def _keep_course(c: Any, index: int, lin: Linearization, system: LinearSystem, allowed: float) -> None:
@@ -346,12 +351,12 @@ def linearize_speed(c: Any, index: int, lin: Linearization, system: LinearSystem
     if c.factor is not None and not empty:
         tol = ocfg.factor_tolerance_fraction * c.factor
         slack = min(cfg.buffer_fraction * c.factor, 0.5 * tol)
-        for i in idx[v0[idx] >= ocfg.speed_floor_mps]:
-            system.add(
-                [4 * i + 3], [1.0], v0[i] * (c.factor - tol + slack) - v1[i],
-                v0[i] * (c.factor + tol - slack) - v1[i],
-                _group(index, lin, f"speed ratio {c.factor:g} +- {tol:.3g} over {which}", exact),
-            )  # fmt: skip
+        rows = idx[v0[idx] >= ocfg.speed_floor_mps]
+        system.add_rows(
+            4 * rows + 3, 1.0, v0[rows] * (c.factor - tol + slack) - v1[rows],
+            v0[rows] * (c.factor + tol - slack) - v1[rows],
+            _group(index, lin, f"speed ratio {c.factor:g} +- {tol:.3g} over {which}", exact),
+        )  # fmt: skip
     if c.target and c.within is not None:
         outside = obs.distance_to(c.target, "modified") > c.within + ocfg.within_transition_m
         outside[idx] = False
@@ -360,11 +365,11 @@ def linearize_speed(c: Any, index: int, lin: Linearization, system: LinearSystem
                 outside &= ~obs.speed_zone(other)
         outside &= ~edit_cover(obs, profiles=True)  # what the speed edits may change (issue #21)
         allowed = 0.9 * np.maximum(ocfg.speed_tolerance_mps, ocfg.speed_tolerance_fraction * v0)
-        for i in np.flatnonzero(outside):
-            system.add(
-                [4 * i + 3], [1.0], v0[i] - allowed[i] - v1[i], v0[i] + allowed[i] - v1[i],
-                _group(index, lin, f"speeds unchanged beyond {c.within:g} m of {c.target!r}", exact),
-            )  # fmt: skip
+        rows = np.flatnonzero(outside)
+        system.add_rows(
+            4 * rows + 3, 1.0, v0[rows] - allowed[rows] - v1[rows], v0[rows] + allowed[rows] - v1[rows],
+            _group(index, lin, f"speeds unchanged beyond {c.within:g} m of {c.target!r}", exact),
+        )  # fmt: skip
 
 
 # -- above / below ----------------------------------------------------------------------------------
