@@ -32,11 +32,11 @@ specification (``/tmp/s19/spec.md`` of the session) as ``docs/observer.md`` sett
 The edits of issue #21, restated from the "Semantics" of ``docs/edits.md`` (gelato's code for them
 unread):
 
-* **extend** — the goal is the original goal plus ``amount`` (0.1 m x the intensity) along the word, or along the
-  motion at the goal (read as the last segment or the chord over the last 1-5 cm, the reading nearest
-  the result), within ``max(1 cm, 10 %)``; every course point of the original within 1 cm of the result;
-  every result waypoint within 1 cm of the original or within that tolerance of the straight extension;
-  speeds on the extension the goal's (the mean where the goal is at rest).
+* **extend** — the goal is the original goal plus ``amount`` (0.1 m x the intensity) along the word, or
+  along the motion at the goal (read as the last segment or the chord over the last 1-5 cm, the reading
+  nearest the result), within ``max(1 cm, 10 %)``; every course point of the original within 1 cm of the
+  result; every result waypoint within 1 cm of the original or within that tolerance of the straight
+  extension; speeds on the extension the goal's (the mean where the goal is at rest).
 * **stop** — the first point of the original's polyline (1 mm samples) within ``within`` (0.1 m) of the
   target is the goal (+-1 cm, the earliest to the latest such point the sampling error allows); every
   result waypoint within 1 cm of the original up to there, and the original's course up to there within
@@ -2416,7 +2416,8 @@ class Checker:
         up = self.scene.up
         arc = arc_lengths(o)
         length = float(arc[-1])
-        amplitude = float(c.get("amplitude") or PATTERN_AMPLITUDE)
+        # docs/edits.md: "defaults scale with intensity": 0.02 m x I without an amplitude
+        amplitude = float(c.get("amplitude") or PATTERN_AMPLITUDE * float(c.get("intensity", 1.0)))
         # the default, one period per 20 cm of path: of the path or of its horizontal part (fewer)
         flat_length = float(np.linalg.norm(np.diff(o - np.outer(o @ up, up), axis=0), axis=1).sum())
         per = math.floor(min(length, flat_length) / PATTERN_LENGTH)

@@ -615,3 +615,21 @@ def test_farther_rows_under_a_cap_aim_across_the_path_and_stay_sufficient() -> N
                 assert prim.signed_distance(clipped[i, :3] + step) >= goal
     result = gelato.reshape(original, ROOM, cons, concurrent=False)
     assert result.success, result.failures()
+
+
+def test_a_pattern_flattened_over_one_stretch_and_doubled_over_another_fails() -> None:
+    """Counting the half waves that reach the amplitude passes a sine flattened to 30 % over a stretch
+    that ends one half wave and starts the next (each keeps its peak elsewhere); the amplitude is asked
+    in every window of half a period (``pattern_every_half``), and no more than +25 % (``pattern_peak``)."""
+    original = arch(200)
+    cons = [{"type": "pattern", "kind": "sine", "amplitude": 0.02, "periods": 4}]
+    done = engine(original, cons)
+    assert failing(original, done, cons) == set()
+    offset = done[:, :3] - original[:, :3]
+    s = where.arc_length(original[:, :3]) / where.arc_length(original[:, :3])[-1]
+    flat = original.copy()
+    flat[:, :3] += offset * np.where((s > 0.4) & (s < 0.47), 0.3, 1.0)[:, None]
+    assert failing(original, flat, cons) == {"pattern_every_half"}
+    tall = original.copy()
+    tall[:, :3] += offset * np.where((s > 0.3) & (s < 0.55), 1.6, 1.0)[:, None]
+    assert "pattern_peak" in failing(original, tall, cons)

@@ -430,6 +430,89 @@ def test_a_cruise_next_to_a_trapezoid_is_its_speed(scenes, text):
     assert _fields(out, "speed") == [{"speed": 0.15}]
 
 
+def _records(out: dict[str, Any]) -> list[dict[str, Any]]:
+    """Each constraint without its bookkeeping fields (text, order, importance, intensity)."""
+    skip = ("text", "order", "importance", "intensity", "stop")
+    return [{k: v for k, v in c.items() if k not in skip} for c in out["constraints"]]
+
+
+@pytest.mark.parametrize(
+    ("text", "records"),
+    [# going on after arriving: an extension, never the goal moved
+     ("get to the goal, then carry on 8 cm upwards", [{"type": "extend", "direction": "up", "amount": 0.08}]),
+     ("reach the end point and then keep going 12 cm to the left",
+      [{"type": "extend", "direction": "left", "amount": 0.12}]),
+     # ending early near an object, or at a distance from it: a stop
+     ("end early once you get close to the toaster", [{"type": "stop", "target": "toaster"}]),
+     ("when you come near the vase, finish the motion prematurely", [{"type": "stop", "target": "vase"}]),
+     ("end the path 4 cm away from the kettle", [{"type": "stop", "target": "kettle", "within": 0.04}]),
+     # "from X onwards": a section after passing X, wherever the words stand
+     ("go 30 % faster from the toaster onwards",
+      [{"type": "section", "direction": "faster", "target": "toaster", "event": "after", "factor": 1.3}]),
+     ("from the red bowl onward, move more slowly",
+      [{"type": "section", "direction": "slower", "target": "red bowl", "event": "after"}]),
+     # a speed that keeps changing the whole way: a profile (a factor there is one speed)
+     ("go left, slowing down all the way",
+      [{"type": "cartesian", "direction": "left"},
+       {"type": "profile", "direction": "slower", "kind": "decelerate"}]),
+     ("gain speed the entire way", [{"type": "profile", "direction": "faster", "kind": "accelerate"}]),
+     ("go 30 % slower all the way", [{"type": "speed", "direction": "slower", "factor": 0.7}]),
+     # coordinates compared with number words, and several axes at once
+     ("keep x less than zero", [{"type": "bound", "axis": "x", "max": 0.0}]),
+     ("keep the z coordinate greater than one", [{"type": "bound", "axis": "z", "min": 1.0}]),
+     ("x and y must stay negative",
+      [{"type": "bound", "axis": "x", "max": 0.0}, {"type": "bound", "axis": "y", "max": 0.0}]),
+     ("keep to the region where y is below 0.2", [{"type": "bound", "axis": "y", "max": 0.2}]),
+     ("stay in the half of the workspace where x is positive", [{"type": "bound", "axis": "x", "min": 0.0}]),
+     # corners replaced by round shapes
+     ("replace every corner with a wide arc", [{"type": "smooth_corners"}]),
+     ("substitute the kinks by smooth curves", [{"type": "smooth_corners"}]),
+     # climbing, compared with the speed there was
+     ("descend 25 % more quickly",
+      [{"type": "climb", "slope": "falling", "direction": "faster", "factor": 1.25}]),
+     ("ascend more slowly", [{"type": "climb", "slope": "rising", "direction": "slower"}]),
+     # "give it ... profile": the motion, not an object named before
+     ("give it a constant acceleration", [{"type": "profile", "direction": "faster",
+                                           "kind": "constant_acceleration"}]),
+     ("give it a trapezoidal velocity profile", [{"type": "profile", "kind": "trapezoidal"}])],
+)  # fmt: skip
+def test_the_usual_paraphrases_of_the_new_records(scenes, text, records):
+    out = parse_instruction(text, scenes["kitchen"])
+    assert _records(out) == records
+    assert out["unsupported"] == []
+
+
+@pytest.mark.parametrize(
+    ("text", "records"),
+    [("set off slowly", [{"type": "profile", "direction": "slower", "kind": "start_slow"}]),
+     ("get going slowly, then speed up",
+      [{"type": "profile", "direction": "slower", "kind": "start_slow"},
+       {"type": "speed", "direction": "faster"}]),
+     ("set off towards the kettle", [{"type": "distance", "direction": "closer", "target": "kettle"}]),
+     ("finish by the toaster",
+      [{"type": "endpoint", "end": "goal", "target": "toaster", "relation": "next_to"}])],
+)  # fmt: skip
+def test_setting_off_is_the_start_and_by_is_beside(scenes, text, records):
+    out = parse_instruction(text, scenes["kitchen"])
+    assert _records(out) == records
+    assert out["unsupported"] == []
+
+
+@pytest.mark.parametrize(
+    ("text", "records"),
+    [("climb 5 cm", [{"type": "cartesian", "direction": "up", "amount": 0.05}]),  # a move, no speed
+     ("reach the goal", []),
+     ("finish 5 cm above the vase", None),  # the goal placed there, never a stop
+     ("avoid the kettle and give it a wide berth", None)],  # "it" is the kettle
+)  # fmt: skip
+def test_what_the_new_paraphrase_rules_leave_alone(scenes, text, records):
+    out = parse_instruction(text, scenes["kitchen"])
+    got = _records(out)
+    if records is not None:
+        assert got == records
+    assert not any(c["type"] in ("stop", "extend", "climb", "profile") for c in got)
+
+
 @pytest.mark.parametrize(
     ("text", "direction"),
     [("halve the gap between the gripper and the vase", "closer"),

@@ -567,6 +567,7 @@ def check_pattern(c: Any, index: int, obs: Any) -> list[Check]:
             "less the half waves the blends at the ends keep low",
         ),
     ]
+    checks += _pattern_amplitude(index, o, detrended, s, a, periods, tol, _moves_too(obs, index), d)
     ends = (s <= cfg.pattern_end_fraction * length) | (s >= (1.0 - cfg.pattern_end_fraction) * length)
     top = float(np.abs(o[ends]).max()) if ends.any() else 0.0
     allowed = cfg.pattern_end_tolerance * a
@@ -584,6 +585,62 @@ def check_pattern(c: Any, index: int, obs: Any) -> list[Check]:
         )
     )
     return checks
+
+
+#: the types that change speeds only: beside a pattern they leave its offset as it is
+_SPEED_TYPES = frozenset({"speed", "section", "turn_speed", "climb", "profile"})
+
+
+def _moves_too(obs: Any, index: int) -> bool:
+    """Whether another constraint of the command moves positions (a pattern's offset then carries it)."""
+    return any(k != index and r.type not in _SPEED_TYPES for k, r in enumerate(obs.constraints))
+
+
+def _pattern_amplitude(
+    index: int,
+    o: Array,
+    detrended: Array,
+    s: Array,
+    a: float,
+    periods: float,
+    tol: float,
+    others: bool,
+    d: Any,
+) -> list[Check]:
+    """The amplitude as docs/edits.md states it: the peak of ``|offset|`` in every window of half a period
+    (plus two spacings) between the blends at the ends at least ``(1 - tol) a``, and no offset beyond
+    ``(1 + tol) a`` — counting good half waves passed a zigzag flattened over one stretch and doubled over
+    another. ``o`` the lateral offset, ``detrended`` less its mean over a period (judged instead when
+    another constraint moves the path too)."""
+    e = detrended if others else o
+    length = float(s[-1])
+    n = len(s)
+    step = length / max(n - 1, 1)
+    h = length / (2.0 * periods) + 2.0 * step if periods > 0 else length
+    lo, hi = d.pattern_blend_fraction * length, (1.0 - d.pattern_blend_fraction) * length
+    starts = np.flatnonzero((s >= lo) & (s + h <= hi))
+    out = []
+    if len(starts):
+        ends = np.searchsorted(s, s[starts] + h, side="right")
+        peaks = np.array([np.abs(e[j:k]).max() for j, k in zip(starts, ends, strict=True)])
+        w = int(np.argmin(peaks))
+        out.append(
+            Check(
+                index, "pattern_every_half", bool(peaks[w] >= (1.0 - tol) * a - 1e-12),
+                f"smallest peak of the lateral offset over a window of half a period ({h:.3g} m) (m)",
+                0.0, float(peaks[w]), (1.0 - tol) * a, "after >= threshold",
+                f"window from {s[starts[w]]:.3g} m of the path",
+            )
+        )  # fmt: skip
+    j = int(np.argmax(np.abs(e)))
+    out.append(
+        Check(
+            index, "pattern_peak", bool(abs(e[j]) <= (1.0 + tol) * a + 1e-12),
+            "largest lateral offset (m)", 0.0, float(abs(e[j])), (1.0 + tol) * a, "after <= threshold",
+            f"waypoint {j}",
+        )
+    )  # fmt: skip
+    return out
 
 
 # -- bound ----------------------------------------------------------------------------------------------

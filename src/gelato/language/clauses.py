@@ -205,6 +205,18 @@ _SOFT_CUES = frozenset(["with", "for", "about"])
 _ASPECT_VERBS = frozenset(["start", "starts", "starting", "begin", "begins", "start off", "starting off"])
 
 
+#: verbs of setting out: the start of the path ("move off slowly") unless they go somewhere
+_DEPARTING = frozenset(["set off", "sets off", "setting off", "move off", "moving off", "moves off",
+                        "get going", "getting going"])  # fmt: skip
+
+
+def _a_place_or_move(item: Item) -> bool:
+    """An object, or a move that is no speed ("towards", "left"), after a verb of setting out."""
+    if item.category == "object":
+        return True
+    return item.category == "action" and isinstance(item.value, Action) and item.value.type != "speed"
+
+
 def _end(clause: Clause, items: Sequence[Item], k: int) -> None:
     nxt = items[k + 1] if k + 1 < len(items) else None
     aspect = (
@@ -214,6 +226,8 @@ def _end(clause: Clause, items: Sequence[Item], k: int) -> None:
     )
     if aspect:  # "start moving left", "begin to slow down": the change itself, everywhere
         clause.has_verb = True
+    elif items[k].text in _DEPARTING and any(_a_place_or_move(it) for it in items[k + 1 :]):
+        clause.has_verb = True  # "set off towards the kettle": a move, not the start
     elif str(items[k].value) not in clause.ends:
         clause.ends.append(str(items[k].value))
 
@@ -364,12 +378,16 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
         # "decelerating to 0 speed", "slow down to 0 m/s": coming to rest, not a speed of 0
         clause.halt = True
         clause.amounts = [a for i, a in enumerate(clause.amounts) if i not in zeros]
-    if any(f[1] in _GRADUAL_PARTICIPLES for f in found) and not clause.mentions:
-        # "go right accelerating all the way": the speed changes along the path, a profile
+    if not clause.mentions and (
+        any(f[1] in _GRADUAL_PARTICIPLES for f in found) or _changing_all_the_way(clause, items, found)
+    ):
+        # "go right accelerating all the way", "pick up speed the whole way": the speed changes along
+        # the path, a profile
         clause.profile.append("gradual")
     _resolve_actions(clause, found, intensities)
     clause.action_starts = [items[k].start for k in clause.action_starts]
     _drop_repeated_anaphors(clause)
+    _drop_path_pronoun(clause)
     lengths = [(a, bound) for a, bound, _, _ in clause.amounts if a.kind in ("length", "bare")]
     if not clause.actions and clause.mentions and lengths and not clause.subordinate:
         # "keep 20 cm from the drill", "stay within 0.3 of the mug": a distance with a limit
@@ -393,6 +411,36 @@ PLACE_PARTICIPLES = frozenset(["approaching", "nearing", "reaching", "leaving", 
 _GRADUAL_PARTICIPLES = frozenset(["accelerating", "decelerating"])
 #: words before a zero that make it the speed reached ("to 0 speed", "until 0 m/s")
 _TO_ZERO = frozenset(["to", "until", "till"])
+
+
+#: verbs of a speed that keeps changing, with "the whole way" a profile ("speed up all the way")
+_CHANGING_SPEED = frozenset(["accelerate", "speed up", "speeding up", "pick up speed", "picking up speed",
+                             "gain speed", "gaining speed", "build up speed", "building up speed",
+                             "decelerate", "slow down", "slowing down", "lose speed", "losing speed",
+                             "increase the speed", "increasing the speed", "increase speed",
+                             "increasing speed", "reduce the speed", "reducing the speed", "reduce speed",
+                             "reducing speed", "decrease the speed", "decreasing the speed",
+                             "decrease speed", "decreasing speed"])  # fmt: skip
+#: words of the whole path as a way travelled ("the whole way", "all along"; not "throughout", which
+#: says everywhere: "go faster throughout" is one faster speed)
+_ALL_THE_WAY = frozenset(["the whole way", "all the way", "the entire way", "all along", "along the way",
+                          "from start to finish", "from start to end", "from beginning to end",
+                          "from the start to the end", "from the beginning to the end",
+                          "all the way to the end", "all the way to the goal", "right to the end",
+                          "to the very end"])  # fmt: skip
+
+
+def _changing_all_the_way(
+    clause: Clause, items: Sequence[Item], found: Sequence[tuple[Action, str, int, bool]]
+) -> bool:
+    """ "pick up speed the whole way", "slow down all along": a verb of changing speed (with no factor
+    or speed of its own) over the whole way is a speed profile, not one faster speed."""
+    changing = [f for f in found if f[0].type == "speed" and f[1] in _CHANGING_SPEED]
+    if not changing or any(f[0].factor is not None for f in found if f[0].type == "speed"):
+        return False
+    if any(a.kind in ("speed", "percent", "factor", "half") for a, *_ in clause.amounts):
+        return False  # "slow down by 20 % all the way": one slower speed
+    return any(it.category == "filler" and it.text in _ALL_THE_WAY for it in items)
 
 
 def _zero_speed(items: Sequence[Item], k: int) -> bool:
@@ -534,6 +582,19 @@ def _drop_repeated_anaphors(clause: Clause) -> None:
             continue
         kept.append(m)
     clause.mentions = kept
+
+
+#: verbs whose pronoun object, before a speed profile, is the motion itself ("give it a ... profile")
+_GIVING = frozenset(["give", "giving"])
+
+
+def _drop_path_pronoun(clause: Clause) -> None:
+    """ "give it a trapezoidal speed profile": the pronoun given a profile is the motion, not an object
+    (but "give it a wide berth" keeps away from the object named before)."""
+    if clause.profile:
+        clause.mentions = [
+            m for m in clause.mentions if not (m.anaphor and m.word == "it" and m.cue in _GIVING)
+        ]
 
 
 def is_comparative(phrase: str) -> bool:

@@ -84,6 +84,8 @@ class Edits(DiscourseRules):
         used = self._without_stopping(clauses, i)
         if used:
             return used
+        if self._region_where(first, second):
+            return 2
         if not (_may_pair(first) or _may_pair(second)):
             return 0
         pairs = []
@@ -149,6 +151,28 @@ class Edits(DiscourseRules):
             self._skip_both(first, third, skip.reason)
         self.previous_end = third.segment.end
         return 3
+
+    def _region_where(self, first: Clause, second: Clause) -> bool:
+        """ "stay in the quadrant | where x and y are both positive", "keep to the region | where z is
+        below 1.2": a part of the workspace, named by the bounds of the "where" clause after it, is those
+        bounds (the region is no object). True when the two clauses were read so."""
+        if second.connective not in _REGION_WHERE or not _region_only(first):
+            return False
+        try:
+            reading = read_edits(second)
+        except NotAnEdit:
+            return False
+        if reading is None or not reading.edits or reading.notes or reading.rest:
+            return False
+        if any(e.type != "bound" for e in reading.edits):
+            return False
+        self._sentence(first)
+        try:
+            self._emit(reading, second, [first, second])
+        except _Skip as skip:
+            self._skip_both(first, second, skip.reason)
+        self.previous_end = second.segment.end
+        return True
 
     def _same_sentence(self, a: Clause, b: Clause) -> bool:
         gap = self.text[a.segment.end : b.segment.start]
@@ -444,6 +468,28 @@ class Edits(DiscourseRules):
         raise _Skip(_NO_PLACE.format(type=untargeted[0].type.replace("_", " ")), start=start)
 
 
+#: connectives of a clause that says which part of the workspace is meant ("the region *where* x < 0")
+_REGION_WHERE = frozenset(["where", "wherever", "in which"])
+#: nouns of a part of the workspace ("stay in the *quadrant* where ..."), never objects there
+_REGIONS = frozenset(["quadrant", "quadrants", "region", "regions", "area", "areas", "zone", "zones", "half",
+                      "part", "side", "space", "workspace", "volume", "sector", "octant", "portion",
+                      "halfspace", "subspace"])  # fmt: skip
+
+
+def _region_only(clause: Clause) -> bool:
+    """ "stay in the quadrant", "keep to the part of the workspace": a part of the workspace, and
+    nothing else (no object, no change of its own)."""
+    if clause.actions or clause.amounts or clause.marks or clause.profile or clause.ends or clause.time:
+        return False
+    if clause.content or clause.unsupported or clause.negations or not clause.mentions:
+        return False
+    regions = set(clause.words) & _REGIONS
+    return bool(regions) and all(
+        not m.names and not m.anaphor and bool(m.phrase) and m.phrase[-1] in _REGIONS | {"workspace"}
+        for m in clause.mentions
+    )
+
+
 def _and_between(gap: str, clause: Clause) -> bool:
     """Is the clause joined to the one before it by "and" ("..., and in the sharp turns", "... and when
     going downhill") within the sentence (``gap``: the text between them)?"""
@@ -562,13 +608,25 @@ def _holding(clause: Clause) -> bool:
 
 
 def _finished(first: Clause, second: Clause) -> Condition | None:
-    """ "finish the path and then carry on 15 cm forward", "at the end, continue 10 cm to the left":
-    after the goal (but "At the end, go up 10 cm" moves the goal)."""
-    if set(first.ends) != {"goal"} or first.actions or first.amounts or first.profile or first.halt:
+    """ "finish the path and then carry on 15 cm forward", "at the end, continue 10 cm to the left",
+    "reach the goal, then keep going 5 cm up": after the goal (but "At the end, go up 10 cm" moves the
+    goal)."""
+    if set(first.ends) != {"goal"} or first.amounts or first.profile or first.halt:
         return None
+    if not all(_arriving(a, p) for a, p in zip(first.actions, first.action_phrases, strict=True)):
+        return None  # "reach the goal" arrives there; "go left at the goal" moves it
     going_on = going_on_words(second.words, verbs=True)
     if not (second.connective in _SEQUEL or (second.connective in ("", "and") and going_on)):
         return None
     if first.time or first.mentions or first.marks:
         return None
     return Condition("beyond")
+
+
+#: verbs of arriving at the goal ("reach the goal, then ...")
+_ARRIVING_VERBS = frozenset(["reach", "get to", "come to", "arrive at", "go to", "move to", "make it to"])
+
+
+def _arriving(action: Any, phrase: str) -> bool:
+    """Is the action only a verb of arriving ("reach", "get to"), with no way of its own?"""
+    return action.type == "distance" and phrase in _ARRIVING_VERBS

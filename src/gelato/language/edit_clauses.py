@@ -426,8 +426,12 @@ def passed(clause: Clause, mention: Mention) -> bool:
 
 def _from_on(clause: Clause, mention: Mention) -> bool:
     """ "from the vase on", "from the kettle onwards": after passing it."""
+    if mention.cue != "from":
+        return False
     after = clause.words[mention.end : mention.end + 1]
-    return mention.cue == "from" and bool(after) and after[0] in ("on", "onwards", "onward")
+    last = clause.words[mention.end - 1 : mention.end] if mention.end > mention.start + 1 else []
+    # "onwards" may end the noun phrase itself ("from the kettle onwards")
+    return any(w in ("on", "onwards", "onward") for w in (*after, *last))
 
 
 def condition_only(clause: Clause, cond: Condition) -> bool:
@@ -454,13 +458,17 @@ def condition_only(clause: Clause, cond: Condition) -> bool:
 # -- the records -----------------------------------------------------------------------------------------
 
 
+#: words that say the path ends before its goal ("finish early", "end the motion prematurely")
+_EARLY = frozenset(["early", "earlier", "sooner", "prematurely", "short", "already", "immediately"])
+
+
 def _ends_only(clause: Clause) -> bool:
-    """ "end the motion", "finish the path": the goal as a verb, and nothing else."""
+    """ "end the motion", "finish the path", "finish early": the goal as a verb, and nothing else."""
     return (
         set(clause.ends) == {"goal"}
         and not (clause.actions or clause.amounts or clause.profile or clause.halt or clause.time)
         and not _objects(clause)
-        and not clause.content
+        and all(w in _EARLY for w in clause.content)
     )
 
 
@@ -551,6 +559,10 @@ _NEAR_WORDS = frozenset(["near", "nears", "nearing", "close", "close to", "close
                          "gets near", "comes near", "get near", "come near"])  # fmt: skip
 
 
+#: the distance words of a length from an object ("5 cm from the X", "5 cm away from the X")
+_AT_DISTANCE = frozenset(["", "away", "away from", "short of"])
+
+
 def _ending_near(clause: Clause) -> Reading | None:
     """ "the motion should end once the gripper is near the vise", "finish when you come close to the
     X", "terminate 5 cm from the X": the path ends (a verb of ending) where it comes near an object — a
@@ -571,7 +583,10 @@ def _ending_near(clause: Clause) -> Reading | None:
     lengths = [a for a, bound, _, _ in _lengths(clause) if bound != "min" and a.value > 0]
     if not (near or lengths) or not (timed or lengths or clause.subordinate):
         return None
-    others = [a for a in clause.actions if not (a.type == "distance" and a.kind == "weak")]
+    others = [
+        a for a, p in zip(clause.actions, clause.action_phrases, strict=True)
+        if not (a.type == "distance" and (a.kind == "weak" or (lengths and p in _AT_DISTANCE)))
+    ]  # fmt: skip
     if others:
         return None  # "finish 5 cm above the mug": the goal placed there (endpoint), not a stop
     fields: dict[str, Any] = {}
@@ -744,7 +759,11 @@ def _bound(clause: Clause, cond: Condition | None = None, own: Condition | None 
     axes = clause.marked("axis")
     axis = str(axes[0].value) if axes else None
     if axis in ("x", "y", "z"):
-        return _axis_reading(clause, axes[0], negated)
+        named = [it for it in axes if str(it.value) in ("x", "y", "z")]
+        readings = [_axis_reading(clause, it, negated) for it in named]  # "keep x and y positive": each
+        if len(named) == 1 or any(r is None for r in readings):
+            return readings[0]
+        return Reading([e for r in readings if r is not None for e in r.edits])
     edits: list[Edit] = []
     limits = [(k, it) for k, it in enumerate(clause.items) if it.category == "limit" and it.text not in
               ("exceed", "exceeds")]  # fmt: skip
@@ -846,8 +865,8 @@ def _sign_phrase(m: Mention) -> bool:
     return (
         not m.names
         and not m.anaphor
-        and all(w in SIGNS or w in ("only", "strictly", "values") for w in m.phrase)
-    )
+        and all(w in SIGNS or w in NUMBER_WORDS or w in ("only", "strictly", "values") for w in m.phrase)
+    )  # "greater than zero": a number word, not an object
 
 
 def _compared_number(clause: Clause) -> bool:
@@ -1007,10 +1026,12 @@ def _turns(clause: Clause, cond: Condition | None, own: Condition | None) -> Rea
     turns = cond if cond is not None and cond.kind == "turns" else None
     if turns is None and own is not None and own.kind == "turns":
         turns = own
-    smoothing = bool(clause.marked("smoothing")) or _rounding(clause)
+    curves = _replaced_by_curves(clause)
+    smoothing = bool(clause.marked("smoothing")) or _rounding(clause) or curves is not None
     if turns is None and not smoothing:
         return None
-    if _objects(clause):
+    objects = [m for m in _objects(clause) if curves is None or m.start < curves or m.names or m.anaphor]
+    if objects:  # (the new shape "with a soft bend" is none)
         raise NotAnEdit("the turns of the path are its own; they cannot be limited to an object")
     change = speed_change(clause)
     if turns is not None and change is not None:
@@ -1035,6 +1056,39 @@ def _turns(clause: Clause, cond: Condition | None, own: Condition | None) -> Rea
     raise NotAnEdit("says something about the turns of the path, but no constraint type says it that way")
 
 
+#: verbs of putting one shape in another's place ("replace the corners with curves")
+_REPLACING = frozenset(["replace", "replacing", "substitute", "substituting", "swap", "swapping", "exchange",
+                        "exchanging", "trade", "change", "changing", "turn", "turning", "convert",
+                        "converting", "transform", "transforming", "make", "making"])  # fmt: skip
+#: the words before the new shape ("... with / by / into gentle curves")
+_REPLACED_BY = frozenset(["with", "by", "into", "to", "for"])
+#: round shapes a corner becomes ("arcs", "curves"; "curves" is a turn word too)
+_CURVES = frozenset(["curve", "curves", "arc", "arcs", "bend", "bends", "fillet", "fillets", "radius",
+                     "radii", "rounded", "round", "curved", "arches", "sweep", "sweeps"])  # fmt: skip
+
+
+def _replaced_by_curves(clause: Clause) -> int | None:
+    """ "replace the sharp corners with gentle curves", "turn every corner into a soft bend": the turns,
+    after a verb of replacing, become round shapes — corners rounded. The word index of "with"
+    ("by", "into"), or None."""
+    items = clause.items
+    turns = [k for k, it in enumerate(items) if it.category == "turn"]
+    if not turns or not any(w in _REPLACING for w in clause.words[: items[turns[0]].start]):
+        return None
+    by = next((it.start for it in items[turns[0] + 1 :] if it.text in _REPLACED_BY), None)
+    if by is None or not any(w in _CURVES for w in clause.words[by + 1 :]):
+        return None
+    return by
+
+
+def _new_shape_only(clause: Clause) -> bool:
+    """Is the clause's only unsupported word the round shape corners are replaced by ("replace the
+    corners with arcs": no arc of its own)?"""
+    by = _replaced_by_curves(clause)
+    unsupported = [it for it in clause.items if it.category == "unsupported"]
+    return by is not None and all(it.start > by and it.text in _CURVES for it in unsupported)
+
+
 def _rounding(clause: Clause) -> bool:
     """ "round any turn sharper than 50 degrees", "round off every bend": "round" as a verb whose object
     is the turns (elsewhere "round the vase" is "around" it)."""
@@ -1053,10 +1107,10 @@ def _climb(clause: Clause, cond: Condition | None, own: Condition | None) -> Rea
     slope = cond if cond is not None and cond.kind == "slope" else None
     if slope is None and own is not None and own.kind == "slope":
         slope = own
-    if slope is None:
-        return None
     change = speed_change(clause)
-    if change is None:
+    if slope is None and change is not None:
+        slope = _climbing_slower(clause, change)
+    if slope is None or change is None:
         return None
     if _objects(clause):
         raise NotAnEdit(
@@ -1065,6 +1119,31 @@ def _climb(clause: Clause, cond: Condition | None, own: Condition | None) -> Rea
     reading = _climb_speed(slope, change)
     reading.rest = _other_actions(clause, change, slope)
     return reading
+
+
+#: verbs of climbing or descending as such (not "go up", which moves the path)
+_CLIMBING_VERBS = {"climb": "rising", "ascend": "rising", "descend": "falling"}
+#: speed words that compare with the speed there was ("climb *more slowly*", "descend 20 % *faster*")
+_COMPARED = frozenset(["slower", "faster", "quicker", "more slowly", "more quickly", "less quickly",
+                       "less slowly", "more rapidly", "less rapidly", "more gently"])  # fmt: skip
+
+
+def _climbing_slower(clause: Clause, change: SpeedChange) -> Condition | None:
+    """ "climb 20 % more slowly", "descend faster": a verb of climbing (descending) alone, with a speed
+    compared to the one there was, is a speed change on the rising (falling) parts (but "climb slowly",
+    "climb 5 cm" move the path up)."""
+    if change.direction is None or change.index is None or _lengths(clause) or _objects(clause):
+        return None
+    moves = [
+        (a, p) for a, p in zip(clause.actions, clause.action_phrases, strict=True) if a.type != "speed"
+    ]  # fmt: skip
+    if len(moves) != 1 or moves[0][0].type != "cartesian":
+        return None
+    slope = _CLIMBING_VERBS.get(moves[0][1])
+    compared = clause.action_phrases[change.index] in _COMPARED or change.factor is not None
+    if slope is None or not compared:
+        return None
+    return Condition("slope", slope=slope)
 
 
 def _turn_speed(turns: Condition, change: SpeedChange) -> Reading:
@@ -1254,7 +1333,7 @@ def read_edits(clause: Clause) -> Reading | None:
         NotAnEdit: the clause uses their words in a way no record says.
         ConstraintError: a value no record takes (an angle of 400°, a negative amplitude).
     """
-    if clause.unsupported not in (None, _BEYOND):
+    if clause.unsupported not in (None, _BEYOND) and not _new_shape_only(clause):
         return None  # "zigzag between the cushions", "pause at the kettle": unsupported as a whole
     if not _may_be_edit(clause):
         return None
@@ -1291,6 +1370,7 @@ def _may_be_edit(clause: Clause) -> bool:
         or clause.unsupported
         or any(a.kind in ("length", "bare", "acceleration", "angle") for a, *_ in clause.amounts)
         or _TRIGGERS.intersection(clause.words)
+        or _CLIMBING_VERBS.keys() & set(clause.action_phrases)
         or any(it.category == "range" for it in clause.items)
         or _refused_over(clause)
     )

@@ -64,7 +64,7 @@ from gelato.language.drafts import (
 from gelato.language.grounding import Grounder
 from gelato.language.lexicon import UNSUPPORTED
 from gelato.language.priority import PriorityConfig, compute_importance, is_fragile
-from gelato.language.tagging import range_spans
+from gelato.language.tagging import axis_spans, range_spans
 from gelato.language.tokens import MAX_INSTRUCTION_CHARS, Segment, split_clauses, tokenize
 
 __all__ = ["OPPOSITE", "Draft", "parse_embedded"]
@@ -119,6 +119,7 @@ class _Discourse(PathEnds, Changes, Edits):
         protected += _lexicon_spans(words)
         protected += [(a.start, a.end - 1) for a in find_amounts(words)]  # "30 cm or more"
         protected += range_spans(words)  # "between 1.0 and 1.3 m"
+        protected += axis_spans(words)  # "keep x and y positive"
         clauses = [
             analyse_segment(part, self.grounder)
             for segment in split_clauses(tokens, protected)

@@ -34,9 +34,9 @@ __all__ = ["NeedsChange", "NotAPathEdit", "PathEdit", "edits_at_ends", "read_pat
 RELATIONS: dict[str, str] = {
     **dict.fromkeys(["at", "on", "onto", "to", "in", "into", "on top of", "go to", "move to", "come to",
                      "head to", "head for", "reach", "over", "above", "right above", "right over", "atop",
-                     "by", "from", "inside", "inside of", "within"], "at"),
-    **dict.fromkeys(["next to", "right next to", "beside", "near", "nearby", "close to", "close by", "close",
-                     "alongside", "by the side of", "in the vicinity of", "in the proximity of",
+                     "from", "inside", "inside of", "within"], "at"),
+    **dict.fromkeys(["next to", "right next to", "beside", "by", "near", "nearby", "close to", "close by",
+                     "close", "alongside", "by the side of", "in the vicinity of", "in the proximity of",
                      "around"], "next_to"),
 }  # fmt: skip
 _DIRECTION_OF = {"above": "up", "below": "down"}

@@ -19,7 +19,8 @@ PATH_ENDS: dict[str, str] = {
          "first half",
          "first section", "first stretch", "early part", "start of the path", "start of the trajectory",
          "start of the motion", "beginning of the path", "beginning of the trajectory",
-         "beginning of the motion", "beginning of the movement", "start of the movement"],
+         "beginning of the motion", "beginning of the movement", "start of the movement", "set off",
+         "sets off", "setting off", "move off", "moving off", "moves off", "get going", "getting going"],
         "start",
     ),
     **dict.fromkeys(

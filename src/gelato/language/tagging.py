@@ -17,7 +17,7 @@ from gelato.language.grounding import Grounder
 from gelato.language.lexicon import Action, Entry, phrase_table
 from gelato.language.vocabulary import singular
 
-__all__ = ["Item", "find_names", "range_spans", "tag"]
+__all__ = ["Item", "axis_spans", "find_names", "range_spans", "tag"]
 
 _MAX_PHRASE = 6
 _DETS = frozenset(["the", "a", "an", "this", "that", "these", "those", "both", "each", "every", "its"])
@@ -148,6 +148,29 @@ def range_spans(words: Sequence[str]) -> list[tuple[int, int]]:
         found = _range_at(words, i, amounts)
         if found is not None:
             spans.append((i, found[0] - 1))
+    return spans
+
+
+_AXIS_LETTERS = frozenset(["x", "y", "z"])
+
+
+def axis_spans(words: Sequence[str]) -> list[tuple[int, int]]:
+    """Word ranges ``(first, last)`` of axes named together ("x and y", "x, y and z"): one clause, so a
+    sign or a number after them holds for each ("keep x and y positive")."""
+    spans = []
+    i = 0
+    while i < len(words):
+        j = i
+        while (
+            j + 2 < len(words)
+            and words[j] in _AXIS_LETTERS
+            and words[j + 1] in ("and", ",")
+            and words[j + 2] in _AXIS_LETTERS
+        ):
+            j += 2
+        if j > i:
+            spans.append((i, j))
+        i = j + 1
     return spans
 
 
