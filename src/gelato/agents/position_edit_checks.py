@@ -596,6 +596,23 @@ def _moves_too(obs: Any, index: int) -> bool:
     return any(k != index and r.type not in _SPEED_TYPES for k, r in enumerate(obs.constraints))
 
 
+def _range_max(values: Array, starts: NDArray[np.int64], ends: NDArray[np.int64]) -> Array:
+    """``max(values[a:b])`` for each pair of ``starts`` and ``ends`` (``b > a``), by a sparse table: the
+    maxima over runs of ``2^k`` built once, each range the larger of two overlapping runs."""
+    table = [values]
+    while (1 << len(table)) <= len(values):
+        prev, width = table[-1], 1 << (len(table) - 1)
+        table.append(np.maximum(prev[:-width], prev[width:]))
+    size = ends - starts
+    level = np.floor(np.log2(size)).astype(np.int64)
+    out = np.empty(len(starts))
+    for k in np.unique(level):
+        sel = level == k
+        row = table[int(k)]
+        out[sel] = np.maximum(row[starts[sel]], row[ends[sel] - (1 << int(k))])
+    return out
+
+
 def _pattern_amplitude(
     index: int,
     o: Array,
@@ -622,7 +639,7 @@ def _pattern_amplitude(
     out = []
     if len(starts):
         ends = np.searchsorted(s, s[starts] + h, side="right")
-        peaks = np.array([np.abs(e[j:k]).max() for j, k in zip(starts, ends, strict=True)])
+        peaks = _range_max(np.abs(e), starts, ends)
         w = int(np.argmin(peaks))
         out.append(
             Check(
