@@ -394,7 +394,15 @@ def check_smooth_corners(c: Any, index: int, obs: Any) -> list[Check]:
     before = view.before(index)
     result = view.isolated(index, obs.modified)
     p0, p1 = before[:, :3], result[:, :3]
-    turns0 = where.course_turns(p0)
+    key = ("smooth_corners", index)
+    if key not in view.memo:  # what depends on the original only: once per observer
+        t0 = where.course_turns(p0)
+        view.memo[key] = (
+            t0,
+            where.near_arc(p0, t0 > np.radians(angle), where.TURN_REACH_M),
+            pe.course_arc(p0),
+        )
+    turns0, zone, s = view.memo[key]
     sharp = turns0 > np.radians(angle)
     if not sharp.any():
         top = float(np.degrees(turns0.max())) if len(turns0) else 0.0
@@ -412,7 +420,6 @@ def check_smooth_corners(c: Any, index: int, obs: Any) -> list[Check]:
             )
         ]
     else:
-        zone = where.turning(p0, angle)
         turns1 = where.course_turns(p1)
         idx = np.flatnonzero(zone)
         i = int(idx[np.argmax(turns1[idx])])
@@ -457,7 +464,7 @@ def check_smooth_corners(c: Any, index: int, obs: Any) -> list[Check]:
             f"waypoint {j}",
         )
     )
-    s = pe.course_arc(p0)  # along the course: a recording's jitter does not stretch the reach
+    # s: along the course, so that a recording's jitter does not stretch the reach
     far = np.ones(len(s), dtype=bool)
     if sharp.any():
         far = np.min(np.abs(s[:, None] - s[sharp][None, :]), axis=1) > cfg.smooth_reach_m

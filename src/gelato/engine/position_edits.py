@@ -439,7 +439,6 @@ def _round_corner(
     defaults: EditDefaults,
     *,
     first: bool,
-    k: int,
 ) -> tuple[float, Array] | None:
     """The corner about arc ``centre`` (its sharp run ``half`` either side) of the path ``p`` rounded at
     width ``sigma``: ``(its sharpest turn at the waypoints mine, the path)``, or None when that moves a
@@ -454,8 +453,9 @@ def _round_corner(
     trial[near] += beta[:, None] * (_gaussian(p, s, s[near], sigma) - p[near])
     if float(np.linalg.norm(trial[near] - p0[near], axis=1).max()) > defaults.smooth_max_deviation_m:
         return None
-    # as the observer reads it (its chord count ``k`` from the path's spacing, which the edit leaves as it is)
-    return float(where.course_turns(trial, at=mine, k=k).max()), trial
+    # as the observer reads it: its chord count from the trial's own spacing (a corner cut shortens the
+    # path, and the count of a path spaced near the window's half flips with it)
+    return float(where.course_turns(trial, at=mine, k=_window_count(trial)).max()), trial
 
 
 def _smooth_corner(
@@ -467,10 +467,9 @@ def _smooth_corner(
     zone: Mask,
     limit: float,
     defaults: EditDefaults,
-    k: int,
 ) -> Array:
     """``p`` with the corner of the sharp waypoints ``run`` (turning by ``phi``) rounded: see
-    :func:`smooth_corners_path` (``k``: the course chord's waypoint count)."""
+    :func:`smooth_corners_path`."""
     from scipy.special import erfinv
 
     centre = 0.5 * float(s0[run[0]] + s0[run[-1]])
@@ -483,9 +482,7 @@ def _smooth_corner(
         """The corner rounded at width level ``level`` (cached): see :func:`_round_corner`."""
         if level not in tried:
             sigma = SMOOTH_SIGMAS_M[level]
-            tried[level] = _round_corner(
-                p, p0, s, s0, centre, half, sigma, mine, defaults, first=level == 0, k=k
-            )
+            tried[level] = _round_corner(p, p0, s, s0, centre, half, sigma, mine, defaults, first=level == 0)
         return tried[level]
 
     # the smallest width that rounds the corner to 90 % of the angle, from the width a straight
@@ -528,9 +525,8 @@ def smooth_corners_path(w: Array, rec: Any, defaults: EditDefaults) -> Array:
     corners = _runs(sharp, s0, 2.0 * where.WINDOW_M)
     corners.sort(key=lambda r: -float(turns0[r].max()))
     p = p0.copy()
-    k = _window_count(p0)
     for run in corners:
-        p = _smooth_corner(p, p0, s0, run, float(turns0[run].max()), zone, limit, defaults, k)
+        p = _smooth_corner(p, p0, s0, run, float(turns0[run].max()), zone, limit, defaults)
     p[0], p[-1] = p0[0], p0[-1]  # exactly (the reflected average keeps them to a few micrometres)
     out[:, :3] = p
     return out
