@@ -37,7 +37,8 @@ unread):
   nearest the result), within ``max(1 cm, 10 %)``; every course point of the original within 1 cm of the
   result; every result waypoint within 1 cm of the original or within that tolerance of the straight
   extension; speeds on the extension the goal's (the mean where the goal is at rest).
-* **stop** — the first point of the original's polyline (1 mm samples) within ``within`` (0.1 m) of the
+* **stop** — the first point of the original's polyline (1 mm samples) within ``within`` (0.1 m; without
+  a distance on a path whose waypoints never come that near, their nearest distance + 1 mm) of the
   target is the goal (+-1 cm, the earliest to the latest such point the sampling error allows); every
   result waypoint within 1 cm of the original up to there, and the original's course up to there within
   1 cm of the result. An original that never comes that near fails.
@@ -189,6 +190,7 @@ CLIMB_DELTA_TOL = 0.01  # climb delta: +-max(0.01 m/s, 10 %)
 TRAPEZOID_RAMP, TRAPEZOID_START = 0.2, 0.2  # ramps over 20 % of the length, from a fifth of the cruise
 RAMP_TOL = SPEED_FLOOR  # a monotone ramp: no step back by more than 1 mm/s
 ACCEL_RMS, ACCEL_TOL = 0.1, 0.1  # constant acceleration: residual RMS within 10 % of the mean speed
+STOP_APPROACH_SLACK = 0.001  # a stop without a distance on a path never 0.1 m near: its closest approach
 PATTERN_AMPLITUDE, PATTERN_LENGTH, PATTERN_MIN_PERIODS = 0.02, 0.2, 2  # defaults: 2 cm, one per 20 cm
 PATTERN_AMPLITUDE_TOL, PATTERN_BLEND = 0.25, 0.1  # amplitude +-25 %; ends blended over 10 % of the length
 PATTERN_SIGN_FLOOR = 0.02  # offsets under 2 % of the amplitude have no side (a blended lobe still has)
@@ -1493,6 +1495,10 @@ class Checker:
         the earliest and the latest arc length the sampling error leaves possible."""
         o = self.o_true[:, :3]
         within = float(c.get("within") or STOP_WITHIN)
+        if c.get("within") is None:  # never that near: its closest approach (its nearest waypoint + 1 mm)
+            nearest = float(self.scene.by_name[c["target"]].signed_distance(o).min())
+            if nearest > within:
+                within = nearest + STOP_APPROACH_SLACK
         pts, arc, _ = dense_polyline(o)
         d = self.scene.by_name[c["target"]].signed_distance(pts)
         e = distance_error(d)

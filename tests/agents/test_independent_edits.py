@@ -185,6 +185,18 @@ def test_stop_degenerate_reshapings_fail() -> None:
     assert_fails(scene(MUG), original, cut, c, "same number")
 
 
+def test_a_stop_without_a_distance_on_a_path_never_that_near_is_at_its_closest_approach() -> None:
+    """docs/edits.md: no distance said, no waypoint within 0.1 m: the stop is where the path first comes
+    within its nearest waypoint's distance + 1 mm (the mug 20 cm aside: 17 cm from its surface at x = 0.5)."""
+    far_mug = {**MUG, "position": [0.5, 0.2, 1.0]}
+    original = line()
+    c = [{"type": "stop", "target": "mug", "within": None}]
+    cut = 0.5 - math.sqrt((0.171 + 0.03) ** 2 - 0.2**2)  # where the distance falls to 0.17 + 1 mm
+    assert_passes(scene(far_mug), original, stopped(original, cut), c)
+    assert_fails(scene(far_mug), original, original, c, "goal")  # not stopped
+    assert_fails(scene(far_mug), original, stopped(original, 0.3), c, "goal")  # too early
+
+
 def test_stop_never_near_fails() -> None:
     original = line()
     c = [{"type": "stop", "target": "mug", "within": 0.02}]  # the path stays 5 cm away

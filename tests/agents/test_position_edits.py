@@ -264,10 +264,27 @@ def test_a_stop_that_cuts_elsewhere_fails() -> None:
 
 def test_a_stop_that_never_comes_near_fails_and_says_the_nearest_approach() -> None:
     original = arch()
-    cons = [{"type": "stop", "target": "bowl"}]
+    cons = [{"type": "stop", "target": "bowl", "within": 0.05}]  # a distance said: never reached
     v = observe(original, engine(original, cons), SCENE, cons)
     stop = next(c for c in v.checks if c.kind == "stop")
     assert not stop.passed and "no nearer than 0.16" in stop.detail
+
+
+def test_a_stop_without_a_distance_never_that_near_stops_at_the_closest_approach() -> None:
+    """ "stop when you get near the bowl" on a path that passes it 16 cm away: the goal where the path
+    first comes within its nearest waypoint's distance + 1 mm (recomputed here), not a conflict; the
+    path that keeps going past it fails."""
+    original = arch()
+    cons = [{"type": "stop", "target": "bowl"}]
+    out = engine(original, cons)
+    assert failing(original, out, cons) == set()
+    centre, radius = np.array([0.3, 0.12, 0.80]), 0.05
+    d = np.linalg.norm(original[:, :3] - centre, axis=1) - radius
+    k = int(np.argmax(d <= d.min() + 0.001))  # the first waypoint that near
+    assert np.linalg.norm(out[-1, :3] - original[k, :3]) < 0.02  # the cut lies on the segment into it
+    assert float(np.linalg.norm(out[-1, :3] - centre) - radius) <= d.min() + 0.001 + 1e-6
+    assert "stop" in failing(original, original, cons)
+    assert not find_conflicts(_context(original, cons))
 
 
 def test_a_pattern_of_one_bump_fails() -> None:
@@ -437,7 +454,7 @@ def test_the_bound_rows_are_exact_and_prove_the_fixed_start() -> None:
             ],
             "bound_and_above",
         ),
-        ([{"type": "stop", "target": "bowl"}], "stop_never_near"),
+        ([{"type": "stop", "target": "bowl", "within": 0.05}], "stop_never_near"),
         (
             [{"type": "stop", "target": "bowl", "within": 0.2}, {"type": "extend", "amount": 0.1}],
             "stop_and_extend",

@@ -335,17 +335,26 @@ def check_stop(c: Any, index: int, obs: Any) -> list[Check]:
     view = _view(obs)
     before = view.before(index)
     result = view.isolated(index, obs.modified)
-    within = pe.stop_within(c, pe.EditDefaults.of(cfg))
-    measure = f"distance of the goal from where the path first comes within {within:g} m of {c.target!r} (m)"
+    within = pe.stop_within(c, pe.EditDefaults.of(cfg), before, obs.scene)
+    default = pe.EditDefaults.of(cfg).stop_within_m
+    approach = c.within is None and within > default
+    where_ = (
+        f"its closest approach to {c.target!r} (it never comes within {default:g} m: where it first comes "
+        f"within {within:.3g} m)"
+        if approach
+        else f"where the path first comes within {within:g} m of {c.target!r}"
+    )
+    measure = f"distance of the goal from {where_} (m)"
     cut = pe.stop_cut(before, obs.scene, c.target, within)
     if cut is None:
         d = obs.scene.signed_distances(before[:, :3])[:, obs.scene.index(c.target)]
         i = int(np.argmin(d))
-        why = (
-            f"the path starts within {within:g} m of {c.target!r} and never leaves"
-            if d[0] <= within
-            else f"the path comes no nearer than {float(d[i]):.3g} m to {c.target!r} (waypoint {i})"
-        )
+        if approach:
+            why = f"the path is nearest to {c.target!r} at its start ({float(d[0]):.3g} m)"
+        elif d[0] <= within:
+            why = f"the path starts within {within:g} m of {c.target!r} and never leaves"
+        else:
+            why = f"the path comes no nearer than {float(d[i]):.3g} m to {c.target!r} (waypoint {i})"
         nan = float("nan")
         return [Check(index, "stop", False, measure, nan, nan, tol, "after <= threshold", why)]
     k, t, point = cut

@@ -151,16 +151,17 @@ def stop_never_near(ctx: AgentContext) -> list[Conflict]:
         if float(rec.intensity) <= 0.0:
             continue
         before = view.before(i)
-        within = pe.stop_within(rec, defaults)
+        within = pe.stop_within(rec, defaults, before, ctx.scene)
         if pe.stop_cut(before, ctx.scene, rec.target, within) is not None:
             continue
         d = ctx.scene.signed_distances(before[:, :3])[:, ctx.scene.index(rec.target)]
         k = int(np.argmin(d))
-        why = (
-            f"starts within {within:g} m of {rec.target!r} and never leaves"
-            if d[0] <= within
-            else f"comes no nearer than {float(d.min()):.3f} m to {rec.target!r} (waypoint {k})"
-        )
+        if rec.within is None and within > defaults.stop_within_m:  # the closest approach: the start
+            why = f"is nearest to {rec.target!r} at its start ({float(d[0]):.3f} m)"
+        elif d[0] <= within:
+            why = f"starts within {within:g} m of {rec.target!r} and never leaves"
+        else:
+            why = f"comes no nearer than {float(d.min()):.3f} m to {rec.target!r} (waypoint {k})"
         out.append(
             {
                 "constraints": [i],
@@ -189,7 +190,7 @@ def _asked_goals(ctx: AgentContext) -> list[tuple[int, Any, np.ndarray, float]]:
             if u is not None:
                 out.append((i, rec, before[-1, :3] + amount * u, cfg.amount_tolerance(amount)))
         else:
-            cut = pe.stop_cut(before, ctx.scene, rec.target, pe.stop_within(rec, defaults))
+            cut = pe.stop_cut(before, ctx.scene, rec.target, pe.stop_within(rec, defaults, before, ctx.scene))
             if cut is not None:
                 out.append((i, rec, cut[2], cfg.stop_tolerance_m))
     return out

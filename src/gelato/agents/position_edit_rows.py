@@ -197,8 +197,9 @@ def linearize_stop(c: Any, index: int, lin: Linearization, system: LinearSystem)
     view = _view(obs)
     if view.isolated(index, obs.modified) is not obs.modified:
         return
+    before = view.before(index)
     cut = pe.stop_cut(
-        view.before(index), obs.scene, c.target, pe.stop_within(c, pe.EditDefaults.of(obs.config))
+        before, obs.scene, c.target, pe.stop_within(c, pe.EditDefaults.of(obs.config), before, obs.scene)
     )
     if cut is None:
         return

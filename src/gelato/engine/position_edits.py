@@ -264,8 +264,26 @@ def lateral_directions(positions: ArrayLike, up: ArrayLike, fallback: ArrayLike)
 
 
 # -- stop ---------------------------------------------------------------------------------------------
-def stop_within(rec: Any, defaults: EditDefaults) -> float:
-    return float(rec.within) if rec.within is not None else defaults.stop_within_m
+#: a stop at the closest approach cuts where the path first comes this near its nearest waypoint's distance
+STOP_APPROACH_SLACK_M = 0.001
+
+
+def stop_within(
+    rec: Any, defaults: EditDefaults, positions: ArrayLike | None = None, scene: Any = None
+) -> float:
+    """How near the target a stop cuts: the distance said, else ``stop_within_m`` (0.1 m) — or, when the
+    path (``positions``, with its ``scene``) never comes that near, its closest approach: its nearest
+    waypoint's distance plus :data:`STOP_APPROACH_SLACK_M` ("stop when you get near the bowl" on a path
+    that passes it 30 cm away stops where it passes it, not with a conflict; a distance that was said is
+    kept, and a path that never comes that near is a conflict)."""
+    if rec.within is not None:
+        return float(rec.within)
+    default = defaults.stop_within_m
+    if positions is None or scene is None:
+        return default
+    p = np.asarray(positions, dtype=np.float64)[:, :3]
+    nearest = float(scene.signed_distances(p)[:, scene.index(rec.target)].min())
+    return default if nearest <= default else nearest + STOP_APPROACH_SLACK_M
 
 
 def stop_cut(
@@ -291,7 +309,7 @@ def stop_cut(
 
 def stop_path(w: Array, rec: Any, scene: Any, defaults: EditDefaults) -> Array:
     """The waypoints ``w (N, 4)`` cut at the stop (see the module), N kept; unchanged without one."""
-    cut = stop_cut(w, scene, rec.target, stop_within(rec, defaults))
+    cut = stop_cut(w, scene, rec.target, stop_within(rec, defaults, w, scene))
     if cut is None:
         return np.array(w, dtype=np.float64)
     k, t, point = cut

@@ -68,7 +68,7 @@ def draw_edit_marks(
             ax_top.plot(ring @ ex, ring @ ey, "--", color=_FOOTPRINT_COLOR, lw=1.0,
                         label=f"not over {rec.target!r}")  # fmt: skip
         elif kind == "stop" and rec.target in scene.names:
-            within = pe.stop_within(rec, pe.EditDefaults())
+            within = pe.stop_within(rec, pe.EditDefaults(), original[:, :3], scene)
             cut = pe.stop_cut(original[:, :3], scene, rec.target, within)
             if cut is None:
                 continue
