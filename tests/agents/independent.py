@@ -583,6 +583,15 @@ class Finding:
         )
 
 
+def _largest(
+    i: int | None, rule: str, values: np.ndarray, limit: float, tol: float = 0.0, where: str = "waypoint"
+) -> Finding:
+    """The rule "no value over ``limit`` (within ``tol``)" judged at the largest of ``values``, named
+    ``f"{where} {j}"`` by its index ``j``."""
+    j = int(np.argmax(values))
+    return Finding(i, rule, values[j] <= limit + tol + EPS, float(values[j]), limit, tol, f"{where} {j}")
+
+
 def spacing(p: np.ndarray) -> np.ndarray:
     """``(N,)`` how much path each waypoint of ``p`` stands for (docs/observer.md, "per length"): the
     chord from waypoint ``i - K`` to ``i + K`` (clipped to the path) over the index span, with ``K`` the
@@ -1118,18 +1127,7 @@ class Checker:
                     f"share of {len(zones[k])} waypoints with |s - {amount:.4g}| <= {tol:.3g} m",
                 )
             )
-            j = int(np.argmax(s))
-            out.append(
-                Finding(
-                    i,
-                    "amount: no waypoint beyond the amount",
-                    s[j] <= amount + tol + EPS,
-                    float(s[j]),
-                    amount,
-                    tol,
-                    f"waypoint {j}",
-                )
-            )
+            out.append(_largest(i, "amount: no waypoint beyond the amount", s, amount, tol))
         if c.get("target"):
             out.append(self._local(i, c, s, zones))
         return out
@@ -1592,18 +1590,8 @@ class Checker:
         size = course_size(o)
         pts, _, _ = course_arcs(o, size)
         gap = polyline_distance(pts, m)
-        j = int(np.argmax(gap))
-        out.append(
-            Finding(
-                i,
-                "extend: the original followed to its goal (its course within 1 cm of the result)",
-                gap[j] <= FOLLOW_TOL + EPS,
-                float(gap[j]),
-                FOLLOW_TOL,
-                0.0,
-                f"course point {j}",
-            )
-        )
+        rule = "extend: the original followed to its goal (its course within 1 cm of the result)"
+        out.append(_largest(i, rule, gap, FOLLOW_TOL, where="course point"))
         d_orig = polyline_distance(m, o)
         d_ext = polyline_distance(m, np.vstack([o[-1], plan["goal"]]))
         excess = np.minimum(d_orig - FOLLOW_TOL, d_ext - tol)
@@ -1678,35 +1666,14 @@ class Checker:
             out.append(Finding(i, "stop: the original up to the cut", True, 0.0, STOP_TOL, 0.0, why))
             return out
         beyond = polyline_distance(m, plan["verts"])
-        j = int(np.argmax(beyond))
-        out.append(
-            Finding(
-                i,
-                "stop: nothing but the original up to the cut",
-                beyond[j] <= STOP_TOL + tol + EPS,
-                float(beyond[j]),
-                STOP_TOL,
-                tol,
-                f"waypoint {j}",
-            )
-        )
+        out.append(_largest(i, "stop: nothing but the original up to the cut", beyond, STOP_TOL, tol))
         size = course_size(o)
         pts, arcs, _ = course_arcs(o, size)
         before = pts[arcs <= plan["early"]]
         if len(before):
             gap = polyline_distance(before, m)
-            j = int(np.argmax(gap))
-            out.append(
-                Finding(
-                    i,
-                    "stop: the original followed up to the cut (its course within 1 cm)",
-                    gap[j] <= STOP_TOL + EPS,
-                    float(gap[j]),
-                    STOP_TOL,
-                    0.0,
-                    f"course point {j}",
-                )
-            )
+            rule = "stop: the original followed up to the cut (its course within 1 cm)"
+            out.append(_largest(i, rule, gap, STOP_TOL, where="course point"))
         return out
 
     def _closest_candidates(self, name: str) -> np.ndarray:
@@ -1792,34 +1759,9 @@ class Checker:
                         where,
                     )
                 )
-        if self._other(i, SPEED_CHANGING):
-            out.append(
-                Finding(
-                    i,
-                    "section: the other speeds stay",
-                    True,
-                    0.0,
-                    0.0,
-                    0.0,
-                    "not judged: another constraint of the command changes speeds",
-                )
-            )
-        elif len(outside):
-            allowed = np.maximum(SPEED_TOL, SPEED_TOL_FRACTION * v0[outside])
-            excess = np.abs(v1[outside] - v0[outside]) - allowed
-            k = int(np.argmax(excess))
-            out.append(
-                Finding(
-                    i,
-                    "section: the other speeds stay",
-                    excess[k] <= EPS,
-                    float(abs(v1[outside[k]] - v0[outside[k]])),
-                    float(allowed[k]),
-                    0.0,
-                    f"waypoint {int(outside[k])}",
-                )
-            )
-        return out
+        keep = np.zeros(n, dtype=bool)
+        keep[outside] = True
+        return out + self._unchanged(i, "section", keep, SPEED_CHANGING)
 
     def _footprint(self, name: str) -> dict[str, Any]:
         """The target's footprint seen from above: its surface samples projected along ``up`` (every
@@ -1925,18 +1867,7 @@ class Checker:
             return out
         width = max(self._footprint(t)["width"] for t in names)
         bound = width + 2.0 * MARGIN + NOT_OVER_SLACK
-        j = int(np.argmax(lateral))
-        out.append(
-            Finding(
-                i,
-                "not_over: no lateral move wider than the widened footprint",
-                lateral[j] <= bound + EPS,
-                float(lateral[j]),
-                bound,
-                0.0,
-                f"waypoint {j}",
-            )
-        )
+        out.append(_largest(i, "not_over: no lateral move wider than the widened footprint", lateral, bound))
         far = np.flatnonzero(d0 - R_COV > NOT_OVER_REACH)
         if len(far):
             size = float(lateral.max())
@@ -1989,18 +1920,8 @@ class Checker:
             return out
         expected = clip_to(self.o[:, :3], self._bounds())
         gap = np.linalg.norm(p - expected, axis=1)
-        j = int(np.argmax(gap))
-        out.append(
-            Finding(
-                i,
-                "bound: the least change (outside projected onto the plane, the rest stay)",
-                gap[j] <= BOUND_TOL + EPS,
-                float(gap[j]),
-                BOUND_TOL,
-                0.0,
-                f"waypoint {j}",
-            )
-        )
+        rule = "bound: the least change (outside projected onto the plane, the rest stay)"
+        out.append(_largest(i, rule, gap, BOUND_TOL))
         return out
 
     def _turns(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -2178,17 +2099,8 @@ class Checker:
             Finding(i, "smooth_corners: ends kept", ends <= POSITION_TOL + EPS, ends, POSITION_TOL, 0.0)
         )
         gap = polyline_distance(m, o)
-        j = int(np.argmax(gap))
         out.append(
-            Finding(
-                i,
-                "smooth_corners: every waypoint within 10 cm of the original path",
-                gap[j] <= SMOOTH_REACH + EPS,
-                float(gap[j]),
-                SMOOTH_REACH,
-                0.0,
-                f"waypoint {j}",
-            )
+            _largest(i, "smooth_corners: every waypoint within 10 cm of the original path", gap, SMOOTH_REACH)
         )
         return out
 
@@ -2597,18 +2509,7 @@ class Checker:
             )  # fmt: skip
         if types and types <= SPEED_TYPES:
             shift = np.linalg.norm(p1 - p0, axis=1)
-            j = int(np.argmax(shift))
-            out.append(
-                Finding(
-                    None,
-                    "speed-only command: positions unchanged",
-                    shift[j] <= POSITION_TOL + EPS,
-                    float(shift[j]),
-                    POSITION_TOL,
-                    0.0,
-                    f"waypoint {j}",
-                )
-            )
+            out.append(_largest(None, "speed-only command: positions unchanged", shift, POSITION_TOL))
         if types and types <= POSITION_TYPES:
             v0, v1 = self.o[:, 3], self.m[:, 3]
             allowed = np.maximum(SPEED_TOL, SPEED_TOL_FRACTION * v0)

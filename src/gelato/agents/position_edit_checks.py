@@ -55,7 +55,7 @@ at intensity 0 (a hold) asks nothing.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -211,6 +211,35 @@ def _follows(index: int, kind: str, asked: Array, result: Array, tol: float, wha
     )
 
 
+def _follows_unless_moved(
+    c: Any, index: int, obs: Any, kind: str, asked: Array, result: Array, what: str
+) -> Check:
+    """:func:`_follows` with ``path_tolerance_m``, not judged when another constraint moves the path too."""
+    tol = obs.config.path_tolerance_m
+    if _others(c, obs, pe.SHAPE_ORDER):
+        why = "another constraint moves the path too"
+        return _not_judged(index, kind, f"largest distance from {what} (m)", tol, why)
+    return _follows(index, kind, asked, result, tol, what)
+
+
+def _largest(
+    index: int, kind: str, measure: str, values: Array, limit: float, detail: Callable[[int], str]
+) -> Check:
+    """At most ``limit``: the largest of ``values``, at waypoint ``j`` (``detail(j)`` says where)."""
+    j = int(np.argmax(values))
+    return Check(
+        index,
+        kind,
+        float(values[j]) <= limit + 1e-12,
+        measure,
+        0.0,
+        float(values[j]),
+        limit,
+        "after <= threshold",
+        detail(j),
+    )
+
+
 # -- extend -------------------------------------------------------------------------------------------
 def check_extend(c: Any, index: int, obs: Any) -> list[Check]:
     """After the goal, on by ``amount`` along the direction (see the module)."""
@@ -256,20 +285,9 @@ def check_extend(c: Any, index: int, obs: Any) -> list[Check]:
             f"the goal moved {along:.3g} m along it",
         )
     ]
-    path_words = "the original followed by the extension"
-    if _others(c, obs, pe.SHAPE_ORDER):
-        checks.append(
-            _not_judged(
-                index,
-                "extend_path",
-                f"largest distance from {path_words} (m)",
-                cfg.path_tolerance_m,
-                "another constraint moves the path too",
-            )
-        )
-    else:
-        line = np.vstack([before[:, :3], asked])
-        checks.append(_follows(index, "extend_path", line, result[:, :3], cfg.path_tolerance_m, path_words))
+    line = np.vstack([before[:, :3], asked])
+    words = "the original followed by the extension"
+    checks.append(_follows_unless_moved(c, index, obs, "extend_path", line, result[:, :3], words))
     checks.append(_extension_speed(c, index, obs, before, result, amount))
     return checks
 
@@ -372,20 +390,9 @@ def check_stop(c: Any, index: int, obs: Any) -> list[Check]:
             f"the cut lies {t:.2f} of the way from waypoint {k - 1} to {k}",
         )
     ]
+    line = np.vstack([before[:k, :3], point])
     words = "the original up to the stop"
-    if _others(c, obs, pe.SHAPE_ORDER):
-        checks.append(
-            _not_judged(
-                index,
-                "stop_path",
-                f"largest distance from {words} (m)",
-                cfg.path_tolerance_m,
-                "another constraint moves the path too",
-            )
-        )
-    else:
-        line = np.vstack([before[:k, :3], point])
-        checks.append(_follows(index, "stop_path", line, result[:, :3], cfg.path_tolerance_m, words))
+    checks.append(_follows_unless_moved(c, index, obs, "stop_path", line, result[:, :3], words))
     return checks
 
 
@@ -459,19 +466,8 @@ def check_smooth_corners(c: Any, index: int, obs: Any) -> list[Check]:
     moved = np.flatnonzero(gap > 1e-9)
     if len(moved):
         gap[moved] = distance_to_polyline(p1[moved], p0)
-    j = int(np.argmax(gap))
     checks.append(
-        Check(
-            index,
-            "smooth_deviation",
-            float(gap[j]) <= cfg.smooth_deviation_m + 1e-12,
-            deviation,
-            0.0,
-            float(gap[j]),
-            cfg.smooth_deviation_m,
-            "after <= threshold",
-            f"waypoint {j}",
-        )
+        _largest(index, "smooth_deviation", deviation, gap, cfg.smooth_deviation_m, lambda j: f"waypoint {j}")
     )
     # s: along the course, so that a recording's jitter does not stretch the reach
     far = np.ones(len(s), dtype=bool)
@@ -480,19 +476,9 @@ def check_smooth_corners(c: Any, index: int, obs: Any) -> list[Check]:
     far[-1] = True  # the goal is kept, however near a corner
     g = np.where(far, gap, 0.0)
     g[-1] = float(np.linalg.norm(p1[-1] - p0[-1]))
-    m = int(np.argmax(g))
+    said = f"{int(far.sum())} waypoints far from the corners (and the goal); worst waypoint"
     checks.append(
-        Check(
-            index,
-            "smooth_local",
-            float(g[m]) <= cfg.smooth_local_tolerance_m + 1e-12,
-            local,
-            0.0,
-            float(g[m]),
-            cfg.smooth_local_tolerance_m,
-            "after <= threshold",
-            f"{int(far.sum())} waypoints far from the corners (and the goal); worst waypoint {m}",
-        )
+        _largest(index, "smooth_local", local, g, cfg.smooth_local_tolerance_m, lambda m: f"{said} {m}")
     )
     return checks
 
@@ -716,19 +702,9 @@ def check_bound(c: Any, index: int, obs: Any) -> list[Check]:
     movable[0] = not _start_held(obs)  # a start the bound cannot move is the fixed start's (a conflict)
     projected = pe.project_halfspaces(p0, _bound_spaces(obs), movable)
     gap = np.linalg.norm(p1 - projected, axis=1)
-    j = int(np.argmax(gap))
+    why = "the least change projects only the waypoints outside, onto the plane"
     checks.append(
-        Check(
-            index,
-            "bound_change",
-            float(gap[j]) <= cfg.bound_change_m + 1e-12,
-            measure,
-            0.0,
-            float(gap[j]),
-            cfg.bound_change_m,
-            "after <= threshold",
-            f"waypoint {j}; the least change projects only the waypoints outside, onto the plane",
-        )
+        _largest(index, "bound_change", measure, gap, cfg.bound_change_m, lambda j: f"waypoint {j}; {why}")
     )
     return checks
 
@@ -818,35 +794,13 @@ def check_not_over(c: Any, index: int, obs: Any) -> list[Check]:
         return checks
     need, allowed, far, reach = not_over_scope(c, obs)
     moved = np.linalg.norm(p1 - p0, axis=1)
-    j = int(np.argmax(moved))
-    checks.append(
-        Check(
-            index,
-            "not_over_change",
-            float(moved[j]) <= allowed + 1e-12,
-            change,
-            0.0,
-            float(moved[j]),
-            allowed,
-            "after <= threshold",
-            f"the least lateral shift that clears the footprint is {need:.3g} m; worst waypoint {j}",
-        )
-    )
+    why = f"the least lateral shift that clears the footprint is {need:.3g} m; worst waypoint"
+    checks.append(_largest(index, "not_over_change", change, moved, allowed, lambda j: f"{why} {j}"))
     local = f"largest displacement of a waypoint farther than {reach:.3g} m from the footprint (m)"
     g = np.where(far, moved, 0.0)
-    m = int(np.argmax(g))
+    said = f"{int(far.sum())} waypoints that far; worst waypoint"
     checks.append(
-        Check(
-            index,
-            "not_over_local",
-            float(g[m]) <= cfg.position_tolerance_m + 1e-12,
-            local,
-            0.0,
-            float(g[m]),
-            cfg.position_tolerance_m,
-            "after <= threshold",
-            f"{int(far.sum())} waypoints that far; worst waypoint {m}",
-        )
+        _largest(index, "not_over_local", local, g, cfg.position_tolerance_m, lambda m: f"{said} {m}")
     )
     return checks
 

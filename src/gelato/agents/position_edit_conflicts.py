@@ -49,6 +49,11 @@ def _of(ctx: AgentContext, kind: str) -> list[tuple[int, Any]]:
     return [(i, r) for i, r in enumerate(ctx.constraints) if r.type == kind]
 
 
+def _bound_halfspaces(ctx: AgentContext) -> list[tuple[int, Any, pe.HalfSpace]]:
+    """``(index, record, half-space)`` of each half-space of the command's bounds, in order."""
+    return [(j, b, h) for j, b in _of(ctx, "bound") for h in pe.bound_halfspaces(b, ctx.scene.axes)]
+
+
 def _start_fixed(ctx: AgentContext) -> bool:
     from gelato.agents.whole_path import moves_start
 
@@ -62,20 +67,19 @@ def bound_fixed_start(ctx: AgentContext) -> list[Conflict]:
     cfg = ctx.observer
     start = ctx.trajectory.waypoints[0, :3]
     out = []
-    for i, rec in _of(ctx, "bound"):
-        for h in pe.bound_halfspaces(rec, ctx.scene.axes):
-            excess = float(h.excess(start))
-            if excess - cfg.position_tolerance_m > cfg.bound_tolerance_m:
-                out.append(
-                    {
-                        "constraints": [i],
-                        "with": ["fixed_start"],
-                        "rule": "bound_fixed_start",
-                        "reason": f"the path starts {excess:.3f} m beyond {h.words} and its first waypoint "
-                        f"may move {cfg.position_tolerance_m:g} m at most, so "
-                        f"{_words(rec, ctx.scene.axes)} cannot hold",
-                    }
-                )
+    for i, rec, h in _bound_halfspaces(ctx):
+        excess = float(h.excess(start))
+        if excess - cfg.position_tolerance_m > cfg.bound_tolerance_m:
+            out.append(
+                {
+                    "constraints": [i],
+                    "with": ["fixed_start"],
+                    "rule": "bound_fixed_start",
+                    "reason": f"the path starts {excess:.3f} m beyond {h.words} and its first waypoint "
+                    f"may move {cfg.position_tolerance_m:g} m at most, so "
+                    f"{_words(rec, ctx.scene.axes)} cannot hold",
+                }
+            )
     return out
 
 
@@ -121,24 +125,23 @@ def bound_and_above(ctx: AgentContext) -> list[Conflict]:
             continue
         lowest = pe.lowest_side(prim, side)
         need = lowest + required - tol - (0.002 + 0.02 * radius)  # the estimate is from above
-        for j, b in _of(ctx, "bound"):
-            for h in pe.bound_halfspaces(b, ctx.scene.axes):
-                if float(h.normal @ side) < 1.0 - 1e-9:
-                    continue
-                if need > h.offset + cfg.bound_tolerance_m:
-                    top = "top" if rec.type == "above" else "bottom"
-                    height = lowest if rec.type == "above" else -lowest
-                    out.append(
-                        {
-                            "constraints": sorted([i, j]),
-                            "rule": "bound_and_above",
-                            "reason": f"{_words(rec)} needs every waypoint over {rec.target!r} at least "
-                            f"{required:g} m {'over its top' if rec.type == 'above' else 'under its bottom'} "
-                            f"(its {top} is nowhere {'lower' if rec.type == 'above' else 'higher'} than "
-                            f"{height:.3f} m there) and one waypoint over it, and "
-                            f"{_words(b, ctx.scene.axes)} keeps every waypoint where {h.words}",
-                        }
-                    )
+        for j, b, h in _bound_halfspaces(ctx):
+            if float(h.normal @ side) < 1.0 - 1e-9:
+                continue
+            if need > h.offset + cfg.bound_tolerance_m:
+                top = "top" if rec.type == "above" else "bottom"
+                height = lowest if rec.type == "above" else -lowest
+                out.append(
+                    {
+                        "constraints": sorted([i, j]),
+                        "rule": "bound_and_above",
+                        "reason": f"{_words(rec)} needs every waypoint over {rec.target!r} at least "
+                        f"{required:g} m {'over its top' if rec.type == 'above' else 'under its bottom'} "
+                        f"(its {top} is nowhere {'lower' if rec.type == 'above' else 'higher'} than "
+                        f"{height:.3f} m there) and one waypoint over it, and "
+                        f"{_words(b, ctx.scene.axes)} keeps every waypoint where {h.words}",
+                    }
+                )
     return out
 
 
@@ -222,19 +225,18 @@ def goal_past_bound(ctx: AgentContext) -> list[Conflict]:
     cfg = ctx.observer
     out = []
     for i, rec, goal, tol in _asked_goals(ctx):
-        for j, b in _of(ctx, "bound"):
-            for h in pe.bound_halfspaces(b, ctx.scene.axes):
-                excess = float(h.excess(goal))
-                if excess - tol > cfg.bound_tolerance_m:
-                    out.append(
-                        {
-                            "constraints": sorted([i, j]),
-                            "rule": "goal_past_bound",
-                            "reason": f"{_words(rec)} puts the goal {excess:.3f} m beyond {h.words} "
-                            f"(it may be {tol:.3g} m off), and {_words(b, ctx.scene.axes)} keeps every "
-                            "waypoint inside",
-                        }
-                    )
+        for j, b, h in _bound_halfspaces(ctx):
+            excess = float(h.excess(goal))
+            if excess - tol > cfg.bound_tolerance_m:
+                out.append(
+                    {
+                        "constraints": sorted([i, j]),
+                        "rule": "goal_past_bound",
+                        "reason": f"{_words(rec)} puts the goal {excess:.3f} m beyond {h.words} "
+                        f"(it may be {tol:.3g} m off), and {_words(b, ctx.scene.axes)} keeps every "
+                        "waypoint inside",
+                    }
+                )
     return out
 
 
@@ -258,7 +260,7 @@ def bound_sharp_clip(ctx: AgentContext) -> list[Conflict]:
         return []
     judge = ctx.judge
     reference = judge.original[:, :3]
-    spaces = [h for _, r in bounds for h in pe.bound_halfspaces(r, ctx.scene.axes)]
+    spaces = [h for _, _, h in _bound_halfspaces(ctx)]
     movable = np.ones(len(reference), dtype=bool)
     movable[0] = not _start_held(judge.observation(judge.original))
     clip = pe.project_halfspaces(reference, spaces, movable)
