@@ -514,6 +514,82 @@ def test_what_the_new_paraphrase_rules_leave_alone(scenes, text, records):
 
 
 @pytest.mark.parametrize(
+    ("text", "records"),
+    [# the speed as the subject of rising / falling: a speed change, never a move up or down
+     ("the velocity ought to grow steadily", [{"type": "profile", "direction": "faster",
+                                               "kind": "constant_acceleration"}]),
+     ("the pace should fall evenly over the path", [{"type": "profile", "direction": "slower",
+                                                     "kind": "constant_acceleration"}]),
+     ("the speed goes up", [{"type": "speed", "direction": "faster"}]),
+     # a top speed or a speed "in the middle" beside a trapezoid is its cruise speed
+     ("trapezoidal speed profile, peak velocity of 0.25 m/s", [{"type": "profile", "kind": "trapezoidal",
+                                                               "speed": 0.25}]),
+     ("use a trapezoid, top speed 12 cm/s", [{"type": "profile", "kind": "trapezoidal", "speed": 0.12}]),
+     ("the speed should take a trapezoid shape, 0.1 m/s in the middle",
+      [{"type": "profile", "kind": "trapezoidal", "speed": 0.1}]),
+     # "N to either side" is the amplitude of the pattern before it; full periods, crest to trough
+     ("sine wave, 3 cm to either side, five cycles", [{"type": "pattern", "kind": "sine", "amplitude": 0.03,
+                                                       "periods": 5.0}]),
+     ("wave pattern with 6 cm peak to trough", [{"type": "pattern", "kind": "sine", "amplitude": 0.03}]),
+     ("zigzag with 1 cm amplitude, four complete cycles", [{"type": "pattern", "kind": "zigzag",
+                                                            "amplitude": 0.01, "periods": 4.0}]),
+     # going on after hitting the goal, straight on
+     ("carry on once you hit the goal", [{"type": "extend"}]),
+     ("after the goal, go straight on for 5 cm", [{"type": "extend", "amount": 0.05}]),
+     # an object behind you is passed; a fraction of the speed is a factor, "drop to" it no move
+     ("slow to two thirds of the speed once the kettle is behind you",
+      [{"type": "section", "direction": "slower", "target": "kettle", "event": "after", "factor": 0.666667}]),
+     ("when the toaster is behind you, speed up", [{"type": "section", "direction": "faster",
+                                                    "target": "toaster", "event": "after"}]),
+     ("drop to 0.05 m/s", [{"type": "profile", "kind": "constant", "speed": 0.05}]),
+     # ranges, quadrants, caps, the ground, the edge of the allowed area
+     ("keep y in the range -0.25 to 0.25", [{"type": "bound", "axis": "y", "min": -0.25, "max": 0.25}]),
+     ("restrict the motion to the second quadrant", [{"type": "bound", "axis": "x", "max": 0.0},
+                                                     {"type": "bound", "axis": "y", "min": 0.0}]),
+     ("cap z at 1.3 m", [{"type": "bound", "axis": "z", "max": 1.3}]),
+     ("stay at least 10 cm above ground level", [{"type": "bound", "direction": "down", "limit": 0.1}]),
+     ("the right edge of the allowed area is the line y = -0.4",
+      [{"type": "bound", "direction": "right", "limit": -0.4}]),
+     # corners: the sharpness taken off, "them" replaced by curves after the turns are named
+     ("take the edge off the corners", [{"type": "smooth_corners"}]),
+     ("bends sharper than 70 degrees: swap them for smooth arcs", [{"type": "smooth_corners",
+                                                                    "angle_deg": 70.0}]),
+     # speed shed on slopes, a steady rate, an acceleration said after its profile
+     ("shed 2 cm/s of speed on the way down", [{"type": "climb", "direction": "slower", "slope": "falling",
+                                                "delta": 0.02}]),
+     ("slow down uniformly at a constant rate", [{"type": "profile", "direction": "slower",
+                                                  "kind": "constant_acceleration"}]),
+     ("accelerate steadily the whole way, 0.15 m/s² of acceleration",
+      [{"type": "profile", "direction": "faster", "kind": "constant_acceleration", "acceleration": 0.15}])],
+)  # fmt: skip
+def test_more_paraphrases_of_the_new_records(scenes, text, records):
+    out = parse_instruction(text, scenes["kitchen"])
+    assert _records(out) == records
+    assert out["unsupported"] == []
+
+
+def test_an_object_under_the_robot_is_the_robot_over_it(scenes):
+    out = parse_instruction("the vise must never be below the gripper", scenes["workbench"])
+    assert _records(out) == [{"type": "not_over", "target": "vise"}] and out["unsupported"] == []
+    out = parse_instruction("drop to 5 cm above the vise", scenes["workbench"])  # a move, no speed
+    assert [c["type"] for c in out["constraints"]] == ["cartesian"]
+
+
+def test_the_axis_of_an_unsupported_change_stays_with_it(scenes):
+    out = parse_instruction("turn the path upside down, left to right", scenes["kitchen"])
+    assert out["constraints"] == [] and len(out["unsupported"]) == 1
+    out = parse_instruction("go left, front to back", scenes["kitchen"])  # a change before it: moves
+    assert [c["direction"] for c in out["constraints"]] == ["left", "front", "back"]
+
+
+def test_spelled_hundreds_are_one_number(scenes):
+    with pytest.raises(ConstraintError):
+        parse_instruction("smooth the corners sharper than two hundred degrees", scenes["kitchen"])
+    out = parse_instruction("slow down in turns over one hundred and twenty degrees", scenes["kitchen"])
+    assert _fields(out, "angle_deg") == [{"angle_deg": 120.0}]
+
+
+@pytest.mark.parametrize(
     ("text", "direction"),
     [("halve the gap between the gripper and the vase", "closer"),
      ("cut the distance to the kettle in half", "closer"),
@@ -659,3 +735,11 @@ def test_a_bound_outside_the_scene_from_the_model_is_refused(llm_server, kitchen
         parse_instruction(
             "never go higher than 30 m", kitchen, backend="llm", llm_config=_config(llm_server, tmp_path)
         )
+
+
+@pytest.mark.parametrize("text", ["stay under the speed limit", "keep within the speed limit"])
+def test_an_instruction_read_as_nothing_is_reported_never_silent(text):
+    """Nothing read and nothing reported would be a silent "success" that changed nothing."""
+    out = parse_instruction(text, gelato.scene.scene_from_dict(KITCHEN))
+    assert out["constraints"] == [] and len(out["unsupported"]) == 1
+    assert out["unsupported"][0]["text"] == text

@@ -20,7 +20,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-__all__ = ["ACTIONS", "MANNERS", "Action"]
+__all__ = ["ACTIONS", "MANNERS", "SPEED_SUBJECT", "Action"]
 
 
 @dataclass(frozen=True)
@@ -171,6 +171,12 @@ _SPEED_FACTORS = {
     "double the pace": 2.0, "double the velocity": 2.0, "cut the speed in half": 0.5,
     "cut speed in half": 0.5, "cut your speed in half": 0.5, "cut the pace in half": 0.5,
     "cut the velocity in half": 0.5, "halving the speed": 0.5,
+    # fractions of the speed ("three quarters of the speed", "two thirds of your pace")
+    **{f"{fraction}{of}{noun}": factor
+       for fraction, factor in (("a third", 1 / 3), ("one third", 1 / 3), ("two thirds", 2 / 3),
+                                ("one quarter", 0.25), ("three quarters", 0.75), ("three quarter", 0.75),
+                                ("one half", 0.5), ("a half", 0.5))
+       for of in (" of the ", " of your ", " of its ", " ") for noun in ("speed", "pace", "velocity")},
 }
 
 #: phrases that scale the distance to an object: the direction follows from the factor, which no field
@@ -209,6 +215,28 @@ _CARTESIAN = {
     "godown": ("down", "strong"), "staydown": ("down", "strong"),
 }
 
+#: the speed as the subject of a verb of rising or falling ("the speed should rise", "the velocity drops"): a
+#: speed change, never a motion up or down
+_SPEED_SUBJECT_VERBS = {
+    "faster": ("rise", "rises", "rising", "increase", "increases", "increasing", "grow", "grows", "growing",
+               "go up", "goes up", "going up", "climb", "climbs", "climbing", "build up", "builds up"),
+    "slower": ("fall", "falls", "falling", "drop", "drops", "dropping", "decrease", "decreases", "decreasing",
+               "go down", "goes down", "going down", "shrink", "shrinks", "diminish", "diminishes", "decline",
+               "declines", "declining", "sink", "sinks", "die down", "dies down"),
+}
+_SPEED_SUBJECT = {
+    f"{noun} {modal}{verb}": (direction, "strong")
+    for direction, verbs in _SPEED_SUBJECT_VERBS.items() for verb in verbs
+    for noun in ("speed", "velocity", "pace")
+    for modal in ("", "should ", "must ", "will ", "has to ", "needs to ", "ought to ", "is to ", "to ",
+                  "can ", "may ", "keeps ", "is ")
+}
+#: those phrases by the direction they change the speed in
+SPEED_SUBJECT: dict[str, frozenset[str]] = {
+    d: frozenset(p for p, (direction, _) in _SPEED_SUBJECT.items() if direction == d)
+    for d in _SPEED_SUBJECT_VERBS
+}
+
 _ABOVE_BELOW = {
     "above": ("above", "weak"), "over": ("above", "weak"), "on top of": ("above", "weak"),
     "right above": ("above", "weak"), "atop": ("above", "weak"), "higher than": ("above", "weak"),
@@ -224,6 +252,7 @@ _ABOVE_BELOW = {
 ACTIONS: dict[str, Action] = {
     **_actions("distance", _DISTANCE),
     **_actions("speed", _SPEED),
+    **_actions("speed", _SPEED_SUBJECT),
     **{p: Action("speed", "slower" if f < 1 else "faster", factor=f) for p, f in _SPEED_FACTORS.items()},
     **{p: Action("distance", "closer" if f < 1 else "farther", factor=f)
        for p, f in _DISTANCE_FACTORS.items()},

@@ -154,10 +154,24 @@ def _number(words: Sequence[str], i: int) -> tuple[float, int] | None:
                 value, used = value + unit, 2
         if w == "hundred":
             return None
+        if used == 1 and 0 < value < 10 and words[i + 1 : i + 2] == ["hundred"]:
+            return _hundreds(words, i, value * 100)  # "one hundred and ninety"
         return _spelled_fraction(words, i + used, value, used)
     if w == "point" and i + 1 < len(words) and words[i + 1] in _DIGIT_WORDS:
         return _spelled_fraction(words, i, 0.0, 0)  # "point five metres"
     return None
+
+
+def _hundreds(words: Sequence[str], i: int, value: float) -> tuple[float, int]:
+    """ "two hundred", "one hundred and ninety", "three hundred twenty five" at ``words[i]``."""
+    j = i + 2
+    if words[j : j + 1] == ["and"] and j + 1 < len(words) and 0 < NUMBER_WORDS.get(words[j + 1], 0) < 100:
+        j += 1
+    if j < len(words) and 0 < NUMBER_WORDS.get(words[j], 0) < 100:
+        rest = _number(words, j)
+        if rest is not None:
+            return value + rest[0], j - i + rest[1]
+    return value, 2
 
 
 #: digits as words, read one by one after "point" ("one point two five": 1.25)

@@ -30,6 +30,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from gelato.language.amounts import Amount
+from gelato.language.function_words import MOVERS
 from gelato.language.grounding import Grounder
 from gelato.language.lexicon import EDIT_CATEGORIES, SUBORDINATORS, UNSUPPORTED, Action
 from gelato.language.noun_phrases import _SPEED_WORDS, Mention, _noun_phrase, _word_before
@@ -268,7 +269,7 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
     """Read one clause (grounding of noun phrases is left to the discourse step)."""
     tokens: Sequence[Token] = [t for t in segment.tokens if t.kind != "punct" or t.text == "%"]
     words = [t.text for t in tokens]
-    items = tag(words, grounder)
+    items = _mover_beneath(tag(words, grounder))
     clause = Clause(segment=segment, connective=segment.connective, items=list(items), words=words)
     found: list[tuple[Action, str, int, bool]] = []  # action, phrase, item index, object follows
     intensities: list[tuple[int, float]] = []
@@ -428,6 +429,42 @@ _ALL_THE_WAY = frozenset(["the whole way", "all the way", "the entire way", "all
                           "from the start to the end", "from the beginning to the end",
                           "all the way to the end", "all the way to the goal", "right to the end",
                           "to the very end"])  # fmt: skip
+
+
+#: verbs between an object and a locative of the robot ("let the toolbox *be* underneath the gripper")
+_BEING = frozenset(["be", "is", "are", "get", "gets", "end up", "ends up", "stay", "stays", "remain",
+                    "remains", "lie", "lies", "sit", "sits", "should", "must", "will", "can",
+                    "may"])  # fmt: skip
+
+
+def _mover_beneath(items: list[Item]) -> list[Item]:
+    """ "never let the toolbox be underneath the gripper": an object under (over) the robot is the robot over
+    (under) the object — the locative turned round and put before the object, the robot dropped."""
+    if len(items) < 3 or items[-1].category != "filler":
+        return items
+    mover = 1 if items[-1].text in MOVERS else 0
+    if not mover and items[-2].category == "determiner" and f"the {items[-1].text}" in MOVERS:
+        mover = 2  # "the end effector": "end effector" is a filler of its own
+    loc = items[-1 - mover] if mover and len(items) > mover + 1 else None
+    if loc is None or loc.category != "action" or not isinstance(loc.value, Action):
+        return items
+    if loc.value.type not in ("above", "below"):
+        return items
+    cut = len(items) - 1 - mover
+    objects = [k for k, it in enumerate(items[:cut]) if it.category == "object"]
+    if len(objects) != 1 or not all(_being(it) for it in items[objects[0] + 1 : cut]):
+        return items
+    first = objects[0]
+    while first > 0 and items[first - 1].category == "determiner":
+        first -= 1
+    side = "above" if loc.value.type == "below" else "below"
+    turned = Item("action", loc.start, loc.end, side, Action(side, None, "weak"))
+    return [*items[:first], turned, *items[first:cut]]
+
+
+def _being(item: Item) -> bool:
+    """A verb of being there, a modal or a negation ("should never end up")."""
+    return item.category == "negation" or (item.category == "filler" and item.text in _BEING)
 
 
 def _changing_all_the_way(

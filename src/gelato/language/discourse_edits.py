@@ -212,11 +212,14 @@ class Edits(DiscourseRules):
         the two clauses were read so."""
         for trapezoid, cruise in ((first, second), (second, first)):
             speeds = [a.value for a, *_ in cruise.amounts if a.kind == "speed"]
-            if _ramp(cruise) != "cruise" or len(speeds) != 1 or cruise.marks or cruise.ends:
+            if len(speeds) != 1 or cruise.marks or cruise.ends:
                 continue
-            change = speed_change(cruise)
-            if change is not None and change.direction is not None:
-                continue  # "slow down to 0.1 m/s": a change, not the cruise
+            if not _top_speed(cruise):
+                if _ramp(cruise) != "cruise":
+                    continue
+                change = speed_change(cruise)
+                if change is not None and change.direction is not None:
+                    continue  # "slow down to 0.1 m/s": a change, not the cruise
             try:
                 reading = read_edits(trapezoid)
             except NotAnEdit:
@@ -243,6 +246,8 @@ class Edits(DiscourseRules):
         if self._follow_extension(clause):
             return True
         if self._pattern_tail(clause):
+            return True
+        if self._acceleration_tail(clause):
             return True
         try:
             reading = read_edits(clause)
@@ -318,18 +323,23 @@ class Edits(DiscourseRules):
 
     def _pattern_tail(self, clause: Clause) -> bool:
         """ "follow a sine wave with an amplitude of 1.5 cm and 3 periods", "oscillate sinusoidally, 15 mm
-        amplitude, five cycles": the part after "and" (or a comma, in the same sentence) says more of the
-        pattern before it."""
+        amplitude, five cycles", "zigzag, 2 cm to either side": the part after "and" (or a comma, in the same
+        sentence) says more of the pattern before it."""
         params = clause.marked("pattern_param")
+        lateral = clause.marked("lateral")  # "zigzag, 2 cm either side": the amplitude of the one before
         patterns = [d for d in self.frames if d.type == "pattern"]
-        if not params or not patterns or clause.actions:
+        if not (params or lateral) or not patterns or clause.actions:
             return False
         gap = self.text[self.previous_end : clause.segment.start]
         listed = clause.connective == "" and not any(mark in gap for mark in ".!?;")
         if clause.connective not in _COORDINATING and not listed:
             return False
         numbers = all(m.phrase and all(w in NUMBER_WORDS for w in m.phrase) for m in clause.mentions)
-        if len(params) != len(clause.marks) or not numbers or set(clause.content) - NUMBER_WORDS.keys():
+        if (
+            len(params) + len(lateral) != len(clause.marks)
+            or not numbers
+            or set(clause.content) - NUMBER_WORDS.keys()
+        ):
             return False  # "five cycles", "amplitude zero": a number word is no object, nor other content
         probe = replace(
             clause, marks=[*clause.marks], items=[Item("pattern", 0, 0, "", "sine"), *clause.items]
@@ -344,6 +354,38 @@ class Edits(DiscourseRules):
             d.end = max(d.end, clause.segment.end)
         for note in reading.notes:
             self._skip(clause.segment, note)
+        return True
+
+    def _acceleration_tail(self, clause: Clause) -> bool:
+        """ "brake evenly the whole way, 0.08 m/s² of deceleration", "accelerate uniformly, at 0.2 m/s²": an
+        acceleration alone after a constant acceleration in the same sentence is its value."""
+        values = [a.value for a, *_ in clause.amounts if a.kind == "acceleration"]
+        if len(values) != 1 or len(clause.amounts) != 1 or values[0] <= 0:
+            return False
+        if clause.actions or clause.marks or clause.ends or clause.profile or clause.negations:
+            return False
+        amount = clause.amounts[0][0]
+        rest = [w for k, w in enumerate(clause.words) if not amount.start <= k < amount.end]
+        if not set(rest) <= _ACCELERATION_TAIL:
+            return False
+        gap = self.text[self.previous_end : clause.segment.start]
+        listed = clause.connective == "" and not any(mark in gap for mark in ".!?;")
+        if clause.connective not in _COORDINATING and not listed:
+            return False
+        profiles = [
+            d for d in self.frames
+            if d.type == "profile" and d.fields.get("kind") == "constant_acceleration"
+            and "acceleration" not in d.fields
+        ]  # fmt: skip
+        if len(profiles) != 1:
+            return False
+        draft = profiles[0]
+        slowing = "deceleration" in rest or "decel" in rest
+        if slowing and draft.direction == "faster":
+            return False  # "accelerate uniformly, 0.1 m/s² of deceleration": which one is meant is unsaid
+        draft.fields["acceleration"] = values[0]
+        draft.end = max(draft.end, clause.segment.end)
+        self.previous_end = clause.segment.end
         return True
 
     @staticmethod
@@ -591,6 +633,32 @@ def _ramp(clause: Clause, loose: bool = False) -> str | None:
     if "constant" in clause.profile and not ends and direction is None:
         return "cruise"
     return None
+
+
+#: what else an acceleration said after a constant acceleration may say ("0.08 m/s² of deceleration")
+_ACCELERATION_TAIL = frozenset(["of", "a", "an", "the", "at", "with", "rate", "acceleration", "deceleration",
+                                "accel", "decel", "is", "and", "constant", "steady", "fixed"])  # fmt: skip
+#: words that name a trapezoid's flat top beside it ("top speed 0.2 m/s", "0.18 m/s in the middle")
+_TOP_WORDS = frozenset(["top", "peak", "max", "maximum", "highest", "cruise", "cruising", "plateau", "middle",
+                        "flat"])  # fmt: skip
+#: what else such a clause may say
+_TOP_FILLERS = frozenset(["speed", "velocity", "with", "a", "the", "of", "at", "in", "during", "on", "its",
+                          "and", "part", "section", "stretch", "m", "s", "cm", "mm", "per", "second", "is",
+                          "be"])  # fmt: skip
+
+
+def _top_speed(clause: Clause) -> bool:
+    """ "top speed 0.2 m/s", "with 0.18 m/s in the middle", "peak velocity of 0.3 m/s": a speed said as a
+    trapezoid's flat top (beside a trapezoid it is its cruise speed, never a speed of its own)."""
+    if any(not m.vague and not _TOP_WORDS.issuperset(m.phrase) for m in clause.mentions):
+        return False  # "peak" alone reads as a noun
+    if clause.negations or clause.profile or not _TOP_WORDS.intersection(clause.words):
+        return False
+    if any(a.type != "speed" or a.direction != "faster" for a in clause.actions):
+        return False  # "top speed" is an action of its own ("go at top speed"); nothing else may be
+    amount_words = {k for a, *_ in clause.amounts for k in range(a.start, a.end)}
+    words = [w for k, w in enumerate(clause.words) if k not in amount_words]
+    return all(w in _TOP_WORDS or w in _TOP_FILLERS or w in NUMBER_WORDS for w in words)
 
 
 #: verbs of keeping the speed reached ("hold it", "keep it there"), and words that may follow them

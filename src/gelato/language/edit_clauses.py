@@ -42,6 +42,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from gelato.errors import ConstraintError
+from gelato.language.action_words import SPEED_SUBJECT
 from gelato.language.amounts import NUMBER_WORDS, Amount
 from gelato.language.clauses import Clause, Item, Mention
 from gelato.language.drafts import _BEYOND
@@ -86,7 +87,8 @@ _CHANGE_BEFORE = frozenset(["by"])
 #: verbs of arriving: with a time word they belong to the condition ("until you reach the laptop")
 _ARRIVING = frozenset(["reach", "go to", "come to", "get to", "getting to", "move to", "head to",
                        "make your way to", "approach", "approaching", "near", "close to", "close",
-                       "nearby", "next to", "close by", "toward", "towards"])  # fmt: skip
+                       "nearby", "next to", "close by", "toward", "towards", "hit", "hits", "arrive at",
+                       "arrives at", "arrived at", "make it to", "gets to", "reaches"])  # fmt: skip
 #: vague amounts: "by a few centimetres" says no number
 _VAGUE = (("a", "few", "centimetres"), ("a", "few", "centimeters"), ("a", "few", "cm"), ("a", "few", "mm"),
           ("a", "few", "millimetres"), ("a", "few", "millimeters"), ("a", "little", "bit"), ("a", "bit"),
@@ -97,11 +99,12 @@ _ACCELERATING = frozenset(["accelerate", "accelerating", "accelerates", "speed u
                            "speeds up",
                            "pick up speed", "picking up speed", "increase the speed", "increase speed",
                            "increasing speed", "increasing the speed", "gain speed",
-                           "build up speed"])  # fmt: skip
+                           "build up speed", *SPEED_SUBJECT["faster"]])  # fmt: skip
 _DECELERATING = frozenset(["decelerate", "decelerating", "decelerates", "slow down", "slowing down",
                            "slows down",
                            "brake", "braking", "reduce the speed", "reduce speed", "decrease the speed",
-                           "decrease speed", "decreasing speed", "reducing speed", "lose speed"])  # fmt: skip
+                           "decrease speed", "decreasing speed", "reducing speed", "lose speed",
+                           *SPEED_SUBJECT["slower"]])  # fmt: skip
 
 
 class NotAnEdit(Exception):
@@ -173,7 +176,14 @@ def _objects(clause: Clause) -> list[Mention]:
     ]  # fmt: skip
 
 
+#: a rate said with its adjective ("at a fixed rate", "at a steady pace"): how a change goes, no object
+_RATE_NOUNS = frozenset(["rate", "pace"])
+_RATE_ADJECTIVES = frozenset(["fixed", "constant", "steady", "even", "uniform", "same", "regular"])
+
+
 def _verb_phrase(m: Mention) -> bool:
+    if not m.names and len(m.phrase) == 2 and m.phrase[0] in _RATE_ADJECTIVES and m.phrase[1] in _RATE_NOUNS:
+        return True
     if m.anaphor:
         return m.word in ("the same", "same")  # "at the same rate"
     return not m.names and all(w.endswith("ing") or w in PASSING for w in m.phrase)
@@ -420,8 +430,9 @@ _PASSED = frozenset(["past", "passed", "gone past", "went past", "got past", "mo
 
 def passed(clause: Clause, mention: Mention) -> bool:
     """ "when you are past the white mug", "if you have passed the kettle": after passing it (but "when
-    passing the kettle" is near it)."""
-    return clause.subordinate and mention.cue in _PASSED
+    passing the kettle" is near it; "once the kettle is behind you" is after it)."""
+    behind = any(_has(clause.words[mention.end :], ("behind", who)) for who in ("you", "us", "me"))
+    return clause.subordinate and (mention.cue in _PASSED or behind)
 
 
 def _from_on(clause: Clause, mention: Mention) -> bool:
@@ -732,10 +743,42 @@ _GROUND = frozenset(["floor", "ground"])
 
 
 def _ground(m: Mention) -> bool:
-    return not m.names and not m.anaphor and len(m.phrase) == 1 and m.phrase[0] in _GROUND
+    """ "the floor", "floor level", "the ground plane": the height zero, no object."""
+    if m.names or m.anaphor or not m.phrase or m.phrase[0] not in _GROUND:
+        return False
+    return all(w in ("level", "surface", "plane") for w in m.phrase[1:])
+
+
+#: nouns of a side of the allowed space ("the left edge of the allowed area is y = 0.3")
+_EDGE_NOUNS = frozenset(["edge", "edges", "boundary", "border", "limit", "bound", "wall"])
+#: words of the allowed space and of the plane that bounds it: no object
+_AREA_WORDS = frozenset(["line", "plane", "area", "region", "workspace", "zone", "space", "volume", "box",
+                         "allowed", "permitted", "permissible", "working", "work", "safe",
+                         "operating"])  # fmt: skip
+
+
+def _edge_bound(clause: Clause) -> Reading | None:
+    """ "the line y = 0.3 is the left edge of the allowed area", "the right boundary is at x = -0.2": the
+    coordinate along that side's axis may not go beyond the number (a bound with a direction)."""
+    words = clause.words
+    phrases = zip(clause.actions, clause.action_starts, clause.action_phrases, strict=True)
+    sides = [
+        a.direction for a, start, p in phrases
+        if a.type == "cartesian" and words[start + len(p.split()) : start + len(p.split()) + 1] in
+        [[n] for n in _EDGE_NOUNS]
+    ]  # fmt: skip
+    numbers = [a for a, *_ in clause.amounts if a.kind in ("length", "bare")]
+    if len(sides) != 1 or len(numbers) != 1 or len(clause.actions) != 1 or clause.negations:
+        return None
+    if any(m.names or m.anaphor or not _AREA_WORDS.issuperset(m.phrase) for m in clause.mentions):
+        return None
+    return Reading([Edit("bound", str(sides[0]), {"limit": numbers[0].value}, clause.intensity)])
 
 
 def _bound(clause: Clause, cond: Condition | None = None, own: Condition | None = None) -> Reading | None:
+    edge = _edge_bound(clause)
+    if edge is not None:
+        return edge
     grounded = any(it.category == "word" and it.text in _GROUND for it in clause.items)
     real = [m for m in clause.mentions if not m.vague and not _sign_phrase(m) and not _ground(m)]
     if real:
@@ -900,6 +943,14 @@ def _axis_reading(clause: Clause, axis_item: Item, negated: bool) -> Reading | N
         lo, hi = _pair(ranges[0].value)
         return Reading([Edit("bound", None, {"axis": axis, "min": lo, "max": hi})])
     side, rest = _sign_near(words, axis_item.start, axis_item.end)
+    before = [w for w in words[: axis_item.start] if w != "the"][-1:]
+    if (
+        side is None
+        and before
+        and before[0] in _CAPPING
+        and words[axis_item.end : axis_item.end + 1] in (["to"], ["at"])
+    ):
+        side, rest = "max", list(words[axis_item.end + 1 :])  # "limit z to 1.2 m", "cap x at 0.3"
     if side is None:
         return None
     if negated:
@@ -911,6 +962,10 @@ def _axis_reading(clause: Clause, axis_item: Item, negated: bool) -> Reading | N
     elif rest and rest[0] not in ("zero", "0") and any(w in NUMBER_WORDS for w in rest[:1]):
         value = float(NUMBER_WORDS[rest[0]])
     return Reading([_axis_bound(axis, side, value)])
+
+
+#: verbs that cap a coordinate at the number after "to" ("limit z to 1.2 m")
+_CAPPING = frozenset(["limit", "cap", "clamp", "clip"])
 
 
 def _sign_near(words: Sequence[str], start: int, end: int) -> tuple[str | None, list[str]]:
@@ -1031,6 +1086,8 @@ def _turns(clause: Clause, cond: Condition | None, own: Condition | None) -> Rea
     if turns is None and not smoothing:
         return None
     objects = [m for m in _objects(clause) if curves is None or m.start < curves or m.names or m.anaphor]
+    if curves is not None and turns is not None:  # "replace them with curves": "them" are the turns
+        objects = [m for m in objects if not (m.anaphor and m.start < curves)]
     if objects:  # (the new shape "with a soft bend" is none)
         raise NotAnEdit("the turns of the path are its own; they cannot be limited to an object")
     change = speed_change(clause)
@@ -1073,12 +1130,25 @@ def _replaced_by_curves(clause: Clause) -> int | None:
     ("by", "into"), or None."""
     items = clause.items
     turns = [k for k, it in enumerate(items) if it.category == "turn"]
-    if not turns or not any(w in _REPLACING for w in clause.words[: items[turns[0]].start]):
-        return None
-    by = next((it.start for it in items[turns[0] + 1 :] if it.text in _REPLACED_BY), None)
+    # "(turns over 60 degrees:) replace them with gentle curves": the turns named before
+    first = next((k for k in range(1, turns[0] if turns else len(items)) if _replaced_pronoun(items, k)), -1)
+    if first < 0:
+        if not turns or not any(w in _REPLACING for w in clause.words[: items[turns[0]].start]):
+            return None
+        first = turns[0]
+    by = next((it.start for it in items[first + 1 :] if it.text in _REPLACED_BY), None)
     if by is None or not any(w in _CURVES for w in clause.words[by + 1 :]):
         return None
     return by
+
+
+def _replaced_pronoun(items: Sequence[Item], k: int) -> bool:
+    """Is ``items[k]`` "them" / "those" right after a verb of replacing ("replace them with curves")?"""
+    return (
+        items[k].category == "anaphor"
+        and items[k].text in ("them", "those")
+        and items[k - 1].text in _REPLACING
+    )
 
 
 def _new_shape_only(clause: Clause) -> bool:
@@ -1394,7 +1464,11 @@ def combine(change: Clause, cond: Condition) -> Reading | None:
     if cond.kind == "slope":
         return _climb(change, cond, own) if own is None else None
     if cond.kind == "turns":
-        if speed_change(change) is None and not change.marked("smoothing"):
+        if (
+            speed_change(change) is None
+            and not change.marked("smoothing")
+            and _replaced_by_curves(change) is None
+        ):
             return None
         return _turns(change, cond, own)
     if cond.kind == "beyond":

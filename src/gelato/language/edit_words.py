@@ -68,7 +68,11 @@ SMOOTHING = frozenset(
      "round the corners", "round the corner", "round the turns", "round the bends", "round the sharp corners",
      "round the sharp turns", "round the sharp bends", "round the curves", "round all the corners",
      "round all corners", "round every corner", "round each corner", "round corners", "round off the corners",
-     "cut the corners", "cut corners", "cut the sharp corners", "cut across the corners"]
+     "cut the corners", "cut corners", "cut the sharp corners", "cut across the corners",
+     # the sharpness taken away ("take the sharpness out of the corners", "take the edge off the turns")
+     "take the sharpness out of", "take the sharpness off", "take the edge off", "take the edges off",
+     "remove the sharpness from", "remove the sharpness of", "reduce the sharpness of",
+     "take out the sharpness of", "less sharpness in"]
 )
 #: the smoothing phrases that name their turns too ("round the corners")
 SMOOTHING_WITH_TURNS = frozenset(p for p in SMOOTHING if p.startswith(("round ", "cut ")) and p not in
@@ -104,6 +108,8 @@ PATTERNS: dict[str, str] = {
     **dict.fromkeys(
         ["zigzag", "zig zag", "zigzags", "zig zags", "zigzagging", "zig zagging", "zigzagged", "zigzaggy",
          "zigzag pattern", "zig zag pattern", "zigzag motion", "zigzag line", "zigzag path", "slalom",
+         *(f"{adj} {noun}" for adj in ("zigzag", "zig zag", "triangular")
+           for noun in ("wobble", "sway", "swerve", "back and forth", "to and fro", "swaying")),
          "slaloming", "triangle wave", "triangular wave", "sawtooth", "saw tooth", "zigzag shape"],
         "zigzag",
     ),
@@ -114,7 +120,11 @@ PATTERNS: dict[str, str] = {
          "wave motion", "wavelike", "weave", "weaving", "snake", "snaking", "serpentine", "undulate",
          "undulating", "undulation", "undulations", "oscillate", "oscillating", "oscillation", "wiggle",
          "wiggling", "wiggly", "wavier", "sine shaped", "snake pattern", "serpentine pattern",
-         "weaving motion"],
+         "weaving motion",
+         # an oscillation unsupported by itself ("wobble") is the pattern its adjective names
+         *(f"{adj} {noun}" for adj in ("sinusoidal", "sine", "sine wave", "sine shaped", "wavy")
+           for noun in ("wobble", "sway", "swerve", "meander", "back and forth", "to and fro", "swaying",
+                        "wobbling"))],
         "sine",
     ),
 }
@@ -123,10 +133,16 @@ PATTERN_PARAMS: dict[str, str] = {
     **dict.fromkeys(["amplitude", "amplitudes", "an amplitude", "the amplitude", "amplitude of",
                      "an amplitude of", "the amplitude of", "deviation", "offset"], "amplitude"),
     **dict.fromkeys(["periods", "period", "cycles", "cycle", "oscillations", "full waves", "wave cycles",
-                     "repetitions", "wiggles", "zigzags over the path"], "periods"),
+                     "repetitions", "wiggles", "zigzags over the path",
+                     *(f"{whole} {noun}" for whole in ("full", "complete", "whole", "entire")
+                       for noun in ("periods", "period", "cycles", "cycle", "waves", "oscillations"))],
+                    "periods"),
     **dict.fromkeys(["wide", "in width", "peak to peak", "from peak to peak", "total width",
                      "side to side width", "width", "a width of", "the width", "a total width of",
-                     "peak to peak amplitude", "a peak to peak amplitude of"], "width"),
+                     "peak to peak amplitude", "a peak to peak amplitude of",
+                     *(f"{start}{a} to {b}" for start in ("", "from ") for a, b in
+                       (("crest", "trough"), ("trough", "crest"), ("peak", "trough"), ("trough", "peak"),
+                        ("crest", "crest"), ("top", "bottom")))], "width"),
     **dict.fromkeys(["wavelength", "wave length", "a wavelength of", "period length"], "wavelength"),
 }
 #: a motion from one side to the other: a pattern ("weave left and right").
@@ -214,7 +230,14 @@ PROFILE_KINDS: dict[str, str] = {
         ["trapezoidal", "trapezoid", "trapezoidal profile", "trapezoidal velocity profile",
          "trapezoidal speed profile", "trapezoid profile", "trapezoidal velocity", "trapezoidal speed",
          "trapezoidal motion profile", "trapezoidal ramp", "trapezium profile", "trapezoidal shape",
-         "ramp up cruise ramp down", "accelerate cruise decelerate", "ramp cruise ramp"],
+         "ramp up cruise ramp down", "accelerate cruise decelerate", "ramp cruise ramp",
+         # the speed taking the shape ("the speed should follow a trapezoid"): never an object followed
+         *(f"{verb} {det}{shape}"
+           for verb in ("follow", "follows", "trace", "traces", "take", "takes", "form", "forms", "describe",
+                        "describes")
+           for det in ("a ", "the ")
+           for shape in ("trapezoid", "trapezium", "trapezoidal profile", "trapezoidal shape",
+                         "trapezoid shape", "trapezoidal curve"))],
         "trapezoidal",
     ),
     **dict.fromkeys(
@@ -257,7 +280,8 @@ CONTINUE = (
     ("carry", "on", "going"), ("continue", "on"), ("push", "on"), ("press", "on"), ("extend",),
     ("overshoot",), ("overrun",), ("go", "past"), ("go", "beyond"), ("move", "past"), ("move", "beyond"),
     ("run", "past"), ("keep", "moving", "on"), ("keep", "heading"), ("continue", "heading"),
-    ("keep", "advancing"), ("go", "on", "moving"),
+    ("keep", "advancing"), ("go", "on", "moving"), ("go", "straight", "on"), ("carry", "straight", "on"),
+    ("keep", "going", "straight"), ("continue", "straight"), ("keep", "straight", "on"),
 )
 #: words of passing an object ("after passing the bowl", "until you have gone past the mug").
 PASSING = frozenset(
@@ -271,5 +295,6 @@ PASSING = frozenset(
 #: a change by an amount, never a speed to keep.
 SPEED_ADDING = frozenset(["add", "adding", "plus", "extra", "additional", "another", "an extra",
                           "an additional", "add an extra", "add another"])
-SPEED_SUBTRACTING = frozenset(["subtract", "subtracting", "deduct", "deducting"])
+SPEED_SUBTRACTING = frozenset(["subtract", "subtracting", "deduct", "deducting", "lose", "losing", "shed",
+                               "shedding"])
 # fmt: on

@@ -217,6 +217,12 @@ class _Discourse(PathEnds, Changes, Edits):
             if clause.unsupported in _PLACES and not (clause.actions or clause.has_verb):
                 self.beyond = "place"  # the change that follows happens there: unsupported as well
             return
+        axis_only = _axis_of_the_change(clause, self.text, self.previous_end)
+        if self.last_unsupported and self.unsupported and axis_only:
+            # "make a mirror image of the trajectory, front to back": how the unsupported change goes
+            s, _, _, reason = self.unsupported[-1]
+            self.unsupported[-1] = (s, seg.end, self._span_text(s, seg.end), reason)
+            return
         try:
             clause = self._with_pending_ends(clause)
             if self._path_edits(clause):
@@ -396,6 +402,22 @@ class _Discourse(PathEnds, Changes, Edits):
                     d.hedge |= p.hedge
 
 
+_OPPOSITE_SIDES = {"left": "right", "right": "left", "front": "back", "back": "front", "up": "down",
+                   "down": "up"}  # fmt: skip
+
+
+def _axis_of_the_change(clause: Clause, text: str, previous_end: int) -> bool:
+    """Is the clause only two opposite sides after a comma of the same sentence ("front to back", "from left
+    to right"), which says along which axis the change before it goes?"""
+    gap = text[previous_end : clause.segment.start]
+    if clause.connective or any(mark in gap for mark in ".!?;") or clause.mentions or clause.amounts:
+        return False
+    sides = [a.direction for a in clause.actions if a.type == "cartesian"]
+    if len(sides) != 2 or len(clause.actions) != 2 or _OPPOSITE_SIDES.get(str(sides[0])) != sides[1]:
+        return False
+    return set(clause.words) - set(clause.action_phrases) <= {"from", "to", "and", "the"}
+
+
 def _lexicon_spans(words: Sequence[str]) -> list[tuple[int, int]]:
     """Token ranges of lexicon phrases that contain a connective ("back and forth", "when possible")."""
     spans = []
@@ -434,7 +456,12 @@ def parse_embedded(
             )
         if not any(t.kind != "punct" for t in tokenize(text)):
             raise InputError("the instruction is empty; say what to change, e.g. 'slow down near the vase'")
+        before = (len(discourse.drafts), len(discourse.unsupported))
         discourse.read(text)
+        if (len(discourse.drafts), len(discourse.unsupported)) == before:
+            # nothing read and nothing reported ("stay under the speed limit"): said so, never a silent
+            # "success" that changed nothing
+            discourse.unsupported.append((0, 0, text, "nothing in it could be read as a change of the path"))
     constraints = []
     for order, d in enumerate(discourse.drafts):
         out: dict[str, Any] = {"type": d.type}

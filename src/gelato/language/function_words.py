@@ -127,6 +127,10 @@ FILLERS = frozenset(
      "right now", "right away", "somewhat more", "instead", "wherever", "mostly", "generally", "ensure",
      "remember to", "do", "does", "doing", "in", "there is", "here", "whoa", "woah", "hey", "oh", "oops",
      "wow", "hmm", "uh", "um", "ah", "alright", "all right", "yes", "yeah", "sorry", "actually", "hi",
+     # "confine the motion to the first quadrant", "limit z to 1.2 m"
+     "confine", "confined", "restrict", "restricted", "constrain", "constrained",
+     "limit", "cap", "clamp",
+     "behind you", "behind us", "behind me",  # "once the X is behind you": passed (PASSING), no move back
      "hello", "sir", "to spare", "plenty of", "enough", "end effector", "your end effector", "in the end",
      "at all times", "all the time", "the whole time", "the entire time", "all the way", "the entire way",
      "from start to finish", "from start to end", "from beginning to end", "from the start to the end",

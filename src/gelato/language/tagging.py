@@ -137,7 +137,35 @@ def tag(words: Sequence[str], grounder: Grounder) -> list[Item]:
             items.append(Item("word", i, i + 1, words[i]))
             i += 1
     followed = [k + 1 < len(items) and items[k + 1].category == "amount" for k in range(len(items))]
-    return [_as_bound(item, before_amount) for item, before_amount in zip(items, followed, strict=True)]
+    items = [_as_bound(item, before_amount) for item, before_amount in zip(items, followed, strict=True)]
+    return [_speed_verb(items, k) for k in range(len(items))]
+
+
+#: verbs of going up or down that, before "to" and a speed, change the speed ("drop to 0.1 m/s", "fall to
+#: half the speed", "rise to 0.3 m/s"): no move
+_SPEED_VERBS = frozenset(["drop", "drops", "fall", "falls", "sink", "sinks", "rise", "rises", "climb",
+                          "climbs", "drop down", "come down", "go down", "go up"])  # fmt: skip
+
+
+def _speed_verb(items: Sequence[Item], k: int) -> Item:
+    item = items[k]
+    if item.category != "action" or item.text not in _SPEED_VERBS or k + 2 >= len(items):
+        return item
+    if items[k + 1].text != "to":
+        return item
+    target = items[k + 2]
+    speed = (
+        target.category == "amount" and isinstance(target.value, Amount) and target.value.kind == "speed"
+    ) or (
+        target.category == "action"
+        and isinstance(target.value, Action)
+        and target.value.type == "speed"
+        and target.value.factor is not None
+    )
+    if not speed:
+        return item
+    direction = "faster" if item.text in ("rise", "rises", "climb", "climbs", "go up") else "slower"
+    return Item("action", item.start, item.end, item.text, Action("speed", direction))
 
 
 def range_spans(words: Sequence[str]) -> list[tuple[int, int]]:
@@ -174,13 +202,29 @@ def axis_spans(words: Sequence[str]) -> list[tuple[int, int]]:
     return spans
 
 
+#: nouns of an interval of values ("in the range -0.4 to 0.3", "within the interval from 1 to 1.2")
+_RANGE_NOUNS = frozenset(["range", "interval", "band"])
+
+
+def _range_start(words: Sequence[str], i: int) -> int | None:
+    """Where the first number of a range starting at ``words[i]`` is ("between A and B", "range (from) A to
+    B"), or None."""
+    if words[i] == "between":
+        return i + 1
+    if words[i] not in _RANGE_NOUNS:
+        return None
+    return i + 2 if i + 1 < len(words) and words[i + 1] in ("from", "of", "between") else i + 1
+
+
 def _range_at(words: Sequence[str], i: int, amounts: dict[int, Amount]) -> tuple[int, float, float] | None:
     """(end, low, high) of "between A and B" at ``words[i]``; a bare A takes B's unit (between 90 and
     120 cm: 0.9 to 1.2 m)."""
-    if words[i] != "between" or i + 1 not in amounts:
+    start = _range_start(words, i)
+    if start is None or start not in amounts:
         return None
-    first = amounts[i + 1]
-    if first.end >= len(words) or words[first.end] != "and" or first.end + 1 not in amounts:
+    first = amounts[start]
+    joins = ("and",) if words[i] == "between" else ("to", "and", "through")
+    if first.end >= len(words) or words[first.end] not in joins or first.end + 1 not in amounts:
         return None
     second = amounts[first.end + 1]
     kinds = {first.kind, second.kind}
