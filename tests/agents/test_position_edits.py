@@ -650,3 +650,29 @@ def test_a_pattern_flattened_over_one_stretch_and_doubled_over_another_fails() -
     tall = original.copy()
     tall[:, :3] += offset * np.where((s > 0.3) & (s < 0.55), 1.6, 1.0)[:, None]
     assert "pattern_peak" in failing(original, tall, cons)
+
+
+def test_a_pattern_that_turns_sharply_on_a_steep_climb_is_not_taken_as_asked() -> None:
+    """Where the path climbs almost vertically its "across" is the few millimetres it wanders, and a sine
+    across them turns 148 degrees; the sharp turns are allowed from the path *before* the pattern (a
+    zigzag of centimetres asks for none over 120 degrees), so the observer says so instead of taking the
+    kink as part of what was asked."""
+    from gelato.trajectory.spacing import measured_course, turning_angles
+
+    flat = np.column_stack([np.linspace(-0.5, 0.0, 50), np.zeros(50), np.full(50, 0.95)])
+    t = np.linspace(0.0, 1.0, 21)[1:]
+    climb = np.column_stack(
+        [
+            0.004 * np.sin(9 * np.pi * t),
+            0.004 * np.cos(7 * np.pi * t) - 0.004,
+            np.linspace(0.95, 1.15, 21)[1:],
+        ]
+    )
+    top = np.column_stack([np.linspace(0.0, 0.5, 51)[1:], np.zeros(50), np.full(50, 1.15)])
+    path = np.vstack([flat, climb, top])
+    original = np.column_stack([path, np.full(len(path), 0.1)])
+    cons = [{"type": "pattern", "kind": "sine", "amplitude": 0.03, "periods": 4}]
+    out = engine(original, cons)
+    turns = np.degrees(turning_angles(measured_course(out[:, :3])))
+    assert turns.max() > 120.0  # recomputed here: the kink is there
+    assert "sharp_turns" in failing(original, out, cons)

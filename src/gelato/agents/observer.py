@@ -113,6 +113,8 @@ class Observer:
         )
         # the kinks check measures the change from the reference as a bound clips it (the clip is asked)
         self._kink_reference = sanity_reference(self.original, self.constraints, scene, self.config)
+        patterns = [i for i, r, _ in self.edits.stages if r.type == "pattern"]
+        self._turn_reference = self.edits.before(patterns[0]) if patterns else None
         self._energy = bending_energy(measured_course(positions))
 
     def observation(self, modified: ArrayLike) -> Observation:
@@ -139,7 +141,7 @@ class Observer:
         safety = compute_safety(w1[:, :3], scene, cfg.margin_m, cfg, self._clearance)
         sanity = sanity_checks(
             w0, w1, self.changes, cfg, self._energy, hold_start=not moves_start(self.constraints),
-            kink_reference=self._kink_reference,
+            kink_reference=self._kink_reference, turn_reference=self._turn_reference,
         )  # fmt: skip
         sanity += tuple(Check.from_mapping(r) for extra in cfg.extra_checks for r in extra(w0, w1))
         verdict = Verdict.from_checks(tuple(checks), safety, sanity)

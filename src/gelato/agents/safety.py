@@ -225,11 +225,15 @@ def sanity_checks(
     *,
     hold_start: bool = True,
     kink_reference: Array | None = None,
+    turn_reference: Array | None = None,
 ) -> tuple[Check, ...]:
     """Smoothness, the fixed start and the unasked changes (``changes``: "positions" and/or "speeds").
 
     ``kink_reference``: what the ``kinks`` check measures the change from (``original`` when None) — the
-    original as a bound clips it, whose flattening of a recording's jitter is asked for (issue #21)."""
+    original as a bound clips it, whose flattening of a recording's jitter is asked for (issue #21);
+    ``turn_reference``: what the sharp turns are allowed from (``original`` when None) — the path before
+    a pattern: a zigzag of a few centimetres asks for no turn over 120 degrees, and one that turned 133
+    degrees on a steep climb (its "across" flips there) was taken as asked."""
     cfg = config
     k = course_points(original[:, :3])
     e0 = bending_energy(measured_course(original[:, :3], k)) if original_energy is None else original_energy
@@ -262,7 +266,7 @@ def sanity_checks(
             )
         )
     if "positions" in changes:
-        checks.append(_sharp_turns(original, modified, cfg))
+        checks.append(_sharp_turns(original if turn_reference is None else turn_reference, modified, cfg))
         if len(original) > 3 and course_points(original[:, :3]) < len(original):
             checks.append(_kinks(original if kink_reference is None else kink_reference, modified, cfg))
     else:
