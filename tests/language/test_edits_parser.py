@@ -743,3 +743,35 @@ def test_an_instruction_read_as_nothing_is_reported_never_silent(text):
     out = parse_instruction(text, gelato.scene.scene_from_dict(KITCHEN))
     assert out["constraints"] == [] and len(out["unsupported"]) == 1
     assert out["unsupported"][0]["text"] == text
+
+
+# -- the held-out set 4 families (paraphrases of our own) ----------------------------------------
+
+
+def test_two_sides_of_an_axis_read_together_and_an_inverted_pair_is_refused(scenes):
+    (c,) = parse_instruction("limit x to min 0.1 / max 0.3", scenes["kitchen"])["constraints"]
+    assert (c["axis"], c["min"], c["max"]) == ("x", 0.1, 0.3)
+    with pytest.raises(ConstraintError):
+        parse_instruction("limit x to min 0.3 / max 0.1", scenes["kitchen"])
+
+
+def test_plus_or_minus_around_zero_is_a_range(scenes):
+    (c,) = parse_instruction("keep y within ±0.2 m", scenes["kitchen"])["constraints"]
+    assert (c["axis"], c["min"], c["max"]) == ("y", -0.2, 0.2)
+
+
+def test_ordinals_in_digits_name_quadrants(scenes):
+    out = parse_instruction("stay in the 3rd quadrant", scenes["kitchen"])
+    assert [(c["axis"], c.get("min"), c.get("max")) for c in out["constraints"]] == [
+        ("x", None, 0.0), ("y", None, 0.0)]  # fmt: skip
+
+
+def test_no_part_of_the_path_is_a_negation(scenes):
+    out = parse_instruction("no portion of the trajectory should pass over the kettle", scenes["kitchen"])
+    assert _keys(out) == [("not_over", None, None, "kettle")]
+
+
+def test_at_a_standstill_is_a_stop_not_an_object(scenes):
+    out = parse_instruction("be at a standstill 5 cm before the kettle", scenes["kitchen"])
+    assert _keys(out) == [("stop", None, None, "kettle")]
+    assert _fields(out, "within") == [{"within": 0.05}]

@@ -942,6 +942,9 @@ def _axis_reading(clause: Clause, axis_item: Item, negated: bool) -> Reading | N
     if ranges:
         lo, hi = _pair(ranges[0].value)
         return Reading([Edit("bound", None, {"axis": axis, "min": lo, "max": hi})])
+    symmetric = _plus_or_minus(clause, axis_item)
+    if symmetric is not None:  # "x within ±0.35 m", "keep y to plus or minus 0.2"
+        return Reading([Edit("bound", None, {"axis": axis, "min": -symmetric, "max": symmetric})])
     side, rest = _sign_near(words, axis_item.start, axis_item.end)
     before = [w for w in words[: axis_item.start] if w != "the"][-1:]
     if (
@@ -957,11 +960,54 @@ def _axis_reading(clause: Clause, axis_item: Item, negated: bool) -> Reading | N
         side = "max" if side == "min" else "min"
     value = 0.0
     numbers = [a for a, *_ in clause.amounts if a.kind in ("length", "bare") and a.start >= axis_item.end]
+    both = None if negated else _two_sides(clause, axis_item, numbers)
+    if both is not None:  # "clamp y to min 0.1 / max 0.4", "x above 0.1 and below 0.3"
+        lo, hi = both
+        if lo > hi:
+            raise ConstraintError(
+                f"the lower bound {lo:g} m of {axis} is above its upper bound {hi:g} m in {_quoted(clause)}"
+            )
+        return Reading([Edit("bound", None, {"axis": axis, "min": lo, "max": hi})])
     if numbers:
         value = numbers[0].value
     elif rest and rest[0] not in ("zero", "0") and any(w in NUMBER_WORDS for w in rest[:1]):
         value = float(NUMBER_WORDS[rest[0]])
     return Reading([_axis_bound(axis, side, value)])
+
+
+_PLUS_OR_MINUS = (("±",), ("plus", "or", "minus"), ("plus", "minus"))
+
+
+def _plus_or_minus(clause: Clause, axis_item: Item) -> float | None:
+    """The half width of a range around zero said after an axis ("x within ±0.35 m"), else None."""
+    words = clause.words
+    for a, *_ in clause.amounts:
+        if a.kind not in ("length", "bare") or a.start < axis_item.end or a.value <= 0:
+            continue
+        if any(tuple(words[max(0, a.start - len(p)) : a.start]) == p for p in _PLUS_OR_MINUS):
+            return a.value
+    return None
+
+
+def _two_sides(clause: Clause, axis_item: Item, numbers: Sequence[Amount]) -> tuple[float, float] | None:
+    """The (min, max) of an axis when a comparison of each side comes after it with its own number
+    ("y min 0.1 max 0.4", "x above 0.1 and below 0.3"), else None."""
+    words = clause.words
+    sides: dict[str, float] = {}
+    for a in numbers:
+        i = a.start
+        found = None
+        for length in range(min(5, i - axis_item.end), 0, -1):
+            phrase = " ".join(words[i - length : i])
+            if phrase in SIGNS:
+                found = SIGNS[phrase]
+                break
+        if found is None or found in sides:
+            return None
+        sides[found] = a.value
+    if set(sides) != {"min", "max"}:
+        return None
+    return sides["min"], sides["max"]
 
 
 #: verbs that cap a coordinate at the number after "to" ("limit z to 1.2 m")

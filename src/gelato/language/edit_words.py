@@ -35,7 +35,8 @@ __all__ = [
 #: stopping early (the path is cut where it comes near the object): "stop when you get near the X".
 #: With "at the end" / "at the goal" these are a decelerate profile to a stop instead.
 STOPS = frozenset(
-    ["stop", "stops", "halt", "halts", "stop moving", "stop the motion", "stop the path", "stop short of",
+    ["be at a standstill", "at a standstill",
+     "stop", "stops", "halt", "halts", "stop moving", "stop the motion", "stop the path", "stop short of",
      "stop short", "come to a standstill", "cut the path off", "cut off the path", "cut the path short",
      "cut the trajectory off", "cut off the trajectory", "cut the trajectory short", "cut the motion short",
      "cut the motion off", "stop the movement",

@@ -26,6 +26,13 @@ _PATH_NOUNS = frozenset(
 _SUBJECT_VERBS = frozenset(["is", "are", "was", "has", "have", "gets", "got", "comes", "came", "goes",
                             "went", "moves", "reaches", "reached", "passes", "passed", "nears", "arrives",
                             "arrived", "approaches", "clears", "cleared", "will", "should"])  # fmt: skip
+#: words no object name is made of when the scene has none so called: modal and plain verbs ("no part of
+#: the path *may lie* above ...", "all motion has to *happen* in ..."), fixed nouns of a state ("at a
+#: *standstill*") and adjectives before an amount ("a *good* 25 cm")
+_NOT_NOUNS = frozenset(["may", "might", "must", "can", "could", "should", "would", "shall", "will",
+                        "happen", "happens", "occur", "occurs", "lie", "lies", "be", "remain", "remains",
+                        "standstill", "good", "full", "whole", "solid", "generous", "safe", "further",
+                        "extra", "more"])  # fmt: skip
 _DEICTIC_DETERMINERS = frozenset(["this", "that", "these", "those"])
 _SPEED_WORDS = frozenset(["speed", "pace", "velocity", "the speed", "the pace", "your speed"])
 
@@ -106,12 +113,17 @@ def _noun_phrase(items: Sequence[Item], k: int, anchored: bool) -> tuple[Mention
         # "the height of the trajectory", "at a point 10 cm left": the path itself or a place, unless
         # the scene has such an object
         head = words[-1].removesuffix("'s")  # "the path's end"
-        mention.vague = head in _PATH_NOUNS or head in REGION_NOUNS or subject
+        mention.vague = head in _PATH_NOUNS or head in REGION_NOUNS or subject or _no_noun(words)
         return mention, k
     if deictic and anchored:  # "avoid that"; at a clause's start "that" is a conjunction ("... that you")
         kind = "all" if deictic in ("these", "those") else "one"
         return Mention(anaphor=kind, word=deictic, start=start, end=end), k
     return None, k
+
+
+def _no_noun(words: Sequence[str]) -> bool:
+    """Are the words no noun phrase: a verb or a fixed word (:data:`_NOT_NOUNS`)?"""
+    return any(w in _NOT_NOUNS for w in words)
 
 
 def _mover(words: Sequence[str]) -> bool:

@@ -34,11 +34,13 @@ SPLIT_PUNCTUATION = frozenset(".,;:!?")
 # a number ("0.3", "10", "-0.3" after a space: "between -0.3 and 0.3"), a word (letters with inner
 # apostrophes: "don't"), a sign that is a word ("90°", "x > 0", "x = 0.6"), or one punctuation mark
 _TOKEN = re.compile(
-    r"(?P<num>(?<![\w.])-(?=\d)\d+(?:\.\d+)?|\d+(?:\.\d+)?)|(?P<word>[^\W\d_]+(?:'[^\W\d_]+)*)"
-    r"|(?P<sign><=|>=|[°<>=≤≥])|(?P<punct>[.,;:!?%])"
+    r"(?P<ord>(?<![\w.])[1-4](?:st|nd|rd|th)\b)|(?P<num>(?<![\w.])-(?=\d)\d+(?:\.\d+)?|\d+(?:\.\d+)?)|(?P<word>[^\W\d_]+(?:'[^\W\d_]+)*)"
+    r"|(?P<sign><=|>=|[°<>=≤≥±])|(?P<punct>[.,;:!?%])"
 )
 #: signs read as words: "≤" is "<=", "≥" is ">="
 _SIGNS = {"≤": "<=", "≥": ">="}
+#: ordinals in digits read as words ("the 2nd quadrant" is "the second quadrant")
+_ORDINALS = {"1st": "first", "2nd": "second", "3rd": "third", "4th": "fourth"}
 _APOSTROPHES = str.maketrans({"\u2019": "'", "\u2018": "'", "\u02bc": "'", "`": "'", "\u00b4": "'"})
 
 
@@ -80,6 +82,8 @@ def tokenize(text: str) -> list[Token]:
     for m in _TOKEN.finditer(flat):
         kind = m.lastgroup or "word"
         word = m.group().lower() if flat.isascii() else normalise_word(m.group())
+        if kind == "ord":
+            kind, word = "word", _ORDINALS.get(word, word)
         if kind == "sign":
             kind, word = "word", _SIGNS.get(word, word)
         if kind == "word" and word.endswith("'"):
