@@ -583,6 +583,12 @@ class Finding:
         )
 
 
+def _moved_too(i: int, rule: str, limit: float) -> Finding:
+    """A rule not judged because another constraint of the command changes positions too."""
+    why = "not judged: another constraint of the command changes positions"
+    return Finding(i, rule, True, 0.0, limit, 0.0, why)
+
+
 def _largest(
     i: int | None, rule: str, values: np.ndarray, limit: float, tol: float = 0.0, where: str = "waypoint"
 ) -> Finding:
@@ -1139,8 +1145,7 @@ class Checker:
         bound = max(LOCAL_TOL, LOCAL_FRACTION * size)
         name = "local: farthest waypoint from the original path, far from the target"
         if self._other_position_change(i):
-            why = "not judged: another constraint of the command changes positions"
-            return Finding(i, name, True, 0.0, bound, 0.0, why)
+            return _moved_too(i, name, bound)
         d0 = self.dist(c["target"], "original")
         e0 = distance_error(d0)
         j0 = int(np.argmin(d0))
@@ -1584,8 +1589,7 @@ class Checker:
             )
         ]
         if self._other(i, POSITION_TYPES - {"extend"}):
-            why = "not judged: another constraint of the command changes positions"
-            out.append(Finding(i, "extend: the path followed", True, 0.0, FOLLOW_TOL, 0.0, why))
+            out.append(_moved_too(i, "extend: the path followed", FOLLOW_TOL))
             return out
         size = course_size(o)
         pts, _, _ = course_arcs(o, size)
@@ -1662,8 +1666,7 @@ class Checker:
             )
         ]
         if self._other(i, POSITION_TYPES - {"stop"}):
-            why = "not judged: another constraint of the command changes positions"
-            out.append(Finding(i, "stop: the original up to the cut", True, 0.0, STOP_TOL, 0.0, why))
+            out.append(_moved_too(i, "stop: the original up to the cut", STOP_TOL))
             return out
         beyond = polyline_distance(m, plan["verts"])
         out.append(_largest(i, "stop: nothing but the original up to the cut", beyond, STOP_TOL, tol))
@@ -1826,17 +1829,7 @@ class Checker:
             )
         ]
         if self._other(i, POSITION_TYPES - {"not_over"}):
-            out.append(
-                Finding(
-                    i,
-                    "not_over: the least lateral change",
-                    True,
-                    0.0,
-                    0.0,
-                    0.0,
-                    "not judged: another constraint of the command changes positions",
-                )
-            )
+            out.append(_moved_too(i, "not_over: the least lateral change", 0.0))
             return out
         o = self.o[:, :3]
         # with several not_over of one command, each judges the least change over all their targets
@@ -1906,17 +1899,7 @@ class Checker:
             )
         ]
         if self._other(i, POSITION_TYPES - {"bound"}):
-            out.append(
-                Finding(
-                    i,
-                    "bound: the least change",
-                    True,
-                    0.0,
-                    BOUND_TOL,
-                    0.0,
-                    "not judged: another constraint of the command changes positions",
-                )
-            )
+            out.append(_moved_too(i, "bound: the least change", BOUND_TOL))
             return out
         expected = clip_to(self.o[:, :3], self._bounds())
         gap = np.linalg.norm(p - expected, axis=1)
@@ -2089,10 +2072,7 @@ class Checker:
             )
         )
         if self._other(i, POSITION_TYPES - {"smooth_corners"}):  # the other change may move ends and path
-            why = "not judged: another constraint of the command changes positions"
-            out.append(
-                Finding(i, "smooth_corners: ends kept, near the path", True, 0.0, POSITION_TOL, 0.0, why)
-            )
+            out.append(_moved_too(i, "smooth_corners: ends kept, near the path", POSITION_TOL))
             return out
         ends = float(max(np.linalg.norm(m[0] - o[0]), np.linalg.norm(m[-1] - o[-1])))
         out.append(
@@ -2401,8 +2381,7 @@ class Checker:
             )
         )
         if self._other(i, POSITION_TYPES - {"pattern"}):  # the other change may move the ends
-            why = "not judged: another constraint of the command changes positions"
-            out.append(Finding(i, "pattern: the ends blended in", True, 0.0, POSITION_TOL, 0.0, why))
+            out.append(_moved_too(i, "pattern: the ends blended in", POSITION_TOL))
             return out
         ends = float(max(abs(e[0]), abs(e[-1]), np.linalg.norm(m[-1] - o[-1])))
         out.append(
