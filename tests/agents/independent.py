@@ -79,11 +79,12 @@ unread):
   the mean speed, its slope of the direction's sign and the acceleration within 10 %; without an
   acceleration the fitted change over the path at least 15 % of the mean speed (never a constant speed).
 * **pattern** — the offset across the original's horizontal direction of motion changes sides
-  ``2 periods - 1`` times (offsets under 2 % of the amplitude have no side); every window of half a
-  period (plus two waypoint spacings) between 10 % and 90 % of the length reaches 75 % of the amplitude;
-  no offset over 125 %; no offset at the ends. Periods by default one per 20 cm (rounded down) of the
-  path or of its horizontal part (the fewer), at least 2. With another position change in the command,
-  the offset's mean over a period is removed and the ends are not judged.
+  ``floor(2 periods h) - 1`` times (between every two whole half waves, over the fraction ``h`` of the
+  length that is horizontal: a steep climb has no horizontal across; offsets under 2 % of the
+  amplitude have no side); every window of half a period (plus two waypoint spacings) between 10 % and
+  90 % of the length reaches 75 % of the amplitude; no offset over 125 %; no offset at the ends.
+  Periods by default the path's length over 20 cm, at least 2. With another position change in the
+  command, the offset's mean over a period is removed and the ends are not judged.
 
 Where the sampling error leaves a waypoint's membership of a set open, every rule takes the reading
 most favourable to the result (a rule fails only when it fails for every reading).
@@ -2316,9 +2317,9 @@ class Checker:
         length = float(arc[-1])
         # docs/edits.md: "defaults scale with intensity": 0.02 m x I without an amplitude
         amplitude = float(c.get("amplitude") or PATTERN_AMPLITUDE * float(c.get("intensity", 1.0)))
-        # the default, one period per 20 cm of path: of the path or of its horizontal part (fewer)
-        flat_length = float(np.linalg.norm(np.diff(o - np.outer(o @ up, up), axis=0), axis=1).sum())
-        per = math.floor(min(length, flat_length) / PATTERN_LENGTH)
+        # the default (docs/edits.md): the path's length / 20 cm, at least 2 (not a whole number: the
+        # mean over a period removes a pattern's own offset only over its own period)
+        per = length / PATTERN_LENGTH
         periods = float(c["periods"]) if c.get("periods") else float(max(PATTERN_MIN_PERIODS, per))
         # across the direction of motion: the chord over about 2 cm of the original, its horizontal normal
         mean_step = length / max(n - 1, 1)
@@ -2337,7 +2338,11 @@ class Checker:
         out = []
         big = np.flatnonzero(np.abs(e) >= PATTERN_SIGN_FLOOR * amplitude)
         changes = int(np.sum(np.diff(np.sign(e[big])) != 0)) if len(big) else 0
-        need = math.ceil(2.0 * periods - 1.0 - 1e-9)
+        # a sign change between every two whole half waves (a fraction of one at the end is in the blend)
+        # of the path's horizontal part: where the path climbs steeply there is no horizontal across
+        flat_length = float(np.linalg.norm(np.diff(o - np.outer(o @ up, up), axis=0), axis=1).sum())
+        flat = min(1.0, flat_length / length) if length > 0.0 else 1.0
+        need = math.floor(2.0 * periods * flat + 1e-9) - 1
         out.append(
             Finding(
                 i,

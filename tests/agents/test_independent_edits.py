@@ -561,6 +561,14 @@ def test_pattern_degenerate_reshapings_fail() -> None:
     assert_fails(scene(), original, loose, c, "ends")
 
 
+def test_pattern_default_periods_are_the_length_over_20_cm() -> None:
+    """1.3 m of path: 6.5 periods by default (not rounded), 12 sign changes; 5.5 periods are too few."""
+    original = line(n=131, length=1.3)
+    c = [{"type": "pattern", "kind": "sine", "amplitude": None, "periods": None}]
+    assert_passes(scene(), original, waved(original, 0.02, 6.5), c)
+    assert_fails(scene(), original, waved(original, 0.02, 5.5), c, "changes sides")
+
+
 # -- a resampling edit beside a speed edit ------------------------------------------------------------
 def test_stop_and_section_are_judged_on_the_cut_path() -> None:
     original = line()

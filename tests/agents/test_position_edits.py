@@ -676,3 +676,38 @@ def test_a_pattern_that_turns_sharply_on_a_steep_climb_is_not_taken_as_asked() -
     turns = np.degrees(turning_angles(measured_course(out[:, :3])))
     assert turns.max() > 120.0  # recomputed here: the kink is there
     assert "sharp_turns" in failing(original, out, cons)
+
+
+@pytest.mark.parametrize("sigma", [0.004, 0.011, 0.03])
+def test_the_corner_rounding_average_is_the_gaussian_integral(sigma: float) -> None:
+    """The smoothing of corners' average (one fixed kernel on a grid) against a quadrature of the
+    polyline, continued past its ends by odd reflection, times a Gaussian truncated at 4 sigma."""
+    from scipy.integrate import quad
+    from scipy.stats import norm
+
+    rng = np.random.default_rng(3)
+    p = np.cumsum(rng.normal(0.0, 0.02, (25, 3)), axis=0)
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))])
+    length = float(s[-1])
+
+    def at(t: float, k: int) -> float:
+        if t < 0.0:
+            return 2.0 * p[0, k] - float(np.interp(-t, s, p[:, k]))
+        if t > length:
+            return 2.0 * p[-1, k] - float(np.interp(2.0 * length - t, s, p[:, k]))
+        return float(np.interp(t, s, p[:, k]))
+
+    queries = np.array([0.0, 0.013, 0.2 * length, 0.5 * length, length - 0.01, length])
+    got = pe._gaussian(p, s, queries, sigma)
+    mass = norm.cdf(4.0) - norm.cdf(-4.0)
+    for q, row in zip(queries, got, strict=True):
+        breaks = [b for b in np.concatenate([s, -s[1:], 2.0 * length - s[:-1]]) if abs(b - q) < 4 * sigma]
+        for k in range(3):
+            value = quad(
+                lambda t, k=k, q=q: at(t, k) * norm.pdf((t - q) / sigma) / sigma,
+                q - 4 * sigma, q + 4 * sigma, points=breaks or None, limit=200,
+            )[0]  # fmt: skip
+            # the grid is interpolated between its points (sigma / 4 apart): a query off the grid is
+            # within the path's bend over that spacing (measured: under 1.5 % of what the average moves
+            # a point; 2 % of sigma is a fifth of that move or less)
+            assert row[k] == pytest.approx(value / mass, abs=0.02 * sigma)

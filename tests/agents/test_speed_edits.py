@@ -203,6 +203,35 @@ def test_a_turn_speed_that_slowed_everything_fails() -> None:
     assert kinds_failed(v) == {"elsewhere"}
 
 
+def two_corners(n: int = 90) -> np.ndarray:
+    """Three 40 cm legs with a 90 deg and a 60 deg corner between them, level, at 0.95 m."""
+    a, b = np.array([-0.6, -0.2]), np.array([-0.2, -0.2])
+    c = b + np.array([0.0, 0.4])
+    d = c + 0.4 * np.array([np.cos(np.radians(30.0)), np.sin(np.radians(30.0))])
+    legs = [np.linspace(p, q, n // 3, endpoint=k == 2) for k, (p, q) in enumerate([(a, b), (b, c), (c, d)])]
+    xy = np.vstack(legs)
+    return np.column_stack([xy, np.full(len(xy), 0.95), np.full(len(xy), V)])
+
+
+def test_the_turns_rounded_corners_slow_in_are_the_turns_as_given() -> None:
+    """'round the corners and slow down in the sharp turns': the rounding makes the corners gentler
+    than the angle, and they are still the turns the words name — both are slowed, judged from the
+    corners' places as built (not from the engine's zone)."""
+    path = two_corners()
+    recs = [{"type": "smooth_corners"}, {"type": "turn_speed", "direction": "slower"}]
+    out = engine(path, recs)
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path[:, :2], axis=0), axis=1))])
+    for corner_arc in (0.4, 0.8):  # the corners, by construction
+        near = np.abs(arc - corner_arc) <= 0.03
+        assert np.all(out[near, 3] <= 0.85 * V + 1e-9), corner_arc
+    assert observe(path, out, SCENE, recs).success
+    # the degenerate result: the corners rounded, only the sharper one slowed — fails
+    one = out.copy()
+    second = np.abs(arc - 0.8) <= 0.1
+    one[second, 3] = V
+    assert "turn_speed" in kinds_failed(verdict_of(path, one, recs))
+
+
 def test_a_climb_that_changed_the_wrong_segments_fails() -> None:
     path = corner()
     rec = {"type": "climb", "slope": "rising", "direction": "faster", "delta": 0.1}

@@ -152,12 +152,14 @@ def parts(obs: Any) -> dict[int, Part]:
             obs.__dict__[_CACHE] = found
             return found
     p = obs.original[:, :3]
+    view = getattr(obs, "edits", None)  # the path before the shape edits: its turns are the ones named
+    turns_on = None if view is None else se.turns_read_on(p, view.source[:, :3], obs.constraints)
     out: dict[int, Part] = {}
     for i, rec in enumerate(obs.constraints):
         if rec.type not in se.ZONE_TYPES:
             continue
         d0 = obs.distance_to(rec.target, "original") if rec.type == "section" else None
-        z = se.zone(rec, p, obs.scene, obs.config.section_end_fraction, d0)
+        z = se.zone(rec, p, obs.scene, obs.config.section_end_fraction, d0, turns_on)
         turn = rec.type == "turn_speed" and z.any()
         cover = where.near_arc(p, z, obs.config.turn_transition_m) if turn else z
         out[i] = Part(z, cover, se.edit_key(rec, se.zone_length(p, z)), _empty_reason(rec, obs, z))

@@ -377,32 +377,54 @@ def _reflected(p: Array, s: Array, x: Array) -> Array:
     return pts
 
 
-def _gaussian(p: Array, s: Array, at: Array, sigma: float) -> Array:
-    """``(Q, 3)`` the path's Gaussian average (width ``sigma`` of arc) at arc positions ``at``, the path
-    continued past its ends by odd reflection (so each end stays where it is).
+#: the Gaussian average's grid: this many samples per ``sigma`` of arc, out to this many ``sigma``.
+_GAUSS_STEPS, _GAUSS_REACH = 4, 4
 
-    The path is sampled every ``sigma / 4`` of arc over the reach, and that polyline convolved exactly
-    (each segment's integral in closed form) at the same spacing, then interpolated at ``at``: the cost
-    does not grow with the waypoint count."""
+
+def _gauss_kernel() -> Array:
+    """``(2 R + 1,)`` the weights of the grid points ``-R .. R`` about a grid point (``R = steps *
+    reach``) in the exact Gaussian average of the polyline through them, normalised.
+
+    Segment ``o`` (from point ``o - R`` to ``o - R + 1``, in units of ``sigma / steps``) carries the
+    Gaussian's mass ``m_o`` over it and its first moment ``sigma mu_o``; on it the path is ``p_o + (p_o+1
+    - p_o)(t - t_o) / h``, so its share of the average is ``m_o p_o + (p_o+1 - p_o) (steps mu_o - (o - R)
+    m_o)``: linear in the points, with weights that do not depend on ``sigma`` (the grid is in units of
+    it)."""
     from scipy.special import ndtr
 
-    reach = 4.0 * sigma
-    h = sigma / 4.0
-    a0, a1 = float(at.min()), float(at.max())
-    grid = np.arange(a0 - reach, a1 + reach + h, h)
-    pts = _reflected(p, s, grid)
-    query = np.append(np.arange(a0, a1, h), a1)
-    sa, sb = grid[:-1], grid[1:]
-    slope = np.diff(pts, axis=0) / (sb - sa)[:, None]  # p(t) = base + slope t on a segment
-    base = pts[:-1] - slope * sa[:, None]
-    ua = (sa[None, :] - query[:, None]) / sigma
-    ub = (sb[None, :] - query[:, None]) / sigma
-    mass = ndtr(ub) - ndtr(ua)  # (Q, M) the weight of each segment
+    reach = _GAUSS_STEPS * _GAUSS_REACH
+    offset = np.arange(2 * reach) - reach
+    ua = offset / _GAUSS_STEPS
+    ub = ua + 1.0 / _GAUSS_STEPS
+    mass = ndtr(ub) - ndtr(ua)
     moment = (np.exp(-0.5 * ua**2) - np.exp(-0.5 * ub**2)) / np.sqrt(2.0 * np.pi)
-    total = mass @ base + query[:, None] * (mass @ slope) + sigma * (moment @ slope)
-    smooth = total / np.maximum(mass.sum(axis=1), 1e-300)[:, None]
-    if len(query) == 1:
+    lean = _GAUSS_STEPS * moment - offset * mass  # the weight of (p_o+1 - p_o) on segment o
+    kernel = np.zeros(2 * reach + 1)
+    kernel[:-1] += mass - lean
+    kernel[1:] += lean
+    return kernel / mass.sum()
+
+
+_GAUSS_KERNEL = _gauss_kernel()
+
+
+def _gaussian(p: Array, s: Array, at: Array, sigma: float) -> Array:
+    """``(Q, 3)`` the path's Gaussian average (width ``sigma`` of arc, truncated at 4 ``sigma``) at arc
+    positions ``at``, the path continued past its ends by odd reflection (so each end stays where it is).
+
+    The path is sampled every ``sigma / 4`` of arc over the reach, and that polyline convolved exactly
+    (each segment's integral in closed form: one fixed kernel on the grid, :func:`_gauss_kernel`) at the
+    grid points, then interpolated at ``at``: the cost grows linearly with the arc ``at`` spans over
+    ``sigma``, not with the waypoint count."""
+    reach = _GAUSS_STEPS * _GAUSS_REACH  # grid points either side
+    h = sigma / _GAUSS_STEPS
+    a0, a1 = float(at.min()), float(at.max())
+    count = int(np.ceil((a1 - a0) / h)) + 1  # grid points a0, a0 + h, ..., the last at or past a1
+    pts = _reflected(p, s, a0 + h * np.arange(-reach, count + reach))
+    smooth = np.column_stack([np.convolve(pts[:, k], _GAUSS_KERNEL[::-1], "valid") for k in range(3)])
+    if count == 1:
         return np.repeat(smooth, len(at), axis=0)
+    query = a0 + h * np.arange(count)
     return np.column_stack([np.interp(at, query, smooth[:, k]) for k in range(3)])
 
 
@@ -493,7 +515,7 @@ def _smooth_corner(
     centre = 0.5 * float(s0[run[0]] + s0[run[-1]])
     half = 0.5 * float(s0[run[-1]] - s0[run[0]])
     mine = np.flatnonzero(zone & (np.abs(s0 - centre) <= half + where.TURN_REACH_M + 1e-12))
-    s = course_arc(p)
+    s = s0 if p is p0 else course_arc(p)  # the first corner rounds the path as given
     tried: dict[int, tuple[float, Array] | None] = {}
 
     def attempt(level: int) -> tuple[float, Array] | None:
@@ -542,9 +564,10 @@ def smooth_corners_path(w: Array, rec: Any, defaults: EditDefaults) -> Array:
     zone = where.near_arc(p0, sharp, where.TURN_REACH_M)
     corners = _runs(sharp, s0, 2.0 * where.WINDOW_M)
     corners.sort(key=lambda r: -float(turns0[r].max()))
-    p = p0.copy()
+    p = p0
     for run in corners:
         p = _smooth_corner(p, p0, s0, run, float(turns0[run].max()), zone, limit, defaults)
+    p = p.copy()
     p[0], p[-1] = p0[0], p0[-1]  # exactly (the reflected average keeps them to a few micrometres)
     out[:, :3] = p
     return out

@@ -146,6 +146,7 @@ def solve(
     w0 = np.ascontiguousarray(initial.waypoints, dtype=np.float64)
     # the shape edits (stop, extend, smooth_corners, pattern) edit the path before the iterations, which
     # then run from it (rest shape and F_self included): the observer's reference (engine/position_edits)
+    given = w0
     w0 = position_edits.apply_shape_edits(w0, fields, cfg)
     reference = w0
     n = len(w0)
@@ -182,7 +183,7 @@ def solve(
         )  # fmt: skip
     # speed profiles and the speed edits of parts of the path shape the speed channel after the
     # iterations (engine/speed_edits.py: the scaling profiles, then the setting ones, then the zones)
-    w[:, 3] = speed_edits.apply_speed_edits(w, reference, fields, cfg)
+    w[:, 3] = speed_edits.apply_speed_edits(w, reference, fields, cfg, given)
     exempt = _exempt(w0[:, :3], fixed, fields, cfg.margin_m)
     passes = 0
     report = check_safety(w, fields, cfg, exempt)

@@ -56,6 +56,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from gelato.engine import where, whole_path
+from gelato.engine.position_edits import RESAMPLING_TYPES
 from gelato.trajectory.spacing import local_spacing
 
 __all__ = [
@@ -145,17 +146,33 @@ def section_passes(
     return bool(end_fraction * total < s[k] < (1.0 - end_fraction) * total), k
 
 
+def turns_read_on(reference: Array, given: Array, records: Sequence[Any]) -> Array:
+    """The path whose turns and climbs the zone edits name: the path as ``given`` when the command's
+    shape edits keep every waypoint where it was along the path (smooth_corners, pattern: they move it
+    across), else the ``reference`` (the path after them). "Round the corners and slow down in the
+    turns" slows in the turns the user saw: the rounding makes them gentler, they are still the turns
+    (read on the rounded path, a corner rounded below the angle would be no turn at all)."""
+    if any(getattr(r, "type", None) in RESAMPLING_TYPES for r in records):
+        return reference
+    return given
+
+
 def zone(
     rec: Any,
     positions: Array,
     scene: Any,
     end_fraction: float = SECTION_END_FRACTION,
     distances: Array | None = None,
+    turns_on: Array | None = None,
 ) -> Mask:
     """``(N,)`` the waypoints a zone edit names, read on ``positions`` (the original). A section whose
     target the path never passes names none. ``distances``: a section's signed distances of
-    ``positions`` to its target, when already known."""
+    ``positions`` to its target, when already known; ``turns_on``: the positions a turn_speed's turns
+    and a climb's slopes are read on when not ``positions`` (:func:`turns_read_on`; the same
+    waypoints)."""
     p = np.asarray(positions, dtype=np.float64)[:, :3]
+    if turns_on is not None and rec.type in ("turn_speed", "climb"):
+        p = np.asarray(turns_on, dtype=np.float64)[:, :3]
     if rec.type == "section":
         if rec.target not in scene.names:  # the scene's own error, as every look-up gives it
             scene.index(rec.target)
@@ -342,10 +359,14 @@ def _set_profile(f: Any, v: Array, v0: Array, p0: Array, positions: Array, cfg: 
     return out
 
 
-def apply_speed_edits(waypoints: Array, original: Array, fields: Any, cfg: Any) -> Array:
+def apply_speed_edits(
+    waypoints: Array, original: Array, fields: Any, cfg: Any, given: Array | None = None
+) -> Array:
     """``(N,)`` the speed channel of ``waypoints`` after every profile and speed edit of ``fields``.
 
-    ``original`` is the path the solve was given (its positions name the zones, its speeds are ``v0``).
+    ``original`` is the path the solve was given after its shape edits (its positions name the zones,
+    its speeds are ``v0``); ``given`` the path before them (turns and climbs are read on it when the
+    shape edits keep the waypoints along the path: :func:`turns_read_on`).
     Order (see the module): the scaling profiles, the setting ones (outside targeted speed zones), then
     the zone edits from the least to the most specific.
     """
@@ -363,9 +384,11 @@ def apply_speed_edits(waypoints: Array, original: Array, fields: Any, cfg: Any) 
     held = _held(flist, fields.scene, p0)
     for f in setting:
         v = np.where(held, v, _set_profile(f, v, v0, p0, p, cfg))
+    records = [f.constraint for f in flist]
+    turns_on = None if given is None else turns_read_on(p0, np.asarray(given, dtype=np.float64), records)
     ordered = []
     for f in edits:
-        z = zone(f.constraint, p0, fields.scene)
+        z = zone(f.constraint, p0, fields.scene, turns_on=turns_on)
         ordered.append(_Edit(f, z, edit_key(f.constraint, zone_length(p0, z))))
     ordered.sort(key=lambda e: e.key)  # stable: equals keep their order
     for e in ordered:

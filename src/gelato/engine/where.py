@@ -173,15 +173,17 @@ def course_turns(
         return out
     k = _window(p, window_m) if k is None else k
     here = p[index]
-    a = here - p[np.clip(index - k, 0, n - 1)]
-    b = p[np.clip(index + k, 0, n - 1)] - here
-    la, lb = np.linalg.norm(a, axis=1), np.linalg.norm(b, axis=1)
+    # (np.maximum / np.minimum rather than np.clip, and sums of squares rather than norms: this runs
+    # for every width the smoothing of corners tries, and numpy's per-call overhead is most of its cost)
+    a = here - p[np.maximum(index - k, 0)]
+    b = p[np.minimum(index + k, n - 1)] - here
+    la2, lb2 = (a * a).sum(axis=1), (b * b).sum(axis=1)
     # a chord an end cuts to fewer than half its waypoints (a few of a dense recording) measures the
     # recording's jitter, not a turn
     half = (k + 1) // 2
-    ok = (la > 1e-12) & (lb > 1e-12) & (index >= half) & (index <= n - 1 - half)
-    cos = np.einsum("ij,ij->i", a, b) / np.where(ok, la * lb, 1.0)
-    out[ok] = np.arccos(np.clip(cos[ok], -1.0, 1.0))
+    ok = (la2 > 1e-24) & (lb2 > 1e-24) & (index >= half) & (index <= n - 1 - half)
+    cos = (a * b).sum(axis=1)[ok] / np.sqrt(la2[ok] * lb2[ok])
+    out[ok] = np.arccos(np.minimum(np.maximum(cos, -1.0), 1.0))
     return out
 
 

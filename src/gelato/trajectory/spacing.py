@@ -65,8 +65,9 @@ def local_spacing(positions: ArrayLike, window_m: float = SPACING_WINDOW_M, floo
         return np.zeros(n)
     k = max(1, round(0.5 * window_m / mean))
     index = np.arange(n)
-    lo, hi = np.clip(index - k, 0, n - 1), np.clip(index + k, 0, n - 1)
-    chord = np.linalg.norm(p[hi] - p[lo], axis=1) / (hi - lo)
+    lo, hi = np.maximum(index - k, 0), np.minimum(index + k, n - 1)
+    d = p[hi] - p[lo]
+    chord = np.sqrt((d * d).sum(axis=1)) / (hi - lo)
     return np.maximum(chord, floor * mean)
 
 
