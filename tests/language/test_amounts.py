@@ -67,3 +67,40 @@ def test_speeds_and_durations(text, kind, value):
 def test_min_after_a_length_is_still_a_bound():
     (a,) = find_amounts(words_of("30 cm min"))
     assert (a.kind, a.bound, a.end) == ("length", "min", 3)
+
+
+@pytest.mark.parametrize(
+    ("text", "value"),
+    [("one metre twenty", 1.2), ("1 m 20 cm", 1.2), ("a metre fifty", 1.5), ("2 m 50", 2.5),
+     ("a metre and a quarter", 1.25), ("one metre and a half", 1.5), ("one metre twenty five", 1.25)],
+)  # fmt: skip
+def test_metres_and_then_centimetres(text, value):
+    assert [(a.kind, pytest.approx(a.value)) for a in find_amounts(words_of(text))] == [("length", value)]
+
+
+@pytest.mark.parametrize(
+    ("text", "amounts"),
+    [("1 m 3 times", [("length", 1.0), ("factor", 3.0)]),  # a count after the metres: no centimetres
+     ("1.5 m 20", [("length", 1.5), ("bare", 20.0)]),  # only whole metres take centimetres
+     ("1 m 150", [("length", 1.0), ("bare", 150.0)])],
+)  # fmt: skip
+def test_what_is_no_metres_and_centimetres(text, amounts):
+    assert [(a.kind, pytest.approx(a.value)) for a in find_amounts(words_of(text))] == amounts
+
+
+def test_a_bound_after_an_angle_belongs_to_it():
+    (a,) = find_amounts(words_of("ninety degrees or more"))
+    assert (a.kind, a.value, a.bound, a.end) == ("angle", 90.0, "min", 4)
+
+
+@pytest.mark.parametrize(
+    ("text", "kind", "value"),
+    [("by a quarter", "percent", 0.25), ("by a third", "percent", 1 / 3), ("by two thirds", "percent", 2 / 3),
+     ("by a quarter of a metre", "length", 0.25)],
+)  # fmt: skip
+def test_a_fraction_after_by_is_a_relative_change(text, kind, value):
+    assert [(a.kind, pytest.approx(a.value)) for a in find_amounts(words_of(text))] == [(kind, value)]
+
+
+def test_a_fraction_without_by_is_no_amount():
+    assert find_amounts(words_of("a quarter of the path")) == []

@@ -775,3 +775,144 @@ def test_at_a_standstill_is_a_stop_not_an_object(scenes):
     out = parse_instruction("be at a standstill 5 cm before the kettle", scenes["kitchen"])
     assert _keys(out) == [("stop", None, None, "kettle")]
     assert _fields(out, "within") == [{"within": 0.05}]
+
+
+# -- families the fourth held-out set showed, each with paraphrases of its own and near misses ------------
+
+
+@pytest.mark.parametrize(
+    ("scene", "text", "records"),
+    [# a participle of moving up or down opening its sentence is the condition of the change after it
+     ("pantry", "going down, add two centimetres per second",
+      [{"type": "climb", "direction": "faster", "slope": "falling", "delta": 0.02}]),
+     ("pantry", "moving upwards, slow down", [{"type": "climb", "direction": "slower", "slope": "rising"}]),
+     ("pantry", "Go left. Heading downwards, speed up by 20 %.",
+      [{"type": "cartesian", "direction": "left"},
+       {"type": "climb", "direction": "faster", "slope": "falling", "factor": 1.2}]),
+     # the speed as the object of a verb of raising or lowering
+     ("kitchen", "After passing the red bowl, bump the speed up by a quarter.",
+      [{"type": "section", "direction": "faster", "target": "red bowl", "event": "after", "factor": 1.25}]),
+     ("kitchen", "drop the speed by 0.03 m/s on the way down",
+      [{"type": "climb", "direction": "slower", "slope": "falling", "delta": 0.03}]),
+     ("kitchen", "dial the pace down near the kettle", [{"type": "speed", "direction": "slower",
+                                                         "target": "kettle"}]),
+     # a place "past the X" opening the sentence, and a verb of approach inside "when ...": places
+     ("kitchen", "past the wine glass, pick up the pace",
+      [{"type": "section", "direction": "faster", "target": "wine glass", "event": "after"}]),
+     ("kitchen", "when approaching the toaster, slow down", [{"type": "speed", "direction": "slower",
+                                                              "target": "toaster"}]),
+     ("kitchen", "after leaving the kettle, speed up",
+      [{"type": "section", "direction": "faster", "target": "kettle", "event": "after"}]),
+     # a length added at the end, then the way it goes
+     ("kitchen", "add an extra 10 cm at the end, heading right", [{"type": "extend", "direction": "right",
+                                                                  "amount": 0.1}]),
+     ("kitchen", "tack 12 cm onto the end of the path", [{"type": "extend", "amount": 0.12}]),
+     # turns made gentler are rounded; a trapezoid's top and a level stretch between its ramps
+     ("desk", "make the bends gentler", [{"type": "smooth_corners"}]),
+     ("desk", "trapezoid velocity, 0.2 m/s at the top", [{"type": "profile", "kind": "trapezoidal",
+                                                          "speed": 0.2}]),
+     ("desk", "speed should ramp up, stay flat, then ramp down", [{"type": "profile",
+                                                                   "kind": "trapezoidal"}]),
+     # a pattern's amplitude "either way"; a bound with an adjective between; staying in by never leaving
+     ("workbench", "make it snake, 2 cm either way, 6 periods",
+      [{"type": "pattern", "kind": "sine", "amplitude": 0.02, "periods": 6.0}]),
+     ("workbench", "the maximum allowed height is 1.3 m", [{"type": "bound", "direction": "up",
+                                                            "limit": 1.3}]),
+     ("workbench", "stay no higher than a metre and a quarter", [{"type": "bound", "direction": "up",
+                                                                  "limit": 1.25}]),
+     ("workbench", "never leave the first quadrant",
+      [{"type": "bound", "axis": "x", "min": 0.0}, {"type": "bound", "axis": "y", "min": 0.0}])],
+)  # fmt: skip
+def test_families_of_fresh_wording(scenes, scene, text, records):
+    out = parse_instruction(text, scenes[scene])
+    assert _records(out) == records
+    assert out["unsupported"] == []
+
+
+@pytest.mark.parametrize(
+    ("text", "records"),
+    [("go left, going down", [{"type": "cartesian", "direction": "left"},
+                              {"type": "cartesian", "direction": "down"}]),  # a second move, no condition
+     ("going down, go left", [{"type": "cartesian", "direction": "down"},
+                              {"type": "cartesian", "direction": "left"}]),  # no speed change to take it
+     ("lower the path by 2 cm", [{"type": "cartesian", "direction": "down", "amount": 0.02}]),
+     ("make the turns slower", [{"type": "turn_speed", "direction": "slower"}]),
+     ("approach the vase and slow down", [{"type": "distance", "direction": "closer", "target": "vase"},
+                                          {"type": "speed", "direction": "slower"}])],
+)  # fmt: skip
+def test_near_misses_of_those_families_keep_their_reading(scenes, text, records):
+    out = parse_instruction(text, scenes["kitchen"])
+    assert _records(out) == records
+    assert out["unsupported"] == []
+
+
+@pytest.mark.parametrize(
+    ("scene", "text", "word"),
+    [("playroom", "spiral outwards, starting at the building blocks", "spiral"),
+     ("kitchen", "do a loop, going around the vase", "loop"),
+     ("kitchen", "don't round the corners", "round"),  # a negated smoothing is no "avoid sharp corners"
+     ("kitchen", "stay out of the third quadrant", "quadrant"),  # the outside of a quadrant is no bound
+     ("kitchen", "no need to avoid flying over the vase", "over"),  # two refusals cancel
+     ("kitchen", "smooth the path, keep the corners", "corners")],  # what to keep is no condition
+)  # fmt: skip
+def test_what_those_families_leave_unsupported(scenes, scene, text, word):
+    out = parse_instruction(text, scenes[scene])
+    assert out["constraints"] == []
+    assert any(word in u["text"] for u in out["unsupported"])
+
+
+@pytest.mark.parametrize(
+    ("text", "records"),
+    [("keep your height within 0.9 to 1.2 m", [{"type": "bound", "direction": "down", "limit": 0.9},
+                                               {"type": "bound", "direction": "up", "limit": 1.2}]),
+     ("keep the height from 0.9 to 1.2 m", [{"type": "bound", "direction": "down", "limit": 0.9},
+                                            {"type": "bound", "direction": "up", "limit": 1.2}]),
+     ("at sharp turns, take it down to half speed",  # the particle of the speed's verb: no move down
+      [{"type": "turn_speed", "direction": "slower", "factor": 0.5}]),
+     ("keep the speed down during turning", [{"type": "turn_speed", "direction": "slower"}]),
+     ("speed up by 50% once you are clear of the vase",
+      [{"type": "section", "direction": "faster", "target": "vase", "event": "after", "factor": 1.5}]),
+     ("put a sine wave over the full length of the path", [{"type": "pattern", "kind": "sine"}])],
+)  # fmt: skip
+def test_ranges_particles_and_passing_said_another_way(scenes, text, records):
+    out = parse_instruction(text, scenes["kitchen"])
+    assert _records(out) == records
+    assert out["unsupported"] == []
+
+
+def test_a_bound_never_leaves_a_number_unread(scenes):
+    out = parse_instruction("keep your height within 0.9 up to 1.2 m", scenes["kitchen"])
+    assert out["constraints"] == [] and out["unsupported"]
+
+
+@pytest.mark.parametrize(
+    ("text", "records"),
+    [("bring it down 5 cm", [{"type": "cartesian", "direction": "down", "amount": 0.05}]),  # a move, no speed
+     ("stay within 0.3 of the mug", [{"type": "distance", "direction": "closer", "target": "white mug",
+                                      "max_distance": 0.3}]),
+     ("approach the vase while staying clear of the kettle",  # staying clear: away, not passed
+      [{"type": "distance", "direction": "closer", "target": "vase"},
+       {"type": "distance", "direction": "farther", "target": "kettle"}])],
+)  # fmt: skip
+def test_near_misses_of_ranges_particles_and_passing(scenes, text, records):
+    out = parse_instruction(text, scenes["kitchen"])
+    assert _records(out) == records
+    assert out["unsupported"] == []
+
+
+@pytest.mark.parametrize(
+    ("text", "records"),
+    [("Descents at 30 % less speed please",  # "less" after a percentage: a change (0.7), not a share (0.3)
+      [{"type": "climb", "direction": "slower", "slope": "falling", "factor": 0.7}]),
+     ("go at 30 % less speed near the vase", [{"type": "speed", "direction": "slower", "target": "vase",
+                                               "factor": 0.7}]),
+     ("go at 50 % speed near the vase", [{"type": "speed", "direction": "slower", "target": "vase",
+                                          "factor": 0.5}]),
+     ("On the uphill bits, shave 1 cm/s off the speed.",
+      [{"type": "climb", "direction": "slower", "slope": "rising", "delta": 0.01}]),
+     ("Keep the trajectory in the half-space y > 0.", [{"type": "bound", "axis": "y", "min": 0.0}])],
+)  # fmt: skip
+def test_shares_changes_and_subtractions_of_the_speed(scenes, text, records):
+    out = parse_instruction(text, scenes["kitchen"])
+    assert _records(out) == records
+    assert out["unsupported"] == []

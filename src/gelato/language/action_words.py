@@ -237,6 +237,26 @@ SPEED_SUBJECT: dict[str, frozenset[str]] = {
     for d in _SPEED_SUBJECT_VERBS
 }
 
+#: the speed as the object of a verb of raising or lowering ("bump up the speed", "drop the pace", "dial down
+#: your velocity"): a speed change, never a move up or down
+_SPEED_OBJECT_VERBS = {
+    "faster": ("raise", "increase", "boost", "bump up", "crank up", "turn up", "push up", "step up",
+               "kick up",
+               "jack up", "dial up", "up", "amp up", "notch up", "pump up"),
+    "slower": ("lower", "reduce", "decrease", "drop", "cut", "bring down", "turn down", "dial down",
+               "tone down", "knock down", "take down", "trim", "scale back", "scale down", "throttle back",
+               "throttle down", "dial back", "wind down", "back off"),
+}
+_SPEED_OBJECT = {
+    f"{verb} {det}{noun}": (direction, "strong")
+    for direction, verbs in _SPEED_OBJECT_VERBS.items() for verb in verbs
+    for det in ("", "the ", "your ", "its ", "our ", "my ") for noun in ("speed", "velocity", "pace")
+} | {
+    f"{verb} {det}{noun} down": ("slower", "strong")  # "keep the speed down": low
+    for verb in ("keep", "hold", "keeping", "holding") for det in ("", "the ", "your ", "its ")
+    for noun in ("speed", "velocity", "pace")
+}
+
 _ABOVE_BELOW = {
     "above": ("above", "weak"), "over": ("above", "weak"), "on top of": ("above", "weak"),
     "right above": ("above", "weak"), "atop": ("above", "weak"), "higher than": ("above", "weak"),
@@ -253,6 +273,7 @@ ACTIONS: dict[str, Action] = {
     **_actions("distance", _DISTANCE),
     **_actions("speed", _SPEED),
     **_actions("speed", _SPEED_SUBJECT),
+    **_actions("speed", _SPEED_OBJECT),
     **{p: Action("speed", "slower" if f < 1 else "faster", factor=f) for p, f in _SPEED_FACTORS.items()},
     **{p: Action("distance", "closer" if f < 1 else "farther", factor=f)
        for p, f in _DISTANCE_FACTORS.items()},

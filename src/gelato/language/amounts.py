@@ -20,7 +20,15 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-__all__ = ["DURATION_UNITS_S", "LENGTH_UNITS_M", "NUMBER_WORDS", "TRAILING_BOUNDS", "Amount", "find_amounts"]
+__all__ = [
+    "DURATION_UNITS_S",
+    "LENGTH_UNITS_M",
+    "NUMBER_WORDS",
+    "RELATIVE_AFTER",
+    "TRAILING_BOUNDS",
+    "Amount",
+    "find_amounts",
+]
 
 #: unit word -> metres per unit.
 LENGTH_UNITS_M: dict[str, float] = {
@@ -68,6 +76,10 @@ TRAILING_BOUNDS: dict[tuple[str, ...], str] = {
     **{tuple(p.split()): "" for p in ("or so", "or thereabouts", "or thereabout", "give or take")},
 }  # fmt: skip
 _MAX_TRAILING = max(len(k) for k in TRAILING_BOUNDS)
+
+#: words after a percentage that make it a change of the speed, never a share of it ("at 30 % *less* speed":
+#: 0.7 of it, not 0.3)
+RELATIVE_AFTER = frozenset(["less", "more", "slower", "faster", "lower", "higher", "quicker", "extra"])
 
 #: number words -> value (tens combine with units: "twenty five" -> 25).
 NUMBER_WORDS: dict[str, float] = {
@@ -125,8 +137,9 @@ class Amount:
 
 
 def _with_trailing_bound(words: Sequence[str], amount: Amount) -> Amount:
-    """``amount`` extended over a bound written after it ("30 cm or more", "10 cm at most")."""
-    if amount.kind not in ("length", "bare"):
+    """``amount`` extended over a bound written after it ("30 cm or more", "10 cm at most", "90 degrees or
+    more")."""
+    if amount.kind not in ("length", "bare", "angle"):
         return amount
     for length in range(min(_MAX_TRAILING, len(words) - amount.end), 0, -1):
         bound = TRAILING_BOUNDS.get(tuple(words[amount.end : amount.end + length]))
@@ -154,7 +167,7 @@ def _number(words: Sequence[str], i: int) -> tuple[float, int] | None:
                 value, used = value + unit, 2
         if w == "hundred":
             return None
-        if used == 1 and 0 < value < 10 and words[i + 1 : i + 2] == ["hundred"]:
+        if used == 1 and 0 < value < 10 and list(words[i + 1 : i + 2]) == ["hundred"]:
             return _hundreds(words, i, value * 100)  # "one hundred and ninety"
         return _spelled_fraction(words, i + used, value, used)
     if w == "point" and i + 1 < len(words) and words[i + 1] in _DIGIT_WORDS:
@@ -165,7 +178,11 @@ def _number(words: Sequence[str], i: int) -> tuple[float, int] | None:
 def _hundreds(words: Sequence[str], i: int, value: float) -> tuple[float, int]:
     """ "two hundred", "one hundred and ninety", "three hundred twenty five" at ``words[i]``."""
     j = i + 2
-    if words[j : j + 1] == ["and"] and j + 1 < len(words) and 0 < NUMBER_WORDS.get(words[j + 1], 0) < 100:
+    if (
+        list(words[j : j + 1]) == ["and"]
+        and j + 1 < len(words)
+        and 0 < NUMBER_WORDS.get(words[j + 1], 0) < 100
+    ):
         j += 1
     if j < len(words) and 0 < NUMBER_WORDS.get(words[j], 0) < 100:
         rest = _number(words, j)
@@ -225,6 +242,9 @@ def _unit_at(words: Sequence[str], j: int) -> tuple[str, float, int] | None:
 
 def _amount_at(words: Sequence[str], i: int) -> Amount | None:
     w = words[i]
+    fraction = _fraction_by(words, i)
+    if fraction is not None:
+        return fraction
     # "half a meter", "a meter", "a quarter of a meter"
     if w in ("half", "a", "an") or (w == "quarter" and i > 0 and words[i - 1] == "a"):
         value = {"half": 0.5, "quarter": 0.25}.get(w, 1.0)
@@ -235,12 +255,15 @@ def _amount_at(words: Sequence[str], i: int) -> Amount | None:
             j += 2
         unit = _unit_at(words, j)
         if unit and unit[0] in ("length", "speed", "duration"):
-            return Amount(i, j + unit[2], unit[0], value * unit[1])
+            amount = Amount(i, j + unit[2], unit[0], value * unit[1])
+            metres = unit[0] == "length" and unit[1] == 1.0 and w in ("a", "an")
+            return _metres_and_centimetres(words, amount) if metres else amount  # "a metre fifty"
         if w == "half" and i > 0 and words[i - 1] in ("by", "in"):  # "by half", "cut it in half"
             return Amount(i, i + 1, "half", 0.5)
         return None
     if w in _FACTOR_WORDS:
         return Amount(i, i + 1, "factor", _FACTOR_WORDS[w])
+
     number = _number(words, i)
     if number is None:
         return None
@@ -251,7 +274,46 @@ def _amount_at(words: Sequence[str], i: int) -> Amount | None:
             return None  # "one", "two" alone are not amounts ("the two bowls", "the red one")
         return Amount(i, i + used, "bare", value)
     kind, scale, unit_words = unit
-    return Amount(i, i + used + unit_words, kind, value * scale)
+    amount = Amount(i, i + used + unit_words, kind, value * scale)
+    return _metres_and_centimetres(words, amount) if kind == "length" and scale == 1.0 else amount
+
+
+def _metres_and_centimetres(words: Sequence[str], amount: Amount) -> Amount:
+    """ "one metre twenty", "1 m 20 cm", "a metre fifty", "a metre and a quarter": whole metres and then
+    centimetres (a number below 100 right after the metres, with no unit or in centimetres) or a fraction."""
+    j = amount.end
+    if j >= len(words) or amount.value != int(amount.value):
+        return amount
+    half = tuple(words[j : j + 3])
+    if half in (("and", "a", "half"), ("and", "a", "quarter")):  # "a metre and a half"
+        return Amount(amount.start, j + 3, "length", amount.value + (0.5 if half[2] == "half" else 0.25))
+    number = _number(words, j)
+    if number is None or not 0 < number[0] < 100 or number[0] != int(number[0]):
+        return amount
+    unit = _unit_at(words, j + number[1])
+    if unit is None:
+        return Amount(amount.start, j + number[1], "length", amount.value + number[0] / 100)
+    if unit[0] == "length" and unit[1] == 0.01:
+        return Amount(amount.start, j + number[1] + unit[2], "length", amount.value + number[0] / 100)
+    return amount
+
+
+#: fractions a change is made by ("by a quarter": 25 %), with no unit after them
+_FRACTIONS = {("a", "quarter"): 0.25, ("one", "quarter"): 0.25, ("a", "third"): 1 / 3,
+              ("one", "third"): 1 / 3,
+              ("a", "fifth"): 0.2, ("one", "fifth"): 0.2, ("a", "tenth"): 0.1, ("one", "tenth"): 0.1,
+              ("two", "thirds"): 2 / 3, ("three", "quarters"): 0.75, ("a", "fourth"): 0.25}  # fmt: skip
+
+
+def _fraction_by(words: Sequence[str], i: int) -> Amount | None:
+    """ "by a quarter", "by two thirds": a fraction after "by" with no unit after it is a percentage
+    (a relative change, as "by 25 %"); "by a quarter of a metre" is a length (read before this)."""
+    if i == 0 or words[i - 1] != "by":
+        return None
+    value = _FRACTIONS.get((words[i], words[i + 1])) if i + 1 < len(words) else None
+    if value is None or _unit_at(words, i + 2) is not None or (i + 2 < len(words) and words[i + 2] == "of"):
+        return None
+    return Amount(i, i + 2, "percent", value)
 
 
 def find_amounts(words: Sequence[str]) -> list[Amount]:

@@ -30,7 +30,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from gelato.language.amounts import Amount
-from gelato.language.function_words import MOVERS
+from gelato.language.function_words import ING_NOUNS, MOVERS
 from gelato.language.grounding import Grounder
 from gelato.language.lexicon import EDIT_CATEGORIES, SUBORDINATORS, UNSUPPORTED, Action
 from gelato.language.noun_phrases import _SPEED_WORDS, Mention, _noun_phrase, _word_before
@@ -167,6 +167,8 @@ def _resolve_actions(
     nouns = [f for f in found if f[0].kind == "noun"]
     if clause.subordinate:
         weak = []  # "when passing near the X": a place, not a change
+        # "when approaching the toaster", "if you get to the vase": the verb's object is the place too
+        strong = [f for f in strong if not (f[0].kind == "direct" and f[0].type == "distance" and f[3])]
     # "slowly near the vase": a manner, then a place; but "towards the door slowly": a way to go
     # vertical locatives are constraints of their own: "pass over the bowl slowly" -> above + slower
     directional = [f for f in weak if f[3] and (f[1] in _DIRECTIONAL or f[0].type in ("above", "below"))]
@@ -289,6 +291,9 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
             clause.has_verb |= item.text.split()[0] in _VERBS  # "come to within 5 cm of": not a place
             if item.value.kind in ("direct", "weak") or item.text.split()[-1] in _PREPOSITIONS:
                 mention, nxt = _noun_phrase(items, k + 1, anchored=True)
+                if mention is not None and mention.nonnoun and item.value.kind == "weak":
+                    k += 1  # "spread over five periods": no place, and no "up" either
+                    continue
                 found.append((item.value, item.text, k, mention is not None))
                 if mention:
                     mention.cue = item.text
@@ -390,7 +395,8 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
     _drop_repeated_anaphors(clause)
     _drop_path_pronoun(clause)
     lengths = [(a, bound) for a, bound, _, _ in clause.amounts if a.kind in ("length", "bare")]
-    if not clause.actions and clause.mentions and lengths and not clause.subordinate:
+    objects = [m for m in clause.mentions if m.names or m.anaphor or m.anchored or m.definite]
+    if not clause.actions and objects and lengths and not clause.subordinate:
         # "keep 20 cm from the drill", "stay within 0.3 of the mug": a distance with a limit
         # (but "slow down when within 10 cm of the vase" says where the slow-down applies)
         direction = "closer" if lengths[0][1] == "max" else "farther"
@@ -493,15 +499,7 @@ def _zero_speed(items: Sequence[Item], k: int) -> bool:
 
 # -- participle clauses ------------------------------------------------------------------------
 #: words in -ing that never open a participle clause: nouns and prepositions
-_ING_NOUNS = frozenset(
-    ["thing", "something", "anything", "nothing", "everything", "during", "according", "including",
-     "excluding", "regarding", "concerning", "considering", "following", "notwithstanding", "pending",
-     "barring", "morning", "evening", "ceiling", "building", "string", "spring", "railing", "painting",
-     "drawing", "clothing", "bedding", "pudding", "icing", "topping", "lighting", "seating", "shelving",
-     "flooring", "packaging", "wedding", "sibling", "darling", "duckling", "sapling", "awning", "opening",
-     "landing", "housing", "setting", "settings", "bearing", "fitting", "casing", "tubing", "wiring",
-     "ring", "king", "wing", "sing", "sling", "bring", "swing"]
-)  # fmt: skip
+_ING_NOUNS = ING_NOUNS
 #: item categories after which an -ing word cannot open a clause ("the cutting board", "after
 #: reaching", "without touching", "at least ...")
 _NO_BREAK_BEFORE = frozenset(["determiner", "cue", "negation", "bound", "too", "time"])

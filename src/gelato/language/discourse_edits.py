@@ -39,6 +39,7 @@ from gelato.language.edit_clauses import (
     condition_of,
     condition_only,
     going_on_words,
+    leading_slope,
     read_edits,
     speed_change,
     speed_where,
@@ -86,7 +87,7 @@ class Edits(DiscourseRules):
             return used
         if self._region_where(first, second):
             return 2
-        if not (_may_pair(first) or _may_pair(second)):
+        if not (_may_pair(first) or _may_pair(second) or leading_slope(first)):
             return 0
         pairs = []
         cond = condition_of(second)
@@ -96,6 +97,8 @@ class Edits(DiscourseRules):
         if cond is not None and second.connective in _POST and condition_only(second, cond):
             pairs.append((first, cond))  # "stop | when you get near the red bowl"
         cond = condition_of(first)
+        if cond is None and self._opens_sentence(first):
+            cond = leading_slope(first)  # "going down, | add 2 cm/s"
         if cond is not None and second.connective in _AFTER_CONDITION and condition_only(first, cond):
             pairs.append((second, cond))  # "when descending, | go slowly"
         cond = _finished(first, second) or _extension_then_way(first, second)
@@ -109,6 +112,10 @@ class Edits(DiscourseRules):
             ):
                 # "increase the speed | when going uphill by 50 %": the amount belongs to the change
                 change = replace(change, amounts=[*change.amounts, *speeds])
+            lengths = [a for a in other.amounts if a[0].kind == "length"]
+            if cond.kind == "beyond" and lengths and not any(a[0].kind == "length" for a in change.amounts):
+                # "add an extra 10 cm at the end, | heading right": the length goes the way said after it
+                change = replace(change, amounts=[*change.amounts, *lengths])
             try:
                 reading = combine(change, cond)
             except NotAnEdit as exc:
@@ -173,6 +180,11 @@ class Edits(DiscourseRules):
             self._skip_both(first, second, skip.reason)
         self.previous_end = second.segment.end
         return True
+
+    def _opens_sentence(self, clause: Clause) -> bool:
+        """Does the clause open its sentence (nothing but a sentence mark before it since the last one)?"""
+        gap = self.text[self.previous_end : clause.segment.start]
+        return self.previous_end == 0 or any(mark in gap for mark in ".!?;")
 
     def _same_sentence(self, a: Clause, b: Clause) -> bool:
         gap = self.text[a.segment.end : b.segment.start]
@@ -543,7 +555,8 @@ def _and_between(gap: str, clause: Clause) -> bool:
 def _may_pair(clause: Clause) -> bool:
     """Could the clause be the condition of a pair ("when descending", "after passing the bowl")?"""
     return bool(clause.marks or clause.time or clause.ends or clause.subordinate or clause.unsupported) or (
-        bool(clause.mentions) and any(w in ("on", "onwards", "onward") for w in clause.words)
+        bool(clause.mentions)
+        and (any(w in ("on", "onwards", "onward") for w in clause.words) or clause.words[:1] == ["past"])
     )
 
 
@@ -556,10 +569,15 @@ _NO_STOP = frozenset(
 ) | frozenset(["without stopping", "no stopping", "keep going", "keep moving", "carry on"])
 
 
+#: participles of going a way ("add 10 cm at the end, *heading* right")
+_HEADING = frozenset(["heading", "going", "moving", "travelling", "traveling", "pointing", "directed"])
+
+
 def _extension_then_way(first: Clause, second: Clause) -> Condition | None:
     """ "go on beyond the final position, 40 cm to the back": an extension with no way, then a way and a
     length with no verb of its own (the way the extension goes)."""
-    if second.has_verb or second.mentions or second.connective not in ("", "and"):
+    heading = second.words[:1] and second.words[0] in _HEADING  # "..., heading right"
+    if (second.has_verb and not heading) or second.mentions or second.connective not in ("", "and"):
         return None
     if not second.actions or any(a.type not in ("cartesian", "above", "below") for a in second.actions):
         return None
@@ -570,8 +588,10 @@ def _extension_then_way(first: Clause, second: Clause) -> Condition | None:
     if reading is None or [e.type for e in reading.edits] != ["extend"]:
         return None
     extension = reading.edits[0]
-    if extension.direction is not None or extension.fields:
-        return None
+    if extension.direction is not None or (
+        extension.fields and any(a.kind == "length" for a, *_ in second.amounts)
+    ):
+        return None  # the length said twice ("go on 10 cm, 20 cm to the left"): which one is meant?
     return Condition("beyond")
 
 
@@ -616,7 +636,7 @@ def _ramp(clause: Clause, loose: bool = False) -> str | None:
     "cruise" (a constant speed) or None, for clauses with no object. ``loose``: between them is a cruise,
     so a plain "accelerate" / "decelerate" is a ramp too ("accelerate, then cruise, then decelerate"), and
     "speed up to 0.1 m/s" one up to its cruise."""
-    if _holding(clause):
+    if _holding(clause) or _level(clause):
         return "cruise"
     if clause.mentions and any(not m.vague for m in clause.mentions):
         return None
@@ -654,11 +674,28 @@ def _top_speed(clause: Clause) -> bool:
         return False  # "peak" alone reads as a noun
     if clause.negations or clause.profile or not _TOP_WORDS.intersection(clause.words):
         return False
-    if any(a.type != "speed" or a.direction != "faster" for a in clause.actions):
+    tops = [
+        a for a, p in zip(clause.actions, clause.action_phrases, strict=True)
+        if not (a.type == "cartesian" and p in _TOP_WORDS)
+    ]  # "0.2 m/s at the top": the top of the trapezoid, no move up  # fmt: skip
+    if any(a.type != "speed" or a.direction != "faster" for a in tops):
         return False  # "top speed" is an action of its own ("go at top speed"); nothing else may be
     amount_words = {k for a, *_ in clause.amounts for k in range(a.start, a.end)}
     words = [w for k, w in enumerate(clause.words) if k not in amount_words]
     return all(w in _TOP_WORDS or w in _TOP_FILLERS or w in NUMBER_WORDS for w in words)
+
+
+#: a speed kept level between two ramps ("ramp up, *stay flat*, then ramp down", "level off")
+_LEVEL = frozenset(["flat", "level", "plateau", "plateaus", "even"])
+_LEVEL_WORDS = _LEVEL | frozenset(["stay", "keep", "hold", "remain", "be", "go", "it", "there", "the",
+                                   "speed",
+                                   "then", "off", "out", "for", "a", "while", "bit"])  # fmt: skip
+
+
+def _level(clause: Clause) -> bool:
+    """ "stay flat", "level off", "plateau for a while": between two ramps, the speed kept (a cruise)."""
+    words = set(clause.words)
+    return bool(words & _LEVEL) and words <= _LEVEL_WORDS and not (clause.actions or clause.amounts)
 
 
 #: verbs of keeping the speed reached ("hold it", "keep it there"), and words that may follow them

@@ -49,10 +49,11 @@ _SEQUEL = frozenset(["then", "and then", "after that", "and after that", "afterw
 _SPLITTING_WORDS = frozenset(
     ["and", "then", "when", "where", "first", "or", "but", "while", "if", "wherever", "time"]
 )
-_CONNECTIVE_PHRASES: dict[str, list[tuple[str, ...]]] = {}  #: by first word
+#: lexicon phrases with a connective in them, by first word and length (looked up, not scanned)
+_CONNECTIVE_PHRASES: dict[str, dict[int, set[tuple[str, ...]]]] = {}
 for _phrase in phrase_table():
     if len(_phrase) > 1 and set(_phrase) & _SPLITTING_WORDS:
-        _CONNECTIVE_PHRASES.setdefault(_phrase[0], []).append(_phrase)
+        _CONNECTIVE_PHRASES.setdefault(_phrase[0], {}).setdefault(len(_phrase), set()).add(_phrase)
 
 
 @dataclass

@@ -43,7 +43,7 @@ from typing import Any
 
 from gelato.errors import ConstraintError
 from gelato.language.action_words import SPEED_SUBJECT
-from gelato.language.amounts import NUMBER_WORDS, Amount
+from gelato.language.amounts import NUMBER_WORDS, RELATIVE_AFTER, Amount
 from gelato.language.clauses import Clause, Item, Mention
 from gelato.language.drafts import _BEYOND
 from gelato.language.edit_words import (
@@ -66,6 +66,7 @@ __all__ = [
     "combine",
     "condition_of",
     "going_on_words",
+    "leading_slope",
     "passed",
     "read_edits",
     "speed_change",
@@ -287,7 +288,9 @@ def speed_change(clause: Clause) -> SpeedChange | None:
         elif direction is None:
             continue
         elif kind == "percent":
-            whole = before in ("to", "at") or after in ("speed", "pace", "of", "the")
+            whole = after not in RELATIVE_AFTER and (
+                before in ("to", "at") or after in ("speed", "pace", "of", "the")
+            )
             factor = value if whole else (1 - value if direction == "slower" else 1 + value)
         elif kind == "factor":
             factor = 1.0 / value if direction == "slower" and value > 1 else value
@@ -314,9 +317,9 @@ def _other_actions(clause: Clause, change: SpeedChange | None, cond: Condition |
         if (
             cond is not None
             and cond.kind in ("object", "beyond")
-            and (phrase in _ARRIVING or a.kind == "weak")
+            and (phrase in _ARRIVING or a.kind == "weak" or (cond.event == "after" and phrase in _PASSED))
         ):
-            continue  # "until you reach the laptop", "once you come close to the basket"
+            continue  # "until you reach the laptop", "once you come close to the basket", "once clear of it"
         if (
             cond is not None
             and cond.kind == "object"
@@ -362,14 +365,17 @@ def _beyond_goal(clause: Clause) -> bool:
         return _arrived_alone(clause)
     if clause.time == "after":
         return True
-    if "add" in clause.words and _lengths(clause) and "to" in clause.words:
-        return True  # "add 10 cm to the end of the path"
+    if _ADDING.intersection(clause.words) and _lengths(clause) and _AT_THE_END.intersection(clause.words):
+        return True  # "add 10 cm to the end of the path", "tack an extra 10 cm onto the end"
     if clause.connective in ("when", "whenever", "once", "every time") and _arrives(clause):
         return True
     words = clause.words
     return any(w in _OVERSHOOT for w in words)
 
 
+#: verbs of adding a length to an end ("*add* 10 cm to the end", "*tack* 12 cm onto the end")
+_ADDING = frozenset(["add", "adding", "tack", "tack on", "append", "attach", "stick", "put", "bolt"])
+_AT_THE_END = frozenset(["to", "at", "onto", "on"])
 #: words of going beyond a named end ("overrun the end point by 25 mm", "past the goal")
 _OVERSHOOT = frozenset(["past", "beyond", "overshoot", "overshoots", "overshooting", "overrun", "overruns",
                         "overrunning", "overtravel"])  # fmt: skip
@@ -423,16 +429,42 @@ def condition_of(clause: Clause) -> Condition | None:
     return None
 
 
+def leading_slope(clause: Clause) -> Condition | None:
+    """ "going down, ...", "moving upwards, ...", "lifting, ...": a participle of moving up or down and
+    nothing else, opening its sentence before a change, says when the change applies (as "when going
+    down"); the discourse asks only of a clause that opens its sentence (after a change, "go left, going
+    down" is a second move)."""
+    if clause.connective or clause.participle or not clause.words or not clause.words[0].endswith("ing"):
+        return None
+    if clause.mentions or clause.amounts or clause.marks or clause.ends or clause.negations or clause.time:
+        return None
+    vertical = {
+        a.direction for a in clause.actions if a.type == "cartesian" and a.direction in ("up", "down")
+    }
+    if len(vertical) != 1 or len(clause.actions) != len(vertical):
+        return None
+    return Condition("slope", slope="rising" if vertical == {"up"} else "falling")
+
+
 #: cues of an object already passed ("when you are *past* the mug", "once you have *cleared* it")
 _PASSED = frozenset(["past", "passed", "gone past", "went past", "got past", "moved past", "driven past",
-                     "cleared", "beyond", "gone by", "went by", "left behind"])  # fmt: skip
+                     "cleared", "beyond", "gone by", "went by", "left behind", "clear of",
+                     "well clear of"])  # fmt: skip
+
+
+#: verbs of staying ("while *staying* clear of the X"): keeping away, not passing
+_STAYING = frozenset(["stay", "staying", "stays", "keep", "keeping", "keeps", "remain", "remaining",
+                      "remains"])  # fmt: skip
 
 
 def passed(clause: Clause, mention: Mention) -> bool:
     """ "when you are past the white mug", "if you have passed the kettle": after passing it (but "when
     passing the kettle" is near it; "once the kettle is behind you" is after it)."""
     behind = any(_has(clause.words[mention.end :], ("behind", who)) for who in ("you", "us", "me"))
-    return clause.subordinate and (mention.cue in _PASSED or behind)
+    fronted = mention.cue in _PASSED and clause.words[:1] == [mention.cue]  # "past the vase, speed up"
+    if mention.cue in ("clear of", "well clear of") and _STAYING.intersection(clause.words):
+        return False  # "while staying clear of the X": keeping away (a change), not having passed it
+    return (clause.subordinate and (mention.cue in _PASSED or behind)) or (fronted and not clause.actions)
 
 
 def _from_on(clause: Clause, mention: Mention) -> bool:
@@ -445,6 +477,11 @@ def _from_on(clause: Clause, mention: Mention) -> bool:
     return any(w in ("on", "onwards", "onward") for w in (*after, *last))
 
 
+#: verbs of leaving something as it is ("keep the corners", "preserve the bends"): no condition of a change
+_KEEPING = frozenset(["keep", "keeping", "preserve", "preserving", "retain", "retaining", "spare",
+                      "sparing"])  # fmt: skip
+
+
 def condition_only(clause: Clause, cond: Condition) -> bool:
     """Does the clause say nothing but its condition ("when descending", "after reaching the goal")?"""
     if speed_change(clause) is not None or clause.marked("stop", "pattern", "not_over", "limit", "quadrant"):
@@ -453,6 +490,10 @@ def condition_only(clause: Clause, cond: Condition) -> bool:
         return False
     if clause.profile or clause.halt or clause.unsupported not in (None, _BEYOND):
         return False
+    if _KEEPING.intersection(clause.words):
+        return False  # "(smooth the path,) keep the corners": what to leave as it is, not where
+    if cond.kind == "turns" and clause.content:
+        return False  # "give the corners a radius": a word no table knows says more than where
     if (
         cond.kind == "beyond"
         and clause.unsupported == _BEYOND
@@ -634,6 +675,10 @@ def _not_over(clause: Clause, cond: Condition | None = None, own: Condition | No
     refused = _refused_over(clause)
     if not (marked or refused or (over and (_negated(clause) or _no_before_over(clause)))):
         return None
+    if marked and _negated(clause):  # "no need to avoid flying over the vase": the "never over" taken back
+        raise NotAnEdit(
+            "a negated 'not over' says what not to do; say 'do not fly over the X' or 'pass over it'"
+        )
     if clause.marked("axis"):
         return None  # "never go above the shelf height": a height, not the footprint
     if _lengths(clause):
@@ -740,6 +785,11 @@ _HEIGHT_SKIP = ("a height of", "the height of", "height of", "height", "the heig
 
 #: the height's zero, when the scene has no object by that name ("40 cm off the floor")
 _GROUND = frozenset(["floor", "ground"])
+#: words after a length measured from the ground ("25 cm *clear of* the floor"): with no bound word, at
+#: least that high; or near it ("within 30 cm *of* the floor"... has its bound word) at most that high
+_FROM_GROUND = frozenset(["off", "above", "over", "from", "clear of", "well clear of", "away from", "clear",
+                          "up from", "up off"])  # fmt: skip
+_NEAR_GROUND = frozenset(["close to", "near", "next to"])
 
 
 def _ground(m: Mention) -> bool:
@@ -794,6 +844,11 @@ def _bound(clause: Clause, cond: Condition | None = None, own: Condition | None 
         return None
     quadrants = clause.marked("quadrant")
     if quadrants:
+        if _outside(clause):
+            raise NotAnEdit(
+                "the space outside a quadrant is three quadrants, which no bound expresses; say which "
+                "quadrant (or which side of an axis) to stay in"
+            )
         xb, yb = _pair(quadrants[0].value)
         return Reading([_axis_bound("x", str(xb), 0.0), _axis_bound("y", str(yb), 0.0)])
     further = _further_than(clause, negated)
@@ -831,8 +886,10 @@ def _bound(clause: Clause, cond: Condition | None = None, own: Condition | None 
         edits += [Edit("bound", "down", {"limit": lo}), Edit("bound", "up", {"limit": hi})]
     for amount, bound, _, after in _lengths(clause):  # "stay at least 0.8 m high"
         high = after in ("high", "up", "tall", "in height", "above the floor")
-        if grounded and after in ("off", "above", "over", "from"):
+        if grounded and (after in _FROM_GROUND or after in _NEAR_GROUND or (after == "of" and bound)):
             high = True  # "at least 40 cm off the floor": a height above zero
+            if bound is None:  # "keep a good 25 cm clear of the floor": away from it, at least that
+                bound = "max" if after in _NEAR_GROUND else "min"
         if axis == "height" and not _objects(clause):
             high = True  # "height no more than 0.7 m", "the height must be at least 0.8 m"
         if bound is not None and high:
@@ -849,7 +906,45 @@ def _bound(clause: Clause, cond: Condition | None = None, own: Condition | None 
         edits.append(Edit("bound", "up" if up else "down", {"limit": amount.value}))
     if not edits:
         return None
-    return Reading(_unique(edits))
+    edits = _unique(edits)
+    _all_numbers_used(clause, edits)
+    return Reading(edits)
+
+
+def _all_numbers_used(clause: Clause, edits: Sequence[Edit]) -> None:
+    """A height bound that leaves a number of its clause unread says less than was asked ("within 0.9 to 1.2
+    m" read as "within 0.9 m"), and two limits on one side say two things ("within 0.9 up to 1.2 m"):
+    refused, never a silent bound.
+
+    Raises:
+        NotAnEdit: a length or bare number of the clause is none of the bounds' limits, or two bounds limit
+            the same side.
+    """
+    used = {round(float(v), 9) for e in edits for k, v in e.fields.items() if k in ("limit", "min", "max")}
+    left = [a.value for a, *_ in _lengths(clause) if round(a.value, 9) not in used]
+    sides = [(e.direction, e.fields.get("axis"), "min" in e.fields, "max" in e.fields) for e in edits]
+    if left or len(set(sides)) < len(sides):
+        raise NotAnEdit(
+            "a bound takes one limit per side, and every number said is one (say 'between A and B')"
+        )
+
+
+#: words of keeping out of a region ("stay *out of* the third quadrant", "*avoid* the second quadrant")
+_OUT_OF = frozenset(["out", "outside", "avoid", "avoiding", "away", "clear", "off"])
+#: words of leaving a region ("never *leave* the first quadrant": stay in it)
+_LEAVING = frozenset(["leave", "leaving", "leaves", "exit", "exiting", "exits", "quit", "escape"])
+
+
+def _outside(clause: Clause) -> bool:
+    """Does the clause keep the path out of the region it names ("stay out of the third quadrant", "never
+    enter the second quadrant", "not in the fourth quadrant"), rather than in it ("never leave the first
+    quadrant" is in it)?"""
+    words = set(clause.words)
+    out = bool(words & _OUT_OF) or any(p in ("avoid", "avoiding", "away from", "clear of") for p in
+                                       clause.action_phrases)  # fmt: skip
+    if words & _LEAVING:
+        out = not out
+    return out != _negated(clause)
 
 
 def _range_then(clause: Clause, words: Sequence[str]) -> bool:
@@ -1128,7 +1223,8 @@ def _turns(clause: Clause, cond: Condition | None, own: Condition | None) -> Rea
     if turns is None and own is not None and own.kind == "turns":
         turns = own
     curves = _replaced_by_curves(clause)
-    smoothing = bool(clause.marked("smoothing")) or _rounding(clause) or curves is not None
+    gentler = _made_gentler(clause)
+    smoothing = bool(clause.marked("smoothing")) or _rounding(clause) or curves is not None or gentler
     if turns is None and not smoothing:
         return None
     objects = [m for m in _objects(clause) if curves is None or m.start < curves or m.names or m.anaphor]
@@ -1136,12 +1232,18 @@ def _turns(clause: Clause, cond: Condition | None, own: Condition | None) -> Rea
         objects = [m for m in objects if not (m.anaphor and m.start < curves)]
     if objects:  # (the new shape "with a soft bend" is none)
         raise NotAnEdit("the turns of the path are its own; they cannot be limited to an object")
-    change = speed_change(clause)
+    change = None if gentler else speed_change(clause)
     if turns is not None and change is not None:
         reading = _turn_speed(turns, change)
         reading.rest = _other_actions(clause, change, None)
         return reading
-    if smoothing and not clause.inverted:
+    if (
+        smoothing and clause.inverted
+    ):  # "don't round the corners": what not to do (never "avoid sharp corners")
+        raise NotAnEdit(
+            "a negated smoothing says what not to do; no constraint type keeps the corners as they are"
+        )
+    if smoothing:
         if turns is None:  # "make the trajectory smoother": no type changes the smoothness as such
             raise NotAnEdit(
                 "no constraint type changes the path's smoothness as such; corners can be rounded "
@@ -1157,6 +1259,39 @@ def _turns(clause: Clause, cond: Condition | None, own: Condition | None) -> Rea
     if turns is not None and change is None and condition_only(clause, turns):
         return None  # "where the path turns sharply": a condition for the change next to it
     raise NotAnEdit("says something about the turns of the path, but no constraint type says it that way")
+
+
+#: adjectives that, said of the turns after a verb of making, describe their shape ("make the bends
+#: *gentler*")
+_SHAPE_ADJECTIVES = frozenset(
+    [
+        "gentler",
+        "gentle",
+        "more gentle",
+        "softer",
+        "soft",
+        "calmer",
+        "milder",
+        "more gradual",
+        "gradual",
+        "wider",
+        "broader",
+        "shallower",
+    ]
+)
+#: verbs of making something so ("*make* the bends gentler", "*render* the corners softer")
+_MAKING = frozenset(["make", "making", "render", "get", "let"])
+
+
+def _made_gentler(clause: Clause) -> bool:
+    """ "make the bends gentler", "render the corners more gradual": the turns made so are rounded (a
+    shape), not taken slower (but "make the turns slower" is a speed)."""
+    items = clause.items
+    turns = [k for k, it in enumerate(items) if it.category == "turn"]
+    if not turns or not any(w in _MAKING for w in clause.words[: items[turns[0]].start]):
+        return False
+    after = [it.text for it in items[turns[-1] + 1 :] if it.category not in ("determiner", "intensity")]
+    return len(after) == 1 and after[0] in _SHAPE_ADJECTIVES
 
 
 #: verbs of putting one shape in another's place ("replace the corners with curves")
@@ -1399,6 +1534,11 @@ def _profile_kinds(
         or _has_any(clause.words, _UNIFORMLY_PHRASES)
         or "constant" in kinds
     )
+    noun = _acceleration_noun(clause)
+    if noun is not None and (uniformly or accelerations):
+        # "the acceleration must be constant", "the deceleration should be a steady 0.2 m/s²": the rate of
+        # change is what is constant (never the speed)
+        kinds = (kinds - {"constant"}) | {noun}
     phrases = [p for a, p in zip(clause.actions, clause.action_phrases, strict=True) if a.type == "speed"]
     verb = next((p for p in phrases if p in _ACCELERATING or p in _DECELERATING), None)
     if "trapezoidal" in kinds:
@@ -1440,6 +1580,22 @@ def _profile_kinds(
     notes = _speed_notes(clause, "a constant acceleration")
     rest = [i for i, a in enumerate(clause.actions) if a.type in ("cartesian", "above", "below")]
     return Reading([Edit("profile", direction, fields, clause.intensity)], notes, rest)
+
+
+#: the rate of change named as a noun ("the *acceleration* should be steady") -> its profile kind
+_ACCELERATION_NOUNS = {
+    "acceleration": "constant_acceleration",
+    "accel": "constant_acceleration",
+    "deceleration": "constant_deceleration",
+    "decel": "constant_deceleration",
+}
+
+
+def _acceleration_noun(clause: Clause) -> str | None:
+    """The profile kind of an acceleration or deceleration named as a noun in the clause, or None (both
+    named, or neither)."""
+    kinds = {_ACCELERATION_NOUNS[w] for w in clause.words if w in _ACCELERATION_NOUNS}
+    return next(iter(kinds)) if len(kinds) == 1 else None
 
 
 def read_edits(clause: Clause) -> Reading | None:

@@ -20,6 +20,7 @@ __all__ = [
     "PASSING",
     "PATTERNS",
     "PATTERN_PARAMS",
+    "PATTERN_SPANS",
     "PROFILE_KINDS",
     "QUADRANTS",
     "SIGNS",
@@ -146,11 +147,20 @@ PATTERN_PARAMS: dict[str, str] = {
                         ("crest", "crest"), ("top", "bottom")))], "width"),
     **dict.fromkeys(["wavelength", "wave length", "a wavelength of", "period length"], "wavelength"),
 }
+#: verbs that lay a pattern's periods along the path ("*spread over* five periods"): they say nothing more
+PATTERN_SPANS = frozenset(
+    [f"{verb} {over}" for verb in ("spread", "spread out", "distributed", "distribute it", "spaced",
+                                   "stretched", "repeated", "laid out", "evenly spread", "evenly spaced",
+                                   "evenly distributed")
+     for over in ("over", "across", "along")]
+    + ["spanning", "spread evenly over", "spread evenly across"]
+)
 #: a motion from one side to the other: a pattern ("weave left and right").
 LATERAL = frozenset(
     ["left and right", "right and left", "side to side", "from side to side", "left to right and back",
      "to the left and right", "to the left and to the right", "to the right and to the left",
-     "from left to right and back", "to either side", "to both sides", "on either side", "either side"]
+     "from left to right and back", "to either side", "to both sides", "on either side", "either side",
+     "either way", "each way", "each side", "on each side", "to each side", "both ways"]
 )
 #: never over the object's footprint (with an object): "stay out of the space above the X".
 NOT_OVER = frozenset(
@@ -183,13 +193,21 @@ LIMITS: dict[str, str] = {
          "upper limit", "an upper limit of", "the upper limit", "top limit", "height cap",
          "cap the height at",
          "limit the height to", "limit the height at", "limit height to", "restrict the height to",
-         "cap the height to", "limit the altitude to", "cap the altitude at", "height ceiling"],
+         "cap the height to", "limit the altitude to", "cap the altitude at", "height ceiling",
+         # "the maximum allowed height", "the highest permitted altitude"
+         *(f"{the}{most} {allowed} {height}" for the in ("", "the ") for most in ("maximum", "max", "highest")
+           for allowed in ("allowed", "permitted", "permissible", "allowable", "acceptable", "possible")
+           for height in ("height", "altitude", "elevation"))],
         "up",
     ),
     **dict.fromkeys(
         ["minimum height", "min height", "min. height", "minimum altitude", "minimum elevation",
          "a minimum height of", "the minimum height", "the min height", "lower limit", "a lower limit of",
-         "the lower limit", "a floor of"],
+         "the lower limit", "a floor of",
+         *(f"{the}{least} {allowed} {height}" for the in ("", "the ")
+           for least in ("minimum", "min", "lowest")
+           for allowed in ("allowed", "permitted", "permissible", "allowable", "acceptable", "possible")
+           for height in ("height", "altitude", "elevation"))],
         "down",
     ),
 }
@@ -282,7 +300,8 @@ CONTINUE = (
     ("overshoot",), ("overrun",), ("go", "past"), ("go", "beyond"), ("move", "past"), ("move", "beyond"),
     ("run", "past"), ("keep", "moving", "on"), ("keep", "heading"), ("continue", "heading"),
     ("keep", "advancing"), ("go", "on", "moving"), ("go", "straight", "on"), ("carry", "straight", "on"),
-    ("keep", "going", "straight"), ("continue", "straight"), ("keep", "straight", "on"),
+    ("keep", "going", "straight"), ("continue", "straight"), ("keep", "straight", "on"), ("run", "on"),
+    ("roll", "on"), ("keep", "it", "going"), ("follow", "through"),
 )
 #: words of passing an object ("after passing the bowl", "until you have gone past the mug").
 PASSING = frozenset(
@@ -297,5 +316,6 @@ PASSING = frozenset(
 SPEED_ADDING = frozenset(["add", "adding", "plus", "extra", "additional", "another", "an extra",
                           "an additional", "add an extra", "add another"])
 SPEED_SUBTRACTING = frozenset(["subtract", "subtracting", "deduct", "deducting", "lose", "losing", "shed",
-                               "shedding"])
+                               "shedding", "shave", "shaving", "knock", "knocking", "trim", "trimming",
+                               "take", "taking", "drop", "dropping", "remove", "removing"])
 # fmt: on

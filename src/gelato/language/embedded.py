@@ -42,6 +42,7 @@ from gelato.language.clauses import (
     split_participles,
 )
 from gelato.language.discourse_changes import Changes
+from gelato.language.discourse_concepts import SecondReading
 from gelato.language.discourse_edits import Edits
 from gelato.language.discourse_ends import PathEnds
 from gelato.language.drafts import (
@@ -61,8 +62,10 @@ from gelato.language.drafts import (
     _Pending,
     _Skip,
 )
+from gelato.language.function_words import ING_NOUNS
 from gelato.language.grounding import Grounder
 from gelato.language.lexicon import UNSUPPORTED
+from gelato.language.normalise import normalise
 from gelato.language.priority import PriorityConfig, compute_importance, is_fragile
 from gelato.language.tagging import axis_spans, range_spans
 from gelato.language.tokens import MAX_INSTRUCTION_CHARS, Segment, split_clauses, tokenize
@@ -87,7 +90,7 @@ _AND_PLACE = (
 log = logging.getLogger(__name__)
 
 
-class _Discourse(PathEnds, Changes, Edits):
+class _Discourse(PathEnds, Changes, Edits, SecondReading):
     """State carried from clause to clause (and from instruction to instruction in a list)."""
 
     def __init__(self, grounder: Grounder) -> None:
@@ -113,7 +116,7 @@ class _Discourse(PathEnds, Changes, Edits):
         self.beyond, self.sentence_first, self.previous_end = None, len(self.drafts), 0
         self.extending = False
         first_new = len(self.drafts)
-        tokens = tokenize(text)
+        tokens = normalise(tokenize(text), self._object_words)  # "speed it up": "speed up it"
         words = [t.text for t in tokens]
         protected = [(s, e - 1) for s, e, _ in find_names(words, self.grounder)]
         protected += _lexicon_spans(words)
@@ -126,17 +129,25 @@ class _Discourse(PathEnds, Changes, Edits):
             for part in split_participles(segment, self.grounder)
         ]
         i = 0
+        units = []  # (first clause, clauses read together)
         while i < len(clauses):
             used = self._edit_run(clauses, i)  # a change and its condition ("stop | when near the X")
             if not used:
                 self._take(clauses[i])
                 used = 1
+            units.append((i, used))
             i += used
         self._flush_pending()
+        self._read_again(clauses, units)  # what was reported unsupported, read as concepts
         for d in self.drafts[first_new:]:
             d.text = self._span_text(d.start, d.end)
 
     # -- helpers -----------------------------------------------------------------------------------
+    def _object_words(self, words: Sequence[str]) -> set[int]:
+        """Indices of ``words`` that belong to a scene object's name or are one of its words."""
+        found = {k for s, e, _ in find_names(words, self.grounder) for k in range(s, e)}
+        return found | {k for k, w in enumerate(words) if w in self.grounder.vocabulary}
+
     def _span_text(self, start: int, end: int) -> str:
         return self.text[start:end].strip()
 
@@ -182,6 +193,8 @@ class _Discourse(PathEnds, Changes, Edits):
     def _take(self, clause: Clause) -> None:
         seg = clause.segment
         self._sentence(clause)
+        if self._describes_unsupported(clause):
+            return
         if self._edit_clause(clause):  # the edits of issue #21 (discourse_edits)
             self.previous_end = seg.end
             return
@@ -241,6 +254,23 @@ class _Discourse(PathEnds, Changes, Edits):
                 start = self._retract(clause, start)  # "go faster | while the kettle is boiling"
             self._skip(seg, skip.reason, start=start)
             self.frames, self.last_unsupported = [], True
+
+    def _describes_unsupported(self, clause: Clause) -> bool:
+        """ "spiral outwards, | starting at the building blocks", "do a loop, | going around the vase": a
+        participle right after an unsupported part of the same sentence says how that part goes, so it is
+        reported with it (never an endpoint or a move of its own). True when it was."""
+        if not (self.last_unsupported and self.unsupported) or clause.connective:
+            return False
+        gap = self.text[self.previous_end : clause.segment.start]
+        if any(mark in gap for mark in ".!?;") or not clause.words:
+            return False
+        head = clause.words[0]
+        if not (clause.participle or (len(head) >= 5 and head.endswith("ing") and head not in ING_NOUNS)):
+            return False
+        start, _, _, reason = self.unsupported[-1]
+        self.unsupported[-1] = (start, clause.segment.end, self._span_text(start, clause.segment.end), reason)
+        self.previous_end = clause.segment.end
+        return True
 
     def _participle_place(self, clause: Clause) -> bool:
         """ "slow down approaching the vase", "go faster leaving the mug": a participle of moving
@@ -422,9 +452,9 @@ def _lexicon_spans(words: Sequence[str]) -> list[tuple[int, int]]:
     """Token ranges of lexicon phrases that contain a connective ("back and forth", "when possible")."""
     spans = []
     for i, word in enumerate(words):
-        for phrase in _CONNECTIVE_PHRASES.get(word, ()):
-            if tuple(words[i : i + len(phrase)]) == phrase:
-                spans.append((i, i + len(phrase) - 1))
+        for length, phrases in _CONNECTIVE_PHRASES.get(word, {}).items():
+            if tuple(words[i : i + length]) in phrases:
+                spans.append((i, i + length - 1))
     return spans
 
 

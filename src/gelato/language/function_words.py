@@ -12,6 +12,7 @@ __all__ = [
     "EMPHASIS",
     "FILLERS",
     "HEDGES",
+    "ING_NOUNS",
     "INTENSITY",
     "MOVERS",
     "NEGATIONS",
@@ -141,8 +142,18 @@ FILLERS = frozenset(
      "the rest of the trajectory", "for the rest of the trajectory", "the remainder of the path",
      "for the remainder of the path", "for the remainder", "from now on", "maintain", "maintaining",
      "have", "having", "has", "along the path", "along the trajectory", "along the route",
-     "where it currently ends", "where it ends now", "where it now ends", "where it ends",
-     "where it currently starts", "where it starts now", "where it now starts", "where it starts",
+     # "over the full length of the path": the whole path
+     *(f"{over} the {whole}length{of}" for over in ("over", "along", "across", "for", "throughout")
+       for whole in ("", "full ", "whole ", "entire ") for of in ("", " of the path", " of the trajectory",
+                                                                  " of the motion", " of the route")),
+     # "where it currently ends", "where the path finishes now": the end of the path as it is
+     *(f"{where} {subject} {now}{verb}{later}"
+       for where in ("where", "the point where", "the place where")
+       for subject in ("it", "the path", "the trajectory", "the motion", "the route", "you")
+       for verb in ("ends", "finishes", "stops", "terminates", "starts", "begins", "end", "finish", "stop",
+                    "start", "begin")
+       for now, later in (("", ""), ("currently ", ""), ("now ", ""), ("presently ", ""), ("", " now"),
+                          ("", " currently"), ("", " at the moment"))),
      "than it does now", "than now", "than currently", "than it currently does", "than before",
      "than it is now", "from its current position", "from where it is", "from where it is now",
      "never stop", "don't stop", "do not stop", "without stopping", "no stopping", "keep moving",
@@ -150,6 +161,7 @@ FILLERS = frozenset(
      "its current position", "than the original", "than originally", "than the current one", "you've",
      "we've", "i've", "another", "a further", "an additional", "additional", "velocity profile",
      "speed profile", "a velocity profile", "a speed profile", "profile", "=", "carry on", "carry on going",
+     "run on", "roll on",
      "a few centimetres", "a few centimeters", "a few cm", "a few millimetres", "a few millimeters",
      "a few mm", "a few inches", "a couple of centimetres", "a couple of centimeters", "a couple of cm",
      "a few more centimetres", "a few more centimeters", "some centimetres", "some centimeters",
@@ -169,5 +181,18 @@ REGION_NOUNS = frozenset(
      "direction", "immediate vicinity", "general area", "general direction", "spot", "location",
      "position", "place", "circumference", "outline", "boundary", "border", "airspace", "volume"]
 )  # fmt: skip
+
+#: words in -ing that are nouns or prepositions, never a verb's form ("the ceiling", "during", "the
+#: timing"): they open no participle clause, and may head a noun phrase
+ING_NOUNS = frozenset(
+    ["thing", "something", "anything", "nothing", "everything", "during", "according", "including",
+     "excluding", "regarding", "concerning", "considering", "following", "notwithstanding", "pending",
+     "barring", "morning", "evening", "ceiling", "building", "string", "spring", "railing", "painting",
+     "drawing", "clothing", "bedding", "pudding", "icing", "topping", "lighting", "seating", "shelving",
+     "flooring", "packaging", "wedding", "sibling", "darling", "duckling", "sapling", "awning", "opening",
+     "landing", "housing", "setting", "settings", "bearing", "fitting", "casing", "tubing", "wiring",
+     "ring", "king", "wing", "sing", "sling", "bring", "swing", "timing", "spacing", "padding",
+     "fencing", "tiling", "plating", "coating", "stuffing", "filling"]
+)
 
 # fmt: on

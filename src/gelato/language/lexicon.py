@@ -23,6 +23,7 @@ from gelato.language.edit_words import (
     LIMITS,
     NOT_OVER,
     PATTERN_PARAMS,
+    PATTERN_SPANS,
     PATTERNS,
     PROFILE_KINDS,
     QUADRANTS,
@@ -45,6 +46,7 @@ from gelato.language.function_words import (
     REGION_NOUNS,
     TOO,
 )
+from gelato.language.morphology import with_inflections
 from gelato.language.path_words import DURATIONS, HALTS, PATH_ENDS, PROFILE_WORDS, TIME_WORDS
 
 __all__ = [
@@ -156,7 +158,7 @@ UNSUPPORTED: dict[str, str] = {
     **dict.fromkeys(["jump", "dance", "shake", "bounce", "hop", "vibrate"],
                     "no constraint type for that motion"),
     **dict.fromkeys(["diagonal", "diagonally"], "a diagonal is not one direction; say e.g. 'left and up'"),
-    **dict.fromkeys(["shorter", "longer", "shorten", "lengthen"],
+    **dict.fromkeys(["shorter", "longer", "shorten", "lengthen", "elongate", "prolong", "truncate"],
                     "no constraint type changes the path's length"),
 }
 
@@ -195,7 +197,9 @@ def phrase_table() -> dict[tuple[str, ...], Entry]:
     Order of precedence for a phrase listed twice: unsupported, the words of the edits of issue #21
     (not_over, quadrant, limit, stop, smoothing, turn, slope, pattern, pattern_param, lateral, axis),
     halt, duration, profile, action, end, time, bound, intensity, too, negation, emphasis, hedge,
-    anaphor, determiner, cue, filler.
+    anaphor, determiner, cue, filler. Last, the inflected forms of the phrases that start with a verb
+    (:func:`~gelato.language.morphology.with_inflections`: "lifting" as "lift", "slowed down" as "slow
+    down"), each with its verb's meaning, where no table lists the form itself.
     """
     table: dict[tuple[str, ...], Entry] = {}
 
@@ -234,4 +238,7 @@ def phrase_table() -> dict[tuple[str, ...], Entry]:
     add(DETERMINERS, "determiner", False)
     add(CUES, "cue")
     add(FILLERS, "filler")
+    add(PATTERN_SPANS, "filler")
+    for form, phrase in with_inflections(table).items():
+        table.setdefault(form, table[phrase])
     return table

@@ -17,6 +17,7 @@
 
 from __future__ import annotations
 
+from gelato.language.amounts import RELATIVE_AFTER
 from gelato.language.clauses import Clause, is_comparative
 
 __all__ = ["fill_metrics"]
@@ -83,7 +84,9 @@ def fill_metrics(
             notes += _length(ctype, direction, target, fields, phrase, bound, value)
         elif ctype == "speed" and not clause.inverted:
             if kind == "percent":
-                absolute = before in ("to", "at") or after in ("speed", "pace", "of")
+                absolute = after not in RELATIVE_AFTER and (
+                    before in ("to", "at") or after in ("speed", "pace", "of")
+                )
                 factor = value if absolute else (1 - value if direction == "slower" else 1 + value)
             elif kind == "factor":
                 factor = 1.0 / value if direction == "slower" and value > 1 else value

@@ -3,8 +3,16 @@
 A noun phrase is determiners, then a pronoun or plain words and object names. A region noun before its
 object ("the *vicinity* of the mug") and a noun before a speed word name no object; "the path" and
 "a point" are vague, naming an object only when the scene has one so called, and so is the robot's own
-tool as a subject ("once the tool comes within 3 cm of the reel", "bring the tool to a halt"); "it" before
-a verb and an object ("once it comes within 3 cm of the reel") is the robot, no object.
+tool as a subject ("once the tool comes within 3 cm of the reel", "bring the tool to a halt", "the tool
+must stay below 1.2 m"); "it" before a verb and an object ("once it comes within 3 cm of the reel") is the
+robot, no object.
+
+**Only a noun heads a noun phrase** (:func:`cannot_head`): a number word ("over *five* periods"), the
+-ing form of a verb ("on *reaching* the goal"), a preposition or particle ("brush *against* the plant")
+is no object in the scene's absence of one so called — such a phrase is ``vague`` and ``nonnoun``, and a
+locative before it has no object ("spread *over* five periods" is over nothing); a quantity of the motion
+("the *acceleration* should be ...", "the *timing*") and the ground ("the *floor*", "ground level": the
+plane z = 0, read by the bounds) are nouns that name no object either (``vague``).
 """
 
 from __future__ import annotations
@@ -12,11 +20,12 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from gelato.language.function_words import MOVERS
+from gelato.language.amounts import NUMBER_WORDS
+from gelato.language.function_words import ING_NOUNS, MOVERS
 from gelato.language.lexicon import REGION_NOUNS, Action
 from gelato.language.tagging import Item
 
-__all__ = ["Mention"]
+__all__ = ["Mention", "cannot_head"]
 
 #: the path itself, never an object unless the scene has one by that name
 _PATH_NOUNS = frozenset(
@@ -33,6 +42,49 @@ _NOT_NOUNS = frozenset(["may", "might", "must", "can", "could", "should", "would
                         "happen", "happens", "occur", "occurs", "lie", "lies", "be", "remain", "remains",
                         "standstill", "good", "full", "whole", "solid", "generous", "safe", "further",
                         "extra", "more"])  # fmt: skip
+#: prepositions, particles and negations, which head no noun phrase ("brush *against* the plant", "stay *no*
+#: higher than 1.2 m")
+_PARTICLE_WORDS = frozenset(
+    [
+        "against",
+        "out",
+        "off",
+        "away",
+        "apart",
+        "aside",
+        "up",
+        "down",
+        "onto",
+        "upon",
+        "into",
+        "over",
+        "through",
+        "throughout",
+        "along",
+        "about",
+        "around",
+        "back",
+        "forth",
+        "onward",
+        "onwards",
+        "outward",
+        "outwards",
+        "inward",
+        "inwards",
+        "no",
+        "not",
+        "never",
+    ]
+)
+#: quantities of the motion and the ground: nouns, but of no object unless the scene has one so called
+_QUANTITY_NOUNS = frozenset(["acceleration", "deceleration", "accel", "decel", "jerk", "timing", "tempo",
+                             "rate", "speed", "velocity", "pace", "height", "altitude", "elevation",
+                             "amplitude", "frequency", "curvature", "profile", "floor", "ground",
+                             "level", "half", "halfspace", "side"])  # fmt: skip
+#: modals and verbs after which the robot's tool is the subject ("the tool *must* stay below 1.2 m")
+_MODALS = frozenset(["must", "can", "could", "may", "might", "shall", "would", "needs", "need", "ought",
+                     "stays", "remains", "keeps", "does", "doesn't", "mustn't", "shouldn't", "can't",
+                     "cannot", "won't", "never"])  # fmt: skip
 _DEICTIC_DETERMINERS = frozenset(["this", "that", "these", "those"])
 _SPEED_WORDS = frozenset(["speed", "pace", "velocity", "the speed", "the pace", "your speed"])
 
@@ -54,6 +106,7 @@ class Mention:
     soft: bool = False  #: after "with" / "for" / "about": not naming an object is no error
     span: tuple[int, int] | None = None  #: characters of the cue and the phrase in the instruction
     vague: bool = False  #: "the trajectory", "a point": names no object unless the scene has one
+    nonnoun: bool = False  #: headed by no noun ("five", "reaching", "against"): no object slot at all
 
     def text(self) -> str:
         return " ".join(self.phrase) if self.phrase else (self.anaphor or "")
@@ -81,10 +134,13 @@ def _noun_phrase(items: Sequence[Item], k: int, anchored: bool) -> tuple[Mention
         k += 1
         # "until the gripper is past the glass": the robot as the subject of a verb, no object
         subject = k < len(items) and items[k].text.split()[0] in _SUBJECT_VERBS
-    while k < len(items) and items[k].category in ("word", "object"):
-        if words and not names and items[k].text in _SUBJECT_VERBS and _mover(words):
+    while k < len(items) and items[k].category in ("word", "object", "filler"):
+        verb = items[k].text in _SUBJECT_VERBS or items[k].text in _MODALS
+        if words and not names and verb and _mover(words):
             subject = True  # "once the tool comes within 3 cm of the reel": the robot, the subject
             break
+        if items[k].category == "filler":
+            break  # (a filler verb ends the phrase: "the allowed area | is ...")
         if items[k].category == "object":
             names.append(str(items[k].value))
         else:
@@ -92,6 +148,8 @@ def _noun_phrase(items: Sequence[Item], k: int, anchored: bool) -> tuple[Mention
         k += 1
     end = items[k - 1].end if k > 0 else start
     following = items[k] if k < len(items) else None
+    if words and not names and not anchored and _mover(words):
+        subject = True  # "the tool must stay below 1.2 m", "keep the hand above 0.9 m": the robot's own
     if words and not names and following is not None and following.category == "halt" and _mover(words):
         subject = True  # "bring the tool to a halt": what halts is the robot
     if words and not names and following is not None:
@@ -113,12 +171,28 @@ def _noun_phrase(items: Sequence[Item], k: int, anchored: bool) -> tuple[Mention
         # "the height of the trajectory", "at a point 10 cm left": the path itself or a place, unless
         # the scene has such an object
         head = words[-1].removesuffix("'s")  # "the path's end"
-        mention.vague = head in _PATH_NOUNS or head in REGION_NOUNS or subject or _no_noun(words)
+        mention.nonnoun = all(cannot_head(w) for w in words)
+        mention.vague = (
+            head in _PATH_NOUNS
+            or head in REGION_NOUNS
+            or head in _QUANTITY_NOUNS
+            or subject
+            or mention.nonnoun
+            or _no_noun(words)
+        )
         return mention, k
     if deictic and anchored:  # "avoid that"; at a clause's start "that" is a conjunction ("... that you")
         kind = "all" if deictic in ("these", "those") else "one"
         return Mention(anaphor=kind, word=deictic, start=start, end=end), k
     return None, k
+
+
+def cannot_head(word: str) -> bool:
+    """Can ``word`` not be the head of a noun phrase: a number (word), the -ing form of a verb, a
+    preposition or particle? (The scene may still have an object so called: the phrase is then grounded.)"""
+    if word in NUMBER_WORDS or word.replace(".", "", 1).isdigit() or word in _PARTICLE_WORDS:
+        return True
+    return len(word) >= 5 and word.endswith("ing") and word not in ING_NOUNS
 
 
 def _no_noun(words: Sequence[str]) -> bool:

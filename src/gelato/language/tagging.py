@@ -144,7 +144,9 @@ def tag(words: Sequence[str], grounder: Grounder) -> list[Item]:
 #: verbs of going up or down that, before "to" and a speed, change the speed ("drop to 0.1 m/s", "fall to
 #: half the speed", "rise to 0.3 m/s"): no move
 _SPEED_VERBS = frozenset(["drop", "drops", "fall", "falls", "sink", "sinks", "rise", "rises", "climb",
-                          "climbs", "drop down", "come down", "go down", "go up"])  # fmt: skip
+                          "climbs", "drop down", "come down", "go down", "go up",
+                          # the particle of a verb whose object is the speed ("take it *down* to half speed")
+                          "down", "up"])  # fmt: skip
 
 
 def _speed_verb(items: Sequence[Item], k: int) -> Item:
@@ -164,7 +166,7 @@ def _speed_verb(items: Sequence[Item], k: int) -> Item:
     )
     if not speed:
         return item
-    direction = "faster" if item.text in ("rise", "rises", "climb", "climbs", "go up") else "slower"
+    direction = "faster" if item.text in ("rise", "rises", "climb", "climbs", "go up", "up") else "slower"
     return Item("action", item.start, item.end, item.text, Action("speed", direction))
 
 
@@ -202,6 +204,8 @@ def axis_spans(words: Sequence[str]) -> list[tuple[int, int]]:
     return spans
 
 
+#: words before the first number of a range "A to B" ("keep the height *within* 0.9 to 1.2 m")
+_RANGE_OPENERS = frozenset(["within", "from"])
 #: nouns of an interval of values ("in the range -0.4 to 0.3", "within the interval from 1 to 1.2")
 _RANGE_NOUNS = frozenset(["range", "interval", "band"])
 
@@ -210,6 +214,8 @@ def _range_start(words: Sequence[str], i: int) -> int | None:
     """Where the first number of a range starting at ``words[i]`` is ("between A and B", "range (from) A to
     B"), or None."""
     if words[i] == "between":
+        return i + 1
+    if words[i] in _RANGE_OPENERS and i + 1 < len(words):  # "within 0.9 to 1.2 m", "from 0.9 to 1.2 m"
         return i + 1
     if words[i] not in _RANGE_NOUNS:
         return None
@@ -223,7 +229,11 @@ def _range_at(words: Sequence[str], i: int, amounts: dict[int, Amount]) -> tuple
     if start is None or start not in amounts:
         return None
     first = amounts[start]
-    joins = ("and",) if words[i] == "between" else ("to", "and", "through")
+    joins: tuple[str, ...] = ("to", "and", "through")
+    if words[i] == "between":
+        joins = ("and",)
+    elif words[i] in _RANGE_OPENERS:
+        joins = ("to",)
     if first.end >= len(words) or words[first.end] not in joins or first.end + 1 not in amounts:
         return None
     second = amounts[first.end + 1]

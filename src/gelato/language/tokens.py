@@ -111,11 +111,13 @@ class Segment:
 
     @property
     def start(self) -> int:
-        return self.tokens[0].start
+        # the first character of any token: a normalised clause may hold its words in another order
+        # ("speed it up" is read as "speed up it"; :mod:`gelato.language.normalise`)
+        return min(t.start for t in self.tokens)
 
     @property
     def end(self) -> int:
-        return self.tokens[-1].end
+        return max(t.end for t in self.tokens)
 
 
 _MAX_CONNECTIVE = max(len(c.split()) for c in CONNECTIVES)
