@@ -53,7 +53,9 @@ from gelato.errors import GelatoError
 DATA = Path(__file__).resolve().parents[1] / "tests" / "language" / "data"
 SCENES = DATA / "open_ended_scenes"
 SETS = (DATA / "open_ended.json", DATA / "open_ended_heldout.json")
-TOLERANCE = 1e-6
+#: how far a parsed number may be from the expected one: the sets write numbers to 4 decimals ("by a
+#: third" is 1.3333), so half of the fourth decimal (0.05 mm, 0.05 mm/s, a factor's 5e-5)
+TOLERANCE = 5e-5
 #: fields that pair an expected dict with a parsed constraint (the rest must then agree too).
 KEY_FIELDS = ("type", "direction", "target")
 
