@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from gelato.demo import demo_sample
+from gelato.demo import bottle_sample, demo_sample
 from gelato.sample import sample_from_dict
 from gelato.session import Session
 from tests.benchmark_modules import load_benchmark
@@ -189,4 +189,66 @@ def test_the_page_answers_while_a_turn_computes(browser: Any, tmp_path: Path, ar
         _see(page, "Shown: turn 1", 90_000)
         assert session.current == 1 and len(session.turns) == 2
         assert "was not done" not in _text(page)
+        page.close()
+
+
+def _slider_value(page: Any) -> float:
+    return float(page.get_by_role("slider").first.get_attribute("aria-valuenow"))
+
+
+def _canvas_pixels(page: Any) -> Any:
+    from io import BytesIO
+
+    from PIL import Image
+
+    png = page.locator("canvas").first.screenshot()
+    return np.asarray(Image.open(BytesIO(png)).convert("RGB"), dtype=np.int16)
+
+
+def test_play_moves_the_arm_and_a_contact_is_highlighted(browser: Any, artifacts: Path) -> None:
+    """``gelato view --robot panda`` on a Panda whose hand passes through a bottle: the page has the
+    time slider and **Play**; Play runs the slider to the end of the motion and the arm moves on the
+    canvas; at a contact's time the panel names the link, the object and the clearance."""
+    session = Session.from_sample(bottle_sample(), robot="panda")
+    with Viewer(session, port=0, robot="panda") as viewer:
+        motion = viewer.arm.motion
+        duration = motion.duration_s
+        page = bench.open_viewer(browser, viewer.url, WAIT_MS)
+        _see(page, "Arm: panda")
+        play = page.get_by_role("button", name="Play", exact=True)
+        assert play.count() == 1 and page.get_by_role("slider").count() == 1
+        assert _slider_value(page) == 0.0 and "t = 0.00 s" in _text(page)
+        time.sleep(1.0)  # let the first frames of the meshes settle
+        still = _canvas_pixels(page)
+
+        play.click()
+        page.get_by_role("button", name="Pause", exact=True).wait_for(timeout=WAIT_MS)
+        page.wait_for_function(
+            "() => Number(document.querySelector('[role=slider]').getAttribute('aria-valuenow')) > 0.5",
+            polling=50,
+            timeout=WAIT_MS,
+        )
+        assert viewer.arm.playing  # the page's own slider updates did not stop the player
+        _see(page, f"t = {duration:.2f} s", WAIT_MS)  # it ran to the end ...
+        page.get_by_role("button", name="Play", exact=True).wait_for(timeout=WAIT_MS)  # ... and stopped
+        assert _slider_value(page) == pytest.approx(duration, abs=0.01)
+        assert not viewer.arm.playing
+        time.sleep(1.0)
+        moved = _canvas_pixels(page)
+        changed = float(np.mean(np.any(np.abs(moved - still) > 24, axis=-1)))
+        assert changed > 0.005, f"the canvas hardly changed ({changed:.2%} of its pixels)"
+
+        hand = next(c for c in motion.contacts if c.link == "panda_hand")
+        t_contact = float(motion.times_s[hand.waypoints[len(hand.waypoints) // 2]])
+        box = page.locator(".mantine-NumberInput-input").first  # the slider's number field
+        box.fill(f"{t_contact:.2f}")
+        box.press("Enter")
+        _see(page, "⚠ panda_hand ↔ red bottle, −")
+        assert viewer.arm.time_s == pytest.approx(t_contact, abs=0.01)
+        assert (
+            tuple(viewer.arm._object_meshes["red bottle"][0].color)
+            != viewer.arm._object_meshes["red bottle"][1]
+        )
+        time.sleep(1.5)  # the red solids and the bottle drawn
+        page.screenshot(path=str(artifacts / "viewer-robot.png"))
         page.close()

@@ -39,7 +39,12 @@ def _interrupt(signum: int, frame: FrameType | None) -> None:
 )
 @click.option("--agents", default=None, help="Comma-separated agents to run (default all).")
 @click.option("--rounds", type=click.IntRange(1, 20), default=3, show_default=True)
-@click.option("--robot", "robot_name", help="Judge every turn on this arm too (panda); needs gelato[robot].")
+@click.option(
+    "--robot",
+    "robot_name",
+    help="Judge every turn on this arm too (panda), and draw it along the shown path with a time slider "
+    "and Play; needs gelato[robot].",
+)
 @llm_options
 def view(
     sample: Path,
@@ -57,14 +62,16 @@ def view(
     Serves http://127.0.0.1:PORT (this machine only) until Ctrl-C. Type an instruction and press
     Enter; "more", "a bit more", "less", "too much", "undo", "redo", "reset" work as in `gelato
     session`. Click a turn in the history to show it. SAMPLE may also be a saved SESSION.json to go on
-    with. Exit status 0 after Ctrl-C, 2 for bad input.
+    with. With --robot the arm is drawn at the shown path's configurations (planned as `gelato robot`
+    plans them), with a time slider, Play, and its contacts in red. Exit status 0 after Ctrl-C, 2 for
+    bad input.
     """
     from gelato.viz.viewer import DEFAULT_PORT, Viewer
 
     guard_outputs([sample], [save, out])
     session = open_session(sample, agents, rounds, robot_name, llm)
     wanted = DEFAULT_PORT if port is None else port
-    viewer = Viewer(session, port=wanted, save_path=save, export_path=out)
+    viewer = Viewer(session, port=wanted, save_path=save, export_path=out, robot=robot_name)
     if threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGTERM, _interrupt)  # `kill` stops as cleanly as Ctrl-C
     viewer.start()

@@ -4,7 +4,9 @@
 meshes with their names, the original path in black, the shown path coloured by speed, the targets'
 closest points, and a panel with the shown turn's checks and numbers, the history (click a turn to
 show it), the **Instruction** input (Enter applies it through :meth:`Session.say`) and the buttons
-**Undo**, **Redo**, **Reset** and **Export**.
+**Undo**, **Redo**, **Reset** and **Export**. With ``robot`` (``gelato view --robot panda``) also the arm at
+the shown path's configurations, a time slider, **Play**, and the arm's contacts highlighted
+(:mod:`gelato.viz.viewer_arm`); it is planned again whenever the shown path changes.
 
 Threads: viser runs its websocket loop in a thread of its own and calls the panel's callbacks from
 a pool. The callbacks only hand work to one worker thread of the viewer, so a turn never runs on
@@ -88,6 +90,11 @@ class Viewer:
         export_path: where **Export** writes the shown result as OUT.json (default ``OUT.json`` next to
             ``save_path``, else in the working directory).
         style: how the scene is drawn.
+        robot: a robot name (``"panda"``): draw that arm along the shown path, placed by the session's
+            sample's ``robot`` entry (else at the scene origin) and planned as ``gelato robot`` plans it.
+
+    Raises:
+        InputError: an unknown robot, a robot entry of another model, yourdfpy missing (with ``robot``).
     """
 
     def __init__(
@@ -99,6 +106,7 @@ class Viewer:
         save_path: str | Path | None = None,
         export_path: str | Path | None = None,
         style: ViewerStyle | None = None,
+        robot: str | None = None,
     ) -> None:
         self.session = session
         self.host = host
@@ -120,6 +128,12 @@ class Viewer:
         self._threads: list[threading.Thread] = []
         self._history_buttons: list[Any] = []
         self.revision = 0  #: how many times the page was redrawn (tests and benchmarks wait on it)
+        self.arm: Any = None  #: the arm's view (:class:`gelato.viz.viewer_arm.ArmView`) with ``robot``
+        if robot is not None:
+            from gelato.viz.viewer_arm import ArmView
+            from gelato.viz.viewer_robot import ArmPlanner
+
+            self.arm = ArmView(ArmPlanner.from_session(robot, session), self.style)
 
     # -- lifecycle ---------------------------------------------------------------------------------
     @property
@@ -148,6 +162,8 @@ class Viewer:
         disable_share_url(self._server)
         self._build_panel()
         self._draw_static()
+        if self.arm is not None:
+            self.arm.start()
         self._stopping.clear()
         self._threads = [
             threading.Thread(target=self._work, name="gelato-viewer-turns", daemon=True),
@@ -167,6 +183,8 @@ class Viewer:
         self._jobs.put(None)
         for t in self._threads:
             t.join(timeout=timeout_s)
+        if self.arm is not None:
+            self.arm.stop(timeout_s)
         drop_idle_connections(self._server)
         with quiet_stdout():
             self._server.stop()
@@ -316,6 +334,8 @@ class Viewer:
             button.on_click(lambda _event, name=name: self.press(name))
             self._buttons[name] = button
         self._message_md = gui.add_markdown("")
+        if self.arm is not None:
+            self.arm.build_panel(self._server)
         self._shown_md = gui.add_markdown("")
         self._history = gui.add_folder("History")
         with self._history:
@@ -336,7 +356,8 @@ class Viewer:
     def _draw_static(self) -> None:
         session, scene_api = self.session, self._server.scene
         original = np.asarray(session.original, dtype=np.float64)
-        self._bounds = scene_bounds(session.scene, [original])
+        shown_too = [] if self.arm is None else [self.arm.extent_points()]  # the camera frames the arm too
+        self._bounds = scene_bounds(session.scene, [original, *shown_too])
         up = session.scene.axes.up
         # plain lights, no shadows, no environment map: they cost more than they show here, and a
         # browser without a GPU (software WebGL) pays for every frame — twice as long with them
@@ -354,7 +375,9 @@ class Viewer:
         camera = self._server.initial_camera
         camera.look_at = tuple(centre + 0.22 * extent * right)
         camera.position = tuple(eye + 0.22 * extent * right)
-        draw_objects(scene_api, session.scene, self._bounds, self.style)
+        meshes = draw_objects(scene_api, session.scene, self._bounds, self.style)
+        if self.arm is not None:
+            self.arm.draw(meshes)
         draw_path(scene_api, "/paths/original", original, self.style.original_color, self.style)
 
     def _refresh(self) -> None:
@@ -364,6 +387,8 @@ class Viewer:
         shown = np.asarray(session.trajectory, dtype=np.float64)
         original = np.asarray(session.original, dtype=np.float64)
         turn = session.current_turn
+        if self.arm is not None:  # planned first (slow), so that the batch below stays short
+            self.arm.show_path(shown)
         lo = float(min(original[:, 3].min(), shown[:, 3].min()))
         hi = float(max(original[:, 3].max(), shown[:, 3].max()))
         scene_api = self._server.scene

@@ -16,6 +16,7 @@ from matplotlib.colors import to_hex
 __all__ = [
     "check_line",
     "constraint_words",
+    "escape_markdown",
     "history_label",
     "message_markdown",
     "shown_markdown",
@@ -35,7 +36,7 @@ def _num(value: Any) -> str:
     return str(value)
 
 
-def _escape(text: str) -> str:
+def escape_markdown(text: str) -> str:
     """Text as Markdown that renders literally (no emphasis, no HTML, no table cells)."""
     for ch in "\\`*_{}[]<|#":
         text = text.replace(ch, "\\" + ch)
@@ -72,11 +73,11 @@ def check_line(
     index = check.get("constraint")
     name = ""
     if isinstance(index, int) and 0 <= index < len(constraints):
-        name = f"#{index} {_escape(constraint_words(constraints[index], names))}: "
+        name = f"#{index} {escape_markdown(constraint_words(constraints[index], names))}: "
     elif isinstance(index, int):
         name = f"#{index}: "
     elif check.get("kind"):
-        name = f"{_escape(str(check['kind']))}: "
+        name = f"{escape_markdown(str(check['kind']))}: "
     rule = str(check.get("rule") or "")
     threshold = check.get("threshold")
     if rule and threshold is not None:
@@ -86,13 +87,13 @@ def check_line(
     for ascii_op, sign in ((">=", "≥"), ("<=", "≤"), (" - ", " − ")):
         rule = rule.replace(ascii_op, sign)
     line = (
-        f"- {mark} {name}{_escape(str(check.get('measure', '')))}: "
+        f"- {mark} {name}{escape_markdown(str(check.get('measure', '')))}: "
         f"**{_num(check.get('before'))} → {_num(check.get('after'))}**"
     )
     if rule:
-        line += f" (needs {_escape(rule)})"
+        line += f" (needs {escape_markdown(rule)})"
     if check.get("detail"):
-        line += f"; {_escape(str(check['detail']))}"
+        line += f"; {escape_markdown(str(check['detail']))}"
     return line
 
 
@@ -102,7 +103,7 @@ def _safety_line(safety: Mapping[str, Any]) -> str:
     mark = _PASSED if safety.get("passed", True) else _FAILED
     line = f"- {mark} safety: min clearance **{_num(safety.get('min_clearance'))} m**"
     if safety.get("nearest_object"):
-        line += f" to {_escape(repr(safety['nearest_object']))}"
+        line += f" to {escape_markdown(repr(safety['nearest_object']))}"
     if safety.get("margin") is not None:
         line += f" (needs ≥ {_num(safety['margin'])} m)"
     if safety.get("penetrating_waypoints"):
@@ -132,7 +133,7 @@ def shown_markdown(session: Any) -> str:
         f"**Shown: turn {turn.index}** of {count} · {mark} {turn_verdict(turn)} · "
         f"{1000.0 * float(turn.elapsed_s):.0f} ms",
         "",
-        _escape(turn.summary),
+        escape_markdown(turn.summary),
         "",
     ]
     lines += [check_line(c, turn.constraints, names) for c in turn.checks]
@@ -142,16 +143,16 @@ def shown_markdown(session: Any) -> str:
     lines += [check_line(c) for c in getattr(turn, "sanity", ()) if not c.get("passed")]
     for item in turn.unsupported:
         lines.append(
-            f"- {_FAILED} unsupported: “{_escape(str(item.get('text', '')))}” — "
-            f"{_escape(str(item.get('reason', '')))}"
+            f"- {_FAILED} unsupported: “{escape_markdown(str(item.get('text', '')))}” — "
+            f"{escape_markdown(str(item.get('reason', '')))}"
         )
     for conflict in getattr(turn, "conflicts", ()):
-        lines.append(f"- {_FAILED} conflict: {_escape(str(conflict.get('reason', '')))}")
+        lines.append(f"- {_FAILED} conflict: {escape_markdown(str(conflict.get('reason', '')))}")
     for kept in getattr(turn, "kept", ()):
         state = "still holds" if kept.get("passed") else "no longer holds"
         lines.append(
             f"- {_PASSED if kept.get('passed') else _FAILED} turn {kept.get('turn')} "
-            f"“{_escape(str(kept.get('instruction', '')))}” {state}"
+            f"“{escape_markdown(str(kept.get('instruction', '')))}” {state}"
         )
     if getattr(turn, "dropped", ()):
         dropped = ", ".join(str(i) for i in turn.dropped)
@@ -175,10 +176,10 @@ def history_label(turn: Any, current: int, lineage: Sequence[int]) -> str:
 def message_markdown(message: str, *, error: bool = False, working: bool = False) -> str:
     """The message line: the last reply, an error (unknown object, unsupported, ...) or ``working…``."""
     if working:
-        return f"**working…** {_escape(message)}"
+        return f"**working…** {escape_markdown(message)}"
     if error:
-        return f"⚠ **{_escape(message)}**"
-    return _escape(message)
+        return f"⚠ **{escape_markdown(message)}**"
+    return escape_markdown(message)
 
 
 def speed_legend_html(speed_min_mps: float, speed_max_mps: float, cmap: str = "turbo") -> str:

@@ -48,6 +48,11 @@ class ViewerStyle:
         speed_cmap: matplotlib colormap of the current path's speeds (slow = its low end).
         original_color: colour of the original path.
         marker_color: colour of the closest-point markers and their links to the path.
+        contact_color: colour of the collision solid of a link that touches an object (``--robot``),
+            drawn over the link.
+        contact_object_color: colour of the object it touches (``contact_color`` instead when the
+            object's own colour is near this one, so that the change shows).
+        contact_opacity: opacity of the link's solid.
     """
 
     mesh_segments: int = 32
@@ -58,6 +63,9 @@ class ViewerStyle:
     speed_cmap: str = "turbo"
     original_color: str = "black"
     marker_color: str = "#d6008f"
+    contact_color: str = "#e8112d"
+    contact_object_color: str = "#ffb000"
+    contact_opacity: float = 0.55
 
 
 class TargetMarker(NamedTuple):
@@ -109,12 +117,17 @@ def scene_bounds(scene: Scene, paths: Iterable[Array]) -> Array:
     return data_bounds([np.asarray(p) for p in paths], scene)
 
 
-def draw_objects(scene_api: Any, scene: Scene, bounds: Array, style: ViewerStyle) -> None:
-    """Every primitive as a translucent mesh under ``/objects``, its name as a label above it."""
+def draw_objects(scene_api: Any, scene: Scene, bounds: Array, style: ViewerStyle) -> dict[str, Any]:
+    """Every primitive as a translucent mesh under ``/objects``, its name as a label above it.
+
+    Returns:
+        object name -> the handle of its mesh (to colour it later: a contact of the arm).
+    """
+    meshes = {}
     for index, obj in enumerate(scene.objects):
         verts, tris = object_mesh(obj.primitive, bounds, style.mesh_segments)
         node = f"/objects/{index}"
-        scene_api.add_mesh_simple(
+        meshes[obj.name] = scene_api.add_mesh_simple(
             f"{node}/mesh",
             vertices=verts.astype(np.float32),
             faces=tris.astype(np.uint32),
@@ -134,6 +147,7 @@ def draw_objects(scene_api: Any, scene: Scene, bounds: Array, style: ViewerStyle
             anchor="bottom-center",
             font_screen_scale=0.8,
         )
+    return meshes
 
 
 #: objects wider than this (m) are labelled at a corner of their top rather than above their centre, so
