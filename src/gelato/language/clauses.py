@@ -566,6 +566,8 @@ def _breaks_after(items: Sequence[Item], j: int) -> bool:
         return before.text not in _END_VERBS
     if before.category == "unsupported":
         return before.value not in _HOLDING
+    if before.category == "anaphor" and before.text in ("the same", "same"):
+        return False  # "keeping the same heading": after "the same", an -ing word is its noun
     # "stop accelerating", "exceed ...": the -ing form is the verb's object
     return before.category not in ("stop", "limit", "axis", "pattern_param")
 

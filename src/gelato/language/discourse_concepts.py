@@ -55,7 +55,10 @@ class SecondReading:
         for group in reversed(groups):  # from the last, so the places of the earlier ones stay
             if not self._read_group(group) and len(group) > 1:
                 for part in reversed(group):
-                    self._read_group([part])
+                    # a part reported only together with the rest ("in the turns, | zigzag": a change and
+                    # the condition it cannot take) is never read without it
+                    if self._failed([part]):
+                        self._read_group([part])
 
     def _failed(self, clauses: Sequence[Clause]) -> bool:
         """Did the clauses give no constraint, with every report about them lying within them?"""

@@ -8,10 +8,15 @@
 - a change and the condition next to it in the same sentence go together, whichever comes first:
   "stop | when you get near the red bowl", "speed up | while climbing", "when descending, | go
   slowly", "after the goal, | keep going 10 cm forward", "if you come within 5 cm of the vase, | stop"
-  (:func:`~gelato.language.edit_clauses.combine`);
-- "ramp up, cruise, ramp down" and "accelerate at the start, hold a steady speed, then decelerate at
-  the end" are one trapezoidal profile, and so are a trapezoid and a cruise next to it ("trapezoidal
-  profile, cruise at 0.12 m/s": the cruise speed);
+  (:func:`~gelato.language.edit_clauses.combine`); so do a condition asked as a question opening its
+  sentence ("going up? | faster"), a bare place before a stop ("near the kettle, | stop") and an ending
+  early beside a place ("end the path early, | near the toaster": a stop there);
+- a part of the workspace said after "when / where / if" ("where x is between 0.1 and 0.3, | slow
+  down") is a place no record limits a change to: both are reported, never a bound and an unconditional
+  change;
+- "ramp up, cruise, ramp down" and a trapezoid beside its cruise are one trapezoidal profile
+  (:mod:`.discourse_ramps`); a part that completes the edit before it is read into it
+  (:mod:`.discourse_tails`: "stop short of the X, 10 cm away");
 - a condition no change takes ("when descending" alone, "go left while climbing") and a change whose
   "when/while" part cannot be read ("go faster while the kettle is boiling") are reported together:
   the change is never made unconditionally.
@@ -23,17 +28,18 @@ from collections.abc import Sequence
 from dataclasses import replace
 from typing import Any
 
-from gelato.language.amounts import NUMBER_WORDS
-from gelato.language.clauses import Clause, Item
-from gelato.language.discourse_rules import DiscourseRules
+from gelato.language.clauses import Clause, Mention
+from gelato.language.discourse_ramps import Ramps
+from gelato.language.discourse_tails import Tails
 from gelato.language.drafts import _ATTACHING, _COORDINATING, _SEQUEL, Draft, _Skip
 from gelato.language.edit_clauses import (
+    _EARLY,
     STRONG_MARKS,
     Condition,
-    Edit,
     NotAnEdit,
     Reading,
     SpeedChange,
+    _ends_only,
     _objects,
     combine,
     condition_of,
@@ -43,6 +49,7 @@ from gelato.language.edit_clauses import (
     read_edits,
     speed_change,
     speed_where,
+    whole_path_only,
 )
 from gelato.language.edit_words import PASSING
 
@@ -56,9 +63,13 @@ _TARGETED = frozenset(["distance", "speed", "cartesian", "above", "below", "not_
 _SPEED_CHANGES = frozenset(["speed", "turn_speed", "climb", "section"])
 _NO_PLACE = "a {type} runs over the whole path; it cannot be limited to the neighbourhood of an object"
 _NO_CHANGE = "says when or where on the path, but not what to change there"
+_NO_REGION = (
+    "a change limited to a part of the workspace ('where x is above 0.3') has no record; a bound keeps the "
+    "whole path in it ('keep x above 0.3')"
+)
 
 
-class Edits(DiscourseRules):
+class Edits(Ramps, Tails):
     """The discourse's rules for the edits of issue #21; its state and helpers are the discourse's."""
 
     text: str
@@ -77,9 +88,11 @@ class Edits(DiscourseRules):
         used = self._trapezoid(clauses, i)
         if used:
             return used
-        if i + 1 >= len(clauses) or not self._same_sentence(clauses[i], clauses[i + 1]):
+        if i + 1 >= len(clauses):
             return 0
         first, second = clauses[i], clauses[i + 1]
+        if not self._same_sentence(first, second):
+            return self._asked_condition(first, second)
         if self._trapezoid_cruise(first, second):
             return 2
         used = self._without_stopping(clauses, i)
@@ -87,7 +100,11 @@ class Edits(DiscourseRules):
             return used
         if self._region_where(first, second):
             return 2
-        if not (_may_pair(first) or _may_pair(second) or leading_slope(first)):
+        if self._bounds_as_place(first, second):
+            return 2
+        if not (
+            _may_pair(first) or _may_pair(second) or leading_slope(first) or _place_of_stop(first, second)
+        ):
             return 0
         pairs = []
         cond = condition_of(second)
@@ -96,16 +113,47 @@ class Edits(DiscourseRules):
             cond = None  # "slow down near the monitor | and when going downhill": one more part, not a limit
         if cond is not None and second.connective in _POST and condition_only(second, cond):
             pairs.append((first, cond))  # "stop | when you get near the red bowl"
-        cond = condition_of(first)
-        if cond is None and self._opens_sentence(first):
-            cond = leading_slope(first)  # "going down, | add 2 cm/s"
-        if cond is not None and second.connective in _AFTER_CONDITION and condition_only(first, cond):
+        cond = self._leading_condition(first, second)
+        if cond is not None:
             pairs.append((second, cond))  # "when descending, | go slowly"
         cond = _finished(first, second) or _extension_then_way(first, second)
         if cond is not None:
             pairs.append((second, cond))  # "finish the path and then | carry on 15 cm forward"
+        place = _bare_place(second)
+        if place is not None and _ends_early(first) and second.connective in _POST:
+            pairs.append((first, Condition("object", None, place)))  # "end the path early, | near the X"
+        return self._read_pairs(first, second, pairs)
+
+    def _leading_condition(self, first: Clause, second: Clause) -> Condition | None:
+        """The condition ``first`` states for the change of ``second`` after it ("when descending, | go
+        slowly", "going down, | add 2 cm/s", "near the kettle, | stop"), or None."""
+        if second.connective not in _AFTER_CONDITION:
+            return None
+        cond = condition_of(first)
+        if cond is None and self._opens_sentence(first):
+            cond = leading_slope(first) or _place_of_stop(first, second)
+        return cond if cond is not None and condition_only(first, cond) else None
+
+    def _asked_condition(self, first: Clause, second: Clause) -> int:
+        """ "going up? faster", "sharp turns? slow down there": a condition asked as a question opening its
+        sentence, then the change, is that change's condition (as "when going up, faster"). How many
+        clauses were used (2 or 0)."""
+        gap = self.text[first.segment.end : second.segment.start]
+        if "".join(gap.split()) != "?" or not self._opens_sentence(first):
+            return 0
+        cond = self._leading_condition(first, second)
+        return 0 if cond is None else self._read_pairs(first, second, [(second, cond)])
+
+    def _read_pairs(self, first: Clause, second: Clause, pairs: Sequence[tuple[Clause, Condition]]) -> int:
+        """Read the first of ``pairs`` (a change of ``first`` or ``second`` and the condition the other
+        states) that gives records; how many clauses were used (2 or 0)."""
         for change, cond in pairs:
             other = second if change is first else first
+            refused = None if other.marked("smoothing") else whole_path_only(change, cond)
+            if refused is not None:  # "in the turns, | zigzag" (but "smooth the corners" is no condition)
+                self._sentence(first)
+                self._skip_both(first, second, refused)
+                return 2
             speeds = [a for a in other.amounts if a[0].kind in ("percent", "factor", "half", "speed")]
             if speeds and not any(
                 a[0].kind in ("percent", "factor", "half", "speed") for a in change.amounts
@@ -181,6 +229,23 @@ class Edits(DiscourseRules):
         self.previous_end = second.segment.end
         return True
 
+    def _bounds_as_place(self, first: Clause, second: Clause) -> bool:
+        """ "where x is between 0.1 and 0.3, slow down", "slow down when z is above 1 m": a part of the
+        workspace said after "when / where / if" is the place of the change next to it, which no record
+        limits to it — both are reported (never a bound and an unconditional change). But "while staying
+        below 1.3 m" keeps the path there: a bound of its own. True when they were reported."""
+        for place, change in ((first, second), (second, first)):
+            if place.connective not in _STATE_CONNECTIVES or _STAYING.intersection(place.words):
+                continue
+            if not _bounds_only(place) or _bounds_only(change):
+                continue
+            if not (change.actions or change.marks or speed_change(change) is not None):
+                continue
+            self._sentence(first)
+            self._skip_both(first, second, _NO_REGION)
+            return True
+        return False
+
     def _opens_sentence(self, clause: Clause) -> bool:
         """Does the clause open its sentence (nothing but a sentence mark before it since the last one)?"""
         gap = self.text[self.previous_end : clause.segment.start]
@@ -195,61 +260,6 @@ class Edits(DiscourseRules):
         self.previous_end = second.segment.end
         self.frames, self.last_unsupported = [], True
 
-    def _trapezoid(self, clauses: Sequence[Clause], i: int) -> int:
-        """ "ramp up, cruise, ramp down", "accelerate at the start, hold a steady speed, then decelerate
-        at the end": one trapezoidal profile (the cruise's speed, if it has one)."""
-        loose = i + 2 < len(clauses) and _ramp(clauses[i + 1]) == "cruise"  # up, cruise, down: plain verbs do
-        if _ramp(clauses[i], loose) != "up":
-            return 0
-        j = i + 1
-        cruise = None
-        if j < len(clauses) and _ramp(clauses[j]) == "cruise":
-            cruise, j = clauses[j], j + 1
-        if j >= len(clauses) or _ramp(clauses[j], loose) != "down":
-            return 0
-        fields: dict[str, Any] = {"kind": "trapezoidal"}
-        speeds = [a.value for a, *_ in cruise.amounts if a.kind == "speed"] if cruise is not None else []
-        if not speeds:  # "ramp the speed up to 0.1 m/s, hold it, ...": the ramp's top is the cruise
-            speeds = [a.value for a, _, to, _ in clauses[i].amounts if a.kind == "speed" and to == "to"]
-        if speeds and speeds[0] > 0:
-            fields["speed"] = speeds[0]
-        self._sentence(clauses[i])
-        self._emit(Reading([Edit("profile", None, fields)]), clauses[i], list(clauses[i : j + 1]))
-        self.previous_end = clauses[j].segment.end
-        return j + 1 - i
-
-    def _trapezoid_cruise(self, first: Clause, second: Clause) -> bool:
-        """ "trapezoidal profile, cruise at 0.12 m/s", "cruise at 0.1 m/s with a trapezoidal profile":
-        a trapezoid and a cruise speed next to it are one trapezoidal profile with that speed. True when
-        the two clauses were read so."""
-        for trapezoid, cruise in ((first, second), (second, first)):
-            speeds = [a.value for a, *_ in cruise.amounts if a.kind == "speed"]
-            if len(speeds) != 1 or cruise.marks or cruise.ends:
-                continue
-            if not _top_speed(cruise):
-                if _ramp(cruise) != "cruise":
-                    continue
-                change = speed_change(cruise)
-                if change is not None and change.direction is not None:
-                    continue  # "slow down to 0.1 m/s": a change, not the cruise
-            try:
-                reading = read_edits(trapezoid)
-            except NotAnEdit:
-                return False
-            if reading is None or [e.type for e in reading.edits] != ["profile"]:
-                continue
-            edit = reading.edits[0]
-            if edit.fields.get("kind") != "trapezoidal" or "speed" in edit.fields or reading.notes:
-                continue
-            if speeds[0] <= 0:
-                return False
-            edit.fields["speed"] = speeds[0]
-            self._sentence(first)
-            self._emit(reading, trapezoid, [first, second])
-            self.previous_end = second.segment.end
-            return True
-        return False
-
     # -- one clause --------------------------------------------------------------------------------
     def _edit_clause(self, clause: Clause) -> bool:
         """Read one clause as edits of issue #21; True when it was (or was reported)."""
@@ -257,9 +267,7 @@ class Edits(DiscourseRules):
             return False
         if self._follow_extension(clause):
             return True
-        if self._pattern_tail(clause):
-            return True
-        if self._acceleration_tail(clause):
+        if self._tail(clause):  # "..., 15 mm amplitude", "stop short of the X, 10 cm away"
             return True
         try:
             reading = read_edits(clause)
@@ -333,73 +341,6 @@ class Edits(DiscourseRules):
         self._report(clause, "one extension after the goal is possible: no record chains two moves beyond it")
         return True
 
-    def _pattern_tail(self, clause: Clause) -> bool:
-        """ "follow a sine wave with an amplitude of 1.5 cm and 3 periods", "oscillate sinusoidally, 15 mm
-        amplitude, five cycles", "zigzag, 2 cm to either side": the part after "and" (or a comma, in the same
-        sentence) says more of the pattern before it."""
-        params = clause.marked("pattern_param")
-        lateral = clause.marked("lateral")  # "zigzag, 2 cm either side": the amplitude of the one before
-        patterns = [d for d in self.frames if d.type == "pattern"]
-        if not (params or lateral) or not patterns or clause.actions:
-            return False
-        gap = self.text[self.previous_end : clause.segment.start]
-        listed = clause.connective == "" and not any(mark in gap for mark in ".!?;")
-        if clause.connective not in _COORDINATING and not listed:
-            return False
-        numbers = all(m.phrase and all(w in NUMBER_WORDS for w in m.phrase) for m in clause.mentions)
-        if (
-            len(params) + len(lateral) != len(clause.marks)
-            or not numbers
-            or set(clause.content) - NUMBER_WORDS.keys()
-        ):
-            return False  # "five cycles", "amplitude zero": a number word is no object, nor other content
-        probe = replace(
-            clause, marks=[*clause.marks], items=[Item("pattern", 0, 0, "", "sine"), *clause.items]
-        )
-        reading = read_edits(_shifted(probe))
-        if reading is None or not reading.edits:
-            return False
-        added = {k: v for k, v in reading.edits[0].fields.items() if k != "kind"}
-        for d in patterns:
-            for key, value in added.items():
-                d.fields.setdefault(key, value)
-            d.end = max(d.end, clause.segment.end)
-        for note in reading.notes:
-            self._skip(clause.segment, note)
-        return True
-
-    def _acceleration_tail(self, clause: Clause) -> bool:
-        """ "brake evenly the whole way, 0.08 m/s² of deceleration", "accelerate uniformly, at 0.2 m/s²": an
-        acceleration alone after a constant acceleration in the same sentence is its value."""
-        values = [a.value for a, *_ in clause.amounts if a.kind == "acceleration"]
-        if len(values) != 1 or len(clause.amounts) != 1 or values[0] <= 0:
-            return False
-        if clause.actions or clause.marks or clause.ends or clause.profile or clause.negations:
-            return False
-        amount = clause.amounts[0][0]
-        rest = [w for k, w in enumerate(clause.words) if not amount.start <= k < amount.end]
-        if not set(rest) <= _ACCELERATION_TAIL:
-            return False
-        gap = self.text[self.previous_end : clause.segment.start]
-        listed = clause.connective == "" and not any(mark in gap for mark in ".!?;")
-        if clause.connective not in _COORDINATING and not listed:
-            return False
-        profiles = [
-            d for d in self.frames
-            if d.type == "profile" and d.fields.get("kind") == "constant_acceleration"
-            and "acceleration" not in d.fields
-        ]  # fmt: skip
-        if len(profiles) != 1:
-            return False
-        draft = profiles[0]
-        slowing = "deceleration" in rest or "decel" in rest
-        if slowing and draft.direction == "faster":
-            return False  # "accelerate uniformly, 0.1 m/s² of deceleration": which one is meant is unsaid
-        draft.fields["acceleration"] = values[0]
-        draft.end = max(draft.end, clause.segment.end)
-        self.previous_end = clause.segment.end
-        return True
-
     @staticmethod
     def _left_to_grammar(clause: Clause) -> bool:
         """Stop words the grammar reads itself: "stop at the end" (a profile), "stop for 2 s" (a pause)."""
@@ -454,6 +395,8 @@ class Edits(DiscourseRules):
                 same = next((x for x in self.drafts if _same_record(x, d)), None)
                 if same is not None:  # "don't go past the teddy bear, stop there": one stop
                     same.end = max(same.end, d.end)
+                    continue
+                if self._listed(change) and self._merged_range(d):  # "z >= 0.8 and z <= 1.2"
                     continue
                 drafts.append(d)
         changed: list[Draft] = []
@@ -544,6 +487,59 @@ def _region_only(clause: Clause) -> bool:
     )
 
 
+#: the cues of a bare place ("*near* the kettle", "*by* the kettle")
+_PLACE_CUES = frozenset(["near", "close to", "next to", "beside", "by", "nearby", "close by", "right next to",
+                         "in front of", "at"])  # fmt: skip
+
+
+def _bare_place(clause: Clause) -> Mention | None:
+    """The object of a clause that is only a place ("near the kettle", "close to the toaster", "by the
+    vase"), or None."""
+    objects = _objects(clause)
+    if len(objects) != 1 or len(clause.mentions) != 1 or objects[0].cue not in _PLACE_CUES:
+        return None
+    if clause.amounts or clause.marks or clause.ends or clause.time or clause.profile or clause.halt:
+        return None
+    if clause.content or clause.negations or clause.unsupported or clause.subordinate:
+        return None
+    if any(not (a.type == "distance" and a.kind == "weak") for a in clause.actions):
+        return None
+    return objects[0]
+
+
+def _place_of_stop(first: Clause, second: Clause) -> Condition | None:
+    """ "near the kettle, | stop", "by the vase, | come to a halt": a place opening the sentence, before a
+    stop that names no place of its own, is where it stops (before another change it stays a place)."""
+    place = _bare_place(first)
+    if place is None or not (second.marked("stop") or second.halt) or _objects(second) or second.ends:
+        return None
+    return Condition("object", None, place)
+
+
+def _ends_early(clause: Clause) -> bool:
+    """ "end the path early", "finish prematurely": the path ends before its goal (a stop, where the place
+    next to it says)."""
+    return _ends_only(clause) and bool(_EARLY.intersection(clause.words))
+
+
+#: connectives of a clause that says where or when a state holds ("*where* x is above 0.3")
+_STATE_CONNECTIVES = frozenset(["when", "whenever", "where", "wherever", "if", "every time", "each time"])
+#: verbs of keeping a state ("while *staying* below 1.3 m"): a bound of its own, never a place
+_STAYING = frozenset(["stay", "stays", "staying", "keep", "keeps", "keeping", "remain", "remains",
+                      "remaining"])  # fmt: skip
+
+
+def _bounds_only(clause: Clause) -> bool:
+    """Does the clause read as bounds of the workspace and nothing else ("x is between 0.1 and 0.3")?"""
+    try:
+        reading = read_edits(clause)
+    except NotAnEdit:
+        return False
+    if reading is None or not reading.edits or reading.rest:
+        return False
+    return all(e.type == "bound" for e in reading.edits)
+
+
 def _and_between(gap: str, clause: Clause) -> bool:
     """Is the clause joined to the one before it by "and" ("..., and in the sharp turns", "... and when
     going downhill") within the sentence (``gap``: the text between them)?"""
@@ -617,11 +613,6 @@ def _goal_only(clause: Clause) -> bool:
     )
 
 
-def _shifted(clause: Clause) -> Clause:
-    """The clause with a pattern word marked before its words (its marks shifted by one)."""
-    return replace(clause, marks=[0, *(k + 1 for k in clause.marks)])
-
-
 def _same_record(a: Draft, b: Draft) -> bool:
     return (a.type, a.direction, a.target, a.fields) == (
         b.type,
@@ -629,87 +620,6 @@ def _same_record(a: Draft, b: Draft) -> bool:
         b.target,
         b.fields,
     ) and a.type in ("stop", "not_over", "bound", "smooth_corners")
-
-
-def _ramp(clause: Clause, loose: bool = False) -> str | None:
-    """ "up" (speeding up at the start, "ramp up"), "down" (slowing down at the end, "ramp down"),
-    "cruise" (a constant speed) or None, for clauses with no object. ``loose``: between them is a cruise,
-    so a plain "accelerate" / "decelerate" is a ramp too ("accelerate, then cruise, then decelerate"), and
-    "speed up to 0.1 m/s" one up to its cruise."""
-    if _holding(clause) or _level(clause):
-        return "cruise"
-    if clause.mentions and any(not m.vague for m in clause.mentions):
-        return None
-    change = speed_change(clause)
-    direction = change.direction if change is not None else None
-    ends = set(clause.ends)
-    plain = loose and not ends and change is not None and change.factor is None and change.speed is None
-    top = any(a.kind == "speed" and before == "to" for a, _, before, _ in clause.amounts)
-    up_to = loose and not ends and change is not None and change.factor is None and top
-    if "accelerate" in clause.profile or (direction == "faster" and (ends == {"start"} or plain or up_to)):
-        return "up"
-    if "decelerate" in clause.profile or (direction == "slower" and (ends == {"goal"} or plain)):
-        return "down"
-    if "constant" in clause.profile and not ends and direction is None:
-        return "cruise"
-    return None
-
-
-#: what else an acceleration said after a constant acceleration may say ("0.08 m/s² of deceleration")
-_ACCELERATION_TAIL = frozenset(["of", "a", "an", "the", "at", "with", "rate", "acceleration", "deceleration",
-                                "accel", "decel", "is", "and", "constant", "steady", "fixed"])  # fmt: skip
-#: words that name a trapezoid's flat top beside it ("top speed 0.2 m/s", "0.18 m/s in the middle")
-_TOP_WORDS = frozenset(["top", "peak", "max", "maximum", "highest", "cruise", "cruising", "plateau", "middle",
-                        "flat"])  # fmt: skip
-#: what else such a clause may say
-_TOP_FILLERS = frozenset(["speed", "velocity", "with", "a", "the", "of", "at", "in", "during", "on", "its",
-                          "and", "part", "section", "stretch", "m", "s", "cm", "mm", "per", "second", "is",
-                          "be"])  # fmt: skip
-
-
-def _top_speed(clause: Clause) -> bool:
-    """ "top speed 0.2 m/s", "with 0.18 m/s in the middle", "peak velocity of 0.3 m/s": a speed said as a
-    trapezoid's flat top (beside a trapezoid it is its cruise speed, never a speed of its own)."""
-    if any(not m.vague and not _TOP_WORDS.issuperset(m.phrase) for m in clause.mentions):
-        return False  # "peak" alone reads as a noun
-    if clause.negations or clause.profile or not _TOP_WORDS.intersection(clause.words):
-        return False
-    tops = [
-        a for a, p in zip(clause.actions, clause.action_phrases, strict=True)
-        if not (a.type == "cartesian" and p in _TOP_WORDS)
-    ]  # "0.2 m/s at the top": the top of the trapezoid, no move up  # fmt: skip
-    if any(a.type != "speed" or a.direction != "faster" for a in tops):
-        return False  # "top speed" is an action of its own ("go at top speed"); nothing else may be
-    amount_words = {k for a, *_ in clause.amounts for k in range(a.start, a.end)}
-    words = [w for k, w in enumerate(clause.words) if k not in amount_words]
-    return all(w in _TOP_WORDS or w in _TOP_FILLERS or w in NUMBER_WORDS for w in words)
-
-
-#: a speed kept level between two ramps ("ramp up, *stay flat*, then ramp down", "level off")
-_LEVEL = frozenset(["flat", "level", "plateau", "plateaus", "even"])
-_LEVEL_WORDS = _LEVEL | frozenset(["stay", "keep", "hold", "remain", "be", "go", "it", "there", "the",
-                                   "speed",
-                                   "then", "off", "out", "for", "a", "while", "bit"])  # fmt: skip
-
-
-def _level(clause: Clause) -> bool:
-    """ "stay flat", "level off", "plateau for a while": between two ramps, the speed kept (a cruise)."""
-    words = set(clause.words)
-    return bool(words & _LEVEL) and words <= _LEVEL_WORDS and not (clause.actions or clause.amounts)
-
-
-#: verbs of keeping the speed reached ("hold it", "keep it there"), and words that may follow them
-_HOLD_VERBS = frozenset(["hold", "keep", "maintain", "sustain"])
-_HOLD_AFTER = frozenset(["there", "steady", "constant", "level", "for", "a", "while", "bit", "briefly"])
-
-
-def _holding(clause: Clause) -> bool:
-    """ "hold it", "keep it there", "maintain that for a while": the speed just reached, kept (a cruise
-    between two ramps; alone, "hold it" says nothing the grammar reads)."""
-    words = clause.words
-    if len(words) < 2 or clause.actions or clause.amounts or clause.marks or clause.ends or clause.profile:
-        return False
-    return words[0] in _HOLD_VERBS and words[1] in ("it", "that", "this") and set(words[2:]) <= _HOLD_AFTER
 
 
 def _finished(first: Clause, second: Clause) -> Condition | None:

@@ -55,6 +55,7 @@ from gelato.language.edit_words import (
     SPEED_SUBTRACTING,
     UNIFORMLY,
 )
+from gelato.language.function_words import MOVERS
 from gelato.language.lexicon import Action
 
 __all__ = [
@@ -71,6 +72,7 @@ __all__ = [
     "read_edits",
     "speed_change",
     "speed_where",
+    "whole_path_only",
 ]
 
 #: marks that state something (an unused one is reported, never dropped); axes are neutral words
@@ -193,6 +195,16 @@ def _verb_phrase(m: Mention) -> bool:
 def _there(m: Mention) -> bool:
     """ "there", "here": the place a condition names, when a clause has one."""
     return bool(m.anaphor) and m.word in ("there", "here", "right there")
+
+
+#: pronouns that refer back to the turns or slopes a condition just named ("the tight corners: take *them*
+#: slowly", "the descents, go down *them* faster")
+_BACK_TO_PARTS = frozenset(["them", "those", "these", "they", "it", "that", "there", "here", "right there"])
+
+
+def _of_the_part(m: Mention) -> bool:
+    """A pronoun that, after a condition of turns or slopes, is those parts of the path (no object)."""
+    return bool(m.anaphor) and m.word in _BACK_TO_PARTS
 
 
 def _negated(clause: Clause) -> bool:
@@ -452,6 +464,8 @@ _PASSED = frozenset(["past", "passed", "gone past", "went past", "got past", "mo
                      "well clear of"])  # fmt: skip
 
 
+#: the robot having an object behind it ("once the sofa is *behind the gripper*"): passed
+_BEHIND_THE_ROBOT = tuple(("behind", *who.split()) for who in ("us", "me", "it", *MOVERS))
 #: verbs of staying ("while *staying* clear of the X"): keeping away, not passing
 _STAYING = frozenset(["stay", "staying", "stays", "keep", "keeping", "keeps", "remain", "remaining",
                       "remains"])  # fmt: skip
@@ -460,7 +474,7 @@ _STAYING = frozenset(["stay", "staying", "stays", "keep", "keeping", "keeps", "r
 def passed(clause: Clause, mention: Mention) -> bool:
     """ "when you are past the white mug", "if you have passed the kettle": after passing it (but "when
     passing the kettle" is near it; "once the kettle is behind you" is after it)."""
-    behind = any(_has(clause.words[mention.end :], ("behind", who)) for who in ("you", "us", "me"))
+    behind = any(_has(clause.words[mention.end :], who) for who in _BEHIND_THE_ROBOT)
     fronted = mention.cue in _PASSED and clause.words[:1] == [mention.cue]  # "past the vase, speed up"
     if mention.cue in ("clear of", "well clear of") and _STAYING.intersection(clause.words):
         return False  # "while staying clear of the X": keeping away (a change), not having passed it
@@ -633,8 +647,9 @@ def _ending_near(clause: Clause) -> Reading | None:
     timed = any(it.category == "time" and it.value == "after" and it.start > start for it in items)
     near = any(w in _NEAR_WORDS for w in words) or any(p in _NEAR_WORDS for p in clause.action_phrases)
     lengths = [a for a, bound, _, _ in _lengths(clause) if bound != "min" and a.value > 0]
-    if not (near or lengths) or not (timed or lengths or clause.subordinate):
-        return None
+    early = bool(_EARLY.intersection(words))  # "finish early near the X": before the goal, so a stop
+    if not (near or lengths or early) or not (timed or lengths or clause.subordinate or early):
+        return None  # ("finish early at the X": where it ends early, whatever the preposition)
     others = [
         a for a, p in zip(clause.actions, clause.action_phrases, strict=True)
         if not (a.type == "distance" and (a.kind == "weak" or (lengths and p in _AT_DISTANCE)))
@@ -825,6 +840,13 @@ def _edge_bound(clause: Clause) -> Reading | None:
     return Reading([Edit("bound", str(sides[0]), {"limit": numbers[0].value}, clause.intensity)])
 
 
+#: why a bound limited to an object or a part of the path is refused
+_BOUND_EVERYWHERE = (
+    "a bound is a limit of the whole workspace; it cannot be limited to the neighbourhood of an object or to "
+    "a part of the path"
+)
+
+
 def _bound(clause: Clause, cond: Condition | None = None, own: Condition | None = None) -> Reading | None:
     edge = _edge_bound(clause)
     if edge is not None:
@@ -833,10 +855,7 @@ def _bound(clause: Clause, cond: Condition | None = None, own: Condition | None 
     real = [m for m in clause.mentions if not m.vague and not _sign_phrase(m) and not _ground(m)]
     if real:
         if _compared_number(clause):  # "never go higher than 1.2 m near the kettle / until the drill"
-            raise NotAnEdit(
-                "a bound is a limit of the whole workspace; it cannot be limited to the neighbourhood of an "
-                "object or to a part of the path"
-            )
+            raise NotAnEdit(_BOUND_EVERYWHERE)
         return None
     words = clause.words
     negated = _negated(clause) or _plain_no(words)
@@ -857,7 +876,10 @@ def _bound(clause: Clause, cond: Condition | None = None, own: Condition | None 
     axes = clause.marked("axis")
     axis = str(axes[0].value) if axes else None
     if axis in ("x", "y", "z"):
-        named = [it for it in axes if str(it.value) in ("x", "y", "z")]
+        named: list[Item] = []  # each axis once ("y must go from y = -0.2 to y = 0.25" names y twice)
+        for it in axes:
+            if str(it.value) in ("x", "y", "z") and all(n.value != it.value for n in named):
+                named.append(it)
         readings = [_axis_reading(clause, it, negated) for it in named]  # "keep x and y positive": each
         if len(named) == 1 or any(r is None for r in readings):
             return readings[0]
@@ -1133,11 +1155,20 @@ def _unique(edits: list[Edit]) -> list[Edit]:
     return out
 
 
+#: why a pattern limited to a part of the path is refused
+_PATTERN_EVERYWHERE = (
+    "a zigzag or a sine runs along the whole path; it cannot be limited to the turns, the slopes or another "
+    "part of it"
+)
+
+
 def _pattern(clause: Clause, cond: Condition | None = None, own: Condition | None = None) -> Reading | None:
     patterns = clause.marked("pattern")
     lateral = clause.marked("lateral")
     if not (patterns or lateral):
         return None
+    if clause.marked("turn", "slope"):
+        raise NotAnEdit(_PATTERN_EVERYWHERE)  # "zigzag in the turns", "weave on the way up"
     if _objects(clause):
         raise NotAnEdit(
             "a zigzag or a sine runs along the whole path; it cannot be limited to the neighbourhood of an "
@@ -1230,6 +1261,8 @@ def _turns(clause: Clause, cond: Condition | None, own: Condition | None) -> Rea
     objects = [m for m in _objects(clause) if curves is None or m.start < curves or m.names or m.anaphor]
     if curves is not None and turns is not None:  # "replace them with curves": "them" are the turns
         objects = [m for m in objects if not (m.anaphor and m.start < curves)]
+    if turns is not None and turns is cond:  # "in the sharp turns, slow down there": "there" are the turns
+        objects = [m for m in objects if not _of_the_part(m)]
     if objects:  # (the new shape "with a soft bend" is none)
         raise NotAnEdit("the turns of the path are its own; they cannot be limited to an object")
     change = None if gentler else speed_change(clause)
@@ -1363,7 +1396,7 @@ def _climb(clause: Clause, cond: Condition | None, own: Condition | None) -> Rea
         slope = _climbing_slower(clause, change)
     if slope is None or change is None:
         return None
-    if _objects(clause):
+    if any(not (_of_the_part(m) and slope is cond) for m in _objects(clause)):  # "there": those slopes
         raise NotAnEdit(
             "the rising and falling parts are the path's own; they cannot be limited to an object"
         )
@@ -1648,6 +1681,18 @@ def _may_be_edit(clause: Clause) -> bool:
     )
 
 
+def whole_path_only(change: Clause, cond: Condition) -> str | None:
+    """Why ``change`` cannot take the turns or slopes ``cond`` names — a pattern or a bound holds along the
+    whole path ("in the turns, zigzag", "on the way up, stay below 1.2 m") — or None."""
+    if cond.kind not in ("slope", "turns"):
+        return None
+    if change.marked("pattern", "lateral"):
+        return _PATTERN_EVERYWHERE
+    if speed_change(change) is None and _bound(change) is not None:
+        return _BOUND_EVERYWHERE
+    return None
+
+
 def combine(change: Clause, cond: Condition) -> Reading | None:
     """The records a change clause gives with a condition from the clause next to it ("stop" + "when
     you get near the red bowl", "speed up" + "while climbing", "after the goal" + "keep going 10 cm
@@ -1660,8 +1705,8 @@ def combine(change: Clause, cond: Condition) -> Reading | None:
             # "end the motion when you get near the vise": stop there
             fields = {} if cond.within is None else {"within": cond.within}
             return Reading([Edit("stop", None, fields, change.intensity, cond.mention)])
-        if _objects(change):
-            return None
+        if any(not _there(m) for m in _objects(change)):
+            return None  # "once past the kettle, slow down there": "there" is after the kettle
         return _section(change, cond, own)
     if cond.kind == "slope":
         return _climb(change, cond, own) if own is None else None

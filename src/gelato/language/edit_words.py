@@ -44,7 +44,12 @@ STOPS = frozenset(
      "stop the trajectory", "stop right", "don't go past", "do not go past", "never go past", "not go past",
      "don't go beyond", "do not go beyond", "never go beyond", "don't move past", "do not move past",
      "go no further than", "go no farther than", "go no further", "come no further than", "freeze",
-     "stopping"]
+     "stopping", "cease moving", "quit moving", "cease all motion", "stop all motion", "stop travelling",
+     "stop traveling", "come to rest",
+     # going on past an object refused ("don't continue past the toolbox", "never travel beyond it")
+     *(f"{no} {verb} {past}" for no in ("don't", "do not", "never", "not")
+       for verb in ("continue", "travel", "proceed", "carry on", "keep going", "keep moving", "get", "run")
+       for past in ("past", "beyond"))]
 )
 #: turns of the path (nouns, and verbs of the path turning); "sharp" alone says the same.
 TURNS = frozenset(
@@ -250,6 +255,11 @@ PROFILE_KINDS: dict[str, str] = {
          "trapezoidal speed profile", "trapezoid profile", "trapezoidal velocity", "trapezoidal speed",
          "trapezoidal motion profile", "trapezoidal ramp", "trapezium profile", "trapezoidal shape",
          "ramp up cruise ramp down", "accelerate cruise decelerate", "ramp cruise ramp",
+         # both ramps said at once ("ramp up and down", "with ramps at both ends")
+         "ramp up and down", "ramp up and back down", "ramp up and ramp down", "ramp up and then down",
+         "ramp up and down again", "ramped up and down",
+         *(f"{ramps} at {both} {end}" for ramps in ("ramps", "ramp", "ramping", "ramped", "speed ramps")
+           for both, end in (("both", "ends"), ("each", "end"), ("either", "end"), ("the two", "ends"))),
          # the speed taking the shape ("the speed should follow a trapezoid"): never an object followed
          *(f"{verb} {det}{shape}"
            for verb in ("follow", "follows", "trace", "traces", "take", "takes", "form", "forms", "describe",
@@ -313,8 +323,9 @@ PASSING = frozenset(
 )
 #: a speed after one of these is added to the speed ("add 5 cm/s") or taken from it ("subtract 2 cm/s"):
 #: a change by an amount, never a speed to keep.
-SPEED_ADDING = frozenset(["add", "adding", "plus", "extra", "additional", "another", "an extra",
-                          "an additional", "add an extra", "add another"])
+SPEED_ADDING = frozenset(["add", "adding", "plus", "+", "extra", "additional", "another", "an extra",
+                          "an additional", "add an extra", "add another", "gain", "gains", "gaining",
+                          "gained", "put on", "putting on", "pick up", "picking up"])
 SPEED_SUBTRACTING = frozenset(["subtract", "subtracting", "deduct", "deducting", "lose", "losing", "shed",
                                "shedding", "shave", "shaving", "knock", "knocking", "trim", "trimming",
                                "take", "taking", "drop", "dropping", "remove", "removing"])

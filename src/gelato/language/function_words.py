@@ -131,7 +131,8 @@ FILLERS = frozenset(
      # "confine the motion to the first quadrant", "limit z to 1.2 m"
      "confine", "confined", "restrict", "restricted", "constrain", "constrained",
      "limit", "cap", "clamp",
-     "behind you", "behind us", "behind me",  # "once the X is behind you": passed (PASSING), no move back
+     # "once the X is behind you / the robot": passed (PASSING), no move back
+     "behind us", "behind me", "behind it", *(f"behind {mover}" for mover in MOVERS),
      "hello", "sir", "to spare", "plenty of", "enough", "end effector", "your end effector", "in the end",
      "at all times", "all the time", "the whole time", "the entire time", "all the way", "the entire way",
      "from start to finish", "from start to end", "from beginning to end", "from the start to the end",

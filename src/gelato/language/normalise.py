@@ -19,7 +19,10 @@ user wrote):
   moment the gripper gets close to the basket, ...", "finish early as you approach the shelf");
 - **"up to the X"** opening a clause: "until the X" ("up to the toaster, keep it slow");
 - **a precise place**: "finish *right* at the X", "end *exactly* beside the X" -> "finish at the X", ...
-  ("right" after a verb of ending or being, before a place, is no direction).
+  ("right" after a verb of ending or being, before a place, is no direction);
+- and the constructions of :mod:`.normalise_edits`: refraining and ceasing as negation ("keep from going
+  over the X"), "back" as "again" after a verb of speed ("ramp back down"), "hold" before a speed, a
+  range with its axis said at each end ("between z = 0.8 and z = 1.2").
 
 No rule touches a word of a scene object ("the overpass", "the building blocks").
 """
@@ -34,6 +37,7 @@ from gelato.language.amounts import LENGTH_UNITS_M, NUMBER_WORDS
 from gelato.language.function_words import REGION_NOUNS
 from gelato.language.lexicon import Entry, phrase_table
 from gelato.language.morphology import inflections
+from gelato.language.normalise_edits import EDIT_RULES
 from gelato.language.tokens import Token
 
 __all__ = ["normalise"]
@@ -347,7 +351,7 @@ def _precise_places(tokens: list[Token], object_words: _ObjectWords) -> list[Tok
 _Rule = Callable[[list[Token], _ObjectWords], list[Token]]
 #: the rules in the order they run (each sees the tokens the one before it left)
 _RULES: tuple[_Rule, ...] = (_moments, _as_subject, _up_to, _on_doing, _over_verbs, _owner_spaces,
-                             _particle_verbs, _more_units, _at_or, _precise_places)  # fmt: skip
+                             _particle_verbs, _more_units, _at_or, _precise_places, *EDIT_RULES)  # fmt: skip
 
 
 def normalise(tokens: Sequence[Token], object_words: Callable[[Sequence[str]], set[int]]) -> list[Token]:

@@ -32,13 +32,14 @@ MAX_INSTRUCTION_CHARS = 20_000
 SPLIT_PUNCTUATION = frozenset(".,;:!?")
 
 # a number ("0.3", "10", "-0.3" after a space: "between -0.3 and 0.3"), a word (letters with inner
-# apostrophes: "don't"), a sign that is a word ("90°", "x > 0", "x = 0.6"), or one punctuation mark
+# apostrophes: "don't"), a sign that is a word ("90°", "x > 0", "x = 0.6", "+2 cm/s"), or one punctuation
+# mark
 _TOKEN = re.compile(
     r"(?P<ord>(?<![\w.])[1-4](?:st|nd|rd|th)\b)|(?P<num>(?<![\w.])-(?=\d)\d+(?:\.\d+)?|\d+(?:\.\d+)?)|(?P<word>[^\W\d_]+(?:'[^\W\d_]+)*)"
-    r"|(?P<sign><=|>=|[°<>=≤≥±])|(?P<punct>[.,;:!?%])"
+    r"|(?P<sign><=|>=|[°<>=≤≥±∈]|\+(?=\s*\d))|(?P<punct>[.,;:!?%])"
 )
-#: signs read as words: "≤" is "<=", "≥" is ">="
-_SIGNS = {"≤": "<=", "≥": ">="}
+#: signs read as words: "≤" is "<=", "≥" is ">=", "∈" is "in" ("z ∈ [0.8, 1.2]")
+_SIGNS = {"≤": "<=", "≥": ">=", "∈": "in"}
 #: ordinals in digits read as words ("the 2nd quadrant" is "the second quadrant")
 _ORDINALS = {"1st": "first", "2nd": "second", "3rd": "third", "4th": "fourth"}
 _APOSTROPHES = str.maketrans({"\u2019": "'", "\u2018": "'", "\u02bc": "'", "`": "'", "\u00b4": "'"})
