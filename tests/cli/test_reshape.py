@@ -203,6 +203,26 @@ def test_demo_runs_offline_and_writes_its_files(tmp_path: Path, capsys: pytest.C
     assert code == 0, err
 
 
+def test_demo_robot_writes_the_arm_scene_reshaped_with_the_whole_arm(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    pytest.importorskip("pinocchio")
+    pytest.importorskip("coal")
+    code, out, err = run(["demo", "--robot", "--no-plot", "--out", str(tmp_path / "arm")], capsys)
+    assert code == 0, out + err
+    sample = json.loads((tmp_path / "arm" / "sample.json").read_text())
+    result = json.loads((tmp_path / "arm" / "result.json").read_text())
+    assert sample["robot"]["model"] == "panda" and result["robot"] == sample["robot"]
+    arm = next(c for c in result["sanity"] if c["kind"] == "arm_clearance")
+    assert result["success"] and arm["passed"]  # the path as given puts the hand through the bottle
+    # the result is the input of `gelato robot` (its base carried over): a clear motion, exit 0
+    code, _, err = run(
+        ["robot", str(tmp_path / "arm" / "result.json"), "--out", str(tmp_path / "j.json")], capsys
+    )
+    assert code == 0, err
+    assert json.loads((tmp_path / "j.json").read_text())["report"]["collision_free"]
+
+
 def test_out_json_says_a_result_with_unsupported_parts_is_not_complete() -> None:
     import numpy as np
 
