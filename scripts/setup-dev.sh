@@ -47,3 +47,34 @@ if [ "$(uname -s)" = "Linux" ] && ! open3d_loads; then
     echo "setup-dev: a plain 'import open3d' fails; install libusb-1.0 with your system's package manager" >&2
   fi
 fi
+
+# `gelato simulate --video` renders off-screen through EGL (MuJoCo's Renderer with MUJOCO_GL=egl, which
+# gelato sets when it is unset). What a render loads (checked in /proc/self/maps): the glvnd EGL loader
+# (libegl1), Mesa's EGL vendor (libegl-mesa0), Mesa's drivers, llvmpipe among them for machines without
+# a GPU (libgl1-mesa-dri), and libOpenGL (libopengl0, which PyOpenGL loads). Installed only when a fresh
+# process cannot render a frame, and then only the packages that are missing.
+egl_renders() {
+  MUJOCO_GL=egl "$PYTHON" -c 'import mujoco
+r = mujoco.Renderer(mujoco.MjModel.from_xml_string("<mujoco/>"), 16, 16)
+r.render()' >/dev/null 2>&1
+}
+
+if [ "$(uname -s)" = "Linux" ] && ! egl_renders; then
+  if command -v apt-get >/dev/null 2>&1 && command -v dpkg >/dev/null 2>&1; then
+    SUDO=""
+    [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+    missing=()
+    for pkg in libegl1 libegl-mesa0 libgl1-mesa-dri libopengl0; do
+      dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
+    done
+    if [ "${#missing[@]}" -gt 0 ]; then
+      echo "setup-dev: MuJoCo cannot render off-screen; installing ${missing[*]}" >&2
+      $SUDO apt-get update -qq
+      DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}" >/dev/null
+    else
+      echo "setup-dev: MuJoCo cannot render off-screen although the EGL packages are installed" >&2
+    fi
+  else
+    echo "setup-dev: 'gelato simulate --video' needs EGL (libEGL, Mesa); install it with your system's package manager" >&2
+  fi
+fi

@@ -14,6 +14,8 @@ _DISTRIBUTIONS = {
     "pinocchio": "pin",
     "toppra": "toppra",
     "rosbags": "rosbags",
+    "mujoco": "mujoco",
+    "imageio_ffmpeg": "imageio-ffmpeg",
 }
 
 
@@ -25,7 +27,8 @@ def require(module: str, purpose: str) -> ModuleType:
     """Import ``module`` or raise one sentence that names the extra to install.
 
     Args:
-        module: the import name (``pinocchio``, ``toppra``, ``rosbags`` or a sub-module of one).
+        module: the import name (``pinocchio``, ``toppra``, ``rosbags``, ``mujoco``, ``imageio_ffmpeg`` or a
+            sub-module of one).
         purpose: what needs it, for the message ("inverse kinematics").
     """
     try:
