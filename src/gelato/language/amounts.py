@@ -305,10 +305,16 @@ _FRACTIONS = {("a", "quarter"): 0.25, ("one", "quarter"): 0.25, ("a", "third"): 
               ("two", "thirds"): 2 / 3, ("three", "quarters"): 0.75, ("a", "fourth"): 0.25}  # fmt: skip
 
 
+#: words of approximation between "by" and a fraction ("by about a third"): the fraction is the same
+_ROUGHLY = frozenset(["about", "roughly", "around", "approximately", "some", "nearly", "almost", "maybe"])
+
+
 def _fraction_by(words: Sequence[str], i: int) -> Amount | None:
-    """ "by a quarter", "by two thirds": a fraction after "by" with no unit after it is a percentage
-    (a relative change, as "by 25 %"); "by a quarter of a metre" is a length (read before this)."""
-    if i == 0 or words[i - 1] != "by":
+    """ "by a quarter", "by two thirds", "by about a third": a fraction after "by" (and a word of
+    approximation) with no unit after it is a percentage (a relative change, as "by 25 %"); "by a
+    quarter of a metre" is a length (read before this)."""
+    after_by = i > 0 and words[i - 1] == "by"
+    if not after_by and not (i > 1 and words[i - 1] in _ROUGHLY and words[i - 2] == "by"):
         return None
     value = _FRACTIONS.get((words[i], words[i + 1])) if i + 1 < len(words) else None
     if value is None or _unit_at(words, i + 2) is not None or (i + 2 < len(words) and words[i + 2] == "of"):

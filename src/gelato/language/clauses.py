@@ -150,9 +150,15 @@ def _resolve_actions(
     action it stands next to: the next one, else the one before ("approach it very slowly")."""
     negators = [f for f in found if f[0].negator]
     others = [f for f in found if not f[0].negator]
-    if negators and any(f[2] > negators[0][2] for f in others):  # "avoid coming close to", "avoid going near"
-        clause.negations += 1
-        found = others
+    # "avoid coming close to", "avoid going near": the action between "avoid" and its object is what is
+    # avoided; one after the object says how ("avoid the sofa carefully": farther, and slowly)
+    if negators:
+        at = negators[0][2]
+        objects = [m.start for m in clause.mentions if m.start > at]
+        until = min(objects) if objects else None
+        if any(at < f[2] and (until is None or f[2] < until) for f in others):
+            clause.negations += 1
+            found = others
     # else "approach the mug avoiding the vase": "avoid" is a change of its own, with its own object
     strong = [f for f in found if f[0].kind in ("strong", "direct")]
     # a locative acts only with its own object: "it might fall over" is no "above"; but with an

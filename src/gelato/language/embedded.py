@@ -43,6 +43,7 @@ from gelato.language.clauses import (
 )
 from gelato.language.discourse_changes import Changes
 from gelato.language.discourse_concepts import SecondReading
+from gelato.language.discourse_context import settle_context
 from gelato.language.discourse_edits import Edits
 from gelato.language.discourse_ends import PathEnds
 from gelato.language.drafts import (
@@ -488,6 +489,7 @@ def parse_embedded(
             raise InputError("the instruction is empty; say what to change, e.g. 'slow down near the vase'")
         before = (len(discourse.drafts), len(discourse.unsupported))
         discourse.read(text)
+        settle_context(text, discourse.drafts, before[0], discourse.unsupported, before[1])
         if (len(discourse.drafts), len(discourse.unsupported)) == before:
             # nothing read and nothing reported ("stay under the speed limit"): said so, never a silent
             # "success" that changed nothing

@@ -187,10 +187,21 @@ def _noun_phrase(items: Sequence[Item], k: int, anchored: bool) -> tuple[Mention
     return None, k
 
 
+#: adverbs of degree and manner that stand where an object could ("slow down by roughly a quarter")
+_ADVERBS = frozenset(
+    ["roughly", "approximately", "about", "around", "nearly", "almost", "slightly", "barely", "exactly",
+     "precisely", "gently", "smoothly", "quickly", "slowly", "carefully", "really", "fairly", "quite",
+     "somewhat", "mostly", "just", "only", "even", "also", "again", "further", "still"]
+)  # fmt: skip
+
+
 def cannot_head(word: str) -> bool:
     """Can ``word`` not be the head of a noun phrase: a number (word), the -ing form of a verb, a
-    preposition or particle? (The scene may still have an object so called: the phrase is then grounded.)"""
-    if word in NUMBER_WORDS or word.replace(".", "", 1).isdigit() or word in _PARTICLE_WORDS:
+    preposition or particle, an adverb of degree or manner? (The scene may still have an object so
+    called: the phrase is then grounded.)"""
+    if word in NUMBER_WORDS or word in _PARTICLE_WORDS or word in _ADVERBS:
+        return True
+    if word.replace(".", "", 1).isdigit():
         return True
     return len(word) >= 5 and word.endswith("ing") and word not in ING_NOUNS
 

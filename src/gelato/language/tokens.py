@@ -36,7 +36,7 @@ SPLIT_PUNCTUATION = frozenset(".,;:!?")
 # mark
 _TOKEN = re.compile(
     r"(?P<ord>(?<![\w.])[1-4](?:st|nd|rd|th)\b)|(?P<num>(?<![\w.])-(?=\d)\d+(?:\.\d+)?|\d+(?:\.\d+)?)|(?P<word>[^\W\d_]+(?:'[^\W\d_]+)*)"
-    r"|(?P<sign><=|>=|[°<>=≤≥±∈]|\+(?=\s*\d))|(?P<punct>[.,;:!?%])"
+    r"|(?P<sign><=|>=|[°<>=≤≥±∈]|\+(?=\s*\d))|(?P<plus>(?<=\s)\+(?=\s+[^\W\d_]))|(?P<punct>[.,;:!?%])"
 )
 #: signs read as words: "≤" is "<=", "≥" is ">=", "∈" is "in" ("z ∈ [0.8, 1.2]")
 _SIGNS = {"≤": "<=", "≥": ">=", "∈": "in"}
@@ -66,6 +66,17 @@ def normalise_word(word: str) -> str:
     return unicodedata.normalize("NFKC", word).translate(_APOSTROPHES).lower()
 
 
+#: what may follow "N in" for the "in" to be inches although it is not glued to its number: nothing, a
+#: punctuation mark, or a word that cannot open a noun phrase ("stop 3 in short of it"; "3 in front of")
+_AFTER_INCHES = re.compile(r"\s*(?:$|[.,;:!?)]|(?:short|away|from|more|further|farther|beyond|past|less)\b)")
+
+
+def _inches(flat: str, number_end: int, start: int, end: int) -> bool:
+    """Is the "in" ending at ``end`` after a number a unit: glued to it ("3in"), or followed by no noun
+    phrase ("3 in, then stop"; never "3 in front of", "5 in the corner")?"""
+    return number_end == start or bool(_AFTER_INCHES.match(flat, end))
+
+
 def tokenize(text: str) -> list[Token]:
     """Split ``text`` into :class:`Token` s (quotes, brackets and symbols other than ``%``, ``°`` and the
     comparison signs dropped)."""
@@ -79,7 +90,7 @@ def tokenize(text: str) -> list[Token]:
             norm = unicodedata.normalize("NFKC", ch).translate(_APOSTROPHES)
             chars.append(norm if len(norm) == 1 else ch)
         flat = "".join(chars)
-    tokens = []
+    tokens: list[Token] = []
     for m in _TOKEN.finditer(flat):
         kind = m.lastgroup or "word"
         word = m.group().lower() if flat.isascii() else normalise_word(m.group())
@@ -89,6 +100,15 @@ def tokenize(text: str) -> list[Token]:
             kind, word = "word", _SIGNS.get(word, word)
         if kind == "word" and word.endswith("'"):
             word = word.rstrip("'")
+        if kind == "plus":  # "trapezoidal 0.3 m/s + slow in sharp turns": a '+' between words is "and"
+            kind, word = "word", "and"
+        if (
+            word == "in"
+            and tokens
+            and tokens[-1].kind == "num"
+            and _inches(flat, tokens[-1].end, m.start(), m.end())
+        ):
+            word = "inches"
         tokens.append(Token(word, m.start(), m.end(), kind))
     return tokens
 
