@@ -23,6 +23,9 @@ from gelato.language.grounding import Grounder
 from tests.benchmark_modules import load_benchmark
 from tests.language.conftest import KITCHEN, Reply
 
+from .edit_records import edit_scenes
+from .edit_records import records as _records
+
 DATA = Path(__file__).parent / "data"
 SCENES = DATA / "edits_scenes"
 #: the development set's exact rate at the end of the work is 100 %; a regression of two items fails
@@ -31,7 +34,7 @@ DEV_FLOOR = 0.99
 
 @pytest.fixture(scope="module")
 def scenes() -> dict[str, Any]:
-    return {p.stem: gelato.load_scene(p) for p in sorted(SCENES.glob("*.json"))}
+    return edit_scenes()
 
 
 def _keys(out: dict[str, Any]) -> list[tuple[Any, ...]]:
@@ -428,12 +431,6 @@ def test_a_cruise_next_to_a_trapezoid_is_its_speed(scenes, text):
     out = parse_instruction(text, scenes["kitchen"])
     assert _keys(out) == [("profile", "trapezoidal", None, None)]
     assert _fields(out, "speed") == [{"speed": 0.15}]
-
-
-def _records(out: dict[str, Any]) -> list[dict[str, Any]]:
-    """Each constraint without its bookkeeping fields (text, order, importance, intensity)."""
-    skip = ("text", "order", "importance", "intensity", "stop")
-    return [{k: v for k, v in c.items() if k not in skip} for c in out["constraints"]]
 
 
 @pytest.mark.parametrize(

@@ -13,17 +13,14 @@ from gelato.language import parse_instruction
 from gelato.language.lexicon import phrase_table
 from gelato.language.morphology import VERBS, inflections, with_inflections
 
+from .edit_records import records as _records
+
 SCENES = Path(__file__).parent / "data" / "edits_scenes"
 
 
 @pytest.fixture(scope="module")
 def kitchen() -> Any:
     return gelato.load_scene(SCENES / "kitchen.json")
-
-
-def _records(out: dict[str, Any]) -> list[dict[str, Any]]:
-    skip = ("text", "order", "importance", "intensity", "stop")
-    return [{k: v for k, v in c.items() if k not in skip} for c in out["constraints"]]
 
 
 @pytest.mark.parametrize(

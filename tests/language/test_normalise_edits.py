@@ -3,37 +3,24 @@ paraphrases of its family, and the near misses each rule must leave as they were
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import pytest
 
-import gelato
 from gelato.language import parse_instruction
-from gelato.language.normalise import normalise
 from gelato.language.tokens import tokenize
+
+from .edit_records import edit_scenes
+from .edit_records import normalised_words as _words
+from .edit_records import records as _records
 
 SCENES = Path(__file__).parent / "data" / "edits_scenes"
 
 
 @pytest.fixture(scope="module")
 def scenes() -> dict[str, Any]:
-    return {p.stem: gelato.load_scene(p) for p in sorted(SCENES.glob("*.json"))}
-
-
-def _records(out: dict[str, Any]) -> list[dict[str, Any]]:
-    skip = ("text", "order", "importance", "intensity", "stop")
-    return [{k: v for k, v in c.items() if k not in skip} for c in out["constraints"]]
-
-
-def _words(text: str, objects: Sequence[str] = ()) -> str:
-    """The normalised words of ``text``, with ``objects`` the words of scene objects."""
-
-    def object_words(words: Sequence[str]) -> set[int]:
-        return {k for k, w in enumerate(words) if w in objects}
-
-    return " ".join(t.text for t in normalise(tokenize(text), object_words) if t.kind != "punct")
+    return edit_scenes()
 
 
 @pytest.mark.parametrize(

@@ -14,17 +14,14 @@ import gelato
 from gelato.language import parse_instruction
 from gelato.language.tokens import tokenize
 
+from .edit_records import records as _records
+
 SCENES = Path(__file__).parent / "data" / "edits_scenes"
 
 
 @pytest.fixture(scope="module")
 def kitchen() -> Any:
     return gelato.load_scene(SCENES / "kitchen.json")
-
-
-def _records(out: dict[str, Any]) -> list[dict[str, Any]]:
-    skip = ("text", "order", "importance", "intensity", "stop")
-    return [{k: v for k, v in c.items() if k not in skip} for c in out["constraints"]]
 
 
 @pytest.mark.parametrize(

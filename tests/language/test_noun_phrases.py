@@ -9,22 +9,19 @@ from typing import Any
 
 import pytest
 
-import gelato
 from gelato.errors import AmbiguousObjectError, UnknownObjectError
 from gelato.language import parse_instruction
 from gelato.language.noun_phrases import cannot_head
+
+from .edit_records import edit_scenes
+from .edit_records import records as _records
 
 SCENES = Path(__file__).parent / "data" / "edits_scenes"
 
 
 @pytest.fixture(scope="module")
 def scenes() -> dict[str, Any]:
-    return {p.stem: gelato.load_scene(p) for p in sorted(SCENES.glob("*.json"))}
-
-
-def _records(out: dict[str, Any]) -> list[dict[str, Any]]:
-    skip = ("text", "order", "importance", "intensity", "stop")
-    return [{k: v for k, v in c.items() if k not in skip} for c in out["constraints"]]
+    return edit_scenes()
 
 
 @pytest.mark.parametrize(
