@@ -139,12 +139,52 @@ def _limits(text: str, drafts: list[Draft], first: int, unsupported: list[_Unsup
         unsupported[n] = (begin, end, text[begin:end].strip(), _LIMIT)
 
 
+#: a value said alone in its own clause ("Zigzag along the path. 2 cm each side.", "Ramp up, hold steady,
+#: ramp down. Top speed 20 cm/s."): the type, the kind it falls back to, and the words that name that kind
+_FALLBACK_KINDS: dict[str, tuple[str, tuple[str, ...]]] = {
+    "pattern": ("sine", ("sin", "wav", "wiggl", "undulat", "oscillat", "snak", "serpent", "weav")),
+    "profile": ("constant", ("constant", "steady", "uniform", "fixed", "even", "same", "cruise", "flat")),
+}
+
+
+def _fill_values(drafts: list[Draft], first: int) -> None:
+    """A value said alone after a constraint of its type that lacks it fills that constraint: the second
+    constraint took its kind by default, not from the words."""
+    kept = drafts[:first]
+    for d in drafts[first:]:
+        fallback = _FALLBACK_KINDS.get(d.type)
+        named = fallback is not None and any(stem in d.text.lower() for stem in fallback[1])
+        values = {k: v for k, v in d.fields.items() if k != "kind"}
+        kind = d.fields.get("kind")
+        defaulted = fallback is not None and kind == fallback[0] and not named
+        host = next(
+            (
+                s
+                for s in reversed(kept[first:])
+                if fallback is not None
+                and s.type == d.type
+                and values
+                and all(k not in s.fields for k in values)
+                and (defaulted or kind == s.fields.get("kind"))
+            ),
+            None,
+        )
+        if host is None:
+            kept.append(d)
+        else:
+            host.fields.update(values)
+            host.end = max(host.end, d.end)
+            host.emphasis |= d.emphasis
+    drafts[:] = kept
+
+
 def settle_context(
     text: str, drafts: list[Draft], first: int, unsupported: list[_Unsupported], base: int
 ) -> None:
     """Settle, in place, the constraints ``drafts[first:]`` and the parts ``unsupported[base:]`` read from
     ``text`` (see the module docstring)."""
     _deduplicate(drafts, first)
+    _fill_values(drafts, first)
     _limits(text, drafts, first, unsupported, base)
     new = unsupported[base:]
     if not new:
