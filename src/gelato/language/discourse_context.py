@@ -23,7 +23,7 @@ from itertools import pairwise
 from gelato.language.drafts import _NO_CHANGE_AT_END, _NO_CHANGE_THERE, Draft
 from gelato.language.tokens import tokenize
 
-__all__ = ["settle_context"]
+__all__ = ["REQUEST_WORDS", "settle_context"]
 
 _Unsupported = tuple[int, int, str, str]
 
@@ -34,7 +34,7 @@ _SUBJECTS = frozenset(["the", "this", "that", "these", "those", "there", "there'
                        "their", "they", "they're", "he", "she", "at", "in", "on", "for", "today", "currently",
                        "right", "unfortunately", "sadly", "basically", "so", "some", "one", "two", "three"])
 #: words that make a sentence a request whatever its form
-_REQUEST_WORDS = frozenset([
+REQUEST_WORDS = frozenset([
     "should", "shouldn't", "must", "mustn't", "need", "needs", "needed", "want", "wants", "wanted",
     "could", "can", "can't", "cannot", "would", "please", "don't", "never", "too", "let",
     "avoid", "make", "i'd", "we'd", "prefer", "rather", "ought", "shall", "will", "won't", "wish",
@@ -87,7 +87,7 @@ def _request(words: Sequence[str]) -> bool:
         return True  # an imperative ("Slow down", "Keep ...") or an opening no subject explains
     if any(a in ("has", "have", "had") and b == "to" for a, b in pairwise(words)):
         return True  # "the arm has to ..."
-    return any(w in _REQUEST_WORDS or w.endswith("n't") for w in words)
+    return any(w in REQUEST_WORDS or w.endswith("n't") for w in words)
 
 
 def _words(text: str) -> list[str]:

@@ -111,6 +111,8 @@ class Edits(Ramps, Tails):
         placed = speed_change(first) is not None and bool(condition_of(first) or _objects(first))
         if placed and _and_between(self.text[first.segment.end : second.segment.start], second):
             cond = None  # "slow down near the monitor | and when going downhill": one more part, not a limit
+        if cond is not None and self._opens_next(clauses, i + 1):
+            cond = None  # "move up 10 cm, | and when you reach the goal, | go on 15 cm right": the next one's
         if cond is not None and second.connective in _POST and condition_only(second, cond):
             pairs.append((first, cond))  # "stop | when you get near the red bowl"
         cond = self._leading_condition(first, second)
@@ -123,6 +125,18 @@ class Edits(Ramps, Tails):
         if place is not None and _ends_early(first) and second.connective in _POST:
             pairs.append((first, Condition("object", None, place)))  # "end the path early, | near the X"
         return self._read_pairs(first, second, pairs)
+
+    def _opens_next(self, clauses: Sequence[Clause], i: int) -> bool:
+        """Is clause ``i``, joined to the one before it by "and", the leading condition of the change after
+        it in the same sentence ("..., and when you reach the goal, | carry on 15 cm to the right")?"""
+        if i < 1 or i + 1 >= len(clauses):
+            return False
+        before, clause, after = clauses[i - 1], clauses[i], clauses[i + 1]
+        if not self._same_sentence(clause, after):
+            return False
+        if not _and_between(self.text[before.segment.end : clause.segment.start], clause):
+            return False
+        return self._leading_condition(clause, after) is not None
 
     def _leading_condition(self, first: Clause, second: Clause) -> Condition | None:
         """The condition ``first`` states for the change of ``second`` after it ("when descending, | go
@@ -186,7 +200,8 @@ class Edits(Ramps, Tails):
         if i + 2 >= len(clauses):
             return 0
         first, second, third = clauses[i], clauses[i + 1], clauses[i + 2]
-        if not (_no_stop(second) and self._same_sentence(second, third)):
+        gap = self.text[second.segment.end : third.segment.start]
+        if not (_no_stop(second) and not any(mark in gap for mark in ".!?")):  # "don't stop yet; go on 20 cm"
             return 0
         cond = condition_of(first)
         if cond is None and _goal_only(first):
@@ -561,7 +576,7 @@ _NO_STOP = frozenset(
     f"{neg} {verb}{there}"
     for neg in ("don't", "do not", "never", "please don't", "please do not")
     for verb in ("stop", "halt", "stop moving")
-    for there in ("", " there", " yet", " at the goal")
+    for there in ("", " there", " yet", " there yet", " just yet", " at the goal", " at the goal yet")
 ) | frozenset(["without stopping", "no stopping", "keep going", "keep moving", "carry on"])
 
 

@@ -40,6 +40,7 @@ from gelato.language.morphology import inflections
 from gelato.language.normalise_chat import CHAT_RULES
 from gelato.language.normalise_edits import EDIT_RULES
 from gelato.language.normalise_goals import GOAL_RULES
+from gelato.language.normalise_voice import VOICE_RULES
 from gelato.language.tokens import Token
 
 __all__ = ["normalise"]
@@ -352,7 +353,7 @@ def _precise_places(tokens: list[Token], object_words: _ObjectWords) -> list[Tok
 
 _Rule = Callable[[list[Token], _ObjectWords], list[Token]]
 #: the rules in the order they run (each sees the tokens the one before it left)
-_RULES: tuple[_Rule, ...] = (*CHAT_RULES, _moments, _as_subject, _up_to, _on_doing, _over_verbs,
+_RULES: tuple[_Rule, ...] = (*CHAT_RULES, *VOICE_RULES, _moments, _as_subject, _up_to, _on_doing, _over_verbs,
                              _owner_spaces, _particle_verbs, _more_units, _at_or, _precise_places,
                              *EDIT_RULES, *GOAL_RULES)  # fmt: skip
 

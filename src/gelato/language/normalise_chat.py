@@ -29,7 +29,7 @@ _DROPPED = frozenset(["lol", "lmao", "haha", "hahaha", "hehe", "thx", "thnx", "t
                       "ummm", "hmm", "kinda", "sorta", "basically", "idk", "tbh"])
 #: chat spellings and their words
 _SPELLED = {"u": ("you",), "em": ("them",), "gonna": ("going", "to"), "wanna": ("want", "to"),
-            "lil": ("little",), "pls": ("please",), "plz": ("please",)}
+            "lil": ("little",), "pls": ("please",), "plz": ("please",), "theres": ("there's",)}
 #: the robot by its abbreviations
 _ROBOT = frozenset(["ee", "eef", "tcp"])
 _DETERMINERS = frozenset(["the", "your", "my", "its", "our", "this", "that"])
