@@ -15,6 +15,11 @@ SCENES = Path(__file__).parent / "data" / "edits_scenes"
 BOOKKEEPING = ("text", "order", "importance", "intensity", "stop")
 
 
+def edit_scene(name: str) -> Any:
+    """One scene of ``data/edits_scenes`` by file stem ("kitchen")."""
+    return gelato.load_scene(SCENES / f"{name}.json")
+
+
 def edit_scenes() -> dict[str, Any]:
     """The scenes of ``data/edits_scenes`` by file stem."""
     return {p.stem: gelato.load_scene(p) for p in sorted(SCENES.glob("*.json"))}

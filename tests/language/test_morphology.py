@@ -8,11 +8,11 @@ from typing import Any
 
 import pytest
 
-import gelato
 from gelato.language import parse_instruction
 from gelato.language.lexicon import phrase_table
 from gelato.language.morphology import VERBS, inflections, with_inflections
 
+from .edit_records import edit_scene
 from .edit_records import records as _records
 
 SCENES = Path(__file__).parent / "data" / "edits_scenes"
@@ -20,7 +20,7 @@ SCENES = Path(__file__).parent / "data" / "edits_scenes"
 
 @pytest.fixture(scope="module")
 def kitchen() -> Any:
-    return gelato.load_scene(SCENES / "kitchen.json")
+    return edit_scene("kitchen")
 
 
 @pytest.mark.parametrize(

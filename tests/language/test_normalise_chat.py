@@ -10,10 +10,9 @@ from typing import Any
 
 import pytest
 
-import gelato
 from gelato.language import parse_instruction
 
-from .edit_records import normalised_words
+from .edit_records import edit_scene, normalised_words
 from .edit_records import records as _records
 
 SCENES = Path(__file__).parent / "data" / "edits_scenes"
@@ -21,7 +20,7 @@ SCENES = Path(__file__).parent / "data" / "edits_scenes"
 
 @pytest.fixture(scope="module")
 def kitchen() -> Any:
-    return gelato.load_scene(SCENES / "kitchen.json")
+    return edit_scene("kitchen")
 
 
 @pytest.mark.parametrize(

@@ -11,10 +11,9 @@ from typing import Any
 
 import pytest
 
-import gelato
 from gelato.language import parse_instruction
 
-from .edit_records import normalised_words
+from .edit_records import edit_scene, normalised_words
 from .edit_records import records as _records
 
 SCENES = Path(__file__).parent / "data" / "edits_scenes"
@@ -22,7 +21,7 @@ SCENES = Path(__file__).parent / "data" / "edits_scenes"
 
 @pytest.fixture(scope="module")
 def kitchen() -> Any:
-    return gelato.load_scene(SCENES / "kitchen.json")
+    return edit_scene("kitchen")
 
 
 def _check(out: dict[str, Any], expected: list[dict[str, Any]]) -> None:
