@@ -144,3 +144,19 @@ def llm_server() -> Iterator[FakeOpenAI]:
         server.shutdown()
         server.server_close()
         thread.join(timeout=5)
+
+
+@pytest.fixture(scope="module")
+def scenes() -> dict[str, Any]:
+    """The edit scenes by file stem (a test module may define its own ``scenes``)."""
+    from .edit_records import edit_scenes
+
+    return edit_scenes()
+
+
+@pytest.fixture(scope="module")
+def edit_kitchen() -> Any:
+    """The edit scenes' kitchen (``kitchen`` is the small scene above)."""
+    from .edit_records import edit_scene
+
+    return edit_scene("kitchen")

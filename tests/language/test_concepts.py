@@ -6,24 +6,13 @@ worse than "unsupported")."""
 
 from __future__ import annotations
 
-from pathlib import Path
-from typing import Any
-
 import pytest
 
 from gelato.errors import ConstraintError
 from gelato.language import parse_instruction
 from gelato.language.concepts import SIGNATURES, Signature
 
-from .edit_records import edit_scenes
 from .edit_records import records as _records
-
-SCENES = Path(__file__).parent / "data" / "edits_scenes"
-
-
-@pytest.fixture(scope="module")
-def scenes() -> dict[str, Any]:
-    return edit_scenes()
 
 
 def test_a_signature_needs_one_concept_of_each_need_and_allows_nothing_else():

@@ -6,23 +6,11 @@ near misses that keep their reading."""
 
 from __future__ import annotations
 
-from pathlib import Path
-from typing import Any
-
 import pytest
 
 from gelato.language import parse_instruction
 
-from .edit_records import edit_scenes
 from .edit_records import records as _records
-
-SCENES = Path(__file__).parent / "data" / "edits_scenes"
-
-
-@pytest.fixture(scope="module")
-def scenes() -> dict[str, Any]:
-    return edit_scenes()
-
 
 TRAPEZOID = {"type": "profile", "kind": "trapezoidal", "speed": 0.25}
 

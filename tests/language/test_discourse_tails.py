@@ -4,22 +4,11 @@ paraphrases of its own, and the near misses that stay a change of their own."""
 
 from __future__ import annotations
 
-from pathlib import Path
-from typing import Any
-
 import pytest
 
 from gelato.language import parse_instruction
 
-from .edit_records import edit_scenes
 from .edit_records import records as _records
-
-SCENES = Path(__file__).parent / "data" / "edits_scenes"
-
-
-@pytest.fixture(scope="module")
-def scenes() -> dict[str, Any]:
-    return edit_scenes()
 
 
 @pytest.mark.parametrize(

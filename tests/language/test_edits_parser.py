@@ -23,18 +23,12 @@ from gelato.language.grounding import Grounder
 from tests.benchmark_modules import load_benchmark
 from tests.language.conftest import KITCHEN, Reply
 
-from .edit_records import edit_scenes
 from .edit_records import records as _records
 
 DATA = Path(__file__).parent / "data"
 SCENES = DATA / "edits_scenes"
 #: the development set's exact rate at the end of the work is 100 %; a regression of two items fails
 DEV_FLOOR = 0.99
-
-
-@pytest.fixture(scope="module")
-def scenes() -> dict[str, Any]:
-    return edit_scenes()
 
 
 def _keys(out: dict[str, Any]) -> list[tuple[Any, ...]]:

@@ -3,24 +3,13 @@ verb, and a form some table lists itself keeps that table's meaning."""
 
 from __future__ import annotations
 
-from pathlib import Path
-from typing import Any
-
 import pytest
 
 from gelato.language import parse_instruction
 from gelato.language.lexicon import phrase_table
 from gelato.language.morphology import VERBS, inflections, with_inflections
 
-from .edit_records import edit_scene
 from .edit_records import records as _records
-
-SCENES = Path(__file__).parent / "data" / "edits_scenes"
-
-
-@pytest.fixture(scope="module")
-def kitchen() -> Any:
-    return edit_scene("kitchen")
 
 
 @pytest.mark.parametrize(
@@ -71,12 +60,12 @@ def test_only_the_listed_verbs_and_phrases_led_by_them_are_inflected():
      ("speed up once it has got past the vase", [{"type": "section", "direction": "faster", "target": "vase",
                                                   "event": "after"}])],
 )  # fmt: skip
-def test_inflected_verbs_read_like_their_verb(kitchen, text, records):
-    out = parse_instruction(text, kitchen)
+def test_inflected_verbs_read_like_their_verb(edit_kitchen, text, records):
+    out = parse_instruction(text, edit_kitchen)
     assert _records(out) == records
     assert out["unsupported"] == []
 
 
-def test_an_inflected_move_is_still_a_move_outside_a_condition(kitchen):
-    out = parse_instruction("the path should be lifted by 3 cm", kitchen)
+def test_an_inflected_move_is_still_a_move_outside_a_condition(edit_kitchen):
+    out = parse_instruction("the path should be lifted by 3 cm", edit_kitchen)
     assert _records(out) == [{"type": "cartesian", "direction": "up", "amount": 0.03}]

@@ -3,24 +3,13 @@ words, then end to end with paraphrases of its family, and the wording it must l
 
 from __future__ import annotations
 
-from pathlib import Path
-from typing import Any
-
 import pytest
 
 from gelato.language import parse_instruction
 from gelato.language.tokens import tokenize
 
-from .edit_records import edit_scenes
 from .edit_records import normalised_words as _words
 from .edit_records import records as _records
-
-SCENES = Path(__file__).parent / "data" / "edits_scenes"
-
-
-@pytest.fixture(scope="module")
-def scenes() -> dict[str, Any]:
-    return edit_scenes()
 
 
 @pytest.mark.parametrize(

@@ -5,22 +5,14 @@ must stay as they were."""
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Any
 
 import pytest
 
 from gelato.language import parse_instruction
 
-from .edit_records import edit_scene, normalised_words
+from .edit_records import normalised_words
 from .edit_records import records as _records
-
-SCENES = Path(__file__).parent / "data" / "edits_scenes"
-
-
-@pytest.fixture(scope="module")
-def kitchen() -> Any:
-    return edit_scene("kitchen")
 
 
 @pytest.mark.parametrize(
@@ -60,8 +52,8 @@ def test_chat_words_keep_object_names() -> None:
         ),
     ],
 )
-def test_chat_requests(kitchen: Any, text: str, expected: list[dict[str, Any]]) -> None:
-    out = parse_instruction(text, kitchen)
+def test_chat_requests(edit_kitchen: Any, text: str, expected: list[dict[str, Any]]) -> None:
+    out = parse_instruction(text, edit_kitchen)
     assert out["unsupported"] == []
     records = _records(out)
     for want, got in zip(expected, records, strict=True):
@@ -76,13 +68,15 @@ def test_chat_requests(kitchen: Any, text: str, expected: list[dict[str, Any]]) 
         ("Accelerate, cruise, decelerate. Peak speed 15 cm/s.", ["trapezoidal"], "speed", 0.15),
     ],
 )
-def test_value_said_alone_fills(kitchen: Any, text: str, kinds: list[str], field: str, value: float) -> None:
-    records = _records(parse_instruction(text, kitchen))
+def test_value_said_alone_fills(
+    edit_kitchen: Any, text: str, kinds: list[str], field: str, value: float
+) -> None:
+    records = _records(parse_instruction(text, edit_kitchen))
     assert [r["kind"] for r in records] == kinds
     assert records[0][field] == pytest.approx(value)
 
 
-def test_value_with_its_own_kind_stays_two(kitchen: Any) -> None:
+def test_value_with_its_own_kind_stays_two(edit_kitchen: Any) -> None:
     # near miss: the second clause names its own kind, so it is a second pattern
-    records = _records(parse_instruction("zigzag, and then a sine wave of 2 cm", kitchen))
+    records = _records(parse_instruction("zigzag, and then a sine wave of 2 cm", edit_kitchen))
     assert [r["kind"] for r in records] == ["zigzag", "sine"]

@@ -5,7 +5,6 @@ as they were."""
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Any
 
 import pytest
@@ -13,15 +12,7 @@ import pytest
 from gelato.language import parse_instruction
 from gelato.language.tokens import tokenize
 
-from .edit_records import edit_scene
 from .edit_records import records as _records
-
-SCENES = Path(__file__).parent / "data" / "edits_scenes"
-
-
-@pytest.fixture(scope="module")
-def kitchen() -> Any:
-    return edit_scene("kitchen")
 
 
 @pytest.mark.parametrize(
@@ -72,8 +63,8 @@ def test_glued_units_and_plus(text: str, words: str) -> None:
                                         "periods": 4.0}]),
     ],
 )  # fmt: skip
-def test_sixth_set_families(kitchen: Any, text: str, expected: list[dict[str, Any]]) -> None:
-    out = parse_instruction(text, kitchen)
+def test_sixth_set_families(edit_kitchen: Any, text: str, expected: list[dict[str, Any]]) -> None:
+    out = parse_instruction(text, edit_kitchen)
     assert out["unsupported"] == []
     records = _records(out)
     assert len(records) == len(expected), records
@@ -94,8 +85,8 @@ def test_sixth_set_families(kitchen: Any, text: str, expected: list[dict[str, An
         ("slow down, but only near the vase", [{"type": "speed", "direction": "slower", "target": "vase"}]),
     ],
 )
-def test_near_misses_stay(kitchen: Any, text: str, expected: list[dict[str, Any]]) -> None:
-    out = parse_instruction(text, kitchen)
+def test_near_misses_stay(edit_kitchen: Any, text: str, expected: list[dict[str, Any]]) -> None:
+    out = parse_instruction(text, edit_kitchen)
     assert out["unsupported"] == []
     records = _records(out)
     assert len(records) == len(expected), records
@@ -103,13 +94,13 @@ def test_near_misses_stay(kitchen: Any, text: str, expected: list[dict[str, Any]
         assert any(all(r.get(k) == v for k, v in want.items()) for r in records), records
 
 
-def test_the_speed_is_double_is_no_request_to_double(kitchen: Any) -> None:
-    out = parse_instruction("the speed is double what I want", kitchen)
+def test_the_speed_is_double_is_no_request_to_double(edit_kitchen: Any) -> None:
+    out = parse_instruction("the speed is double what I want", edit_kitchen)
     assert all(c.get("factor") != 2.0 for c in out["constraints"])
 
 
-def test_a_change_limited_by_but_only_is_reported_with_its_limit(kitchen: Any) -> None:
-    out = parse_instruction("a sine wave please, but only in the part close to the kettle", kitchen)
+def test_a_change_limited_by_but_only_is_reported_with_its_limit(edit_kitchen: Any) -> None:
+    out = parse_instruction("a sine wave please, but only in the part close to the kettle", edit_kitchen)
     assert out["constraints"] == []
     assert any("sine" in u["text"] for u in out["unsupported"])
 
@@ -126,8 +117,8 @@ def test_a_change_limited_by_but_only_is_reported_with_its_limit(kitchen: Any) -
         ("Three things. Slow down near the vase", [("speed", "vase")]),
     ],
 )
-def test_context_sentences_ask_for_nothing(kitchen: Any, text: str, expected: list[Any]) -> None:
-    out = parse_instruction(text, kitchen)
+def test_context_sentences_ask_for_nothing(edit_kitchen: Any, text: str, expected: list[Any]) -> None:
+    out = parse_instruction(text, edit_kitchen)
     assert out["unsupported"] == []
     assert [(c["type"], c.get("target")) for c in out["constraints"]] == expected
 
@@ -140,24 +131,24 @@ def test_context_sentences_ask_for_nothing(kitchen: Any, text: str, expected: li
         ("The arm shouldn't go over the kettle. Keep below 1 m.", 2),
     ],
 )
-def test_complaints_and_wishes_stay_requests(kitchen: Any, text: str, count: int) -> None:
-    out = parse_instruction(text, kitchen)
+def test_complaints_and_wishes_stay_requests(edit_kitchen: Any, text: str, count: int) -> None:
+    out = parse_instruction(text, edit_kitchen)
     assert len(out["constraints"]) == count
     assert out["unsupported"] == []
 
 
-def test_only_context_is_still_reported(kitchen: Any) -> None:
-    out = parse_instruction("The kettle was just filled. The vase is new.", kitchen)
+def test_only_context_is_still_reported(edit_kitchen: Any) -> None:
+    out = parse_instruction("The kettle was just filled. The vase is new.", edit_kitchen)
     assert out["constraints"] == []
     assert out["unsupported"]
 
 
-def test_a_wish_in_its_own_sentence_is_read(kitchen: Any) -> None:
-    out = parse_instruction("We need it calmer. Stay below 1 m.", kitchen)
+def test_a_wish_in_its_own_sentence_is_read(edit_kitchen: Any) -> None:
+    out = parse_instruction("We need it calmer. Stay below 1 m.", edit_kitchen)
     assert [c["type"] for c in out["constraints"]] == ["speed", "bound"]
     assert out["unsupported"] == []
 
 
-def test_a_place_without_its_change_is_no_context(kitchen: Any) -> None:
-    out = parse_instruction("keep away from the vase. Near the kettle.", kitchen)
+def test_a_place_without_its_change_is_no_context(edit_kitchen: Any) -> None:
+    out = parse_instruction("keep away from the vase. Near the kettle.", edit_kitchen)
     assert out["unsupported"] or len(out["constraints"]) == 2

@@ -6,22 +6,14 @@ that must stay as they were."""
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Any
 
 import pytest
 
 from gelato.language import parse_instruction
 
-from .edit_records import edit_scene, normalised_words
+from .edit_records import normalised_words
 from .edit_records import records as _records
-
-SCENES = Path(__file__).parent / "data" / "edits_scenes"
-
-
-@pytest.fixture(scope="module")
-def kitchen() -> Any:
-    return edit_scene("kitchen")
 
 
 def _check(out: dict[str, Any], expected: list[dict[str, Any]]) -> None:
@@ -90,29 +82,29 @@ def test_voice_words(text: str, words: str) -> None:
         ),
     ],
 )
-def test_voice_requests(kitchen: Any, text: str, expected: list[dict[str, Any]]) -> None:
-    _check(parse_instruction(text, kitchen), expected)
+def test_voice_requests(edit_kitchen: Any, text: str, expected: list[dict[str, Any]]) -> None:
+    _check(parse_instruction(text, edit_kitchen), expected)
 
 
-def test_plain_speed_is_still_a_constant_speed(kitchen: Any) -> None:
+def test_plain_speed_is_still_a_constant_speed(edit_kitchen: Any) -> None:
     # near miss: a speed without a sign stays a constant speed, not a change
-    records = _records(parse_instruction("move at 5 cm/s", kitchen))
+    records = _records(parse_instruction("move at 5 cm/s", edit_kitchen))
     assert [(r["type"], r.get("kind")) for r in records] == [("profile", "constant")]
 
 
-def test_cut_without_a_place_stays(kitchen: Any) -> None:
+def test_cut_without_a_place_stays(edit_kitchen: Any) -> None:
     # near miss: cutting the path with no "where it gets ..." is no stop at an object
-    out = parse_instruction("end the path a bit earlier", kitchen)
+    out = parse_instruction("end the path a bit earlier", edit_kitchen)
     assert all(r["type"] != "stop" for r in _records(out))
 
 
-def test_condition_before_and_still_pairs_backwards(kitchen: Any) -> None:
+def test_condition_before_and_still_pairs_backwards(edit_kitchen: Any) -> None:
     # near miss: "and when ..." with no change after it stays the condition of the change before it
-    records = _records(parse_instruction("slow down, and when going downhill, go even slower", kitchen))
+    records = _records(parse_instruction("slow down, and when going downhill, go even slower", edit_kitchen))
     assert [r["type"] for r in records] == ["speed", "climb"]
 
 
-def test_there_sentence_opening_the_instruction_stays(kitchen: Any) -> None:
+def test_there_sentence_opening_the_instruction_stays(edit_kitchen: Any) -> None:
     # near miss: an existential sentence that opens the instruction is not dropped as context
     words = "there's a vase down there go around it"
     assert normalised_words("there's a vase down there. go around it") == words

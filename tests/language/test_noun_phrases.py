@@ -4,24 +4,13 @@ quantity of the motion and the ground name no object — and a real object, in a
 
 from __future__ import annotations
 
-from pathlib import Path
-from typing import Any
-
 import pytest
 
 from gelato.errors import AmbiguousObjectError, UnknownObjectError
 from gelato.language import parse_instruction
 from gelato.language.noun_phrases import cannot_head
 
-from .edit_records import edit_scenes
 from .edit_records import records as _records
-
-SCENES = Path(__file__).parent / "data" / "edits_scenes"
-
-
-@pytest.fixture(scope="module")
-def scenes() -> dict[str, Any]:
-    return edit_scenes()
 
 
 @pytest.mark.parametrize(
