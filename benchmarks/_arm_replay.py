@@ -9,7 +9,9 @@ it) as pybullet collision shapes: box, sphere, cylinder and capsule are pybullet
 hull tessellated here, an infinite plane pybullet's ``GEOM_PLANE``.
 
 The joints move linearly from one waypoint to the next, in steps of at most ``max_step_rad`` on every
-joint (or ``substeps`` steps per segment), the fingers open at 0.04 m each; at every replayed
+joint (or ``substeps`` steps per segment) — or, given the waypoints' time stamps and joint velocities,
+along the cubic Hermite curve a trajectory controller runs through them (scipy's
+``CubicHermiteSpline``, sampled as finely) — the fingers open at 0.04 m each; at every replayed
 configuration ``getClosestPoints`` gives the distance of every link of the arm, the hand and both fingers
 (``panda_link0``, the fixed base, included) to every object, negative inside.
 
@@ -322,6 +324,41 @@ def _segment_configs(
     return np.concatenate(configs), np.concatenate(ts)
 
 
+def _curve_configs(
+    q: np.ndarray, times_s: Any, qd: Any, max_step_rad: float, substeps: int | None
+) -> tuple[np.ndarray, np.ndarray]:
+    """The cubic Hermite curve through ``q`` with velocities ``qd`` at ``times_s``, sampled so that no
+    joint moves more than ``max_step_rad`` between samples: the configurations and their waypoint
+    parameters ``t`` (segment index plus the fraction of its duration)."""
+    from scipy.interpolate import CubicHermiteSpline
+
+    t = np.asarray(times_s, dtype=np.float64).reshape(-1)
+    v = np.asarray(qd, dtype=np.float64)
+    if t.shape != (len(q),) or v.shape != q.shape:
+        raise ValueError("times_s (N,) and velocities (N, 7) must match the waypoints")
+    configs, ts = [], []
+    for i in range(len(q) - 1):
+        h = t[i + 1] - t[i]
+        if h <= 0.0:  # a repeated stamp: the controller jumps; judge the straight line
+            s = np.arange(substeps or max(1, math.ceil(float(np.abs(q[i + 1] - q[i]).max()) / max_step_rad)))
+            s = s / len(s)
+            configs.append(q[i] + s[:, None] * (q[i + 1] - q[i]))
+        else:
+            curve = CubicHermiteSpline([0.0, h], q[i : i + 2], v[i : i + 2] * 1.0, axis=0)
+            if substeps is None:
+                probe = curve(np.linspace(0.0, h, 65))
+                travel = float(np.abs(np.diff(probe, axis=0)).sum(axis=0).max())
+                k = max(1, math.ceil(travel / max_step_rad))
+            else:
+                k = substeps
+            s = np.arange(k) / k
+            configs.append(curve(s * h))
+        ts.append(i + s)
+    configs.append(q[-1:])
+    ts.append(np.array([len(q) - 1.0]))
+    return np.concatenate(configs), np.concatenate(ts)
+
+
 class PandaReplayer:
     """One pybullet world (DIRECT) holding the Panda at its base pose and the scene's objects."""
 
@@ -480,14 +517,20 @@ class PandaReplayer:
         max_step_rad: float = 0.005,
         margin_m: float = 0.01,
         tolerance_m: float = 0.002,
+        times_s: Any = None,
+        velocities_radps: Any = None,
     ) -> Replay:
-        """Replay ``q_rad`` ``(N, 7)`` (joints linear between waypoints) against every object."""
+        """Replay ``q_rad`` ``(N, 7)`` against every object: joints linear between waypoints, or with
+        ``times_s (N,)`` and ``velocities_radps (N, 7)`` the cubic Hermite curve through them."""
         q = np.atleast_2d(np.asarray(q_rad, dtype=np.float64))
         if q.ndim != 2 or q.shape[1] != 7 or len(q) == 0:
             raise ValueError(f"q_rad must be (N, 7) radians, got shape {q.shape}")
         if substeps is not None and substeps < 1:
             raise ValueError("substeps must be at least 1")
-        configs, t = _segment_configs(q, max_step_rad, substeps)
+        if times_s is not None and velocities_radps is not None and len(q) > 1:
+            configs, t = _curve_configs(q, times_s, velocities_radps, max_step_rad, substeps)
+        else:
+            configs, t = _segment_configs(q, max_step_rad, substeps)
         d = np.empty((len(configs), len(self.links), len(self.bodies)))
         for c, qc in enumerate(configs):
             self.set_q(qc)
@@ -547,6 +590,8 @@ def replay(
     margin_m: float = 0.01,
     tolerance_m: float = 0.002,
     model: str = "pybullet_data",
+    times_s: Any = None,
+    velocities_radps: Any = None,
 ) -> Replay:
     """Replay the joint path ``q_rad`` ``(N, 7)`` of a Panda based at the given pose among ``objects``.
 
@@ -559,10 +604,18 @@ def replay(
         margin_m: the clearance asked of every link (the contract's 0.01 m).
         tolerance_m: how far below the margin the oracle still calls the arm clear (its own meshes).
         model: ``"pybullet_data"`` (pybullet's meshes) or ``"example-robot-data"`` (gelato's URDF).
+        times_s, velocities_radps: the waypoints' time stamps and joint velocities (JOINTS.json's): the
+            joints then follow the cubic Hermite curve through them, as a trajectory controller does.
     """
     with PandaReplayer(objects, base_position, base_quaternion_xyzw, model=model) as arm:
         return arm.replay(
-            q_rad, substeps=substeps, max_step_rad=max_step_rad, margin_m=margin_m, tolerance_m=tolerance_m
+            q_rad,
+            substeps=substeps,
+            max_step_rad=max_step_rad,
+            margin_m=margin_m,
+            tolerance_m=tolerance_m,
+            times_s=times_s,
+            velocities_radps=velocities_radps,
         )
 
 

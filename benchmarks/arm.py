@@ -134,7 +134,8 @@ def run_requests(scenes: list[dict[str, Any]]) -> list[Outcome]:
             for config in CONFIGS:
                 result, seconds = _reshape(config, sample, scene, robot)
                 plan = _plan(config, robot, result.trajectory, scene)
-                rep = arm.replay(plan.ik.q_rad)
+                curve = {"times_s": plan.timing.times_s, "velocities_radps": plan.timing.velocities_radps}
+                rep = arm.replay(plan.ik.q_rad, **curve)  # the motion a controller runs through JOINTS.json
                 report = plan.report() if plan.collision is not None else {}
                 cmp = rep.compare(report, ignore_links=IGNORE_LINKS)
                 clear = bool(cmp["collision_free"][1])
@@ -148,7 +149,9 @@ def run_requests(scenes: list[dict[str, Any]]) -> list[Outcome]:
                 exact_model = None
                 if (result.success and not clear) or (plan.collision is not None and not cmp["agree"]):
                     # the fingers' meshes differ between the models: judge again on gelato's URDF
-                    again = _arm_replay.replay_sample(sample, plan.ik.q_rad, model="example-robot-data")
+                    again = _arm_replay.replay_sample(
+                        sample, plan.ik.q_rad, model="example-robot-data", **curve
+                    )
                     exact_model = again.compare(report, ignore_links=IGNORE_LINKS)
                 outcomes.append(
                     Outcome(

@@ -20,10 +20,10 @@ Printed, each with a baseline measured in the same run:
    clearance < 0) on the clear and the colliding motion, as the Jaccard index of the (link, object)
    pairs (1 when both find none): the simulation with contact forces (what ``gelato simulate`` runs: the
    arm is stopped by what it hits), without them (the arm passes through), without them on the
-   joints interpolated linearly between the waypoints (what the whole-arm model checks; the controller
-   follows the cubic Hermite curve through JOINTS.json's positions and velocities instead), and the
+   joints interpolated linearly between the waypoints (a contrast: the whole-arm model judges, and the
+   controller follows, the cubic Hermite curve through JOINTS.json's positions and velocities), and the
    baseline, the independent pybullet replay of ``benchmarks/_arm_replay.py`` (its own code, the same
-   URDF) on the plan's waypoints, linear between them. ``--tabletop N`` adds the N seeded scenes of
+   URDF, scipy's Hermite curve) on the plan's points. ``--tabletop N`` adds the N seeded scenes of
    ``benchmarks/_tabletop.py`` (bottles, cups, boxes, a cone, a capsule; low paths through the gaps and
    high ones over them).
 
@@ -75,7 +75,13 @@ def _pybullet_pairs(data: dict[str, Any], plan: RobotPlan) -> set[tuple[str, str
     except ImportError:
         return None
     try:
-        replay = replay_sample(data, plan.ik.q_rad, model="example-robot-data")
+        replay = replay_sample(  # the curve through JOINTS.json's points, as the controller runs it
+            data,
+            plan.ik.q_rad,
+            model="example-robot-data",
+            times_s=plan.timing.times_s,
+            velocities_radps=plan.timing.velocities_radps,
+        )
     except Exception:  # no pybullet
         return None
     return {
@@ -86,8 +92,8 @@ def _pybullet_pairs(data: dict[str, Any], plan: RobotPlan) -> set[tuple[str, str
 
 
 def _linear(plan: RobotPlan, step_s: float = 0.001) -> JointCommand:
-    """The plan's joints linear in time between its waypoints (sampled every ``step_s``): the motion the
-    whole-arm model certifies, instead of the cubic through the waypoints' velocities."""
+    """The plan's joints linear in time between its waypoints (sampled every ``step_s``): a contrast to
+    the cubic through the waypoints' velocities, which the controller runs and the whole-arm model judges."""
     t, q = plan.timing.times_s, plan.ik.q_rad
     keep = np.concatenate([[True], np.diff(t) > 0.0])
     t, q = t[keep], q[keep]

@@ -28,7 +28,13 @@ def test_the_check_agrees_with_an_independent_replay(sample: dict) -> None:
     report = plan.report()
     names = {o["name"] for o in sample["objects"]}  # the oracle models no self-collision
     report["contacts"] = [c for c in report["contacts"] if c["object"] in names]
-    replay = arm_replay.replay_sample(sample, plan.ik.q_rad, model="example-robot-data")
+    replay = arm_replay.replay_sample(  # the curve the controller runs, as the plan's verdict judges it
+        sample,
+        plan.ik.q_rad,
+        model="example-robot-data",
+        times_s=plan.timing.times_s,
+        velocities_radps=plan.timing.velocities_radps,
+    )
     verdict = replay.compare(report, ignore_links=["panda_link0"])
     assert verdict["agree"], verdict
     if report["collision_free"]:  # the reported number is measured, near the replay's

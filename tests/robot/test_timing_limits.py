@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scipy.interpolate import CubicSpline
+from scipy.interpolate import PchipInterpolator
 
 from gelato.robot import PANDA_LIMITS, Robot, TimingConfig, plan_path, solve_path, time_parameterise
 from gelato.robot.timing import Timing
@@ -21,14 +21,16 @@ def bezier_path(rng: np.random.Generator, n: int) -> np.ndarray:
 
 
 def rates_from_output(q: np.ndarray, positions: np.ndarray, timing: Timing) -> tuple[np.ndarray, np.ndarray]:
-    """Joint velocities and accelerations ``(N, 7)`` recomputed from the output alone: the not-a-knot cubic
-    spline ``q(s)`` over the TCP arc length, the path speeds, and the finite difference of ``ṡ²`` that the
-    report uses for ``s̈``; the time stamps are checked to be those speeds' own."""
+    """Joint velocities and accelerations ``(N, 7)`` recomputed from the output alone: scipy's PCHIP
+    ``q(s)`` over the TCP arc length (each segment at least the posture reach times its largest joint
+    step, docs/robot.md), the path speeds, and the finite difference of ``ṡ²`` that the report uses for
+    ``s̈``; the time stamps are checked to be those speeds' own."""
     lengths = np.maximum(np.linalg.norm(np.diff(positions, axis=0), axis=1), 1e-6)
+    lengths = np.maximum(lengths, TimingConfig().posture_reach_m * np.abs(np.diff(q, axis=0)).max(axis=1))
     s = np.concatenate([[0.0], np.cumsum(lengths)])
     sd = np.asarray(timing.path_speed_mps)
     np.testing.assert_allclose(np.diff(timing.times_s), 2 * lengths / (sd[:-1] + sd[1:]), rtol=1e-9)
-    spline = CubicSpline(s, q)
+    spline = PchipInterpolator(s, q, axis=0)
     d1, d2 = spline(s, 1), spline(s, 2)
     x = sd**2
     u = np.diff(x) / (2 * lengths)

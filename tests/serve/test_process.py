@@ -260,6 +260,19 @@ def test_a_dead_worker_is_replaced_and_a_killed_supervisor_takes_its_workers() -
             os.kill(pid, signal.SIGKILL)
 
 
+def _wait_computing(url: str, jobs: int, within_s: float = 20.0) -> None:
+    """Until the processes' /health (each answer is one process's) show ``jobs`` requests running."""
+    running: dict[int, int] = {}
+    deadline = time.monotonic() + within_s
+    while time.monotonic() < deadline:
+        body = httpx.get(f"{url}/health", timeout=5).json()
+        running[body["process"]["pid"]] = body["pool"]["running"]
+        if sum(running.values()) >= jobs:
+            return
+        time.sleep(0.01)
+    raise AssertionError(f"{jobs} requests never ran at once: {running}")
+
+
 @pytest.mark.skipif(not Path("/proc/net/tcp").exists(), reason="reads Linux's /proc")
 def test_ctrl_c_to_the_supervisor_lets_every_request_finish() -> None:
     proc, url, port = _start("--processes", "2")
@@ -275,7 +288,7 @@ def test_ctrl_c_to_the_supervisor_lets_every_request_finish() -> None:
         ]
         for r in requests:
             r.start()
-        time.sleep(0.25)  # both have arrived and are computing
+        _wait_computing(url, 2)  # both have arrived and are computing (a fixed sleep lost one under load)
         proc.send_signal(
             signal.SIGINT
         )  # a terminal sends it to the supervisor's group: the workers have their own

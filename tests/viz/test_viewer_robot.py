@@ -64,17 +64,22 @@ def test_the_joints_and_time_stamps_are_those_gelato_robot_writes(
     assert [c.to_dict() for c in motion.contacts] == written["report"]["contacts"]
 
 
-def test_the_configuration_is_the_plan_at_each_time_stamp_and_linear_between(clear: ArmMotion) -> None:
+def test_the_configuration_is_the_plan_at_each_time_stamp_and_the_controllers_curve_between(
+    clear: ArmMotion,
+) -> None:
+    from scipy.interpolate import CubicHermiteSpline
+
     m = clear
     assert m.times_s[0] == 0.0 and np.all(np.diff(m.times_s) > 0)
     for i, t in enumerate(m.times_s):
         assert np.allclose(m.configuration_at(t), m.q_rad[i], atol=1e-12)
         assert m.waypoint_at(t) == i
     rng = np.random.default_rng(0)
+    written = CubicHermiteSpline(m.times_s, m.q_rad, m.plan.timing.velocities_radps, axis=0)
     for i in rng.integers(0, len(m.times_s) - 1, 8):
         f = rng.uniform(0.0, 1.0)
         t = (1 - f) * m.times_s[i] + f * m.times_s[i + 1]
-        assert np.allclose(m.configuration_at(t), (1 - f) * m.q_rad[i] + f * m.q_rad[i + 1], atol=1e-9)
+        assert np.allclose(m.configuration_at(t), written(t), atol=1e-9)
         assert m.waypoint_at(t) == (i if f < 0.5 else i + 1)
     # before the start and after the end: the end configurations
     assert np.array_equal(m.configuration_at(-1.0), m.q_rad[0])

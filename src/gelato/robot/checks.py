@@ -160,7 +160,13 @@ class RobotChecks:
                 timing = time_parameterise(
                     known.ik.q_rad, w[:, :3], w[:, 3], self.robot.limits, self.timing_config
                 )
-                plan = RobotPlan(self.robot, known.ik, timing, known.collision, time.perf_counter() - t0)
+                arm = known.collision
+                if self.collision is not None and arm is not None:  # the new times shape the curve
+                    arm = replace(
+                        self.collision.check_motion(timing.times_s, known.ik.q_rad, timing.velocities_radps),
+                        refine=None,
+                    )
+                plan = RobotPlan(self.robot, known.ik, timing, arm, time.perf_counter() - t0)
             else:
                 plan = plan_path(
                     self.robot,

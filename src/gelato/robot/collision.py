@@ -15,12 +15,15 @@ How it is computed, cheapest first:
 2. Where ``d_s`` minus the sweep bound comes within ``exact_within_m`` of the margin, coal (GJK/EPA on
    the solid's convex hull and the primitive as coal's own shape) gives the exact signed distance, the
    nearest points and the normal.
-3. Over a motion from waypoint ``a`` to ``b`` (the straight line in joint space, what a joint
-   trajectory interpolates), the clearance is at least ``min(d_a, d_b) − L/2`` (see the sweep bound in
-   :mod:`gelato.robot.arm_geometry`). Where that does not certify the margin and neither end is itself
-   too close, the motion is bisected in joint space and the halves judged the same way (``L`` halves
+3. Over a motion from waypoint ``a`` to ``b`` (the straight line in joint space), the clearance is at
+   least ``min(d_a, d_b) − L/2`` (see the sweep bound in :mod:`gelato.robot.arm_geometry`). Where that
+   does not certify the margin and neither end is itself too close, the motion is bisected in joint space and the halves judged the same way (``L`` halves
    with them) until the margin is certified, a sample is found closer than the margin, or ``L/2`` is
    below ``sweep_tolerance_m``.
+4. A planned motion is judged as the controller runs it (:meth:`ArmCollision.check_motion`): the cubic
+   Hermite segments through the points at their time stamps, sampled where the spheres cannot certify
+   a segment whole, until the straight lines between the samples keep within ``curve_tolerance_m`` of
+   the curve; each line is judged as in 3., its bound lowered by that distance.
 
 The fixed base (``panda_link0``) cannot move: it is not judged per waypoint; :meth:`ArmCollision.
 validate_base` refuses a base inside an object or an object around the whole base once, as bad input.
@@ -41,6 +44,7 @@ from gelato.errors import InputError, ValidationError
 from gelato.geometry import kernels
 from gelato.robot._deps import require
 from gelato.robot.arm_geometry import BASE_LINK, ArmGeometry, arm_geometry
+from gelato.robot.hermite import DenseMotion, densify
 from gelato.robot.model import Robot
 
 __all__ = ["ArmClearance", "ArmCollision", "CollisionConfig", "Contact"]
@@ -64,6 +68,9 @@ class CollisionConfig:
             motion (its pair's motions are bisected until their bounds say so).
         max_samples: at most this many bisection configurations per path (then the bound stays).
         self_collision: judge the link pairs against each other too.
+        curve_tolerance_m: :meth:`ArmCollision.check_motion` samples a controller's curve until the
+            straight lines between its samples keep within this of it (for the arm's farthest point).
+        curve_samples: ... with at most this many straight lines per segment (then the bound is wider).
     """
 
     margin_m: float = 0.01
@@ -74,17 +81,21 @@ class CollisionConfig:
     report_tolerance_m: float = 0.002
     max_samples: int = 20000
     self_collision: bool = True
+    curve_tolerance_m: float = 0.0005
+    curve_samples: int = 64
 
     def __post_init__(self) -> None:
         for name in ("margin_m", "self_margin_m", "exact_within_m", "self_exact_within_m"):
             value = getattr(self, name)
             if not (np.isfinite(value) and value >= 0.0):
                 raise ValidationError(f"CollisionConfig.{name} must be a number >= 0, got {value!r}")
-        for name in ("sweep_tolerance_m", "report_tolerance_m"):
+        for name in ("sweep_tolerance_m", "report_tolerance_m", "curve_tolerance_m"):
             if not (np.isfinite(getattr(self, name)) and getattr(self, name) > 0.0):
                 raise ValidationError(f"CollisionConfig.{name} must be positive")
         if self.max_samples < 0:
             raise ValidationError("CollisionConfig.max_samples must be >= 0")
+        if self.curve_samples < 1:
+            raise ValidationError("CollisionConfig.curve_samples must be >= 1")
 
 
 @dataclass(frozen=True)
@@ -272,13 +283,15 @@ def _coal_primitive(coal: Any, primitive: Any) -> tuple[Any, Any]:
 class _Refining(NamedTuple):
     """The arrays a check leaves for refining its reported numbers (updated in place): the joint path
     ``(N, dof)``, its frames, per-waypoint-and-pair distances, which of them are exact, the motions'
-    half sweeps ``(N - 1, P)``, and per pair the motion's lower bound and the smallest measured."""
+    half sweeps ``(N - 1, P)`` and the curve's distances from them (zero for straight motions), and
+    per pair the motion's lower bound and the smallest measured."""
 
     qs: Array
     frames: Array
     best: Array
     exact: NDArray[np.bool_]
-    half: Array
+    chord: Array
+    deviation: Array
     motion: Array
     measured: Array
 
@@ -502,16 +515,76 @@ class ArmCollision:
 
     # -- the check --------------------------------------------------------------------------------
     def check(self, q: ArrayLike) -> ArmClearance:
-        """The clearance of the arm along the joint path ``q (N, dof)`` (see the module)."""
-        t0 = time.perf_counter()
+        """The clearance of the arm along the joint path ``q (N, dof)``, the joints moving in straight
+        lines between the waypoints (see the module)."""
+        return self._check(self._joint_path(q), None, None)
+
+    def check_motion(self, times_s: ArrayLike, q: ArrayLike, qd: ArrayLike) -> ArmClearance:
+        """The clearance of the arm along the motion a trajectory controller runs through the points
+        ``q (N, dof)`` with velocities ``qd`` at ``times_s (N,)``: the cubic Hermite segments of
+        :mod:`gelato.robot.hermite`, not the straight lines of :meth:`check`.
+
+        The curve is sampled until the straight lines between the samples stay within
+        ``curve_tolerance_m`` of it (at most ``curve_samples`` per segment), those lines are judged as
+        :meth:`check` judges a path, and every motion's lower bound is lowered by its chord's distance
+        from the curve, so the verdict is certified for the curve. The result is in the points'
+        indices: a contact between two samples of segment ``i`` is at waypoints ``i`` and ``i + 1``;
+        ``samples`` counts the curve's samples with the bisection's."""
+        qs = self._joint_path(q)
+        qd_ = np.asarray(qd, dtype=np.float64)
+        if qd_.shape != qs.shape or not np.all(np.isfinite(qd_)):
+            raise InputError(f"joint velocities must be {qs.shape} finite numbers, got {qd_.shape}")
         cfg = self.config
+        reach = self.geometry.sweep_radius.max(axis=0)
+        # one chord per segment first: where the spheres certify it with the whole segment's deviation,
+        # the curve needs no samples; the rest are sampled
+        whole = densify(times_s, qs, qd_, reach, cfg.curve_tolerance_m, 1)
+        frames = self.frames(qs)
+        bound = self.sphere_bounds(frames)
+        half = 0.5 * self.pair_sweeps(qs, frames, bound) + self._pair_deviation(whole.deviation_rad)
+        fine = ((np.minimum(bound[:-1], bound[1:]) - half) < self._exact_below[None, :]).any(axis=1)
+        dense = densify(times_s, qs, qd_, reach, cfg.curve_tolerance_m, cfg.curve_samples, fine)
+        return self._check(dense.q_rad, self._pair_deviation(dense.deviation_rad), dense, (frames, bound))
+
+    def _pair_deviation(self, deviation_rad: Array) -> Array:
+        """``(K, P)`` how far each pair's solids can be from where a chord puts them, for joint
+        deviations ``(K, dof)`` (both solids of a self pair move)."""
+        per_solid = deviation_rad @ self.geometry.sweep_radius.T  # (K, G) metres
+        return per_solid[:, self.pair_a] + np.where(self.pair_self, per_solid[:, self.pair_b], 0.0)
+
+    def _joint_path(self, q: ArrayLike) -> Array:
         qs = np.asarray(q, dtype=np.float64)
         if qs.ndim != 2 or qs.shape[1] != self.robot.dof or not np.all(np.isfinite(qs)):
             raise InputError(f"a joint path must be (N, {self.robot.dof}) finite numbers, got {qs.shape}")
+        return qs
+
+    def _check(
+        self,
+        qs: Array,
+        deviation: Array | None,
+        dense: DenseMotion | None,
+        at_knots: tuple[Array, Array] | None = None,
+    ) -> ArmClearance:
+        """:meth:`check` of ``qs``, every motion's bound lowered by ``deviation (N − 1, P)`` (the curve's
+        distance from the chord; None: the chords are the motion), reported in the original points of
+        ``dense`` (None: ``qs``'s own), whose frames and sphere bounds may come ``at_knots``."""
+        t0 = time.perf_counter()
+        cfg = self.config
         n, n_pairs = len(qs), len(self.pair_a)
-        frames = self.frames(qs)
-        bound = self.sphere_bounds(frames)  # (N, P)
-        half = 0.5 * self.pair_sweeps(qs, frames, bound) if n > 1 else np.zeros((0, n_pairs))
+        if dense is not None and at_knots is not None:
+            frames = np.empty((n, *at_knots[0].shape[1:]))
+            bound = np.empty((n, n_pairs))
+            frames[dense.knots], bound[dense.knots] = at_knots
+            new = np.setdiff1d(np.arange(n), dense.knots)
+            if len(new):
+                frames[new] = self.frames(qs[new])
+                bound[new] = self.sphere_bounds(frames[new])
+        else:
+            frames = self.frames(qs)
+            bound = self.sphere_bounds(frames)  # (N, P)
+        chord = 0.5 * self.pair_sweeps(qs, frames, bound) if n > 1 else np.zeros((0, n_pairs))
+        dev = np.zeros_like(chord) if deviation is None else deviation
+        half = chord + dev  # what a motion's bound subtracts from its ends' distances
         reach = np.zeros((n, n_pairs))
         if n > 1:
             reach[:-1] = half
@@ -544,7 +617,7 @@ class ArmCollision:
             si, sp = np.nonzero((lb < margin[None, :]) & clear_ends)
             refined = {(int(s_), int(p_)): np.inf for s_, p_ in zip(si, sp, strict=True)}
             work = [
-                (s_, p_, qs[s_], qs[s_ + 1], best[s_, p_], best[s_ + 1, p_], half[s_, p_])
+                (s_, p_, qs[s_], qs[s_ + 1], best[s_, p_], best[s_ + 1, p_], chord[s_, p_])
                 for s_, p_ in refined
             ]
             while work and samples < cfg.max_samples:
@@ -564,7 +637,7 @@ class ArmCollision:
                         continue
                     h2 = 0.5 * h
                     for d_lo, d_hi, qa_, qb_ in ((da, dm, qa, q_mid[i_w]), (dm, db, q_mid[i_w], qb)):
-                        here = min(d_lo, d_hi) - h2
+                        here = min(d_lo, d_hi) - h2 - dev[s_, p_]
                         if here >= margin[p_] or h2 <= cfg.sweep_tolerance_m:
                             refined[seg_key] = min(refined[seg_key], here)
                             if here < margin[p_]:
@@ -573,7 +646,7 @@ class ArmCollision:
                             nxt.append((s_, p_, qa_, qb_, d_lo, d_hi, h2))
                 work = nxt
             for s_, p_, _qa, _qb, da, db, h in work:  # not resolved within max_samples: the bound stands
-                refined[(s_, p_)] = min(refined[(s_, p_)], min(da, db) - h)
+                refined[(s_, p_)] = min(refined[(s_, p_)], min(da, db) - h - dev[s_, p_])
                 between.setdefault(p_, set()).add(s_)
             for (s_, p_), value in refined.items():
                 seg[s_, p_] = value
@@ -589,7 +662,9 @@ class ArmCollision:
                 d_in = self.exact_many(f_flat, np.repeat(cp, len(fractions)))[0].reshape(len(ci), -1)
                 queries += d_in.size
                 along = np.column_stack([best[ci, cp], d_in, best[ci + 1, cp]])
-                bound_in = (np.minimum(along[:, :-1], along[:, 1:]).min(axis=1)) - half[ci, cp] / parts
+                bound_in = (
+                    np.minimum(along[:, :-1], along[:, 1:]).min(axis=1) - chord[ci, cp] / parts - dev[ci, cp]
+                )
                 np.minimum.at(seg, (ci, cp), bound_in)
                 np.minimum.at(measured, cp, d_in.min(axis=1))
                 for s_, p_ in zip(
@@ -599,11 +674,13 @@ class ArmCollision:
                 ):
                     between.setdefault(int(p_), set()).add(int(s_))
             motion = np.minimum(motion, seg.min(axis=0))
-        result = self._result_of(best, motion, measured, between, n, samples, queries, nearest, t0)
+        if dense is not None:
+            samples += dense.added
+        result = self._result_of(best, motion, measured, between, samples, queries, nearest, t0, dense)
 
         def refine() -> tuple[Array, Array]:  # on demand: only a reported number needs it
             b, e, mo, me = best.copy(), exact.copy(), motion.copy(), measured.copy()
-            self._measure_the_nearest(_Refining(qs, self.frames(qs), b, e, half, mo, me))
+            self._measure_the_nearest(_Refining(qs, self.frames(qs), b, e, chord, dev, mo, me))
             return self._tables(mo)[: len(self.links), : len(self.objects)], self._tables(me)[
                 :, : len(self.objects)
             ]
@@ -624,7 +701,8 @@ class ArmCollision:
         ``2N + 60`` coal queries (past it the bounds stand, and the certified lower bound says how
         much nearer the motion could come). Updates ``best``,
         ``exact``, ``motion`` and ``measured`` in place; returns the coal queries made."""
-        qs, frames, best, exact, half, motion, measured = r
+        qs, frames, best, exact, chord, dev, motion, measured = r
+        half = chord + dev
         n, tol = len(qs), self.config.report_tolerance_m
         objects = ~self.pair_self
         queries, budget = 0, 4 * n + 100  # at most this much work for a number (the verdict is done)
@@ -672,7 +750,7 @@ class ArmCollision:
         """Pair ``p``'s smallest distance over the motion, to ``report_tolerance_m``: its waypoints
         measured where their bound is below ``current`` (the smallest known), then its motions bisected
         where their bound is, the rest pruned. Updates the arrays in place; returns the queries made."""
-        qs, frames, best, exact, half, motion, measured = r
+        qs, frames, best, exact, chord, dev, motion, measured = r
         n, tol = len(qs), self.config.report_tolerance_m
         queries = 0
         at = np.flatnonzero(~exact[:, p] & (best[:, p] < current))
@@ -684,14 +762,14 @@ class ArmCollision:
             current = min(current, float(d.min()))
         lower = float(best[:, p].min())
         if n > 1:
-            lb = np.minimum(best[:-1, p], best[1:, p]) - half[:, p]
+            lb = np.minimum(best[:-1, p], best[1:, p]) - chord[:, p] - dev[:, p]
             refine = lb < current - tol
             lower = min(lower, float(lb[~refine].min()) if (~refine).any() else np.inf)
             k = np.flatnonzero(refine)
-            qa, qb, da, db, h = qs[k], qs[k + 1], best[k, p], best[k + 1, p], half[k, p]
+            qa, qb, da, db, h, e = qs[k], qs[k + 1], best[k, p], best[k + 1, p], chord[k, p], dev[k, p]
             while len(qa):
                 if queries >= budget:  # out of budget: the bounds left stand
-                    lower = min(lower, float((np.minimum(da, db) - h).min()))
+                    lower = min(lower, float((np.minimum(da, db) - h - e).min()))
                     break
                 qm = 0.5 * (qa + qb)
                 dm = self.exact_many(self.frames(qm), np.full(len(qm), p, dtype=np.int64))[0]
@@ -702,12 +780,12 @@ class ArmCollision:
                 # the two halves of every motion, each with half the sweep bound
                 qa, qb = np.concatenate([qa, qm]), np.concatenate([qm, qb])
                 da, db = np.concatenate([da, dm]), np.concatenate([dm, db])
-                h = np.concatenate([h, h]) * 0.5
-                child = np.minimum(da, db) - h
+                h, e = np.concatenate([h, h]) * 0.5, np.concatenate([e, e])
+                child = np.minimum(da, db) - h - e
                 go = (child < current - tol) & (h > tol)
                 if (~go).any():
                     lower = min(lower, float(child[~go].min()))
-                qa, qb, da, db, h = qa[go], qb[go], da[go], db[go], h[go]
+                qa, qb, da, db, h, e = qa[go], qb[go], da[go], db[go], h[go], e[go]
         motion[p] = max(motion[p], lower) if np.isfinite(motion[p]) else lower
         return queries
 
@@ -717,25 +795,50 @@ class ArmCollision:
         motion: Array,
         measured: Array,
         between: dict[int, set[int]],
-        n: int,
         samples: int,
         queries: int,
         nearest: dict[tuple[int, int, int], tuple[Array, Array, float]],
         t0: float,
+        dense: DenseMotion | None = None,
     ) -> ArmClearance:
         rows, cols = len(self.links), len(self.partners)
+        # the rows of best are the judged configurations; a dense motion reports at its points: a
+        # sample between points i and i + 1 (or a chord of that segment) stands for both
+        of_sample: list[tuple[int, ...]]
+        if dense is None:
+            at_point = np.arange(len(best))
+            of_sample = [(int(i),) for i in at_point]
+            of_chord = [(int(i), int(i) + 1) for i in at_point[:-1]]
+        else:
+            at_point = dense.knots
+            of_sample = [(int(s), int(s) + 1) for s in np.append(dense.segment, len(dense.knots) - 2)]
+            for i, k in enumerate(dense.knots):
+                of_sample[int(k)] = (i,)
+            of_chord = [(int(s), int(s) + 1) for s in dense.segment]
+            # a sample's nearest points are filed under the point nearest to it along its segment
+            sample = np.arange(len(best))
+            right = np.minimum(np.searchsorted(at_point, sample), len(at_point) - 1)
+            left = np.maximum(right - 1, 0)
+            closest = np.where(sample - at_point[left] <= at_point[right] - sample, left, right)
+            mapped: dict[tuple[int, int, int], tuple[Array, Array, float]] = {}
+            for (w, r, c), v in nearest.items():
+                key = (int(closest[w]), r, c)
+                if key not in mapped or v[2] < mapped[key][2]:
+                    mapped[key] = v
+            nearest = mapped
+        n = len(at_point)
         waypoint = np.full((n, rows, cols), np.inf)
         per_pair = np.full((rows, cols), np.inf)
-        np.minimum.at(waypoint, (slice(None), self.pair_row, self.pair_col), best)  # type: ignore[arg-type]
+        np.minimum.at(waypoint, (slice(None), self.pair_row, self.pair_col), best[at_point])  # type: ignore[arg-type]
         np.minimum.at(per_pair, (self.pair_row, self.pair_col), motion)
         sampled = np.full((rows, cols), np.inf)
         np.minimum.at(sampled, (self.pair_row, self.pair_col), measured)
         found: dict[tuple[int, int], set[int]] = {}
         too_close = best < self.pair_margin[None, :]
         for p in sorted(set(np.flatnonzero(too_close.any(axis=0)).tolist()) | set(between)):
-            close = set(np.flatnonzero(too_close[:, p]).tolist())
+            close = {i for k in np.flatnonzero(too_close[:, p]) for i in of_sample[k]}
             for s in between.get(p, ()):
-                close.update((s, s + 1))
+                close.update(of_chord[s])
             if close:
                 found.setdefault((int(self.pair_row[p]), int(self.pair_col[p])), set()).update(close)
         # a contact's depth is the deepest measured; only an unresolved motion (out of max_samples)

@@ -168,5 +168,7 @@ def plan_path(
     timing = time_parameterise(ik.q_rad, w[:, :3], w[:, 3], robot.limits, timing_config)
     clearance = None
     if collision is not None:
-        clearance = ik.clearance if ik.clearance is not None else collision.check(ik.q_rad)
+        # the verdict is on the motion the controller runs: the Hermite curve through the points
+        # at their time stamps (the IK steered by the straight lines between them)
+        clearance = collision.check_motion(timing.times_s, ik.q_rad, timing.velocities_radps)
     return RobotPlan(robot, ik, timing, clearance, time.perf_counter() - t0)

@@ -47,6 +47,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from gelato.errors import InputError, ValidationError
+from gelato.robot.hermite import hermite
 from gelato.robot.model import Robot
 from gelato.robot.sim_model import SimModel, build_sim_model, import_mujoco
 
@@ -163,20 +164,7 @@ class JointCommand:
     def sample(self, times_s: ArrayLike) -> tuple[Array, Array, Array]:
         """``q (K, dof)``, ``q̇``, ``q̈`` of the cubic Hermite command at ``times_s (K,)`` (clamped to the
         command's span: at rest neither before nor after, but held at its ends)."""
-        t = np.clip(np.asarray(times_s, dtype=np.float64).reshape(-1), 0.0, self.duration_s)
-        knots = self.times_s
-        i = np.clip(np.searchsorted(knots, t, side="right") - 1, 0, len(knots) - 2)
-        h = np.maximum(knots[i + 1] - knots[i], 1e-12)[:, None]
-        s = np.clip((t - knots[i])[:, None] / h, 0.0, 1.0)
-        p0, p1 = self.positions_rad[i], self.positions_rad[i + 1]
-        m0, m1 = h * self.velocities_radps[i], h * self.velocities_radps[i + 1]
-        s2, s3 = s * s, s * s * s
-        q = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * m0 + (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * m1
-        qd = (
-            (6 * s2 - 6 * s) * p0 + (3 * s2 - 4 * s + 1) * m0 + (6 * s - 6 * s2) * p1 + (3 * s2 - 2 * s) * m1
-        ) / h
-        qdd = ((12 * s - 6) * p0 + (6 * s - 4) * m0 + (6 - 12 * s) * p1 + (6 * s - 2) * m1) / (h * h)
-        return q, qd, qdd
+        return hermite(self.times_s, self.positions_rad, self.velocities_radps, times_s)
 
 
 def _finite_rows(rows: list[Any], width: int) -> bool:

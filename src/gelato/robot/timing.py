@@ -1,8 +1,12 @@
 """Time stamps for a joint path: the path's own speeds, slowed by TOPP-RA only where the joints can't follow.
 
-The joint path ``q(s)`` is the cubic spline through the IK solutions, parameterised by the Cartesian
-arc length ``s`` of the TCP path, so the asked speed of waypoint ``i`` is the path velocity
-``ṡ_i = v_i``. With ``x = ṡ²`` and ``u = s̈`` (piecewise constant, ``x_{i+1} = x_i + 2 u_i Δs_i``) the joint
+The joint path ``q(s)`` is the shape-preserving piecewise cubic (scipy's PCHIP) through the IK
+solutions, parameterised by the Cartesian arc length ``s`` of the TCP path, so the asked speed of
+waypoint ``i`` is the path velocity ``ṡ_i = v_i``. Shape-preserving: between two waypoints no joint
+leaves the range of its two values (a not-a-knot spline swung a joint by 0.27 rad past them on a
+contorted tabletop path). A segment counts at least ``posture_reach_m`` (0.1 m) per radian of its largest
+joint step, so a posture change where the TCP barely moves (the same waypoint twice, two postures) runs
+the joints at the asked speed over that reach, not in no time (it was 1 µm of path: an instant). With ``x = ṡ²`` and ``u = s̈`` (piecewise constant, ``x_{i+1} = x_i + 2 u_i Δs_i``) the joint
 velocities and accelerations at waypoint ``i`` are
 
     q̇ = q'(s_i) ṡ_i,        q̈ = q'(s_i) u_i + q''(s_i) x_i,
@@ -24,8 +28,10 @@ final path speeds, ``u`` their finite difference); where something still exceeds
 slowed and the check repeated (:func:`_verified`), and the whole timing is slowed by the worst ratio
 if a few passes do not do it. So ``velocity_ratio`` and ``acceleration_ratio`` are at most 1.
 
-Constraints are imposed at the waypoints (TOPP-RA's collocation); between waypoints the spline may
+Constraints are imposed at the waypoints (TOPP-RA's collocation); between waypoints the path may
 exceed a limit by a discretisation error, which is small when waypoints are a few centimetres apart.
+The joint trajectory this gives (positions and ``q̇`` at the time stamps) is run by a controller as cubic
+Hermite segments (:mod:`gelato.robot.hermite`), and that curve is what the whole-arm check judges.
 """
 
 from __future__ import annotations
@@ -59,6 +65,9 @@ class TimingConfig:
             tolerances land inside them; the result is then verified against the limits themselves.
         restretch_passes: local re-stretching passes of the verification before the whole timing is
             slowed by one factor.
+        posture_reach_m: a segment's length as the path parameter is at least this times its largest
+            joint step (metres per radian): where the TCP barely moves while the joints do (a posture
+            change in place), the joints move at the asked speed over this reach instead of in no time.
     """
 
     velocity_scale: float = 1.0
@@ -67,6 +76,7 @@ class TimingConfig:
     limit_tolerance: float = 1e-3
     planning_margin: float = 0.995
     restretch_passes: int = 8
+    posture_reach_m: float = 0.1
 
     def __post_init__(self) -> None:
         for name in ("velocity_scale", "acceleration_scale", "planning_margin"):
@@ -76,6 +86,8 @@ class TimingConfig:
             raise ValidationError("TimingConfig tolerances must not be negative")
         if self.restretch_passes < 0:
             raise ValidationError("TimingConfig.restretch_passes must not be negative")
+        if not (np.isfinite(self.posture_reach_m) and self.posture_reach_m >= 0.0):
+            raise ValidationError("TimingConfig.posture_reach_m must be a number >= 0")
 
 
 @dataclass(frozen=True)
@@ -153,10 +165,41 @@ def _quiet(logger_name: str) -> Iterator[None]:
         logger.setLevel(level)
 
 
-def _grid(positions: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Arc length ``(N,)`` of the TCP path, strictly increasing (a repeated waypoint counts 1 µm)."""
-    lengths = np.linalg.norm(np.diff(positions, axis=0), axis=1)
-    return np.concatenate([[0.0], np.cumsum(np.maximum(lengths, 1e-6))])
+def _grid(
+    positions: NDArray[np.float64], q: NDArray[np.float64] | None = None, reach_m: float = 0.0
+) -> NDArray[np.float64]:
+    """Arc length ``(N,)`` of the TCP path, strictly increasing (a repeated waypoint counts 1 µm); with
+    ``q``, each segment at least ``reach_m`` times its largest joint step."""
+    lengths = np.maximum(np.linalg.norm(np.diff(positions, axis=0), axis=1), 1e-6)
+    if q is not None:
+        lengths = np.maximum(lengths, reach_m * np.abs(np.diff(q, axis=0)).max(axis=1))
+    return np.concatenate([[0.0], np.cumsum(lengths)])
+
+
+def _joint_path(toppra: Any, s: NDArray[np.float64], q: NDArray[np.float64]) -> Any:
+    """``q(s)`` for TOPP-RA: the shape-preserving piecewise cubic (PCHIP) through the IK solutions."""
+    from scipy.interpolate import PchipInterpolator
+
+    curve = PchipInterpolator(s, q, axis=0)
+    orders = (curve, curve.derivative(), curve.derivative(2))
+
+    class Path(toppra.interpolator.AbstractGeometricPath):
+        def __call__(self, at: Any, order: int = 0) -> Any:
+            return orders[order](at)
+
+        @property
+        def dof(self) -> int:
+            return int(q.shape[1])
+
+        @property
+        def path_interval(self) -> NDArray[np.float64]:
+            return np.array([s[0], s[-1]])
+
+        @property
+        def waypoints(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+            return s, q
+
+    return Path()
 
 
 def _segment_times(s: NDArray[np.float64], sd: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -321,7 +364,7 @@ def time_parameterise(
         )
     if np.any(v < 0) or not np.all(np.isfinite(v)):
         raise InputError("speeds must be finite and not negative")
-    s = _grid(p)
+    s = _grid(p, q, cfg.posture_reach_m)
     stopped = (v[:-1] <= 0) & (v[1:] <= 0)
     if stopped.any():
         i = int(np.argmax(stopped))
@@ -332,9 +375,9 @@ def time_parameterise(
     toppra = require("toppra", "time parameterisation")
     vmax = limits.velocity_radps * cfg.velocity_scale
     amax = limits.acceleration_radps2 * cfg.acceleration_scale
-    path = toppra.SplineInterpolator(s, q)
+    path = _joint_path(toppra, s, q)
     d1, d2 = path(s, 1), path(s, 2)
-    asked_dt = _segment_times(s, v)
+    asked_dt = _segment_times(_grid(p), v)  # the path's own times: along the TCP's arc length
     asked_t = np.concatenate([[0.0], np.cumsum(asked_dt)])
 
     tol = 1.0 + cfg.limit_tolerance

@@ -58,6 +58,7 @@ class ArmMotion:
         waypoints: ``(N, 4)`` the path planned, ``[x, y, z, v]``, scene frame (metres, m/s).
         times_s: ``(N,)`` the JointTrajectory's time stamps, seconds from the start (first 0, increasing).
         q_rad: ``(N, dof)`` joint positions, radians (the closest found where a waypoint is not reached).
+        qd_radps: ``(N, dof)`` joint velocities at the time stamps (JOINTS.json's).
         reached: ``(N,)`` the waypoint is reached within the IK's tolerances (1 mm, 0.01 rad).
         position_error_m: ``(N,)`` distance between the TCP and the waypoint, metres.
         contacts: the link–object pairs closer than the margin, deepest first (JOINTS.json's
@@ -68,6 +69,7 @@ class ArmMotion:
     waypoints: Array
     times_s: Array
     q_rad: Array
+    qd_radps: Array
     reached: NDArray[np.bool_]
     position_error_m: Array
     contacts: tuple[Contact, ...]
@@ -87,6 +89,7 @@ class ArmMotion:
             waypoints=frozen(waypoints),
             times_s=frozen(plan.timing.times_s),
             q_rad=frozen(plan.ik.q_rad),
+            qd_radps=frozen(plan.timing.velocities_radps),
             reached=frozen(plan.ik.reached, bool),
             position_error_m=frozen(plan.ik.position_error_m),
             contacts=tuple(contacts),
@@ -111,10 +114,13 @@ class ArmMotion:
         return i, done
 
     def configuration_at(self, t_s: float) -> Array:
-        """``(dof,)`` the joints at ``t_s`` seconds: linear in joint space between the time stamps (the
-        motion the collision check judges), the waypoint's own configuration at its time stamp."""
-        i, f = self._segment(t_s)
-        return np.asarray((1.0 - f) * self.q_rad[i] + f * self.q_rad[i + 1], dtype=np.float64)
+        """``(dof,)`` the joints at ``t_s`` seconds: the cubic Hermite curve through the time stamps'
+        positions and velocities (what a trajectory controller runs, and what the collision check
+        judges), the waypoint's own configuration at its time stamp."""
+        from gelato.robot.hermite import hermite
+
+        t = float(np.clip(t_s, 0.0, self.duration_s))
+        return np.asarray(hermite(self.times_s, self.q_rad, self.qd_radps, [t])[0][0], dtype=np.float64)
 
     def waypoint_at(self, t_s: float) -> int:
         """The waypoint nearest in time to ``t_s``."""
