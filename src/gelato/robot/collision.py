@@ -17,9 +17,9 @@ How it is computed, cheapest first:
    nearest points and the normal.
 3. Over a motion from waypoint ``a`` to ``b`` (the straight line in joint space), the clearance is at
    least ``min(d_a, d_b) − L/2`` (see the sweep bound in :mod:`gelato.robot.arm_geometry`). Where that
-   does not certify the margin and neither end is itself too close, the motion is bisected in joint space and the halves judged the same way (``L`` halves
-   with them) until the margin is certified, a sample is found closer than the margin, or ``L/2`` is
-   below ``sweep_tolerance_m``.
+   does not certify the margin and neither end is itself too close, the motion is bisected in joint
+   space and the halves judged the same way (``L`` halves with them) until the margin is certified, a
+   sample is found closer than the margin, or ``L/2`` is below ``sweep_tolerance_m``.
 4. A planned motion is judged as the controller runs it (:meth:`ArmCollision.check_motion`): the cubic
    Hermite segments through the points at their time stamps, sampled where the spheres cannot certify
    a segment whole, until the straight lines between the samples keep within ``curve_tolerance_m`` of

@@ -404,13 +404,16 @@ def _add_robot(
 def _add_stage(mj: Any, spec: Any, floor_z: float, centre: Array) -> None:
     """A light and a drawn floor (it collides with nothing) under the lowest object; ``centre`` (3,) is
     the middle of the scene, scene frame."""
-    spec.worldbody.add_light(  # a spot over the middle of the scene: its shadow map covers only its cone
+    # a spot over the middle of the scene: its shadow map covers only its cone (MuJoCo 3.3 says spot
+    # with directional=False, later versions with a light type)
+    spot = {"type": mj.mjtLightType.mjLIGHT_SPOT} if hasattr(mj, "mjtLightType") else {"directional": False}
+    spec.worldbody.add_light(
         name="key",
         pos=[float(centre[0]) - 0.4, float(centre[1]) - 0.6, float(floor_z) + 2.5],
         dir=[0.4, 0.6, -2.5],
-        type=mj.mjtLightType.mjLIGHT_SPOT,
         cutoff=45.0,
         castshadow=True,
+        **spot,
     )
     tex = spec.add_texture(
         name="floor",
@@ -433,11 +436,6 @@ def _add_stage(mj: Any, spec: Any, floor_z: float, centre: Array) -> None:
         conaffinity=0,
         group=VISUAL_GROUP,
     )
-    spec.visual.headlight.ambient = [0.35, 0.35, 0.35]
-    spec.visual.headlight.diffuse = [0.5, 0.5, 0.5]
-    spec.visual.quality.shadowsize = 2048  # the default 4096 costs llvmpipe (software EGL) 0.15 s a frame
-    spec.visual.scale.contactwidth, spec.visual.scale.contactheight = 0.02, 0.006
-    spec.visual.rgba.contactpoint = [0.9, 0.1, 0.1, 1.0]
 
 
 def _floor_z(robot: Robot, scene: Any) -> float:
@@ -447,6 +445,17 @@ def _floor_z(robot: Robot, scene: Any) -> float:
         if not (prim.shape == "plane" and prim.size is None):
             lows.append(float(prim.pose.position[2]) - prim.bounding_radius())
     return min(lows) - 1e-3
+
+
+def _set_visual(model: Any, frame_size: tuple[int, int]) -> None:
+    """The renderer's settings, on the compiled model."""
+    vis = model.vis
+    vis.global_.offwidth, vis.global_.offheight = int(frame_size[0]), int(frame_size[1])
+    vis.headlight.ambient = [0.35, 0.35, 0.35]
+    vis.headlight.diffuse = [0.5, 0.5, 0.5]
+    vis.quality.shadowsize = 2048  # the default 4096 costs llvmpipe (software EGL) 0.15 s a frame
+    vis.scale.contactwidth, vis.scale.contactheight = 0.02, 0.006
+    vis.rgba.contactpoint = [0.9, 0.1, 0.1, 1.0]
 
 
 def build_sim_model(
@@ -477,7 +486,6 @@ def build_sim_model(
     spec.option.timestep = float(timestep_s)
     spec.option.integrator = mj.mjtIntegrator.mjINT_IMPLICITFAST
     spec.compiler.degree = False
-    spec.visual.global_.offwidth, spec.visual.global_.offheight = int(frame_size[0]), int(frame_size[1])
     kp = np.broadcast_to(np.asarray(kp_nm_per_rad, dtype=np.float64), (robot.dof,)).copy()
     kv = np.broadcast_to(np.asarray(kv_nms_per_rad, dtype=np.float64), (robot.dof,)).copy()
     _, geom_link, torque, drawn = _add_robot(mj, spec, robot, kp, kv)
@@ -485,6 +493,7 @@ def build_sim_model(
     centre = np.mean([robot.base.position, *(o.primitive.pose.position for o in scene.objects)], axis=0)
     _add_stage(mj, spec, _floor_z(robot, scene), centre)
     model = spec.compile()
+    _set_visual(model, frame_size)
     links: list[str | None] = [None] * model.ngeom
     objects: list[str | None] = [None] * model.ngeom
     for g in range(model.ngeom):

@@ -6,8 +6,10 @@ waypoint ``i`` is the path velocity ``ṡ_i = v_i``. Shape-preserving: between t
 leaves the range of its two values (a not-a-knot spline swung a joint by 0.27 rad past them on a
 contorted tabletop path). A segment counts at least ``posture_reach_m`` (0.1 m) per radian of its largest
 joint step, so a posture change where the TCP barely moves (the same waypoint twice, two postures) runs
-the joints at the asked speed over that reach, not in no time (it was 1 µm of path: an instant). With ``x = ṡ²`` and ``u = s̈`` (piecewise constant, ``x_{i+1} = x_i + 2 u_i Δs_i``) the joint
-velocities and accelerations at waypoint ``i`` are
+the joints at the asked speed over that reach, not in no time (it was 1 µm of path: an instant).
+
+With ``x = ṡ²`` and ``u = s̈`` (piecewise constant, ``x_{i+1} = x_i + 2 u_i Δs_i``) the joint velocities
+and accelerations at waypoint ``i`` are
 
     q̇ = q'(s_i) ṡ_i,        q̈ = q'(s_i) u_i + q''(s_i) x_i,
 
