@@ -188,10 +188,10 @@ class UrdfTcp:
     def __init__(self) -> None:
         import pinocchio as pin
 
-        from gelato.robot.model import ROBOTS, _urdf_path
+        from gelato.robot.model import ROBOTS, urdf_path
 
         self.pin = pin
-        self.model = pin.buildModelFromUrdf(str(_urdf_path(ROBOTS["panda"])))
+        self.model = pin.buildModelFromUrdf(str(urdf_path(ROBOTS["panda"])))
         self.data = self.model.createData()
         self.frame = self.model.getFrameId("panda_hand_tcp")
         self.columns = [self.model.idx_qs[self.model.getJointId(n)] for n in NAMES]

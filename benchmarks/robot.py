@@ -97,9 +97,9 @@ def ikpy_time(n: int = 100) -> None:
     except ImportError:
         print("\nikpy is not installed: pip install ikpy to time it")
         return
-    from gelato.robot.model import ROBOTS, _urdf_path
+    from gelato.robot.model import ROBOTS, urdf_path
 
-    urdf = str(_urdf_path(ROBOTS["panda"]))
+    urdf = str(urdf_path(ROBOTS["panda"]))
     with warnings.catch_warnings():  # ikpy warns that fixed links are not active, which is right
         warnings.simplefilter("ignore")
         chain = ikpy.chain.Chain.from_urdf_file(urdf, base_elements=["panda_link0"])

@@ -21,7 +21,7 @@ POSTURE_TOLERANCE_RAD = 0.05
 
 
 @dataclass(frozen=True)
-class _Input:
+class RobotInput:
     """What ``gelato robot`` plans: the path, its orientations (``given``: real ones to follow), the
     arm, the scene (a JSON file with ``objects``) and the demonstrated joints to seed the IK from."""
 
@@ -33,7 +33,9 @@ class _Input:
     seeds: Any = None
 
 
-def _arm(robot_name: str | None, entry: dict[str, Any] | None, path: Path) -> Any:
+def arm_for(robot_name: str | None, entry: dict[str, Any] | None, path: Path) -> Any:
+    """The robot ``--robot`` names or the file's ``robot`` entry places (one sentence, exit 2, if
+    neither; shared by `gelato robot` and `gelato simulate`)."""
     from gelato.sample import robot_for
 
     arm = robot_for(robot_name, entry, str(path))
@@ -42,7 +44,7 @@ def _arm(robot_name: str | None, entry: dict[str, Any] | None, path: Path) -> An
     return arm
 
 
-def _read_input(path: Path, topic: str | None, robot_name: str | None) -> _Input:
+def read_input(path: Path, topic: str | None, robot_name: str | None) -> RobotInput:
     """The path of a sample or an OUT.json (its ``trajectory`` is the result; its ``original_joints``,
     the seeds; its ``objects``, the scene), a JointTrajectory JSON (JOINTS.json), a CSV
     (``x,y,z,v`` or ``t,x,y,z``) or a ROS 2 bag folder (TCP poses or joints). Joint input is the TCP
@@ -64,24 +66,24 @@ def _read_input(path: Path, topic: str | None, robot_name: str | None) -> _Input
     if data is None or is_joint_trajectory(data) or isinstance(own, str) or is_joint_trajectory(own):
         # a recording: a bag, a CSV, a JOINTS.json, or a sample whose path is one (inline or a file by it)
         entry = robot_entry_from_dict(data, str(path)) if isinstance(data, dict) else None
-        robot = _arm(robot_name, entry, path)
+        robot = arm_for(robot_name, entry, path)
         source = path.parent / own if isinstance(own, str) else path
         recording = read_recording(source, topic, robot=robot)
         seeds = recording.joints.positions_rad if recording.joints is not None else None
         scene = scene_from_dict(data, str(path)) if isinstance(data, dict) and data.get("objects") else None
-        return _Input(
+        return RobotInput(
             recording.trajectory.waypoints, recording.orientations_xyzw, recording.orientations_given, robot,
             scene, seeds,
         )  # fmt: skip
     trajectory = trajectory_from_data(data, str(path))
     orientations = orientations_from_data(data, len(trajectory), str(path))
-    robot = _arm(robot_name, robot_entry_from_dict(data, str(path)), path)
+    robot = arm_for(robot_name, robot_entry_from_dict(data, str(path)), path)
     joints = original_joints_from_data(data, len(trajectory), str(path))
     seeds = None
     if joints is not None:
         seeds = joints.for_robot(robot.joint_names, f"{path}: original_joints").positions_rad
     scene = scene_from_dict(data, str(path)) if isinstance(data, dict) and data.get("objects") else None
-    return _Input(trajectory.waypoints, orientations, orientations is not None, robot, scene, seeds)
+    return RobotInput(trajectory.waypoints, orientations, orientations is not None, robot, scene, seeds)
 
 
 @click.command()
@@ -153,7 +155,7 @@ def robot(
     guard_outputs([path] if scene_file is None else [path, scene_file], [out, bag])
     if bag is not None and bag.exists():
         raise InputError(f"{bag} already exists; a bag is written to a new folder")
-    given = _read_input(path, topic, robot_name)
+    given = read_input(path, topic, robot_name)
     scene = given.scene
     if scene_file is not None:
         from gelato.scene import load_scene

@@ -26,11 +26,11 @@ def _no_objects(path: Path) -> InputError:
 def _planned(path: Path, robot_name: str | None) -> tuple[Any, Any, Any, Any]:
     """The arm, the scene and the command of ``path``, planned exactly as ``gelato robot`` plans it
     (the same reader, the input's orientations when it has them, its demonstrated joints as seeds)."""
-    from gelato.cli.robot import _read_input
+    from gelato.cli.robot import read_input
     from gelato.robot import plan_path
     from gelato.robot.simulate import JointCommand
 
-    given = _read_input(path, None, robot_name)
+    given = read_input(path, None, robot_name)
     if given.scene is None or not len(given.scene.objects):
         raise _no_objects(path)
     orientations = given.orientations if given.given else None
@@ -40,14 +40,14 @@ def _planned(path: Path, robot_name: str | None) -> tuple[Any, Any, Any, Any]:
 
 def _given(path: Path, joints: Path, robot_name: str | None) -> tuple[Any, Any, Any]:
     """The arm and the scene of ``path`` (its robot entry and objects) and the command of JOINTS.json."""
-    from gelato.cli.robot import _arm
+    from gelato.cli.robot import arm_for
     from gelato.robot.simulate import command_from_dict
     from gelato.scene.io import robot_entry_from_dict, scene_from_dict
 
     data = read_json(path)
     if not isinstance(data, dict) or not data.get("objects"):
         raise _no_objects(path)
-    arm = _arm(robot_name, robot_entry_from_dict(data, str(path)), path)
+    arm = arm_for(robot_name, robot_entry_from_dict(data, str(path)), path)
     scene = scene_from_dict(data, str(path))
     return arm, scene, command_from_dict(read_json(joints), arm, str(joints))
 

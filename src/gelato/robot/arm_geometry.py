@@ -272,12 +272,12 @@ def _disabled_pairs(srdf: Path) -> set[frozenset[str]]:
 @functools.cache
 def arm_geometry(name: str) -> ArmGeometry:
     """The collision geometry of the robot ``name`` (see :data:`gelato.robot.ROBOTS`), built once."""
-    from gelato.robot.model import ROBOTS, _locked, _pinocchio_model, _urdf_path
+    from gelato.robot.model import ROBOTS, _locked, _pinocchio_model, urdf_path
 
     pin = require("pinocchio", "the arm's collision geometry")
     coal = require("coal", "the arm's collision geometry")
     spec = ROBOTS[name]
-    urdf = _urdf_path(spec)
+    urdf = urdf_path(spec)
     model, _ = _pinocchio_model(name)
     full = pin.buildModelFromUrdf(str(urdf))
     # the URDF's mesh paths are package://example-robot-data/...: the share folder holds that package

@@ -28,7 +28,7 @@ from gelato.geometry import Pose
 from gelato.robot._deps import RobotExtraMissingError, require
 from gelato.robot.limits import PANDA_LIMITS, JointLimits
 
-__all__ = ["ROBOTS", "TCP_FRAME", "Robot", "RobotSpec", "load_robot", "robot_from_entry"]
+__all__ = ["ROBOTS", "TCP_FRAME", "Robot", "RobotSpec", "load_robot", "robot_from_entry", "urdf_path"]
 
 #: the name of the tool-centre-point frame gelato adds to the model.
 TCP_FRAME = "gelato_tcp"
@@ -78,7 +78,8 @@ ROBOTS: dict[str, RobotSpec] = {
 }
 
 
-def _urdf_path(spec: RobotSpec) -> Path:
+def urdf_path(spec: RobotSpec) -> Path:
+    """The robot's URDF file inside its installed distribution (``RobotExtraMissingError`` without it)."""
     try:
         files = importlib.metadata.files(spec.distribution) or []
     except importlib.metadata.PackageNotFoundError:
@@ -110,7 +111,7 @@ def _pinocchio_model(name: str) -> tuple[Any, int]:
     """The reduced pinocchio model of ``name`` and its TCP frame id (parsed once per process)."""
     pin = require("pinocchio", "the robot model")
     spec = ROBOTS[name]
-    full = pin.buildModelFromUrdf(str(_urdf_path(spec)))
+    full = pin.buildModelFromUrdf(str(urdf_path(spec)))
     q_ref, lock = _locked(pin, full, spec)
     model = pin.buildReducedModel(full, lock, q_ref)
     names = tuple(model.names[i] for i in range(1, model.njoints))

@@ -297,11 +297,11 @@ def _visual_parts(path: Path) -> list[tuple[Array, NDArray[np.int64], Array]] | 
 def _visual_meshes(name: str) -> tuple[tuple[str, Array, Array, NDArray[np.int64], Array], ...] | None:
     """``(link, T_link_visual, vertices, faces, rgba)`` of the robot's visual meshes, or None when they
     cannot be converted (no trimesh or pycollada, a file it cannot read): the collision solids are drawn."""
-    from gelato.robot.model import ROBOTS, _urdf_path
+    from gelato.robot.model import ROBOTS, urdf_path
 
     out: list[tuple[str, Array, Array, NDArray[np.int64], Array]] = []
     try:
-        for link, T, path in _urdf_visuals(_urdf_path(ROBOTS[name])):
+        for link, T, path in _urdf_visuals(urdf_path(ROBOTS[name])):
             parts = _visual_parts(path)
             if parts is None:
                 logger.info("trimesh or pycollada is missing: the simulation draws the collision meshes")

@@ -64,11 +64,11 @@ def load_urdf(robot_name: str) -> Any:
         raise InputError(
             "drawing the arm needs yourdfpy; install it with: pip install 'gelato[view]'"
         ) from None
-    from gelato.robot.model import ROBOTS, _urdf_path
+    from gelato.robot.model import ROBOTS, urdf_path
 
     if robot_name not in ROBOTS:
         raise InputError(f"unknown robot {robot_name!r}; robots: {', '.join(ROBOTS)}")
-    urdf = _urdf_path(ROBOTS[robot_name])
+    urdf = urdf_path(ROBOTS[robot_name])
 
     def resolve(fname: str) -> str:  # yourdfpy passes the keyword `fname`
         filename = fname
