@@ -20,6 +20,8 @@ import re
 from collections.abc import Sequence
 from itertools import pairwise
 
+from gelato.language.discourse_asides import settle_asides
+from gelato.language.discourse_values import settle_values
 from gelato.language.drafts import _NO_CHANGE_AT_END, _NO_CHANGE_THERE, Draft
 from gelato.language.tokens import tokenize
 
@@ -185,6 +187,8 @@ def settle_context(
     ``text`` (see the module docstring)."""
     _deduplicate(drafts, first)
     _fill_values(drafts, first)
+    settle_values(text, drafts, first, unsupported, base)
+    settle_asides(text, drafts, first, unsupported, base)
     _limits(text, drafts, first, unsupported, base)
     new = unsupported[base:]
     if not new:

@@ -38,7 +38,7 @@ _MANIPULATION = UNSUPPORTED["grab"]
 #: manipulation verbs that, with an end of the path, only move it ("put the goal on the toolbox")
 _PLACING = frozenset(["put", "place", "hold", "set"])
 #: unsupported reasons of clauses that say where ("in the middle of the path, go higher")
-_PLACES = frozenset([UNSUPPORTED["the middle"], UNSUPPORTED["between"]])
+_PLACES = frozenset([UNSUPPORTED["the middle"], UNSUPPORTED["between"], UNSUPPORTED["+x"]])
 _METRIC_KEYS = ("amount", "min_distance", "max_distance", "clearance", "within", "factor")
 #: words that say the path arrives somewhere: "after reaching the goal", "when you get to the end"
 _ARRIVALS = frozenset(["reach", "reaching", "reached", "reaches", "arrive", "arriving", "arrived", "arrives",

@@ -41,11 +41,13 @@ from gelato.language.clauses import (
     find_names,
     split_participles,
 )
+from gelato.language.corrections import Refused, take_corrections
 from gelato.language.discourse_changes import Changes
 from gelato.language.discourse_concepts import SecondReading
 from gelato.language.discourse_context import settle_context
 from gelato.language.discourse_edits import Edits
 from gelato.language.discourse_ends import PathEnds
+from gelato.language.discourse_refused import RefusedParts
 from gelato.language.drafts import (
     _ATTACHING,
     _CONNECTIVE_PHRASES,
@@ -67,6 +69,7 @@ from gelato.language.function_words import ING_NOUNS
 from gelato.language.grounding import Grounder
 from gelato.language.lexicon import UNSUPPORTED
 from gelato.language.normalise import normalise
+from gelato.language.normalise_ros import signed_axes
 from gelato.language.priority import PriorityConfig, compute_importance, is_fragile
 from gelato.language.tagging import axis_spans, range_spans
 from gelato.language.tokens import MAX_INSTRUCTION_CHARS, Segment, split_clauses, tokenize
@@ -91,11 +94,12 @@ _AND_PLACE = (
 log = logging.getLogger(__name__)
 
 
-class _Discourse(PathEnds, Changes, Edits, SecondReading):
+class _Discourse(PathEnds, Changes, Edits, SecondReading, RefusedParts):
     """State carried from clause to clause (and from instruction to instruction in a list)."""
 
-    def __init__(self, grounder: Grounder) -> None:
+    def __init__(self, grounder: Grounder, axes: Any = None) -> None:
         self.grounder = grounder
+        self.axes = axes  #: the scene's axes: which direction word a signed axis ("+z", "-y") is
         self.drafts: list[Draft] = []
         self.unsupported: list[tuple[int, int, str, str]] = []  # (start, end, text, reason)
         self.text = ""
@@ -109,6 +113,7 @@ class _Discourse(PathEnds, Changes, Edits, SecondReading):
         self.sentence_first = 0  #: index in ``drafts`` of the current sentence's first constraint
         self.previous_end = 0  #: character offset where the previous clause ended
         self.extending = False  #: an extension after the goal was read in this sentence (or its sequel)
+        self.refused: list[Refused] = []  #: the negated parts of corrections not yet passed
 
     # -- entry point per instruction ---------------------------------------------------------------
     def read(self, text: str) -> None:
@@ -118,6 +123,8 @@ class _Discourse(PathEnds, Changes, Edits, SecondReading):
         self.extending = False
         first_new = len(self.drafts)
         tokens = normalise(tokenize(text), self._object_words)  # "speed it up": "speed up it"
+        tokens = signed_axes(tokens, self.axes) if self.axes is not None else tokens  # "+z": "up"
+        tokens, self.refused = take_corrections(tokens, self._object_words)  # "Not X — Y": X goes
         words = [t.text for t in tokens]
         protected = [(s, e - 1) for s, e, _ in find_names(words, self.grounder)]
         protected += _lexicon_spans(words)
@@ -132,12 +139,14 @@ class _Discourse(PathEnds, Changes, Edits, SecondReading):
         i = 0
         units = []  # (first clause, clauses read together)
         while i < len(clauses):
+            self._refused_before(clauses[i].segment.start)
             used = self._edit_run(clauses, i)  # a change and its condition ("stop | when near the X")
             if not used:
                 self._take(clauses[i])
                 used = 1
             units.append((i, used))
             i += used
+        self._refused_before(len(text) + 1)
         self._flush_pending()
         self._read_again(clauses, units)  # what was reported unsupported, read as concepts
         for d in self.drafts[first_new:]:
@@ -163,6 +172,8 @@ class _Discourse(PathEnds, Changes, Edits, SecondReading):
         if mention.anaphor:
             if not self.last_targets:
                 raise _Skip(f"'{mention.word}' refers to no object named before")
+            # "the toaster: slow down near it": the topic waiting for a change is the pronoun's
+            self.pending = [p for p in self.pending if p.excepting or p.targets != self.last_targets]
             return self.last_targets if mention.anaphor == "all" else self.last_targets[-1:]
         try:
             return self.grounder.resolve(mention.phrase, plural=mention.plural)
@@ -367,6 +378,7 @@ class _Discourse(PathEnds, Changes, Edits, SecondReading):
             self.last_targets = targets
             return
         self.pending.append(_Pending(seg.start, targets, clause.emphasis, clause.hedge, fallback=fallback))
+        self.last_targets = targets  # "the toaster: slow down near it": the topic is named
 
     def _place_radius(self, d: Draft, clause: Clause) -> None:
         """ "slow down when within 10 cm of the vase": a place's length is the speed change's ``within``."""
@@ -477,7 +489,7 @@ def parse_embedded(
     """
     grounder = Grounder.from_scene(scene)
     attributes = {o.name: getattr(o, "attributes", None) for o in getattr(scene, "objects", ())}
-    discourse = _Discourse(grounder)
+    discourse = _Discourse(grounder, getattr(scene, "axes", None))
     for text in texts:
         if not isinstance(text, str):
             raise InputError(f"an instruction must be text, got {type(text).__name__}")

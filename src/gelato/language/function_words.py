@@ -44,7 +44,8 @@ INTENSITY: dict[str, float] = {
 NEGATIONS = frozenset(
     ["don't", "dont", "do not", "never", "not", "don't ever", "mustn't", "must not", "shouldn't",
      "should not", "can't", "cannot", "won't", "will not", "without", "refrain from", "no need to",
-     "under no circumstances", "no part of", "no portion of", "no section of", "no point of", "no stretch of"]
+     "doesn't", "doesnt", "does not", "under no circumstances", "no part of", "no portion of",
+     "no section of", "no point of", "no stretch of"]
 )
 #: "too close", "overly fast": the stated change is excessive, so the wanted one is the opposite.
 TOO = frozenset(["too", "overly", "excessively", "way too", "much too", "far too"])

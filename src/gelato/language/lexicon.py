@@ -160,6 +160,18 @@ UNSUPPORTED: dict[str, str] = {
     **dict.fromkeys(["diagonal", "diagonally"], "a diagonal is not one direction; say e.g. 'left and up'"),
     **dict.fromkeys(["shorter", "longer", "shorten", "lengthen", "elongate", "prolong", "truncate"],
                     "no constraint type changes the path's length"),
+    # normalise_polite: "carry on as it was", "then resume normal speed" (dropped beside a change of a part)
+    "resume normal speed": "the rest of the path keeps its speed anyway; there is nothing to change",
+    # normalise_spec: "keep the endpoints fixed" (dropped beside edits that keep the ends)
+    "endpoints fixed": "the ends of the path stay where they are unless an edit moves them",
+    # a signed axis left after normalise_ros.signed_axes: no direction word of the scene lies along it, or a
+    # part of the path along a horizontal axis ("+x segments")
+    **dict.fromkeys(["+x", "-x", "+y", "-y", "+z", "-z"],
+                    "no direction word of the scene's axes lies along this signed axis here"),
+    **dict.fromkeys(["tool frame", "gripper frame", "camera frame", "sensor frame", "local frame",
+                     "wrist frame", "hand frame", "body frame", "tool coordinates", "camera coordinates"],
+                    "directions are read in the scene's frame; another frame (the tool's, a camera's) is not "
+                    "known"),
 }
 
 # fmt: on

@@ -5,7 +5,7 @@ word of a scene object):
 
 - **a negative subject**: "nothing should pass over the X", "no part of the arm may go near the X", "none
   of the path must ..." -> "the arm should not ...": the refusal is the subject's ("nothing ever
-  passes over the X" -> "the arm never passes ...");
+  passes over the X" -> "the arm never passes ..."; "nothing over the X" -> "the arm never be over the X");
 - **"ever" inside a refusal**: "I don't want it to ever be over the X" -> "... to be over the X"; "never
   must / should" (the order of other languages) -> "must never";
 - **"has no business" + -ing**: "the arm has no business going past 0.7 m" -> "the arm should never be
@@ -59,6 +59,8 @@ _TURNS = frozenset(["turn", "turns", "corner", "corners", "bend", "bends", "curv
                     "angles"])
 _TIMES = frozenset(["after", "before", "when", "while"])
 _VERTICAL = frozenset(["up", "down", "upward", "upwards", "downward", "downwards"])
+#: places a verbless negative subject refuses ("nothing over the X", "nothing near the X")
+_PLACE_WORDS = frozenset(["over", "above", "near", "close", "within", "under", "below", "beneath", "across"])
 # fmt: on
 
 
@@ -105,6 +107,10 @@ def _negative_subject(tokens: list[Token], object_words: _ObjectWords) -> list[T
             if words[after] == "ever":
                 out += [*subject, _new("never", tokens[after])]
                 k = after + 1
+                continue
+            if words[after] in _PLACE_WORDS:  # "Nothing over the egg carton.": never over it
+                out += [*subject, _new("never", tokens[k]), _new("be", tokens[k])]
+                k = after
                 continue
         out.append(tokens[k])
         k += 1

@@ -28,14 +28,17 @@ __all__ = [
 #: Longest instruction accepted (characters); longer input is refused with an InputError.
 MAX_INSTRUCTION_CHARS = 20_000
 
-#: punctuation at which clauses end.
+#: punctuation at which clauses end. A dash ("—", "–", a spaced "-" or "--": the token "—") is punctuation
+#: too, but ends no clause: it is the boundary of a correction ("Not X — Y", :mod:`.corrections`).
 SPLIT_PUNCTUATION = frozenset(".,;:!?")
 
 # a number ("0.3", "10", "-0.3" after a space: "between -0.3 and 0.3"), a word (letters with inner
-# apostrophes: "don't"), a sign that is a word ("90°", "x > 0", "x = 0.6", "+2 cm/s"), or one punctuation
-# mark
+# apostrophes: "don't"), a sign that is a word ("90°", "x > 0", "x = 0.6", "+2 cm/s"), a signed axis ("+z",
+# "-y": ROS shorthand for a direction), a dash ("—", "–", a spaced "-"), or one punctuation mark
 _TOKEN = re.compile(
-    r"(?P<ord>(?<![\w.])[1-4](?:st|nd|rd|th)\b)|(?P<num>(?<![\w.])-(?=\d)\d+(?:\.\d+)?|\d+(?:\.\d+)?)|(?P<word>[^\W\d_]+(?:'[^\W\d_]+)*)"
+    r"(?P<ord>(?<![\w.])[1-4](?:st|nd|rd|th)\b)|(?P<num>(?<![\w.])-(?=\d)\d+(?:\.\d+)?|\d+(?:\.\d+)?)"
+    r"|(?P<word>[^\W\d_]+(?:'[^\W\d_]+)*)"
+    r"|(?P<axis>(?<![\w.+-])[+-][xyz](?![\w.]))|(?P<dash>[\u2012-\u2015]|(?<=\s)--?(?=\s)|(?<=\s)--?$)"
     r"|(?P<sign><=|>=|[°<>=≤≥±∈]|\+(?=\s*\d))|(?P<plus>(?<=\s)\+(?=\s+[^\W\d_]))|(?P<punct>[.,;:!?%])"
 )
 #: signs read as words: "≤" is "<=", "≥" is ">=", "∈" is "in" ("z ∈ [0.8, 1.2]")
@@ -100,6 +103,10 @@ def tokenize(text: str) -> list[Token]:
             kind, word = "word", _SIGNS.get(word, word)
         if kind == "word" and word.endswith("'"):
             word = word.rstrip("'")
+        if kind == "axis":  # "+z", "-y": a word of its own (a direction in the scene's axes)
+            kind = "word"
+        if kind == "dash":
+            kind, word = "punct", "—"
         if kind == "plus":  # "trapezoidal 0.3 m/s + slow in sharp turns": a '+' between words is "and"
             kind, word = "word", "and"
         if (
