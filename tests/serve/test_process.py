@@ -60,16 +60,23 @@ def _children(pid: int) -> list[int]:
     return kids
 
 
-def _wait_ready(url: str, proc: subprocess.Popen[str]) -> dict[str, Any]:
+def _wait_ready(url: str, proc: subprocess.Popen[str], processes: int = 1) -> dict[str, Any]:
+    """Until ``processes`` different server processes have answered /health ready (each answer is
+    one process's: a process still warming up answers 503 to a request that lands on it)."""
     deadline = time.monotonic() + READY_TIMEOUT_S
+    ready: dict[int, dict[str, Any]] = {}
     while time.monotonic() < deadline:
         assert proc.poll() is None, "the server exited during its warm-up"
         response = httpx.get(f"{url}/health", timeout=5)
         if response.status_code == 200:
-            return dict(response.json())
+            body = dict(response.json())
+            ready[body["process"]["pid"]] = body
+            if len(ready) >= processes:
+                return body
+            continue
         assert response.status_code == 503 and response.json()["status"] == "warming up"
         time.sleep(0.1)
-    raise AssertionError(f"not ready after {READY_TIMEOUT_S} s")
+    raise AssertionError(f"{len(ready)} of {processes} processes ready after {READY_TIMEOUT_S} s")
 
 
 def _start(*options: str) -> tuple[subprocess.Popen[str], str, int]:
@@ -207,7 +214,7 @@ def test_processes_share_one_loopback_socket_and_stop_together() -> None:
     proc, url, port = _start("--processes", "2")
     try:
         assert proc.stdout is not None
-        assert _wait_ready(url, proc)["process"]["of"] == 2
+        assert _wait_ready(url, proc, processes=2)["process"]["of"] == 2
         ready = sorted(proc.stdout.readline() for _ in range(2))
         assert all(
             " ready (kernels warm in " in line and line.startswith("gelato serve: worker ") for line in ready
@@ -261,12 +268,13 @@ def test_a_dead_worker_is_replaced_and_a_killed_supervisor_takes_its_workers() -
 
 
 def _wait_computing(url: str, jobs: int, within_s: float = 20.0) -> None:
-    """Until the processes' /health (each answer is one process's) show ``jobs`` requests running."""
+    """Until the processes' /health (each answer is one process's) show ``jobs`` requests accepted
+    (running or queued)."""
     running: dict[int, int] = {}
     deadline = time.monotonic() + within_s
     while time.monotonic() < deadline:
         body = httpx.get(f"{url}/health", timeout=5).json()
-        running[body["process"]["pid"]] = body["pool"]["running"]
+        running[body["process"]["pid"]] = body["pool"]["running"] + body["pool"]["queued"]
         if sum(running.values()) >= jobs:
             return
         time.sleep(0.01)
@@ -277,7 +285,7 @@ def _wait_computing(url: str, jobs: int, within_s: float = 20.0) -> None:
 def test_ctrl_c_to_the_supervisor_lets_every_request_finish() -> None:
     proc, url, port = _start("--processes", "2")
     try:
-        _wait_ready(url, proc)
+        _wait_ready(url, proc, processes=2)  # a request on a process still warming up is refused
         body = {**dict(demo_sample().raw), "trajectory": demo_trajectory(8000).to_list()}  # ~0.8 s each
         answers: list[httpx.Response] = []
         requests = [

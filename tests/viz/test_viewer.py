@@ -151,8 +151,9 @@ def _demo_file(tmp_path: Path) -> Path:
 
 def test_cli_serves_until_ctrl_c_and_saves(tmp_path: Path) -> None:
     sample, save = _demo_file(tmp_path), tmp_path / "SESSION.json"
+    command = [sys.executable, "-X", "faulthandler", "-m", "gelato.cli.main", "view", str(sample)]
     proc = subprocess.Popen(
-        [sys.executable, "-m", "gelato.cli.main", "view", str(sample), "--port", "0", "--save", str(save)],
+        [*command, "--port", "0", "--save", str(save)],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -165,7 +166,13 @@ def test_cli_serves_until_ctrl_c_and_saves(tmp_path: Path) -> None:
         with urllib.request.urlopen(url, timeout=10) as page:
             assert page.status == 200
         proc.send_signal(signal.SIGINT)
-        out, err = proc.communicate(timeout=30)
+        try:
+            out, err = proc.communicate(timeout=60)
+        except subprocess.TimeoutExpired:  # once on CI (not reproduced): say where every thread was
+            proc.send_signal(signal.SIGABRT)
+            _, stacks = proc.communicate(timeout=10)
+            stuck = f"the viewer did not stop within 60 s of Ctrl-C; its threads:\n{stacks}"
+            raise AssertionError(stuck) from None
     finally:
         if proc.poll() is None:
             proc.kill()
