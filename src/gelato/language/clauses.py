@@ -273,6 +273,13 @@ def _speed_from_amounts(items: Sequence[Item], found: list[tuple[Action, str, in
             return
 
 
+def _unknown_verb(items: Sequence[Item], k: int) -> bool:
+    """Is ``items[k]`` a word no table knows before a determiner ("wibble *the* vase", "polish the mug"):
+    a verb, never a noun phrase's first word (so the clause is reported, not read as a place)?"""
+    nxt = items[k + 1] if k + 1 < len(items) else None
+    return items[k].category == "word" and nxt is not None and nxt.category == "determiner"
+
+
 def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
     """Read one clause (grounding of noun phrases is left to the discourse step)."""
     tokens: Sequence[Token] = [t for t in segment.tokens if t.kind != "punct" or t.text == "%"]
@@ -320,7 +327,11 @@ def analyse_segment(segment: Segment, grounder: Grounder) -> Clause:
                 clause.mentions.append(mention)
                 k = max(nxt, k + 1)
                 continue
-        elif cat in ("determiner", "word") and all(it.category in _PREFIX for it in items[:k]):
+        elif (
+            cat in ("determiner", "word")
+            and all(it.category in _PREFIX for it in items[:k])
+            and not _unknown_verb(items, k)
+        ):
             # a bare noun phrase opening the clause: "(and) the glass", "(avoid the vase and) glass"
             mention, nxt = _noun_phrase(items, k, anchored=False)
             if mention:

@@ -21,6 +21,7 @@ from collections.abc import Sequence
 from itertools import pairwise
 
 from gelato.language.discourse_asides import settle_asides
+from gelato.language.discourse_lengths import settle_lengths
 from gelato.language.discourse_values import settle_values
 from gelato.language.drafts import _NO_CHANGE_AT_END, _NO_CHANGE_THERE, Draft
 from gelato.language.tokens import tokenize
@@ -188,6 +189,7 @@ def settle_context(
     _deduplicate(drafts, first)
     _fill_values(drafts, first)
     settle_values(text, drafts, first, unsupported, base)
+    settle_lengths(text, drafts, first, unsupported, base)
     settle_asides(text, drafts, first, unsupported, base)
     _limits(text, drafts, first, unsupported, base)
     new = unsupported[base:]

@@ -3,11 +3,13 @@ and reasons its discourse rules share (:mod:`gelato.language.embedded`, :mod:`.d
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 from gelato.language.clauses import Clause
 from gelato.language.lexicon import UNSUPPORTED, phrase_table
+from gelato.language.priority import PriorityConfig, compute_importance, is_fragile
 
 #: (type, direction) -> its opposite, for negation and "too".
 OPPOSITE: dict[tuple[str, str | None], tuple[str, str | None]] = {
@@ -94,3 +96,26 @@ class _Skip(Exception):
         super().__init__(reason)
         self.reason = reason
         self.start = start
+
+
+def draft_dicts(
+    drafts: Sequence[Draft], attributes: Mapping[str, Any], priority: PriorityConfig
+) -> list[dict[str, Any]]:
+    """The constraint dicts of the drafts, in order (``attributes``: each object's, for its fragility)."""
+    constraints = []
+    for order, d in enumerate(drafts):
+        out: dict[str, Any] = {"type": d.type}
+        if d.direction is not None and d.type not in ("above", "below"):
+            out["direction"] = d.direction
+        if d.target is not None:
+            out["target"] = d.target
+        out["intensity"] = d.intensity
+        fragile = d.target is not None and is_fragile(d.target, attributes.get(d.target))
+        out["importance"] = compute_importance(
+            fragile=fragile, emphasis=d.emphasis, hedge=d.hedge, config=priority
+        )
+        out["order"] = order
+        out.update(d.fields)
+        out["text"] = d.text
+        constraints.append(out)
+    return constraints

@@ -64,13 +64,15 @@ from gelato.language.drafts import (
     Draft,
     _Pending,
     _Skip,
+    draft_dicts,
 )
 from gelato.language.function_words import ING_NOUNS
 from gelato.language.grounding import Grounder
+from gelato.language.layout import drop_headers, lay_out
 from gelato.language.lexicon import UNSUPPORTED
 from gelato.language.normalise import normalise
 from gelato.language.normalise_ros import signed_axes
-from gelato.language.priority import PriorityConfig, compute_importance, is_fragile
+from gelato.language.priority import PriorityConfig
 from gelato.language.tagging import axis_spans, range_spans
 from gelato.language.tokens import MAX_INSTRUCTION_CHARS, Segment, split_clauses, tokenize
 
@@ -500,27 +502,16 @@ def parse_embedded(
         if not any(t.kind != "punct" for t in tokenize(text)):
             raise InputError("the instruction is empty; say what to change, e.g. 'slow down near the vase'")
         before = (len(discourse.drafts), len(discourse.unsupported))
-        discourse.read(text)
-        settle_context(text, discourse.drafts, before[0], discourse.unsupported, before[1])
+        layout = lay_out(text, discourse._object_words)  # an email's framing, a list's lines (offsets kept)
+        if any(t.kind != "punct" for t in tokenize(layout.text)):
+            discourse.read(layout.text)
+            settle_context(layout.text, discourse.drafts, before[0], discourse.unsupported, before[1])
+            read = len(discourse.drafts) > before[0]
+            drop_headers(layout, discourse.unsupported, before[1], read)
         if (len(discourse.drafts), len(discourse.unsupported)) == before:
             # nothing read and nothing reported ("stay under the speed limit"): said so, never a silent
             # "success" that changed nothing
             discourse.unsupported.append((0, 0, text, "nothing in it could be read as a change of the path"))
-    constraints = []
-    for order, d in enumerate(discourse.drafts):
-        out: dict[str, Any] = {"type": d.type}
-        if d.direction is not None and d.type not in ("above", "below"):
-            out["direction"] = d.direction
-        if d.target is not None:
-            out["target"] = d.target
-        out["intensity"] = d.intensity
-        fragile = d.target is not None and is_fragile(d.target, attributes.get(d.target))
-        out["importance"] = compute_importance(
-            fragile=fragile, emphasis=d.emphasis, hedge=d.hedge, config=priority
-        )
-        out["order"] = order
-        out.update(d.fields)
-        out["text"] = d.text
-        constraints.append(out)
+    constraints = draft_dicts(discourse.drafts, attributes, priority)
     unsupported = [{"text": text, "reason": reason} for _, _, text, reason in discourse.unsupported]
     return constraints, unsupported

@@ -26,7 +26,9 @@ user wrote):
 - run first: chat wording (:mod:`.normalise_chat`), ROS shorthand (:mod:`.normalise_ros`: "traj", "vel",
   "scale vel 0.7", "-0.05 m/s"), requirements-document English (:mod:`.normalise_spec`: "shall", "its
   speed shall be reduced by 40%") and a novice's polite wording (:mod:`.normalise_polite`: "I'm sorry if
-  ..., but", "if it isn't too much trouble"), then the seventh set's voices (:mod:`.normalise_voice`).
+  ..., but", "if it isn't too much trouble"), then the seventh set's voices (:mod:`.normalise_voice`);
+  an email's labels, a question's frame and British wording (:mod:`.normalise_mail`) and terse keyword
+  notes (:mod:`.normalise_terse`) run right after the chat wording.
 
 No rule touches a word of a scene object ("the overpass", "the building blocks").
 """
@@ -44,9 +46,11 @@ from gelato.language.morphology import inflections
 from gelato.language.normalise_chat import CHAT_RULES
 from gelato.language.normalise_edits import EDIT_RULES
 from gelato.language.normalise_goals import GOAL_RULES
+from gelato.language.normalise_mail import MAIL_RULES
 from gelato.language.normalise_polite import POLITE_RULES
 from gelato.language.normalise_ros import ROS_RULES
 from gelato.language.normalise_spec import SPEC_RULES
+from gelato.language.normalise_terse import TERSE_RULES
 from gelato.language.normalise_voice import VOICE_RULES
 from gelato.language.tokens import Token
 
@@ -360,7 +364,8 @@ def _precise_places(tokens: list[Token], object_words: _ObjectWords) -> list[Tok
 
 _Rule = Callable[[list[Token], _ObjectWords], list[Token]]
 #: the rules in the order they run (each sees the tokens the one before it left)
-_RULES: tuple[_Rule, ...] = (*CHAT_RULES, *ROS_RULES, *SPEC_RULES, *POLITE_RULES, *VOICE_RULES, _moments,
+_RULES: tuple[_Rule, ...] = (*CHAT_RULES, *MAIL_RULES, *TERSE_RULES, *ROS_RULES, *SPEC_RULES, *POLITE_RULES,
+                             *VOICE_RULES, _moments,
                              _as_subject, _up_to, _on_doing, _over_verbs,
                              _owner_spaces, _particle_verbs, _more_units, _at_or, _precise_places,
                              *EDIT_RULES, *GOAL_RULES)  # fmt: skip

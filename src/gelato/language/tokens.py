@@ -34,12 +34,13 @@ SPLIT_PUNCTUATION = frozenset(".,;:!?")
 
 # a number ("0.3", "10", "-0.3" after a space: "between -0.3 and 0.3"), a word (letters with inner
 # apostrophes: "don't"), a sign that is a word ("90°", "x > 0", "x = 0.6", "+2 cm/s"), a signed axis ("+z",
-# "-y": ROS shorthand for a direction), a dash ("—", "–", a spaced "-"), or one punctuation mark
+# "-y": ROS shorthand for a direction), a dash ("—", "–", a spaced "-"), an arrow ("->", "=>", "→": a
+# colon), or one punctuation mark
 _TOKEN = re.compile(
     r"(?P<ord>(?<![\w.])[1-4](?:st|nd|rd|th)\b)|(?P<num>(?<![\w.])-(?=\d)\d+(?:\.\d+)?|\d+(?:\.\d+)?)"
     r"|(?P<word>[^\W\d_]+(?:'[^\W\d_]+)*)"
     r"|(?P<axis>(?<![\w.+-])[+-][xyz](?![\w.]))|(?P<dash>[\u2012-\u2015]|(?<=\s)--?(?=\s)|(?<=\s)--?$)"
-    r"|(?P<sign><=|>=|[°<>=≤≥±∈]|\+(?=\s*\d))|(?P<plus>(?<=\s)\+(?=\s+[^\W\d_]))|(?P<punct>[.,;:!?%])"
+    r"|(?P<arrow>->|=>|→)|(?P<sign><=|>=|[°<>=≤≥±∈]|\+(?=\s*\d))|(?P<plus>(?<=\s)\+(?=\s+[^\W\d_]))|(?P<punct>[.,;:!?%])"
 )
 #: signs read as words: "≤" is "<=", "≥" is ">=", "∈" is "in" ("z ∈ [0.8, 1.2]")
 _SIGNS = {"≤": "<=", "≥": ">=", "∈": "in"}
@@ -105,6 +106,8 @@ def tokenize(text: str) -> list[Token]:
             word = word.rstrip("'")
         if kind == "axis":  # "+z", "-y": a word of its own (a direction in the scene's axes)
             kind = "word"
+        if kind == "arrow":  # "downhill -> x0.5": a key and its value, as with ":"
+            kind, word = "punct", ":"
         if kind == "dash":
             kind, word = "punct", "—"
         if kind == "plus":  # "trapezoidal 0.3 m/s + slow in sharp turns": a '+' between words is "and"
