@@ -124,7 +124,7 @@ class _Discourse(PathEnds, Changes, Edits, SecondReading, RefusedParts):
         self.beyond, self.sentence_first, self.previous_end = None, len(self.drafts), 0
         self.extending = False
         first_new = len(self.drafts)
-        tokens = normalise(tokenize(text), self._object_words)  # "speed it up": "speed up it"
+        tokens = normalise(tokenize(text), self._object_words, self.grounder)  # "speed it up": "speed up it"
         tokens = signed_axes(tokens, self.axes) if self.axes is not None else tokens  # "+z": "up"
         tokens, self.refused = take_corrections(tokens, self._object_words)  # "Not X — Y": X goes
         words = [t.text for t in tokens]

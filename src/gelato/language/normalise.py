@@ -38,6 +38,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import replace
 from functools import lru_cache
+from typing import Any
 
 from gelato.language.amounts import LENGTH_UNITS_M, NUMBER_WORDS
 from gelato.language.function_words import REGION_NOUNS
@@ -47,11 +48,14 @@ from gelato.language.normalise_chat import CHAT_RULES
 from gelato.language.normalise_edits import EDIT_RULES
 from gelato.language.normalise_goals import GOAL_RULES
 from gelato.language.normalise_mail import MAIL_RULES
+from gelato.language.normalise_math import MATH_RULES
 from gelato.language.normalise_polite import POLITE_RULES
+from gelato.language.normalise_reasons import REASON_RULES
 from gelato.language.normalise_ros import ROS_RULES
 from gelato.language.normalise_spec import SPEC_RULES
 from gelato.language.normalise_terse import TERSE_RULES
 from gelato.language.normalise_voice import VOICE_RULES
+from gelato.language.spelling import correct_spelling
 from gelato.language.tokens import Token
 
 __all__ = ["normalise"]
@@ -364,20 +368,25 @@ def _precise_places(tokens: list[Token], object_words: _ObjectWords) -> list[Tok
 
 _Rule = Callable[[list[Token], _ObjectWords], list[Token]]
 #: the rules in the order they run (each sees the tokens the one before it left)
-_RULES: tuple[_Rule, ...] = (*CHAT_RULES, *MAIL_RULES, *TERSE_RULES, *ROS_RULES, *SPEC_RULES, *POLITE_RULES,
+_RULES: tuple[_Rule, ...] = (*REASON_RULES, *MATH_RULES, *CHAT_RULES, *MAIL_RULES, *TERSE_RULES, *ROS_RULES,
+                             *SPEC_RULES, *POLITE_RULES,
                              *VOICE_RULES, _moments,
                              _as_subject, _up_to, _on_doing, _over_verbs,
                              _owner_spaces, _particle_verbs, _more_units, _at_or, _precise_places,
                              *EDIT_RULES, *GOAL_RULES)  # fmt: skip
 
 
-def normalise(tokens: Sequence[Token], object_words: Callable[[Sequence[str]], set[int]]) -> list[Token]:
-    """The tokens with the constructions of the module docstring rewritten.
+def normalise(
+    tokens: Sequence[Token], object_words: Callable[[Sequence[str]], set[int]], grounder: Any = None
+) -> list[Token]:
+    """The tokens with the constructions of the module docstring rewritten, after their misspelt words
+    of the vocabulary are corrected (:mod:`.spelling`).
 
     Args:
         tokens: an instruction's tokens (:func:`gelato.language.tokens.tokenize`).
         object_words: indices of the words (of the given list) that belong to scene object names, which
             no rule rewrites (and which tell a possessive's owner: "the wine glass's airspace").
+        grounder: the scene's grounder, whose misspelt object words are never read as other words.
     """
     found: dict[tuple[str, ...], set[int]] = {}  # most rules change nothing: find the names once
 
@@ -387,7 +396,7 @@ def normalise(tokens: Sequence[Token], object_words: Callable[[Sequence[str]], s
             found[key] = object_words(words)
         return found[key]
 
-    out = list(tokens)
+    out = correct_spelling(tokens, known, grounder)
     for rule in _RULES:
         out = rule(out, known)
     return out

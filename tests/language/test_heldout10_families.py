@@ -1,0 +1,181 @@
+"""The tenth held-out set's families, each with paraphrases of its own (never the set's items) and the near
+misses that must keep their reading or be reported: misspelt words of the vocabulary (spelling), reasons
+and a narrative's framing (normalise_reasons), math notation, wishes and what no type expresses
+(normalise_math)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pytest
+
+from gelato.language import parse_instruction
+from gelato.language.spelling import spelling_of
+
+from .edit_records import records as _records
+
+
+def _parse(scenes, scene, text):
+    return parse_instruction(text, scenes[scene])
+
+
+def _fits(expected: dict[str, Any], got: dict[str, Any]) -> bool:
+    return all(got.get(k) == pytest.approx(v) if isinstance(v, float) else got.get(k) == v
+               for k, v in expected.items())  # fmt: skip
+
+
+def _only(out, expected):
+    assert out["unsupported"] == [], out["unsupported"]
+    got = _records(out)
+    assert len(got) == len(expected), got
+    for e, g in zip(expected, got, strict=True):
+        assert _fits(e, g), (e, g)
+
+
+def _reported(out, allowed=()):
+    """Something was reported unsupported, and no record but those of the ``allowed`` types was made."""
+    assert out["unsupported"], _records(out)
+    assert all(r["type"] in allowed for r in _records(out)), _records(out)
+
+
+# -- spelling -----------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("typo", "word"),
+    [("amplitiude", "amplitude"), ("perriods", "periods"), ("zigzga", "zigzag"),
+     ("trapezoidl", "trapezoidal"), ("velocitty", "velocity"), ("smooht", "smooth"), ("cornres", "corners"),
+     ("abvoe", "above"),
+     ("slowre", "slower")],
+)  # fmt: skip
+def test_a_misspelt_word_of_the_vocabulary_is_corrected(typo, word):
+    assert spelling_of(typo) == word
+
+
+@pytest.mark.parametrize("word", ["ever", "cover", "corner", "over", "since", "white", "track", "loose",
+                                  "hole", "feel", "vase", "ovr", "kepp", "3", "cm"])  # fmt: skip
+def test_a_known_short_or_ambiguous_word_is_never_corrected(word):
+    assert spelling_of(word) is None
+
+
+def test_misspelt_request_parses(scenes):
+    _only(
+        _parse(scenes, "kitchen", "Smooht the cornres sharper than 30 degrese."),
+        [{"type": "smooth_corners", "angle_deg": 30}],
+    )
+    _only(_parse(scenes, "kitchen", "Dont fly ovre the vase."), [{"type": "not_over", "target": "vase"}])
+
+
+def test_an_object_word_near_an_edit_word_stays_an_object_word(scenes):
+    # "vaze" is a typo of the vase (the grounder's), never another word
+    _only(
+        _parse(scenes, "kitchen", "Slow down near the vaze."),
+        [{"type": "speed", "direction": "slower", "target": "vase"}],
+    )
+
+
+# -- reasons and narrative framing --------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("text", "records"),
+    [("Keep away from the vase, because the cat sleeps behind it.",
+      [{"type": "distance", "direction": "farther", "target": "vase"}]),
+     ("Never fly over the red bowl since the soup inside it spills.",
+      [{"type": "not_over", "target": "red bowl"}]),
+     ("Slow down near the white mug, as the handle might catch the gripper.",
+      [{"type": "speed", "direction": "slower", "target": "white mug"}]),
+     ("Since the shelf left of the table is fragile, keep away from the vase.",
+      [{"type": "distance", "direction": "farther", "target": "vase"}])],
+)  # fmt: skip
+def test_a_reason_gives_no_record_and_names_no_object(scenes, text, records):
+    _only(_parse(scenes, "kitchen", text), records)
+
+
+def test_a_reason_that_asks_stays(scenes):
+    out = _parse(scenes, "kitchen", "Slow down near the vase, because I want it 10 cm higher.")
+    assert out["unsupported"] or len(_records(out)) > 1
+
+
+def test_as_with_a_motion_verb_is_a_time_not_a_reason(scenes):
+    out = _parse(scenes, "kitchen", "Slow down as it passes the vase.")
+    assert _records(out), out
+
+
+@pytest.mark.parametrize(
+    ("text", "records"),
+    [("Begin by lowering the path by 2 cm; afterwards keep everything as it was.",
+      [{"type": "cartesian", "direction": "down", "amount": 0.02}]),
+     ("First of all smooth the corners, then leave the rest as planned.", [{"type": "smooth_corners"}]),
+     ("Run it as usual, but never go over the vase.", [{"type": "not_over", "target": "vase"}]),
+     ("Start off by avoiding the airspace above the red bowl, and then that's all.",
+      [{"type": "not_over", "target": "red bowl"}])],
+)  # fmt: skip
+def test_narrative_connectives_and_unchanged_clauses(scenes, text, records):
+    _only(_parse(scenes, "kitchen", text), records)
+
+
+# -- math notation ------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("text", "records"),
+    [("speed *= 0.4 uphill", [{"type": "climb", "slope": "rising", "direction": "slower", "factor": 0.4}]),
+     ("dv = +0.02 m/s downhill",
+      [{"type": "climb", "slope": "falling", "direction": "faster", "delta": 0.02}]),
+     ("dv = -0.02 m/s uphill", [{"type": "climb", "slope": "rising", "direction": "slower", "delta": 0.02}]),
+     ("stop as soon as distance to the vase <= 4 cm", [{"type": "stop", "target": "vase", "within": 0.04}]),
+     ("sine wave, A = 2 cm, n = 4", [{"type": "pattern", "kind": "sine", "amplitude": 0.02, "periods": 4}]),
+     ("a = const = 0.2 m/s² over the entire path",
+      [{"type": "profile", "kind": "constant_acceleration", "acceleration": 0.2}])],
+)  # fmt: skip
+def test_math_notation(scenes, text, records):
+    _only(_parse(scenes, "kitchen", text), records)
+
+
+def test_over_the_whole_path_is_no_direction(scenes):
+    out = _parse(scenes, "kitchen", "a constant acceleration of 0.1 m/s² over the whole path")
+    assert all(r["type"] != "cartesian" for r in _records(out)), _records(out)
+
+
+# -- wishes -------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("text", "records"),
+    [("I'd rather it didn't go over the white mug.", [{"type": "not_over", "target": "white mug"}]),
+     ("It would be great if it smoothed the corners.", [{"type": "smooth_corners"}]),
+     ("Ideally it would stay in the first quadrant.",
+      [{"type": "bound", "axis": "x", "min": 0.0}, {"type": "bound", "axis": "y", "min": 0.0}]),
+     ("At no time fly over the vase.", [{"type": "not_over", "target": "vase"}])],
+)  # fmt: skip
+def test_wishes(scenes, text, records):
+    _only(_parse(scenes, "kitchen", text), records)
+
+
+# -- priority 1: never a wrong answer reported complete -----------------------------------------------
+
+
+def test_quick_opening_is_no_speed(scenes):
+    _only(
+        _parse(scenes, "kitchen", "Quick, slow down near the vase."),
+        [{"type": "speed", "direction": "slower", "target": "vase"}],
+    )
+
+
+@pytest.mark.parametrize("text", ["don't slow down near the vase", "do not speed up near the red bowl",
+                                  "don't go left", "never move right"])  # fmt: skip
+def test_a_negated_change_is_reported_never_its_opposite(scenes, text):
+    _reported(_parse(scenes, "kitchen", text))
+
+
+@pytest.mark.parametrize("text", ["max vel 0.2 m/s", "maximum speed 15 cm/s"])
+def test_a_speed_cap_is_no_constant_speed(scenes, text):
+    _reported(_parse(scenes, "kitchen", text))
+
+
+def test_a_reason_word_in_a_place_is_kept(scenes):
+    _only(
+        _parse(scenes, "kitchen", "Top speed 20 cm/s with a trapezoidal profile."),
+        [{"type": "profile", "kind": "trapezoidal", "speed": 0.2}],
+    )
