@@ -179,3 +179,84 @@ def test_a_reason_word_in_a_place_is_kept(scenes):
         _parse(scenes, "kitchen", "Top speed 20 cm/s with a trapezoidal profile."),
         [{"type": "profile", "kind": "trapezoidal", "speed": 0.2}],
     )
+
+
+# -- a speed value beside a section or a place; two speeds; a complaint by a verb of dislike ----------
+
+
+@pytest.mark.parametrize(
+    "text",
+    ["Plese go sloower after pasing the red bowl, about 80 mm/s",
+     "go slower after passing the red bowl, at 80 mm/s"],
+)  # fmt: skip
+def test_a_speed_said_alone_after_a_section_is_its_speed(scenes, text):
+    _only(
+        _parse(scenes, "kitchen", text),
+        [{"type": "section", "event": "after", "target": "red bowl", "direction": "slower", "speed": 0.08}],
+    )
+
+
+def test_a_speed_said_alone_after_a_speed_near_an_object_is_reported(scenes):
+    _reported(_parse(scenes, "kitchen", "go slower near the red bowl, 80 mm/s"), allowed=("speed",))
+
+
+@pytest.mark.parametrize(
+    "text",
+    ["speed near the red bowl: 0.05 m/s", "near the red bowl, go at 0.05 m/s",
+     "close to the red bowl: 50 mm/s"],
+)  # fmt: skip
+def test_a_speed_in_metres_per_second_at_a_bare_place_is_reported(scenes, text):
+    _reported(_parse(scenes, "kitchen", text))
+
+
+def test_a_speed_beside_a_move_of_its_own_stays_two(scenes):
+    # adversarial: "get close to" is a change of its own, not the place of the speed
+    _only(
+        _parse(scenes, "kitchen", "go at 0.05 m/s and get close to the red bowl"),
+        [{"type": "profile", "kind": "constant", "speed": 0.05}, {"type": "distance", "direction": "closer"}],
+    )
+
+
+@pytest.mark.parametrize(
+    "text",
+    ["use a constant speed of 0.2 m/s and a constant speed of 0.3 m/s", "go at 0.2 m/s, then at 0.3 m/s",
+     "keep a steady 0.2 m/s. Keep a steady 0.3 m/s."],
+)  # fmt: skip
+def test_two_different_constant_speeds_are_reported(scenes, text):
+    _reported(_parse(scenes, "kitchen", text))
+
+
+def test_the_same_constant_speed_twice_is_one(scenes):
+    _only(
+        _parse(scenes, "kitchen", "keep a constant 0.2 m/s and a constant 0.2 m/s"),
+        [{"type": "profile", "kind": "constant", "speed": 0.2}],
+    )
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [("I don't like how fast it takes the turns, half that", {"direction": "slower", "factor": 0.5}),
+     ("I dislike how fast it takes the turns", {"direction": "slower"}),
+     ("it bugs me how fast it takes the turns", {"direction": "slower"}),
+     ("I hate how slowly it takes the turns", {"direction": "faster"})],
+)  # fmt: skip
+def test_a_complaint_by_a_verb_of_dislike_asks_the_other_way(scenes, text, expected):
+    _only(_parse(scenes, "kitchen", text), [{"type": "turn_speed", **expected}])
+
+
+def test_a_dislike_near_an_object_asks_the_other_way(scenes):
+    _only(
+        _parse(scenes, "kitchen", "I hate that it goes so fast near the red bowl"),
+        [{"type": "speed", "direction": "slower", "target": "red bowl"}],
+    )
+
+
+def test_the_complaint_of_the_brief_is_never_faster(scenes):
+    got = _records(_parse(scenes, "kitchen", "I hate how fast it takes the turns — half that, please."))
+    assert [r["direction"] for r in got] == ["slower"], got
+
+
+def test_halving_after_a_faster_change_is_no_factor(scenes):
+    # adversarial: "half that" after "faster" has no faster reading, so no factor is made up
+    got = _records(_parse(scenes, "kitchen", "go faster in the turns, half that"))
+    assert all("factor" not in r or r["factor"] is None for r in got), got

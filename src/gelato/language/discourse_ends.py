@@ -184,6 +184,10 @@ class PathEnds(DiscourseRules):
             return False
         kept = same[0]
         kept.fields["stop"] = kept.fields.get("stop", False) or d.fields.get("stop", False)
+        if "speed" in d.fields and kept.fields.get("speed", d.fields["speed"]) != d.fields["speed"]:
+            # "go at 0.2 m/s, then at 0.3 m/s": two speeds are never merged into one silently
+            self.drafts = [x for x in self.drafts if x is not kept]
+            raise _Skip("two different constant speeds; say which one is meant", start=kept.start)
         if "speed" in d.fields:
             kept.fields.setdefault("speed", d.fields["speed"])
         kept.end = max(kept.end, d.end)

@@ -4,7 +4,12 @@
   passing the X, | and at 60% of the speed", "in the sharp turns, slower, | 30% slower there"): the value
   is that edit's factor, never a second, global change nor an unsupported part. The value's sense must
   agree with the edit's ("slow down near the X, | 20% faster" stays two); a value with words of its own
-  ("and at half speed elsewhere", "near the mug at 60%") is left as it was;
+  ("and at half speed elsewhere", "near the mug at 60%") is left as it was; a speed in m/s said alone
+  after a section that has no value ("go slower after passing the X, | about 80 mm/s") is that section's
+  ``speed``, never a constant profile beside it;
+- **a speed in m/s at a bare place** ("speed near the X: 0.05 m/s", "near the X, go at 0.05 m/s"): a
+  speed near an object has no speed in m/s, so the place and the speed are reported together, never a
+  constant profile beside a move closer to the object;
 - **a profile said twice** ("move with a constant acceleration, so that it keeps speeding up evenly"): a
   whole-path profile of one kind and sense restated (the second with no value the first lacks, or the
   other way round) is one;
@@ -38,6 +43,8 @@ _VALUE_WORDS = frozenset(["and", "at", "by", "of", "the", "speed", "pace", "velo
                           "roughly", "say", "around", "approximately", "maybe", "go", "move", "travel", "so"])
 #: words of a factor said without a number ("at half the speed", "at double speed")
 _FACTOR_WORDS = frozenset(["half", "twice", "double", "triple", "quarter", "third", "thirds", "halved"])
+#: what "half" / "halve" may have after it as a value alone ("half that, please", "halve it")
+_HALVED = frozenset(["that", "it", "this", "please", "the", "speed", "pace"])
 _SENSES = {"slower": "slower", "less": "slower", "faster": "faster", "quicker": "faster", "more": "faster"}
 # fmt: on
 _SENTENCE_MARK = re.compile(r"[.!?;](?=\s|$)")
@@ -53,6 +60,8 @@ def _words(text: str) -> list[str]:
 
 def _alone_value(words: Sequence[str]) -> tuple[Amount, str | None] | None:
     """The one speed amount of a part that says nothing else, with the sense its words give (or None)."""
+    if words[:1] in (["half"], ["halve"]) and set(words[1:]) <= _HALVED:  # "half that", "halve it"
+        return Amount(0, 1, "half", 0.5), None
     amounts = [a for a in find_amounts(words) if a.kind in ("percent", "factor", "half")]
     if len(amounts) != 1 or any(a.kind not in ("percent", "factor", "half") for a in find_amounts(words)):
         return None
@@ -105,8 +114,8 @@ def _fill(host: Draft, words: Sequence[str], value: tuple[Amount, str | None], e
     if sense is not None and host.direction is not None and sense != host.direction:
         return False
     sense = sense or host.direction
-    if sense is None:
-        return False
+    if sense is None or (words[:1] in (["half"], ["halve"]) and sense != "slower"):
+        return False  # "go faster in the turns, half that": no faster reading of halving
     factor = _factor(words, amount, sense)
     if factor is None:
         return False
@@ -139,6 +148,68 @@ def _values_as_drafts(text: str, drafts: list[Draft], first: int) -> None:
             )  # "..., at half the speed"
             host.end = max(host.end, d.end)
             drafts.remove(d)
+
+
+def _alone_speed(words: Sequence[str]) -> bool:
+    """Is a part one speed in m/s with nothing else but the words a value may have ("about 80 mm/s")?"""
+    amounts = find_amounts(words)
+    if len(amounts) != 1 or amounts[0].kind != "speed":
+        return False
+    rest = [w for k, w in enumerate(words) if not amounts[0].start <= k < amounts[0].end]
+    return all(w in _VALUE_WORDS for w in rest)
+
+
+_NO_SPEED_NEAR = "a speed change near an object takes no speed in m/s (say 'by 30%')"
+
+
+def _speeds_as_drafts(text: str, drafts: list[Draft], first: int, unsupported: list[_Unsupported]) -> None:
+    """A constant profile made of a speed alone gives the section before it its speed; after a speed
+    change near an object, whose record has no speed in m/s, it is reported."""
+    for d in list(drafts[first:]):
+        if d.type != "profile" or d.fields.get("kind") != "constant" or "speed" not in d.fields:
+            continue
+        host = _host(drafts, first, text, d.start)
+        if host is None or host.type not in ("section", "speed"):
+            continue
+        if not _alone_speed(_words(text[d.start : d.end])):
+            continue
+        if host.type == "speed":
+            unsupported.append((d.start, d.end, text[d.start : d.end], _NO_SPEED_NEAR))
+            drafts.remove(d)
+            continue
+        host.fields["speed"] = d.fields["speed"]
+        host.end = max(host.end, d.end)
+        drafts.remove(d)
+
+
+#: the words of a place said alone besides its object ("speed near the X", "close to the X")
+_PLACE_WORDS = frozenset(["speed", "pace", "velocity", "near", "nearby", "close", "closer", "to", "by",
+                          "next", "the", "around", "and", "at", "so"])  # fmt: skip
+_NO_SPEED_AT_PLACE = "a speed near an object takes no speed in m/s (say 'slow down near the X')"
+
+
+def _bare_place(text: str, d: Draft) -> bool:
+    if d.type != "distance" or d.direction != "closer" or d.fields or d.target is None:
+        return False
+    names = set(d.target.split())
+    return all(w in _PLACE_WORDS or w in names for w in _words(text[d.start : d.end]))
+
+
+def _speeds_at_places(text: str, drafts: list[Draft], first: int, unsupported: list[_Unsupported]) -> None:
+    """A constant speed in m/s beside a bare place in its sentence: reported with the place."""
+    for d in list(drafts[first:]):
+        if d not in drafts or d.type != "profile" or d.fields.get("kind") != "constant":
+            continue
+        if "speed" not in d.fields:
+            continue
+        for p in drafts[first:]:
+            a, b = (p, d) if p.end <= d.start else (d, p)
+            if _bare_place(text, p) and _same_sentence(text, a.end, b.start):
+                start, end = min(d.start, p.start), max(d.end, p.end)
+                unsupported.append((start, end, text[start:end], _NO_SPEED_AT_PLACE))
+                drafts.remove(d)
+                drafts.remove(p)
+                break
 
 
 def _values_unsupported(text: str, drafts: list[Draft], first: int, unsupported: list[_Unsupported],
@@ -240,4 +311,6 @@ def settle_values(
     _headings(text, drafts, first)
     _unsupported_headings(text, drafts, first, unsupported, base)
     _values_as_drafts(text, drafts, first)
+    _speeds_as_drafts(text, drafts, first, unsupported)
+    _speeds_at_places(text, drafts, first, unsupported)
     _values_unsupported(text, drafts, first, unsupported, base)

@@ -15,6 +15,9 @@
 - **a narrative's connectives**: "First of all", "Last of all", "To begin with", "Start by / Begin by /
   Start off by" + an -ing form ("Start by raising the path" is "raising the path"), and "first" opening
   a sentence;
+- **a complaint by a verb of dislike**: "I hate how fast it takes the turns", "I dislike that it goes so
+  close", "it bugs me how fast ...": the dislike is "don't like", so the change it names is negated
+  (asked the other way), as "I don't like how close it gets" is;
 - **"let it reach the goal first; after that, ..."**: "after reaching the goal, ..." (what follows is
   beyond the goal: an extension).
 
@@ -209,6 +212,40 @@ def _reached_first(tokens: list[Token], object_words: _ObjectWords) -> list[Toke
     return tokens
 
 
+#: verbs of dislike, and what complains with "me" after it ("it bugs me how ...")
+_DISLIKES = frozenset(["hate", "hates", "dislike", "dislikes", "detest", "detests", "loathe", "loathes"])
+_BOTHERS = frozenset(["bugs", "annoys", "bothers", "irritates"])
+#: what a complaint's clause opens with ("... how fast", "... that it rushes", "... the way it turns")
+_SUBJECTS_IT = frozenset(["it", "this", "that"])
+_COMPLAINT_OPENS = (("how",), ("that",), ("the", "way"), ("it", "when"), ("when",))
+
+
+def _dislikes(tokens: list[Token], object_words: _ObjectWords) -> list[Token]:
+    """ "I hate how fast ...", "it bugs me that ..." -> "I don't like how fast ...", "I don't like that
+    ..."."""
+    words = [t.text for t in tokens]
+    if not (_DISLIKES | _BOTHERS).intersection(words):
+        return tokens
+    taken = object_words(words)
+    for k, w in enumerate(words):
+        if k in taken:
+            continue
+        if w in _DISLIKES and k and words[k - 1] in ("i", "we", "really", "just", "honestly"):
+            span, rest = (k, k + 1), k + 1
+        elif w in _BOTHERS and k and words[k - 1] in _SUBJECTS_IT and words[k + 1 : k + 2] == ["me"]:
+            span, rest = (k - 1, k + 2), k + 2
+        else:
+            continue
+        if not any(tuple(words[rest : rest + len(o)]) == o for o in _COMPLAINT_OPENS):
+            continue
+        first, last = tokens[span[0]], tokens[span[1] - 1]
+        made = [Token(x, first.start, last.end, "word") for x in ("i", "don't", "like")]
+        if w in _DISLIKES:
+            made = made[1:]
+        return [*tokens[: span[0]], *made, *tokens[span[1] :]]
+    return tokens
+
+
 _Rule = Callable[[list[Token], _ObjectWords], list[Token]]
 #: the rules in the order they run, first of all rules
-REASON_RULES: tuple[_Rule, ...] = (_reasons, _reached_first, _unchanged, _openers)
+REASON_RULES: tuple[_Rule, ...] = (_reasons, _reached_first, _unchanged, _openers, _dislikes)

@@ -163,6 +163,8 @@ def _profiles(clause: Clause, ends: Sequence[str], objects: Sequence[Mention]) -
     for kind in kinds:
         fields: dict[str, Any] = {"kind": kind}
         if kind == "constant":
+            if len(set(speeds)) > 1:  # "a constant speed of 0.2 m/s and a constant speed of 0.3 m/s"
+                raise NotAPathEdit("two different constant speeds; say which one is meant")
             value = (
                 speeds[0] if speeds else (bare[0] if bare and (clause.speed_word or clause.profile) else None)
             )
