@@ -260,3 +260,22 @@ def test_halving_after_a_faster_change_is_no_factor(scenes):
     # adversarial: "half that" after "faster" has no faster reading, so no factor is made up
     got = _records(_parse(scenes, "kitchen", "go faster in the turns, half that"))
     assert all("factor" not in r or r["factor"] is None for r in got), got
+
+
+@pytest.mark.parametrize(
+    "text",
+    ["go faster, but not near the red bowl", "slow down, but not close to the kettle",
+     "move quicker, and not around the red bowl"],
+)  # fmt: skip
+def test_a_place_refused_after_a_speed_change_is_its_exception_reported_not_a_distance(scenes, text):
+    out = _parse(scenes, "kitchen", text)
+    _reported(out, allowed=("speed",))
+    assert [r.get("target") for r in _records(out)] == [None]  # the change itself, no distance record
+
+
+def test_a_place_refused_after_a_placed_speed_change_only_contrasts(scenes):
+    out = _parse(scenes, "kitchen", "slow down near the red bowl, not near the kettle")
+    _only(out, [{"type": "speed", "direction": "slower", "target": "red bowl"}])
+    # a place refused after a move is still a wish of its own (unchanged)
+    out = _parse(scenes, "kitchen", "go over the cutting board, not near it")
+    assert [r["type"] for r in _records(out)] == ["above", "distance"]

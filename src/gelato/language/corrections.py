@@ -104,6 +104,9 @@ _SCOPES = (("everywhere",), ("overall",), ("globally",), ("throughout",), ("in",
            ("everywhere", "else"), ("across", "the", "board"), ("in", "all", "places"))
 #: change words that may be kept when only their scope is refused
 _CHANGES = frozenset(["slower", "faster", "quicker", "more", "slowly", "quickly", "fast", "slow"])
+#: words of a speed change: a place refused after one is its exception ("go faster, but not near X")
+_SPEED_CHANGES = frozenset(["slower", "faster", "quicker", "slowly", "quickly", "speed", "accelerate",
+                            "decelerate", "slow", "hurry"])
 _MOVING = frozenset(["go", "fly", "pass", "move", "travel", "cross", "be", "get", "come"])
 _OVER = frozenset(["over", "above", "across", "overhead"])
 _CONNECTIVE_WORDS = frozenset(c for c in CONNECTIVES if " " not in c)
@@ -240,11 +243,28 @@ def _leading_not(tokens: list[Token], k: int, words: list[str]) -> _Cut | None:
     refuses_place = words[k + 1] in _PLACES  # "go over the laptop, not near it": a refusal of its own
     if trailing and not refuses_place:  # "go slower, not faster"
         return _Cut(j, j, parenthetical=True)
+    scoped = _speed_change_before(tokens, words, k) if trailing else None
+    if scoped is not None:  # a place refused after a speed change scopes the change, it is no distance:
+        # "slow down near the X, not near the Y" only contrasts; "go faster, but not near the X" is an
+        # exception no record can hold, so it is reported
+        return _Cut(j, j, reported=not scoped, parenthetical=scoped)
     coordinated = after < len(words) and words[after] in _CONNECTIVE_WORDS and words[after] != "but"
     if after < end and not coordinated and not trailing:  # "Not X — Y": the positive part follows
         return _Cut(j, after, _scope_kept(tokens, k, j), parenthetical=True)
     alone = words[k + 1] in _CHANGE_WORDS or words[k] == "no"
     return _Cut(j, j, reported=True) if alone and j == end else None
+
+
+def _speed_change_before(tokens: list[Token], words: list[str], k: int) -> bool | None:
+    """Whether the sentence before ``tokens[k]`` holds a speed change (None: it does not), and whether
+    that change names a place of its own."""
+    start = k
+    while start > 0 and not (tokens[start - 1].kind == "punct" and tokens[start - 1].text in _SENTENCE_END):
+        start -= 1
+    before = words[start:k]
+    if not any(w in _SPEED_CHANGES for w in before):
+        return None
+    return any(w in _PLACES for w in before)
 
 
 def _not_meant(tokens: list[Token], k: int, words: list[str]) -> _Cut | None:
