@@ -279,3 +279,9 @@ def test_a_place_refused_after_a_placed_speed_change_only_contrasts(scenes):
     # a place refused after a move is still a wish of its own (unchanged)
     out = _parse(scenes, "kitchen", "go over the cutting board, not near it")
     assert [r["type"] for r in _records(out)] == ["above", "distance"]
+
+
+def test_the_moment_after_a_coordinator_is_a_time_not_an_object(scenes):
+    out = _parse(scenes, "playroom", "Keep going, and the moment it gets within 4 cm of the beach ball, stop.")
+    got = [r for r in _records(out) if r["type"] == "stop"]
+    assert len(got) == 1 and got[0]["target"] == "beach ball" and got[0]["within"] == pytest.approx(0.04)

@@ -81,6 +81,8 @@ _SPACES_ABOVE = frozenset(["airspace", "air space", "overhead"])
 _MOMENTS = frozenset(["moment", "instant", "minute", "second"])
 #: words that may open the clause a moment noun introduces (its subject)
 _SUBJECTS = frozenset(["the", "you", "it", "we", "your", "its", "robot", "i"])
+#: words after which a new clause opens ("..., and the moment it comes within ...")
+_COORDINATORS = frozenset(["and", "but", "then", "so", "or"])
 #: subjects after which "as" is "when" ("as *you* approach the shelf", "as the *gripper* nears the vase")
 _AS_PRONOUNS = frozenset(["you", "it", "we"])
 _MOVING_NOUNS = frozenset(["gripper", "robot", "arm", "tool", "hand", "path", "trajectory", "motion", "end",
@@ -279,7 +281,8 @@ def _moments(tokens: list[Token], object_words: _ObjectWords) -> list[Token]:
     k = 0
     while k < len(tokens):
         t = tokens[k]
-        opens = k == 0 or tokens[k - 1].kind == "punct"
+        # a clause opens at the start, after punctuation or a coordinator ("..., and the moment it ...")
+        opens = k == 0 or tokens[k - 1].kind == "punct" or tokens[k - 1].text in _COORDINATORS
         if (
             opens
             and t.text == "the"
