@@ -282,6 +282,7 @@ def test_a_place_refused_after_a_placed_speed_change_only_contrasts(scenes):
 
 
 def test_the_moment_after_a_coordinator_is_a_time_not_an_object(scenes):
-    out = _parse(scenes, "playroom", "Keep going, and the moment it gets within 4 cm of the beach ball, stop.")
+    text = "Keep going, and the moment it gets within 4 cm of the beach ball, stop."
+    out = _parse(scenes, "playroom", text)
     got = [r for r in _records(out) if r["type"] == "stop"]
     assert len(got) == 1 and got[0]["target"] == "beach ball" and got[0]["within"] == pytest.approx(0.04)
