@@ -328,8 +328,8 @@ def _watch(
     seen: dict[int, str | None] = {}
     victim = None
     while proc.poll() is None and time.monotonic() < until:
-        for pid in descendants(proc.pid) - set(seen):
-            seen[pid] = _comm(pid)
+        for pid in descendants(proc.pid):  # the name again each time: a child seen between its fork
+            seen[pid] = _comm(pid) or seen.get(pid)  # and its exec still has its parent's ("python3")
         if kill_task is not None and victim is None:
             for pid in sorted(seen):
                 try:

@@ -74,6 +74,9 @@ def view(
     viewer = Viewer(session, port=wanted, save_path=save, export_path=out, robot=robot_name)
     if threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGTERM, _interrupt)  # `kill` stops as cleanly as Ctrl-C
+        # and Ctrl-C itself even where the viewer was started with SIGINT ignored (a non-interactive
+        # shell's `&` does that; Python then never turns it into KeyboardInterrupt): found on CI
+        signal.signal(signal.SIGINT, _interrupt)
     viewer.start()
     try:
         if wanted not in (0, int(viewer.url.rsplit(":", 1)[1])):
