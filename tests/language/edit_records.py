@@ -37,3 +37,26 @@ def normalised_words(text: str, objects: Sequence[str] = ()) -> str:
         return {k for k, w in enumerate(words) if w in objects}
 
     return " ".join(t.text for t in normalise(tokenize(text), object_words) if t.kind != "punct")
+
+
+def fits(expected: dict[str, Any], got: dict[str, Any]) -> bool:
+    """Every field of ``expected`` is ``got``'s (floats to pytest's default tolerance)."""
+    import pytest
+
+    return all(got.get(k) == pytest.approx(v) if isinstance(v, float) else got.get(k) == v
+               for k, v in expected.items())  # fmt: skip
+
+
+def assert_only(out: dict[str, Any], expected: Sequence[dict[str, Any]]) -> None:
+    """The parse reported nothing unsupported, and each record fits one expected dict (in order)."""
+    assert out["unsupported"] == [], out["unsupported"]
+    got = records(out)
+    assert len(got) == len(expected), got
+    for e, g in zip(expected, got, strict=True):
+        assert fits(e, g), (e, g)
+
+
+def assert_reported(out: dict[str, Any], allowed: Sequence[str] = ()) -> None:
+    """Something was reported unsupported, and no record but those of the ``allowed`` types was made."""
+    assert out["unsupported"], records(out)
+    assert all(r["type"] in allowed for r in records(out)), records(out)

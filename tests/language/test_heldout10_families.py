@@ -5,37 +5,18 @@ and a narrative's framing (normalise_reasons), math notation, wishes and what no
 
 from __future__ import annotations
 
-from typing import Any
-
 import pytest
 
 from gelato.language import parse_instruction
 from gelato.language.spelling import spelling_of
 
+from .edit_records import assert_only as _only
+from .edit_records import assert_reported as _reported
 from .edit_records import records as _records
 
 
 def _parse(scenes, scene, text):
     return parse_instruction(text, scenes[scene])
-
-
-def _fits(expected: dict[str, Any], got: dict[str, Any]) -> bool:
-    return all(got.get(k) == pytest.approx(v) if isinstance(v, float) else got.get(k) == v
-               for k, v in expected.items())  # fmt: skip
-
-
-def _only(out, expected):
-    assert out["unsupported"] == [], out["unsupported"]
-    got = _records(out)
-    assert len(got) == len(expected), got
-    for e, g in zip(expected, got, strict=True):
-        assert _fits(e, g), (e, g)
-
-
-def _reported(out, allowed=()):
-    """Something was reported unsupported, and no record but those of the ``allowed`` types was made."""
-    assert out["unsupported"], _records(out)
-    assert all(r["type"] in allowed for r in _records(out)), _records(out)
 
 
 # -- spelling -----------------------------------------------------------------------------------------

@@ -6,32 +6,17 @@ and headers — (gelato.language.layout), an email's labels, a question's frame 
 
 from __future__ import annotations
 
-from typing import Any
-
 import pytest
 
 from gelato.language import parse_instruction
 from gelato.language.layout import lay_out
 
+from .edit_records import assert_only as _only
 from .edit_records import records as _records
 
 
 def _parse(scenes, scene, text):
     return parse_instruction(text, scenes[scene])
-
-
-def _fits(expected: dict[str, Any], got: dict[str, Any]) -> bool:
-    return all(got.get(k) == pytest.approx(v) if isinstance(v, float) else got.get(k) == v
-               for k, v in expected.items())  # fmt: skip
-
-
-def _only(out, expected):
-    """The parse reported nothing unsupported, and each record fits one expected dict (in order)."""
-    assert out["unsupported"] == [], out["unsupported"]
-    got = _records(out)
-    assert len(got) == len(expected), got
-    for e, g in zip(expected, got, strict=True):
-        assert _fits(e, g), (e, g)
 
 
 # -- layout: an email's framing -----------------------------------------------------------------------
